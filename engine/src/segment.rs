@@ -1,0 +1,769 @@
+//! The segmented display file: Zoetrope's scene graph.
+//!
+//! A display file is a list of drawing commands ([`Primitive`]s) divided
+//! into named *segments*, as in GKS and the classic textbooks. A game
+//! builds each object of a picture (the hills, the sun, the tree, the bird)
+//! as a segment, then changes the picture by segment operations: hide,
+//! raise, move, delete, or replace a segment with a new version of itself.
+//! The renderer reads the visible segments in priority order, and picking
+//! asks which segment is under a point.
+//!
+//! # The segment table
+//!
+//! Each segment has a row in the table: name, start, size, visibility and
+//! the other attributes. Locations are numbered from
+//! [`FIRST_LOCATION`] (1) as in the textbook, segments lie one after the
+//! other in the order they were created, and the free index is one past the
+//! last command. Deleting a segment leaves its row with size 0 and moves
+//! every later segment's start back by the deleted size — exactly the
+//! textbook's Table 10.3.1.
+//!
+//! # Cost
+//!
+//! The textbook's delete moves every later command. Here each segment owns
+//! its primitives and starts are prefix sums kept in a Fenwick tree, so
+//! delete, replace, rename and attribute changes cost O(size of the segment
+//! touched + log of the number of segments), whatever the size of the file,
+//! while [`DisplayFile::rows`] still reports textbook starts. Rows of
+//! deleted segments are dropped from the table once they outnumber the live
+//! ones (and number at least [`PURGE_MIN_DELETED`]), so a game that deletes
+//! and re-creates segments every tick does not grow the table.
+//!
+//! # Double buffering
+//!
+//! [`DisplayFile::begin_replace`] builds a new version of a segment under a
+//! temporary name, invisibly. When it is closed, it takes the original's
+//! name, attributes and place in one step, so no frame ever shows a
+//! half-built segment (the textbook's Table 10.3.2).
+//!
+//! ```
+//! use zoetrope::{Color, DisplayFile, Primitive};
+//! use zoetrope::glam::Vec2;
+//!
+//! let mut file = DisplayFile::new();
+//! file.create("sun")?;
+//! file.append(Primitive::polygon(
+//!     vec![Vec2::new(0.0, 0.0), Vec2::new(4.0, 0.0), Vec2::new(2.0, 3.0)],
+//!     Color::rgb(255, 200, 0),
+//! ))?;
+//! file.close()?;
+//! assert_eq!(file.pick(Vec2::new(2.0, 1.0)), Some("sun"));
+//!
+//! // Move the sun: build the new version, then swap it in.
+//! file.begin_replace("sun")?;
+//! file.append(Primitive::polygon(
+//!     vec![Vec2::new(10.0, 0.0), Vec2::new(14.0, 0.0), Vec2::new(12.0, 3.0)],
+//!     Color::rgb(255, 200, 0),
+//! ))?;
+//! assert_eq!(file.pick(Vec2::new(12.0, 1.0)), None); // not shown yet
+//! file.close()?;
+//! assert_eq!(file.pick(Vec2::new(12.0, 1.0)), Some("sun"));
+//! # Ok::<(), zoetrope::SegmentError>(())
+//! ```
+
+mod error;
+mod fenwick;
+
+pub use error::SegmentError;
+
+use std::collections::{BTreeMap, HashMap};
+
+use glam::{Affine3A, Vec2};
+
+use crate::primitive::{Primitive, Rect, to_affine2};
+use fenwick::Fenwick;
+
+/// The first location of the display file, as the textbook numbers them.
+pub const FIRST_LOCATION: usize = 1;
+
+/// Deleted rows are dropped from the table once there are at least this
+/// many and they outnumber the live rows.
+pub const PURGE_MIN_DELETED: usize = 64;
+
+type Result<T> = std::result::Result<T, SegmentError>;
+
+/// The attributes of a segment that GKS lets a program set.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Attributes {
+    /// Drawn at all. A hidden segment's descendants are hidden too.
+    pub visible: bool,
+    /// Drawn with a highlight (an outline the renderer chooses).
+    pub highlighted: bool,
+    /// Drawing order: higher priorities are drawn later, on top; equal
+    /// priorities are drawn in creation order.
+    pub priority: i32,
+    /// Can be picked.
+    pub detectable: bool,
+    /// Segment transformation, applied after the parent's (if any).
+    pub transform: Affine3A,
+}
+
+impl Default for Attributes {
+    fn default() -> Self {
+        Attributes {
+            visible: true,
+            highlighted: false,
+            priority: 0,
+            detectable: true,
+            transform: Affine3A::IDENTITY,
+        }
+    }
+}
+
+/// Whether a table row's segment is being built, finished, or gone.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum RowState {
+    /// The open segment: primitives are being appended.
+    Open,
+    /// A finished segment.
+    Closed,
+    /// A deleted segment: size 0, its name free for reuse.
+    Deleted,
+}
+
+/// One row of the segment table, as [`DisplayFile::rows`] reports it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SegmentRow<'a> {
+    /// Segment name.
+    pub name: &'a str,
+    /// First location of its commands (see [`FIRST_LOCATION`]).
+    pub start: usize,
+    /// Number of commands.
+    pub size: usize,
+    /// Open, closed or deleted.
+    pub state: RowState,
+    /// The segment's attributes (defaults, hidden, for a deleted row).
+    pub attributes: Attributes,
+    /// Name of the parent segment, if it has a live one.
+    pub parent: Option<&'a str>,
+}
+
+/// A visible segment as the renderer reads it.
+#[derive(Clone, Copy, Debug)]
+pub struct SegmentView<'a> {
+    /// Segment name.
+    pub name: &'a str,
+    /// Its primitives, in local space.
+    pub primitives: &'a [Primitive],
+    /// Local-to-world transform: the parent chain's transforms composed
+    /// with the segment's own.
+    pub transform: Affine3A,
+    /// Drawn with a highlight.
+    pub highlighted: bool,
+    /// Its priority.
+    pub priority: i32,
+    /// Changes whenever the segment's primitives or attributes change (or
+    /// an ancestor's transform or visibility), so a renderer may cache
+    /// what it builds from a segment.
+    pub revision: u64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct SlotRef {
+    slot: u32,
+    generation: u32,
+}
+
+#[derive(Clone, Debug)]
+struct Segment {
+    name: Box<str>,
+    row: usize,
+    born: u64,
+    primitives: Vec<Primitive>,
+    bounds: Option<Rect>,
+    attributes: Attributes,
+    parent: Option<SlotRef>,
+    revision: u64,
+    /// Set on a replacement under construction: the original it replaces.
+    replaces: Option<u32>,
+    /// Set on an original while its replacement is being built.
+    replaced_by: Option<u32>,
+}
+
+#[derive(Clone, Debug, Default)]
+struct Slot {
+    generation: u32,
+    segment: Option<Segment>,
+}
+
+#[derive(Clone, Debug)]
+enum Row {
+    Live(u32),
+    Deleted(Box<str>),
+}
+
+/// A display file and its segment table. See the [module docs](self).
+#[derive(Clone, Debug, Default)]
+pub struct DisplayFile {
+    slots: Vec<Slot>,
+    free_slots: Vec<u32>,
+    names: HashMap<Box<str>, u32>,
+    rows: Vec<Row>,
+    sizes: Fenwick,
+    total: usize,
+    deleted_rows: usize,
+    order: BTreeMap<(i32, u64), u32>,
+    open: Option<u32>,
+    next_born: u64,
+    revision: u64,
+}
+
+impl DisplayFile {
+    /// An empty display file.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    // ----- building --------------------------------------------------------
+
+    /// Creates a segment at the end of the file and opens it: the
+    /// primitives appended next go into it. Only one segment may be open.
+    pub fn create(&mut self, name: &str) -> Result<()> {
+        self.check_can_open(name)?;
+        self.insert_segment_row(name, Attributes::default(), None);
+        Ok(())
+    }
+
+    /// Appends a primitive to the open segment.
+    pub fn append(&mut self, primitive: Primitive) -> Result<()> {
+        let slot = self.open.ok_or(SegmentError::NoneOpen)?;
+        let revision = self.bump();
+        let seg = self.seg_mut(slot);
+        seg.bounds = union_bounds(seg.bounds, primitive.bounds());
+        seg.primitives.push(primitive);
+        seg.revision = revision;
+        let row = seg.row;
+        self.sizes.add(row, 1);
+        self.total += 1;
+        Ok(())
+    }
+
+    /// Appends several primitives to the open segment.
+    pub fn extend(&mut self, primitives: impl IntoIterator<Item = Primitive>) -> Result<()> {
+        if self.open.is_none() {
+            return Err(SegmentError::NoneOpen);
+        }
+        for p in primitives {
+            self.append(p)?;
+        }
+        Ok(())
+    }
+
+    /// Closes the open segment. A replacement built by
+    /// [`begin_replace`](Self::begin_replace) takes its original's place now.
+    pub fn close(&mut self) -> Result<()> {
+        let slot = self.open.take().ok_or(SegmentError::NoneOpen)?;
+        if let Some(original) = self.seg(slot).replaces {
+            self.commit_replacement(slot, original);
+        }
+        Ok(())
+    }
+
+    /// The name of the open segment, if any.
+    pub fn open_segment(&self) -> Option<&str> {
+        self.open.map(|s| &*self.seg(s).name)
+    }
+
+    /// Starts building a new version of `original` under the temporary name
+    /// `"{original}~"`. See [`begin_replace_as`](Self::begin_replace_as).
+    pub fn begin_replace(&mut self, original: &str) -> Result<()> {
+        self.begin_replace_as(original, &format!("{original}~"))
+    }
+
+    /// Starts building a new version of `original` under the name
+    /// `temporary`: an invisible segment, open, at the end of the file.
+    /// Closing it deletes the original's commands and gives the replacement
+    /// the original's name, attributes and place in the table, all at once.
+    pub fn begin_replace_as(&mut self, original: &str, temporary: &str) -> Result<()> {
+        self.check_can_open(temporary)?;
+        let orig = self.lookup(original)?;
+        let attributes = Attributes {
+            visible: false,
+            ..Attributes::default()
+        };
+        let temp = self.insert_segment_row(temporary, attributes, Some(orig));
+        self.seg_mut(orig).replaced_by = Some(temp);
+        Ok(())
+    }
+
+    /// Copies the primitives of `source` into the open segment, transformed
+    /// by `source`'s own segment transformation and then by `transform`
+    /// (GKS INSERT SEGMENT).
+    pub fn insert(&mut self, source: &str, transform: Affine3A) -> Result<()> {
+        let open = self.open.ok_or(SegmentError::NoneOpen)?;
+        let src = self.lookup(source)?;
+        if src == open {
+            return Err(SegmentError::InsertIntoItself(source.to_owned()));
+        }
+        let src_seg = self.seg(src);
+        let t = transform * src_seg.attributes.transform;
+        let copies: Vec<Primitive> = src_seg
+            .primitives
+            .iter()
+            .map(|p| p.transformed(&t))
+            .collect();
+        self.extend(copies)
+    }
+
+    // ----- deleting and renaming ----------------------------------------
+
+    /// Deletes a segment: its commands go, its row stays with size 0, every
+    /// later segment starts `size` locations earlier, and its name is free.
+    /// Deleting a segment with no commands changes nothing.
+    pub fn delete(&mut self, name: &str) -> Result<()> {
+        let slot = self.lookup(name)?;
+        if self.open == Some(slot) {
+            return Err(SegmentError::DeleteOpen(name.to_owned()));
+        }
+        let seg = self.seg(slot);
+        if seg.replaced_by.is_some() {
+            return Err(SegmentError::BeingReplaced(name.to_owned()));
+        }
+        if seg.primitives.is_empty() {
+            return Ok(());
+        }
+        self.remove_segment(slot);
+        self.purge_deleted_rows();
+        Ok(())
+    }
+
+    /// Deletes every segment: all sizes become 0 and the free index goes
+    /// back to the first location. Fails, changing nothing, while a
+    /// segment is open.
+    pub fn delete_all(&mut self) -> Result<()> {
+        if let Some(open) = self.open {
+            return Err(SegmentError::DeleteOpen(self.seg(open).name.to_string()));
+        }
+        let live: Vec<u32> = self
+            .rows
+            .iter()
+            .filter_map(|r| match r {
+                Row::Live(s) => Some(*s),
+                Row::Deleted(_) => None,
+            })
+            .collect();
+        for slot in live {
+            self.remove_segment(slot);
+        }
+        self.purge_deleted_rows();
+        Ok(())
+    }
+
+    /// Gives a segment a new name (GKS RENAME SEGMENT). Its place and
+    /// attributes stay.
+    pub fn rename(&mut self, old: &str, new: &str) -> Result<()> {
+        let slot = self.lookup(old)?;
+        if old == new {
+            return Ok(());
+        }
+        self.check_free_name(new)?;
+        self.names.remove(old);
+        self.names.insert(new.into(), slot);
+        let revision = self.bump();
+        let seg = self.seg_mut(slot);
+        seg.name = new.into();
+        seg.revision = revision;
+        Ok(())
+    }
+
+    // ----- attributes ---------------------------------------------------------
+
+    /// Shows or hides a segment (and with it its descendants).
+    pub fn set_visibility(&mut self, name: &str, visible: bool) -> Result<()> {
+        self.update_attributes(name, |a| a.visible = visible)
+    }
+
+    /// Turns a segment's highlight on or off.
+    pub fn set_highlighting(&mut self, name: &str, highlighted: bool) -> Result<()> {
+        self.update_attributes(name, |a| a.highlighted = highlighted)
+    }
+
+    /// Makes a segment pickable or not.
+    pub fn set_detectability(&mut self, name: &str, detectable: bool) -> Result<()> {
+        self.update_attributes(name, |a| a.detectable = detectable)
+    }
+
+    /// Sets a segment's transformation.
+    pub fn set_transform(&mut self, name: &str, transform: Affine3A) -> Result<()> {
+        self.update_attributes(name, |a| a.transform = transform)
+    }
+
+    /// Sets a segment's priority (higher is drawn on top).
+    pub fn set_priority(&mut self, name: &str, priority: i32) -> Result<()> {
+        let slot = self.lookup(name)?;
+        let seg = self.seg(slot);
+        let old_key = (seg.attributes.priority, seg.born);
+        self.order.remove(&old_key);
+        self.order.insert((priority, old_key.1), slot);
+        self.update_attributes(name, |a| a.priority = priority)
+    }
+
+    /// Sets all of a segment's attributes at once.
+    pub fn set_attributes(&mut self, name: &str, attributes: Attributes) -> Result<()> {
+        self.set_priority(name, attributes.priority)?;
+        self.update_attributes(name, |a| *a = attributes)
+    }
+
+    /// Makes `parent` the parent of `child` (or detaches `child` with
+    /// `None`): the child's transform then applies after the parent's, and
+    /// hiding the parent hides the child. A parent that is deleted leaves
+    /// its children at the root.
+    pub fn set_parent(&mut self, child: &str, parent: Option<&str>) -> Result<()> {
+        let child_slot = self.lookup(child)?;
+        let parent_ref = match parent {
+            None => None,
+            Some(p) => {
+                let p_slot = self.lookup(p)?;
+                let mut cursor = Some(p_slot);
+                while let Some(s) = cursor {
+                    if s == child_slot {
+                        return Err(SegmentError::ParentCycle {
+                            child: child.to_owned(),
+                            parent: p.to_owned(),
+                        });
+                    }
+                    cursor = self.parent_of(s);
+                }
+                Some(SlotRef {
+                    slot: p_slot,
+                    generation: self.slots[p_slot as usize].generation,
+                })
+            }
+        };
+        let revision = self.bump();
+        let seg = self.seg_mut(child_slot);
+        seg.parent = parent_ref;
+        seg.revision = revision;
+        Ok(())
+    }
+
+    // ----- reading ---------------------------------------------------------
+
+    /// The table row of a live segment, with its start, in O(log n).
+    pub fn row(&self, name: &str) -> Option<SegmentRow<'_>> {
+        let slot = *self.names.get(name)?;
+        let row = self.seg(slot).row;
+        Some(self.row_at(row, FIRST_LOCATION + self.sizes.prefix(row)))
+    }
+
+    /// Every row of the segment table in table order, including the rows of
+    /// deleted segments (size 0) that have not been purged.
+    pub fn rows(&self) -> impl Iterator<Item = SegmentRow<'_>> + '_ {
+        let mut start = FIRST_LOCATION;
+        (0..self.rows.len()).map(move |i| {
+            let row = self.row_at(i, start);
+            start += row.size;
+            row
+        })
+    }
+
+    /// The primitives of a live segment.
+    pub fn primitives(&self, name: &str) -> Option<&[Primitive]> {
+        let slot = *self.names.get(name)?;
+        Some(&self.seg(slot).primitives)
+    }
+
+    /// Number of live segments.
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    /// True when no segment is live.
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+
+    /// Total number of commands in the file.
+    pub fn command_count(&self) -> usize {
+        self.total
+    }
+
+    /// The first free location: [`FIRST_LOCATION`] plus every segment's size.
+    pub fn free_index(&self) -> usize {
+        FIRST_LOCATION + self.total
+    }
+
+    /// Changes whenever anything in the file changes.
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// The visible segments in drawing order — priority, then creation —
+    /// with their composed transforms: what the renderer draws.
+    pub fn visible(&self) -> impl Iterator<Item = SegmentView<'_>> + '_ {
+        self.order.values().filter_map(move |&slot| self.view(slot))
+    }
+
+    /// The topmost visible, detectable segment with a primitive under the
+    /// world point `p`.
+    pub fn pick(&self, p: Vec2) -> Option<&str> {
+        self.order.values().rev().find_map(|&slot| {
+            let seg = self.seg(slot);
+            if !seg.attributes.detectable {
+                return None;
+            }
+            let bounds = seg.bounds?;
+            let (transform, _) = self.world(slot)?;
+            let to_local = to_affine2(&transform).inverse();
+            let local = to_local.transform_point2(p);
+            if !local.is_finite() || !bounds.contains(local) {
+                return None;
+            }
+            seg.primitives
+                .iter()
+                .any(|prim| prim.contains(local))
+                .then_some(&*seg.name)
+        })
+    }
+
+    // ----- internals -------------------------------------------------------
+
+    fn seg(&self, slot: u32) -> &Segment {
+        self.slots[slot as usize]
+            .segment
+            .as_ref()
+            .expect("slot referenced by the table holds a segment")
+    }
+
+    fn seg_mut(&mut self, slot: u32) -> &mut Segment {
+        self.slots[slot as usize]
+            .segment
+            .as_mut()
+            .expect("slot referenced by the table holds a segment")
+    }
+
+    fn bump(&mut self) -> u64 {
+        self.revision += 1;
+        self.revision
+    }
+
+    fn lookup(&self, name: &str) -> Result<u32> {
+        self.names
+            .get(name)
+            .copied()
+            .ok_or_else(|| SegmentError::Unknown(name.to_owned()))
+    }
+
+    fn check_free_name(&self, name: &str) -> Result<()> {
+        if name.is_empty() {
+            return Err(SegmentError::EmptyName);
+        }
+        if self.names.contains_key(name) {
+            return Err(SegmentError::NameInUse(name.to_owned()));
+        }
+        Ok(())
+    }
+
+    fn check_can_open(&self, name: &str) -> Result<()> {
+        if let Some(open) = self.open {
+            return Err(SegmentError::AlreadyOpen {
+                open: self.seg(open).name.to_string(),
+                requested: name.to_owned(),
+            });
+        }
+        self.check_free_name(name)
+    }
+
+    fn parent_of(&self, slot: u32) -> Option<u32> {
+        let r = self.seg(slot).parent?;
+        let s = &self.slots[r.slot as usize];
+        (s.generation == r.generation && s.segment.is_some()).then_some(r.slot)
+    }
+
+    /// Appends a new open segment's row; returns its slot.
+    fn insert_segment_row(
+        &mut self,
+        name: &str,
+        attributes: Attributes,
+        replaces: Option<u32>,
+    ) -> u32 {
+        let born = self.next_born;
+        self.next_born += 1;
+        let revision = self.bump();
+        let segment = Segment {
+            name: name.into(),
+            row: self.rows.len(),
+            born,
+            primitives: Vec::new(),
+            bounds: None,
+            attributes,
+            parent: None,
+            revision,
+            replaces,
+            replaced_by: None,
+        };
+        let slot = match self.free_slots.pop() {
+            Some(s) => {
+                self.slots[s as usize].segment = Some(segment);
+                s
+            }
+            None => {
+                self.slots.push(Slot {
+                    generation: 0,
+                    segment: Some(segment),
+                });
+                (self.slots.len() - 1) as u32
+            }
+        };
+        self.rows.push(Row::Live(slot));
+        self.sizes.push(0);
+        self.names.insert(name.into(), slot);
+        self.order.insert((attributes.priority, born), slot);
+        self.open = Some(slot);
+        slot
+    }
+
+    /// The replacement's commands become the original's; the replacement's
+    /// row (always the last: nothing can be created while it is open) goes.
+    fn commit_replacement(&mut self, temp: u32, original: u32) {
+        let revision = self.bump();
+        let t = self.free_slot(temp);
+        debug_assert_eq!(t.row + 1, self.rows.len());
+        self.names.remove(&t.name);
+        self.order.remove(&(t.attributes.priority, t.born));
+        self.rows.pop();
+        self.sizes.pop();
+        let new_size = t.primitives.len();
+        let seg = self.seg_mut(original);
+        let old_size = seg.primitives.len();
+        seg.primitives = t.primitives;
+        seg.bounds = t.bounds;
+        seg.replaced_by = None;
+        seg.revision = revision;
+        let row = seg.row;
+        self.sizes.add(row, new_size as isize - old_size as isize);
+        // The replacement's size was counted in the total while it was built.
+        self.total -= old_size;
+    }
+
+    /// Removes a live segment, leaving a deleted row in its place.
+    fn remove_segment(&mut self, slot: u32) {
+        self.bump();
+        let seg = self.free_slot(slot);
+        self.names.remove(&seg.name);
+        self.order.remove(&(seg.attributes.priority, seg.born));
+        let size = seg.primitives.len();
+        self.sizes.add(seg.row, -(size as isize));
+        self.total -= size;
+        self.rows[seg.row] = Row::Deleted(seg.name);
+        self.deleted_rows += 1;
+    }
+
+    fn free_slot(&mut self, slot: u32) -> Segment {
+        let s = &mut self.slots[slot as usize];
+        s.generation = s.generation.wrapping_add(1);
+        self.free_slots.push(slot);
+        s.segment
+            .take()
+            .expect("slot referenced by the table holds a segment")
+    }
+
+    /// Drops deleted rows once they outnumber live ones: O(rows), after at
+    /// least as many deletions, so O(1) amortized per deletion.
+    fn purge_deleted_rows(&mut self) {
+        if self.deleted_rows < PURGE_MIN_DELETED || self.deleted_rows <= self.names.len() {
+            return;
+        }
+        let rows = std::mem::take(&mut self.rows);
+        for row in rows {
+            if let Row::Live(slot) = row {
+                let index = self.rows.len();
+                self.seg_mut(slot).row = index;
+                self.rows.push(Row::Live(slot));
+            }
+        }
+        let sizes: Vec<usize> = self
+            .rows
+            .iter()
+            .map(|r| match r {
+                Row::Live(s) => self.seg(*s).primitives.len(),
+                Row::Deleted(_) => 0,
+            })
+            .collect();
+        self.sizes.rebuild(sizes);
+        self.deleted_rows = 0;
+    }
+
+    fn update_attributes(&mut self, name: &str, f: impl FnOnce(&mut Attributes)) -> Result<()> {
+        let slot = self.lookup(name)?;
+        let revision = self.bump();
+        let seg = self.seg_mut(slot);
+        f(&mut seg.attributes);
+        seg.revision = revision;
+        Ok(())
+    }
+
+    fn row_at(&self, index: usize, start: usize) -> SegmentRow<'_> {
+        match &self.rows[index] {
+            Row::Live(slot) => {
+                let seg = self.seg(*slot);
+                SegmentRow {
+                    name: &seg.name,
+                    start,
+                    size: seg.primitives.len(),
+                    state: if self.open == Some(*slot) {
+                        RowState::Open
+                    } else {
+                        RowState::Closed
+                    },
+                    attributes: seg.attributes,
+                    parent: self.parent_of(*slot).map(|p| &*self.seg(p).name),
+                }
+            }
+            Row::Deleted(name) => SegmentRow {
+                name,
+                start,
+                size: 0,
+                state: RowState::Deleted,
+                attributes: Attributes {
+                    visible: false,
+                    ..Attributes::default()
+                },
+                parent: None,
+            },
+        }
+    }
+
+    /// Composed transform and the newest revision along the parent chain,
+    /// or `None` when the segment or an ancestor is hidden.
+    fn world(&self, slot: u32) -> Option<(Affine3A, u64)> {
+        let seg = self.seg(slot);
+        if !seg.attributes.visible {
+            return None;
+        }
+        let mut transform = seg.attributes.transform;
+        let mut revision = seg.revision;
+        let mut cursor = self.parent_of(slot);
+        while let Some(p) = cursor {
+            let parent = self.seg(p);
+            if !parent.attributes.visible {
+                return None;
+            }
+            transform = parent.attributes.transform * transform;
+            revision = revision.max(parent.revision);
+            cursor = self.parent_of(p);
+        }
+        Some((transform, revision))
+    }
+
+    fn view(&self, slot: u32) -> Option<SegmentView<'_>> {
+        let (transform, revision) = self.world(slot)?;
+        let seg = self.seg(slot);
+        Some(SegmentView {
+            name: &seg.name,
+            primitives: &seg.primitives,
+            transform,
+            highlighted: seg.attributes.highlighted,
+            priority: seg.attributes.priority,
+            revision,
+        })
+    }
+}
+
+fn union_bounds(a: Option<Rect>, b: Option<Rect>) -> Option<Rect> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(a.union(b)),
+        (a, None) => a,
+        (None, b) => b,
+    }
+}
