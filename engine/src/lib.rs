@@ -51,3 +51,8 @@ pub use time::{FixedClock, Steps, Tick};
 /// The math types the API uses, re-exported so a game needs no direct
 /// dependency on `glam`.
 pub use glam;
+
+// The README's example is compiled and run as a doctest, so it never rots.
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+struct ReadmeDoctests;

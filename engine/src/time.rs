@@ -139,8 +139,10 @@ impl FixedClock {
     /// A rate of 0 is taken as 1, so the clock always has a step.
     pub fn new(steps_per_second: u32) -> Self {
         let hz = u64::from(steps_per_second.max(1));
-        // Round to the nearest nanosecond: 1/60 s becomes 16_666_667 ns.
-        Self::with_step(Duration::from_nanos((1_000_000_000 + hz / 2) / hz))
+        // Round down to whole nanoseconds (1/60 s is 16_666_666 ns), so that
+        // k/hz seconds of frames always run at least k steps: rounding up
+        // would make one second at 60 Hz run only 59.
+        Self::with_step(Duration::from_nanos(1_000_000_000 / hz))
     }
 
     /// A clock with an explicit step length (at least 1 ns).
@@ -378,10 +380,12 @@ mod tests {
     /// Step rates round to whole nanoseconds and never reach zero.
     #[test]
     fn step_lengths() {
-        assert_eq!(FixedClock::new(60).dt(), Duration::from_nanos(16_666_667));
+        assert_eq!(FixedClock::new(60).dt(), Duration::from_nanos(16_666_666));
         assert_eq!(FixedClock::new(64).dt(), Duration::from_micros(15_625));
         assert_eq!(FixedClock::new(0).dt(), Duration::from_secs(1));
         assert_eq!(FixedClock::with_step(Duration::ZERO).dt().as_nanos(), 1);
+        let mut c = FixedClock::new(60);
+        assert_eq!(c.advance(Duration::from_secs(1) / 5).len(), 12);
     }
 
     /// drive() runs one update per step and counts them.
