@@ -41,10 +41,12 @@
 #![warn(missing_docs)]
 
 mod primitive;
+pub mod render;
 pub mod segment;
 pub mod time;
 
 pub use primitive::{Color, ImageId, MeshId, Primitive, Rect, Sprite, SpriteParams, Text};
+pub use render::{Camera2d, FrameStats, Gpu, Offscreen, PaletteId, RenderError, Renderer};
 pub use segment::{Attributes, DisplayFile, RowState, SegmentError, SegmentRow, SegmentView};
 pub use time::{FixedClock, Steps, Tick};
 

@@ -232,8 +232,8 @@ impl DisplayFile {
         seg.bounds = union_bounds(seg.bounds, primitive.bounds());
         seg.primitives.push(primitive);
         seg.revision = revision;
-        let row = seg.row;
-        self.sizes.add(row, 1);
+        // The open segment is always the last row, so no start depends on
+        // its size yet: the tree learns it when the segment closes.
         self.total += 1;
         Ok(())
     }
@@ -253,8 +253,12 @@ impl DisplayFile {
     /// [`begin_replace`](Self::begin_replace) takes its original's place now.
     pub fn close(&mut self) -> Result<()> {
         let slot = self.open.take().ok_or(SegmentError::NoneOpen)?;
-        if let Some(original) = self.seg(slot).replaces {
+        let seg = self.seg(slot);
+        if let Some(original) = seg.replaces {
             self.commit_replacement(slot, original);
+        } else {
+            let (row, size) = (seg.row, seg.primitives.len());
+            self.sizes.add(row, size as isize);
         }
         Ok(())
     }
@@ -606,7 +610,7 @@ impl DisplayFile {
             }
         };
         self.rows.push(Row::Live(slot));
-        self.sizes.push(0);
+        self.sizes.push_zero();
         self.names.insert(name.into(), slot);
         self.order.insert((attributes.priority, born), slot);
         self.open = Some(slot);
@@ -622,7 +626,7 @@ impl DisplayFile {
         self.names.remove(&t.name);
         self.order.remove(&(t.attributes.priority, t.born));
         self.rows.pop();
-        self.sizes.pop();
+        self.sizes.pop_zero();
         let new_size = t.primitives.len();
         let seg = self.seg_mut(original);
         let old_size = seg.primitives.len();
@@ -676,8 +680,8 @@ impl DisplayFile {
             .rows
             .iter()
             .map(|r| match r {
-                Row::Live(s) => self.seg(*s).primitives.len(),
-                Row::Deleted(_) => 0,
+                Row::Live(s) if self.open != Some(*s) => self.seg(*s).primitives.len(),
+                _ => 0,
             })
             .collect();
         self.sizes.rebuild(sizes);

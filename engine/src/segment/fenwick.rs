@@ -3,11 +3,17 @@
 //! It answers "where does row i start" in O(log n) after any size change,
 //! which is how the table reports textbook starts without moving anything
 //! when a segment in the middle grows, shrinks or is deleted.
+//!
+//! The tree is kept at a power-of-two capacity with the rows past the end
+//! at zero, so appending an empty row (what `create` does) is free, and
+//! doubling the capacity is a copy: the new nodes cover only new, empty
+//! rows, except the last, which covers everything.
 
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Fenwick {
     // 1-based: tree[i - 1] holds the sum of rows (i - lowbit(i), i].
     tree: Vec<usize>,
+    len: usize,
 }
 
 fn lowbit(i: usize) -> usize {
@@ -17,7 +23,7 @@ fn lowbit(i: usize) -> usize {
 impl Fenwick {
     /// Sum of rows `0..row`.
     pub(crate) fn prefix(&self, row: usize) -> usize {
-        let mut i = row.min(self.tree.len());
+        let mut i = row.min(self.len);
         let mut sum = 0;
         while i > 0 {
             sum += self.tree[i - 1];
@@ -26,22 +32,31 @@ impl Fenwick {
         sum
     }
 
-    /// Appends a row holding `value`.
-    pub(crate) fn push(&mut self, value: usize) {
-        let i = self.tree.len() + 1;
-        // The new node covers (i - lowbit(i), i]: its own value plus the
-        // rows before it in that range, which are already in the tree.
-        let covered = self.prefix(i - 1) - self.prefix(i - lowbit(i));
-        self.tree.push(value + covered);
+    /// Appends an empty row.
+    pub(crate) fn push_zero(&mut self) {
+        if self.len == self.tree.len() {
+            let total = self.prefix(self.len);
+            let cap = (self.tree.len() * 2).max(16);
+            self.tree.resize(cap, 0);
+            self.tree[cap - 1] = total;
+        }
+        self.len += 1;
     }
 
-    /// Removes the last row (whose value must already be known to the caller).
-    pub(crate) fn pop(&mut self) {
-        self.tree.pop();
+    /// Removes the last row, which must be empty.
+    pub(crate) fn pop_zero(&mut self) {
+        debug_assert_eq!(self.prefix(self.len) - self.prefix(self.len - 1), 0);
+        self.len -= 1;
     }
 
     /// Adds `delta` (which may be negative) to `row`.
     pub(crate) fn add(&mut self, row: usize, delta: isize) {
+        debug_assert!(row < self.len);
+        if delta == 0 {
+            // A replacement of the same size, the common case for a moving
+            // object: no start changes.
+            return;
+        }
         let mut i = row + 1;
         while i <= self.tree.len() {
             self.tree[i - 1] = self.tree[i - 1].wrapping_add_signed(delta);
@@ -53,6 +68,8 @@ impl Fenwick {
     pub(crate) fn rebuild(&mut self, values: impl IntoIterator<Item = usize>) {
         self.tree.clear();
         self.tree.extend(values);
+        self.len = self.tree.len();
+        self.tree.resize(self.len.next_power_of_two().max(16), 0);
         for i in 1..=self.tree.len() {
             let parent = i + lowbit(i);
             if parent <= self.tree.len() {
@@ -66,34 +83,41 @@ impl Fenwick {
 mod tests {
     use super::Fenwick;
 
-    /// Prefix sums stay right through pushes, adds, pops and rebuilds.
+    fn check(f: &Fenwick, vals: &[usize]) {
+        for i in 0..=vals.len() {
+            assert_eq!(f.prefix(i), vals[..i].iter().sum::<usize>(), "prefix {i}");
+        }
+    }
+
+    /// Prefix sums stay right through pushes past the capacity, adds, pops
+    /// and rebuilds.
     #[test]
     fn prefix_sums() {
-        let values = [5usize, 3, 5, 6, 0, 7, 1, 2, 9];
         let mut f = Fenwick::default();
-        for v in values {
-            f.push(v);
+        let mut vals = Vec::new();
+        for i in 0..100usize {
+            f.push_zero();
+            vals.push(0);
+            let v = (i * 7) % 11;
+            f.add(i, v as isize);
+            vals[i] = v;
+            check(&f, &vals);
         }
-        let check = |f: &Fenwick, vals: &[usize]| {
-            for i in 0..=vals.len() {
-                assert_eq!(f.prefix(i), vals[..i].iter().sum::<usize>(), "prefix {i}");
-            }
-        };
-        check(&f, &values);
-        let mut vals = values.to_vec();
-        f.add(1, -3);
+        f.add(1, -(vals[1] as isize));
         vals[1] = 0;
-        f.add(6, 10);
-        vals[6] = 11;
+        f.add(60, 10);
+        vals[60] += 10;
         check(&f, &vals);
-        f.pop();
+        f.add(99, -(vals[99] as isize));
+        f.pop_zero();
         vals.pop();
-        check(&f, &vals);
-        f.push(4);
-        vals.push(4);
         check(&f, &vals);
         let mut g = Fenwick::default();
         g.rebuild(vals.iter().copied());
+        check(&g, &vals);
+        g.push_zero();
+        g.add(99, 5);
+        vals.push(5);
         check(&g, &vals);
     }
 }

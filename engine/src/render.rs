@@ -1,0 +1,615 @@
+//! The display-list renderer, on wgpu.
+//!
+//! The renderer reads the visible segments of a [`DisplayFile`] in drawing
+//! order with their composed transforms, and nothing else of the game. It
+//! draws into any texture view — a window's surface or an [`Offscreen`]
+//! texture — through the same code, so golden-image tests exercise exactly
+//! what players see.
+//!
+//! Fill rate decides speed on software rasterizers (and on small GPUs):
+//! opaque and cut-out sprites are drawn without blending, and targets are
+//! linear `Rgba8Unorm`/`Bgra8Unorm` holding sRGB-encoded colours as
+//! authored — the usual choice of 2D engines, and half the cost of an sRGB
+//! target on lavapipe.
+
+mod camera;
+mod encode;
+mod font;
+mod gpu;
+mod images;
+mod offscreen;
+mod triangulate;
+
+pub use camera::{Camera2d, Viewport};
+pub use encode::{
+    Batch, BatchKind, Frame, FrameStats, HIGHLIGHT, HIGHLIGHT_WIDTH, ShapeVertex, SpriteInstance,
+};
+pub use gpu::{Gpu, RenderError};
+pub use images::{ATLAS_SIZE, Images};
+pub use offscreen::{OFFSCREEN_FORMAT, Offscreen};
+
+use std::path::Path;
+
+use glam::{UVec2, Vec2};
+use wgpu::util::DeviceExt;
+
+use crate::primitive::{Color, ImageId};
+use crate::segment::DisplayFile;
+use images::AtlasKind;
+
+/// Number of palette rows (each 256 colours) a renderer holds.
+pub const MAX_PALETTES: u32 = 64;
+
+/// A 256-entry colour table for palette-indexed images.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct PaletteId(pub u32);
+
+/// Draws display files. See the [module docs](self).
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    format: wgpu::TextureFormat,
+    pipelines: [wgpu::RenderPipeline; 4],
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    atlas: wgpu::Texture,
+    index_atlas: wgpu::Texture,
+    palettes: wgpu::Texture,
+    palette_count: u32,
+    sprite_buffer: GrowingBuffer,
+    shape_buffer: GrowingBuffer,
+    background_buffer: GrowingBuffer,
+    images: Images,
+    frame: Frame,
+    /// Colour of the virtual screen where nothing is drawn.
+    pub clear_color: Color,
+    /// Colour of the letterbox bars.
+    pub letterbox_color: Color,
+}
+
+impl Renderer {
+    /// A renderer drawing into targets of `format` (one of the 8-bit
+    /// RGBA/BGRA formats).
+    pub fn new(gpu: &Gpu, format: wgpu::TextureFormat) -> Renderer {
+        let device = gpu.device.clone();
+        let shader = device.create_shader_module(wgpu::include_wgsl!("render/shader.wgsl"));
+        let texture = |label, size: UVec2, format| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width: size.x,
+                    height: size.y,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            })
+        };
+        let atlas = texture(
+            "rgba atlas",
+            UVec2::splat(ATLAS_SIZE),
+            wgpu::TextureFormat::Rgba8Unorm,
+        );
+        let index_atlas = texture(
+            "index atlas",
+            UVec2::splat(ATLAS_SIZE),
+            wgpu::TextureFormat::R8Unorm,
+        );
+        let palettes = texture(
+            "palettes",
+            UVec2::new(256, MAX_PALETTES),
+            wgpu::TextureFormat::Rgba8Unorm,
+        );
+        let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("view uniforms"),
+            contents: bytemuck::bytes_of(&glam::Mat4::IDENTITY),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("nearest"),
+            ..Default::default()
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("zoetrope 2d"),
+            entries: &[
+                layout_entry(
+                    0,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                ),
+                layout_entry(1, texture_binding()),
+                layout_entry(2, texture_binding()),
+                layout_entry(3, texture_binding()),
+                layout_entry(
+                    4,
+                    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                ),
+            ],
+        });
+        let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("zoetrope 2d"),
+            layout: &layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniforms.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&view(&atlas)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&view(&index_atlas)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&view(&palettes)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::Sampler(&sampler),
+                },
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("zoetrope 2d"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = |label, kind: BatchKind| {
+            let sprites = matches!(kind, BatchKind::SpritesOpaque | BatchKind::SpritesBlended);
+            let blend = matches!(kind, BatchKind::SpritesBlended | BatchKind::ShapesBlended);
+            let (vs, fs, layout, topology) = if sprites {
+                (
+                    "sprite_vs",
+                    if blend {
+                        "sprite_blend_fs"
+                    } else {
+                        "sprite_cutout_fs"
+                    },
+                    SPRITE_LAYOUT,
+                    wgpu::PrimitiveTopology::TriangleStrip,
+                )
+            } else {
+                (
+                    "shape_vs",
+                    "shape_fs",
+                    SHAPE_LAYOUT,
+                    wgpu::PrimitiveTopology::TriangleList,
+                )
+            };
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some(vs),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(layout)],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology,
+                    ..Default::default()
+                },
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: blend.then_some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let pipelines = [
+            pipeline("sprites opaque", BatchKind::SpritesOpaque),
+            pipeline("sprites blended", BatchKind::SpritesBlended),
+            pipeline("shapes opaque", BatchKind::ShapesOpaque),
+            pipeline("shapes blended", BatchKind::ShapesBlended),
+        ];
+        let mut renderer = Renderer {
+            sprite_buffer: GrowingBuffer::new("sprite instances"),
+            shape_buffer: GrowingBuffer::new("shape vertices"),
+            background_buffer: GrowingBuffer::new("background"),
+            device,
+            queue: gpu.queue.clone(),
+            format,
+            pipelines,
+            uniforms,
+            bind_group,
+            atlas,
+            index_atlas,
+            palettes,
+            palette_count: 0,
+            images: Images::default(),
+            frame: Frame::default(),
+            clear_color: Color::BLACK,
+            letterbox_color: Color::BLACK,
+        };
+        let (w, h, pixels) = font::sheet();
+        let font = renderer
+            .add_sheet(&pixels, UVec2::new(w, h), UVec2::splat(font::CELL))
+            .expect("the font sheet fits in an empty atlas");
+        renderer.images.set_font(font);
+        renderer
+    }
+
+    /// The texture format this renderer draws into.
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    /// The registered images.
+    pub fn images(&self) -> &Images {
+        &self.images
+    }
+
+    /// Adds an RGBA image (8 bits a channel, rows top to bottom) as one cel.
+    pub fn add_image(&mut self, rgba: &[u8], size: UVec2) -> Result<ImageId, RenderError> {
+        self.add_sheet(rgba, size, size)
+    }
+
+    /// Adds an RGBA sprite sheet cut into cels of `cel_size`, numbered
+    /// left to right, top to bottom.
+    pub fn add_sheet(
+        &mut self,
+        rgba: &[u8],
+        size: UVec2,
+        cel_size: UVec2,
+    ) -> Result<ImageId, RenderError> {
+        check_len(rgba.len(), size, 4)?;
+        // Alpha other than 0 or 255 needs blending; 0/255 is a cut-out.
+        let translucent = rgba.chunks_exact(4).any(|p| p[3] != 0 && p[3] != 255);
+        let (id, at) = self
+            .images
+            .reserve(AtlasKind::Rgba, size, cel_size, translucent, 0)
+            .ok_or(atlas_full(size))?;
+        self.upload(&self.atlas, at, size, rgba, 4);
+        Ok(id)
+    }
+
+    /// Loads a PNG (or any format the `image` crate reads) as a sheet of
+    /// `cel_size` cels (`None`: one cel).
+    pub fn load_image(
+        &mut self,
+        path: impl AsRef<Path>,
+        cel_size: Option<UVec2>,
+    ) -> Result<ImageId, RenderError> {
+        let path = path.as_ref();
+        let img = image::open(path)
+            .map_err(|source| RenderError::ImageFile {
+                path: path.display().to_string(),
+                source,
+            })?
+            .to_rgba8();
+        let size = UVec2::new(img.width(), img.height());
+        self.add_sheet(img.as_raw(), size, cel_size.unwrap_or(size))
+    }
+
+    /// Adds a palette-indexed image: one byte a texel, each an index into
+    /// `palette`. Palette alpha should be 0 or 255: indexed sprites are
+    /// drawn as cut-outs (entries below half alpha are holes).
+    pub fn add_indexed(
+        &mut self,
+        indices: &[u8],
+        size: UVec2,
+        cel_size: UVec2,
+        palette: PaletteId,
+    ) -> Result<ImageId, RenderError> {
+        check_len(indices.len(), size, 1)?;
+        let mode = 1 | (palette.0 << 8);
+        let (id, at) = self
+            .images
+            .reserve(AtlasKind::Indexed, size, cel_size, false, mode)
+            .ok_or(atlas_full(size))?;
+        self.upload(&self.index_atlas, at, size, indices, 1);
+        Ok(id)
+    }
+
+    /// Adds a palette of 256 colours.
+    pub fn add_palette(&mut self, colors: &[Color; 256]) -> Result<PaletteId, RenderError> {
+        if self.palette_count == MAX_PALETTES {
+            return Err(RenderError::PalettesFull(MAX_PALETTES));
+        }
+        let id = PaletteId(self.palette_count);
+        self.palette_count += 1;
+        self.set_palette(id, colors);
+        Ok(id)
+    }
+
+    /// Rewrites a palette: every indexed image using it changes colour on
+    /// the next frame, and only these 1 KiB are uploaded. Unknown ids are
+    /// ignored.
+    pub fn set_palette(&mut self, id: PaletteId, colors: &[Color; 256]) {
+        if id.0 >= self.palette_count {
+            return;
+        }
+        let bytes: Vec<u8> = colors.iter().flat_map(|c| c.to_array()).collect();
+        self.upload(
+            &self.palettes,
+            UVec2::new(0, id.0),
+            UVec2::new(256, 1),
+            &bytes,
+            4,
+        );
+        self.frame.stats.bytes_uploaded += bytes.len() as u64;
+    }
+
+    /// Builds the frame's instance data from `file` without drawing it
+    /// (what [`render`](Self::render) does first; benches time it alone).
+    pub fn encode(&mut self, file: &DisplayFile) -> &Frame {
+        self.frame.encode(file, &self.images);
+        &self.frame
+    }
+
+    /// Draws the visible segments of `file` through `camera` into `target`,
+    /// a view of a texture of `target_size` in this renderer's format.
+    pub fn render(
+        &mut self,
+        file: &DisplayFile,
+        camera: &Camera2d,
+        target: &wgpu::TextureView,
+        target_size: UVec2,
+    ) -> FrameStats {
+        self.frame.encode(file, &self.images);
+        let frame = &self.frame;
+        let mut uploaded = 0;
+        uploaded += self.sprite_buffer.write(
+            &self.device,
+            &self.queue,
+            bytemuck::cast_slice(&frame.sprites),
+        );
+        uploaded += self.shape_buffer.write(
+            &self.device,
+            &self.queue,
+            bytemuck::cast_slice(&frame.shapes),
+        );
+        let clip = camera.clip_from_world();
+        self.queue
+            .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&clip));
+        uploaded += std::mem::size_of_val(&clip) as u64;
+
+        let vp = camera.viewport(target_size);
+        let full = vp.origin == Vec2::ZERO && vp.size == target_size.as_vec2();
+        if !full {
+            let background = background_quad(camera, self.clear_color);
+            uploaded += self.background_buffer.write(
+                &self.device,
+                &self.queue,
+                bytemuck::cast_slice(&background),
+            );
+        }
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("zoetrope frame"),
+            });
+        {
+            let clear = if full {
+                self.clear_color
+            } else {
+                self.letterbox_color
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("2d"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: target,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(to_wgpu(clear)),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if vp.size.min_element() >= 1.0 {
+                pass.set_viewport(vp.origin.x, vp.origin.y, vp.size.x, vp.size.y, 0.0, 1.0);
+                pass.set_bind_group(0, &self.bind_group, &[]);
+                let mut draw_calls = 0;
+                if !full && let Some(b) = self.background_buffer.buffer() {
+                    // The clear colour fills only the virtual screen; the
+                    // pass cleared the whole target to the letterbox colour.
+                    pass.set_pipeline(&self.pipelines[BatchKind::ShapesOpaque as usize]);
+                    pass.set_vertex_buffer(0, b.slice(..));
+                    pass.draw(0..6, 0..1);
+                }
+                for batch in &frame.batches {
+                    let pipeline = &self.pipelines[batch.kind as usize];
+                    pass.set_pipeline(pipeline);
+                    match batch.kind {
+                        BatchKind::SpritesOpaque | BatchKind::SpritesBlended => {
+                            if let Some(b) = self.sprite_buffer.buffer() {
+                                pass.set_vertex_buffer(0, b.slice(..));
+                                pass.draw(0..4, batch.range.clone());
+                                draw_calls += 1;
+                            }
+                        }
+                        BatchKind::ShapesOpaque | BatchKind::ShapesBlended => {
+                            if let Some(b) = self.shape_buffer.buffer() {
+                                pass.set_vertex_buffer(0, b.slice(..));
+                                pass.draw(batch.range.clone(), 0..1);
+                                draw_calls += 1;
+                            }
+                        }
+                    }
+                }
+                debug_assert_eq!(draw_calls, frame.batches.len());
+            }
+        }
+        self.queue.submit([encoder.finish()]);
+        let mut stats = frame.stats;
+        stats.bytes_uploaded += uploaded;
+        self.frame.stats.bytes_uploaded = 0;
+        stats
+    }
+
+    fn upload(&self, texture: &wgpu::Texture, at: UVec2, size: UVec2, data: &[u8], bpp: u32) {
+        if size.x == 0 || size.y == 0 {
+            return;
+        }
+        self.queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d {
+                    x: at.x,
+                    y: at.y,
+                    z: 0,
+                },
+                aspect: wgpu::TextureAspect::All,
+            },
+            data,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(size.x * bpp),
+                rows_per_image: Some(size.y),
+            },
+            wgpu::Extent3d {
+                width: size.x,
+                height: size.y,
+                depth_or_array_layers: 1,
+            },
+        );
+    }
+}
+
+/// A vertex buffer that grows to the largest frame seen, by doubling.
+struct GrowingBuffer {
+    label: &'static str,
+    buffer: Option<wgpu::Buffer>,
+}
+
+impl GrowingBuffer {
+    fn new(label: &'static str) -> Self {
+        GrowingBuffer {
+            label,
+            buffer: None,
+        }
+    }
+
+    fn buffer(&self) -> Option<&wgpu::Buffer> {
+        self.buffer.as_ref()
+    }
+
+    /// Uploads `data`; returns the bytes written.
+    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, data: &[u8]) -> u64 {
+        if data.is_empty() {
+            return 0;
+        }
+        let needed = data.len() as u64;
+        if self.buffer.as_ref().is_none_or(|b| b.size() < needed) {
+            self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size: needed.next_power_of_two().max(4096),
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }));
+        }
+        if let Some(b) = &self.buffer {
+            queue.write_buffer(b, 0, data);
+        }
+        needed
+    }
+}
+
+const SPRITE_ATTRIBUTES: [wgpu::VertexAttribute; 7] = wgpu::vertex_attr_array![
+    0 => Float32x2, 1 => Float32x2, 2 => Float32x2, 3 => Float32x2,
+    4 => Float32x2, 5 => Unorm8x4, 6 => Uint32
+];
+const SPRITE_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+    array_stride: std::mem::size_of::<SpriteInstance>() as u64,
+    step_mode: wgpu::VertexStepMode::Instance,
+    attributes: &SPRITE_ATTRIBUTES,
+};
+const SHAPE_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+    wgpu::vertex_attr_array![0 => Float32x2, 1 => Unorm8x4];
+const SHAPE_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+    array_stride: std::mem::size_of::<ShapeVertex>() as u64,
+    step_mode: wgpu::VertexStepMode::Vertex,
+    attributes: &SHAPE_ATTRIBUTES,
+};
+
+fn layout_entry(binding: u32, ty: wgpu::BindingType) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty,
+        count: None,
+    }
+}
+
+fn texture_binding() -> wgpu::BindingType {
+    wgpu::BindingType::Texture {
+        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+        view_dimension: wgpu::TextureViewDimension::D2,
+        multisampled: false,
+    }
+}
+
+fn check_len(len: usize, size: UVec2, bpp: usize) -> Result<(), RenderError> {
+    let expected = size.x as usize * size.y as usize * bpp;
+    if len == expected {
+        Ok(())
+    } else {
+        Err(RenderError::BadImageData {
+            width: size.x,
+            height: size.y,
+            expected,
+            got: len,
+        })
+    }
+}
+
+fn atlas_full(size: UVec2) -> RenderError {
+    RenderError::AtlasFull {
+        width: size.x,
+        height: size.y,
+        atlas_size: ATLAS_SIZE,
+    }
+}
+
+/// Two triangles covering the camera's virtual screen, in world space.
+fn background_quad(camera: &Camera2d, color: Color) -> [ShapeVertex; 6] {
+    let to_world = camera.view().inverse();
+    let s = camera.virtual_size;
+    let corner = |x: f32, y: f32| ShapeVertex {
+        pos: to_world.transform_point2(Vec2::new(x, y)).to_array(),
+        color: color.to_array(),
+    };
+    let (a, b, c, d) = (
+        corner(0.0, 0.0),
+        corner(s.x, 0.0),
+        corner(s.x, s.y),
+        corner(0.0, s.y),
+    );
+    [a, b, c, a, c, d]
+}
+
+fn to_wgpu(c: Color) -> wgpu::Color {
+    let f = |v: u8| f64::from(v) / 255.0;
+    wgpu::Color {
+        r: f(c.r),
+        g: f(c.g),
+        b: f(c.b),
+        a: f(c.a),
+    }
+}

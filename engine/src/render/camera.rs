@@ -1,0 +1,183 @@
+//! The 2D camera and the virtual resolution.
+//!
+//! A game draws in world units against a *virtual* screen of fixed size
+//! (say 640x360). The camera maps world to virtual pixels — pan to a
+//! centre, zoom, tilt (roll about the view axis) — and the virtual screen
+//! is scaled to fit the real target with its aspect ratio kept, the rest
+//! letterboxed. World coordinates have y down, like the screen.
+
+use glam::{Affine2, Mat4, UVec2, Vec2, Vec3};
+
+/// A 2D camera over a virtual screen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera2d {
+    /// World point at the centre of the view.
+    pub center: Vec2,
+    /// Virtual pixels per world unit.
+    pub zoom: f32,
+    /// Roll about the view axis in radians; positive turns the world
+    /// clockwise on screen.
+    pub tilt: f32,
+    /// Size of the virtual screen in virtual pixels.
+    pub virtual_size: Vec2,
+    /// Scale the virtual screen by whole numbers only (when the target is
+    /// at least as large), so pixel art keeps exact texels.
+    pub integer_scale: bool,
+}
+
+impl Camera2d {
+    /// A camera showing world `(0, 0)..virtual_size` one-to-one.
+    pub fn new(virtual_width: f32, virtual_height: f32) -> Self {
+        let virtual_size = Vec2::new(virtual_width, virtual_height);
+        Camera2d {
+            center: virtual_size * 0.5,
+            zoom: 1.0,
+            tilt: 0.0,
+            virtual_size,
+            integer_scale: false,
+        }
+    }
+
+    /// World to virtual pixels.
+    pub fn view(&self) -> Affine2 {
+        Affine2::from_translation(self.virtual_size * 0.5)
+            * Affine2::from_angle(self.tilt)
+            * Affine2::from_scale(Vec2::splat(self.zoom))
+            * Affine2::from_translation(-self.center)
+    }
+
+    /// The rectangle of a `target`-sized surface the virtual screen fills.
+    pub fn viewport(&self, target: UVec2) -> Viewport {
+        let t = target.as_vec2();
+        let mut scale = (t / self.virtual_size.max(Vec2::ONE)).min_element();
+        if self.integer_scale && scale >= 1.0 {
+            scale = scale.floor();
+        }
+        let size = (self.virtual_size * scale).round().min(t);
+        let origin = ((t - size) * 0.5).floor();
+        Viewport {
+            origin,
+            size,
+            scale,
+        }
+    }
+
+    /// World to clip space for a `target`-sized surface, with the viewport
+    /// set to [`viewport`](Self::viewport).
+    pub fn clip_from_world(&self) -> Mat4 {
+        let v = self.view();
+        let view = Mat4::from_cols(
+            v.matrix2.x_axis.extend(0.0).extend(0.0),
+            v.matrix2.y_axis.extend(0.0).extend(0.0),
+            Vec3::Z.extend(0.0),
+            v.translation.extend(0.0).extend(1.0),
+        );
+        // Virtual pixels (y down) to normalised device coordinates (y up).
+        let ndc = Mat4::from_translation(Vec3::new(-1.0, 1.0, 0.0))
+            * Mat4::from_scale(Vec3::new(
+                2.0 / self.virtual_size.x,
+                -2.0 / self.virtual_size.y,
+                1.0,
+            ));
+        ndc * view
+    }
+
+    /// Where world point `p` appears on a `target`-sized surface, in
+    /// physical pixels from its top-left corner.
+    pub fn world_to_screen(&self, p: Vec2, target: UVec2) -> Vec2 {
+        let vp = self.viewport(target);
+        let virt = self.view().transform_point2(p);
+        vp.origin + virt * (vp.size / self.virtual_size)
+    }
+
+    /// The world point under screen pixel `p` of a `target`-sized surface:
+    /// what picking needs.
+    pub fn screen_to_world(&self, p: Vec2, target: UVec2) -> Vec2 {
+        let vp = self.viewport(target);
+        let virt = (p - vp.origin) / (vp.size / self.virtual_size);
+        self.view().inverse().transform_point2(virt)
+    }
+}
+
+/// The part of a target that shows the virtual screen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Viewport {
+    /// Top-left corner, in physical pixels.
+    pub origin: Vec2,
+    /// Size, in physical pixels.
+    pub size: Vec2,
+    /// Physical pixels per virtual pixel.
+    pub scale: f32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: Vec2, b: Vec2) -> bool {
+        a.distance(b) < 1e-3
+    }
+
+    /// A 16:9 virtual screen in a 4:3 window is letterboxed top and bottom.
+    #[test]
+    fn letterbox() {
+        let cam = Camera2d::new(320.0, 180.0);
+        let vp = cam.viewport(UVec2::new(640, 480));
+        assert_eq!(vp.origin, Vec2::new(0.0, 60.0));
+        assert_eq!(vp.size, Vec2::new(640.0, 360.0));
+        let tall = cam.viewport(UVec2::new(400, 1000));
+        assert_eq!(tall.size, Vec2::new(400.0, 225.0));
+    }
+
+    /// Integer scaling keeps texels whole and centres the rest.
+    #[test]
+    fn integer_scale() {
+        let mut cam = Camera2d::new(320.0, 180.0);
+        cam.integer_scale = true;
+        let vp = cam.viewport(UVec2::new(1000, 600));
+        assert_eq!(
+            (vp.scale, vp.size, vp.origin),
+            (3.0, Vec2::new(960.0, 540.0), Vec2::new(20.0, 30.0))
+        );
+    }
+
+    /// world_to_screen and screen_to_world invert each other under pan,
+    /// zoom and tilt, with letterboxing.
+    #[test]
+    fn conversions_round_trip() {
+        let mut cam = Camera2d::new(320.0, 180.0);
+        cam.center = Vec2::new(100.0, 50.0);
+        cam.zoom = 2.0;
+        cam.tilt = 0.3;
+        let target = UVec2::new(640, 480);
+        // The centre is the middle of the viewport.
+        assert!(close(
+            cam.world_to_screen(cam.center, target),
+            Vec2::new(320.0, 240.0)
+        ));
+        for p in [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(123.0, -45.0),
+            Vec2::new(99.0, 51.0),
+        ] {
+            let s = cam.world_to_screen(p, target);
+            assert!(close(cam.screen_to_world(s, target), p), "{p}");
+        }
+        // Zoom 2 without tilt: one world unit right is 2 virtual, 4 physical pixels.
+        cam.tilt = 0.0;
+        let a = cam.world_to_screen(cam.center, target);
+        let b = cam.world_to_screen(cam.center + Vec2::X, target);
+        assert!(close(b - a, Vec2::new(4.0, 0.0)));
+    }
+
+    /// clip_from_world sends the virtual corners to the NDC corners.
+    #[test]
+    fn clip_space() {
+        let cam = Camera2d::new(320.0, 180.0);
+        let m = cam.clip_from_world();
+        let tl = m.project_point3(Vec3::new(0.0, 0.0, 0.0));
+        let br = m.project_point3(Vec3::new(320.0, 180.0, 0.0));
+        assert!(close(tl.truncate(), Vec2::new(-1.0, 1.0)));
+        assert!(close(br.truncate(), Vec2::new(1.0, -1.0)));
+    }
+}

@@ -1,0 +1,287 @@
+//! Turning the display file into GPU instance and vertex data.
+//!
+//! This half of the renderer touches no GPU, so it is tested and
+//! benchmarked on its own. Primitives are visited in drawing order;
+//! consecutive primitives that share a pipeline become one batch (one
+//! instanced draw), so a scene of 10,000 sprites from the atlas is a single
+//! draw call.
+
+use std::ops::Range;
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Affine2, Vec2};
+
+use crate::primitive::{Color, Primitive, Rect, Sprite, to_affine2};
+use crate::render::font;
+use crate::render::images::Images;
+use crate::render::triangulate::triangulate;
+use crate::segment::DisplayFile;
+
+/// Outline colour of highlighted segments.
+pub const HIGHLIGHT: Color = Color::rgb(255, 220, 0);
+/// Outline width of highlighted segments, in world units.
+pub const HIGHLIGHT_WIDTH: f32 = 2.0;
+
+/// One sprite as the vertex shader reads it: where the unit square goes,
+/// which texels it shows, and how.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct SpriteInstance {
+    /// World-space image of the unit square's x axis.
+    pub axis_x: [f32; 2],
+    /// World-space image of the unit square's y axis.
+    pub axis_y: [f32; 2],
+    /// World-space image of the unit square's origin.
+    pub origin: [f32; 2],
+    /// Top-left texture coordinate.
+    pub uv_min: [f32; 2],
+    /// Texture-coordinate extent.
+    pub uv_size: [f32; 2],
+    /// Tint, RGBA.
+    pub tint: [u8; 4],
+    /// 0: RGBA atlas; 1 | palette row << 8: palette-indexed atlas.
+    pub mode: u32,
+}
+
+/// A vertex of a filled triangle (polygons, polylines, outlines).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct ShapeVertex {
+    /// World position.
+    pub pos: [f32; 2],
+    /// RGBA colour.
+    pub color: [u8; 4],
+}
+
+/// Which pipeline draws a batch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BatchKind {
+    /// Opaque or cut-out sprites: no blending.
+    SpritesOpaque,
+    /// Translucent sprites, blended.
+    SpritesBlended,
+    /// Opaque triangles.
+    ShapesOpaque,
+    /// Translucent triangles, blended.
+    ShapesBlended,
+}
+
+/// A run of instances (sprites) or vertices (shapes) drawn by one call.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Batch {
+    /// The pipeline.
+    pub kind: BatchKind,
+    /// Index range into [`Frame::sprites`] or [`Frame::shapes`].
+    pub range: Range<u32>,
+}
+
+/// What one frame drew, for overlays and tests.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FrameStats {
+    /// Visible segments drawn.
+    pub segments: u32,
+    /// Primitives drawn.
+    pub primitives: u32,
+    /// Primitives skipped: meshes (no 3D pipeline yet) and sprites whose
+    /// image is not registered.
+    pub skipped: u32,
+    /// Draw calls issued.
+    pub draw_calls: u32,
+    /// Sprite instances drawn.
+    pub instances: u32,
+    /// Shape vertices drawn.
+    pub vertices: u32,
+    /// Bytes written to GPU buffers and textures this frame.
+    pub bytes_uploaded: u64,
+}
+
+/// The GPU-ready contents of one frame. Reused from frame to frame, so a
+/// steady scene allocates nothing.
+#[derive(Clone, Debug, Default)]
+pub struct Frame {
+    /// Sprite instances in drawing order.
+    pub sprites: Vec<SpriteInstance>,
+    /// Shape vertices in drawing order, three per triangle.
+    pub shapes: Vec<ShapeVertex>,
+    /// Draw calls in order.
+    pub batches: Vec<Batch>,
+    /// Counts for this frame.
+    pub stats: FrameStats,
+    scratch: Vec<Vec2>,
+    triangles: Vec<[u32; 3]>,
+}
+
+impl Frame {
+    /// Rebuilds the frame from the visible segments of `file`.
+    pub fn encode(&mut self, file: &DisplayFile, images: &Images) {
+        self.sprites.clear();
+        self.shapes.clear();
+        self.batches.clear();
+        self.stats = FrameStats::default();
+        for seg in file.visible() {
+            self.stats.segments += 1;
+            let t = to_affine2(&seg.transform);
+            for prim in seg.primitives {
+                self.primitive(prim, &t, images);
+            }
+            if seg.highlighted {
+                self.highlight(seg.primitives, &t);
+            }
+        }
+        self.stats.draw_calls = self.batches.len() as u32;
+        self.stats.instances = self.sprites.len() as u32;
+        self.stats.vertices = self.shapes.len() as u32;
+    }
+
+    fn primitive(&mut self, prim: &Primitive, t: &Affine2, images: &Images) {
+        match prim {
+            Primitive::Sprite(s) => {
+                if self.sprite(s, t, images) {
+                    self.stats.primitives += 1;
+                } else {
+                    self.stats.skipped += 1;
+                }
+            }
+            Primitive::Polygon { points, color } => {
+                self.stats.primitives += 1;
+                self.polygon(points, t, *color);
+            }
+            Primitive::Polyline {
+                points,
+                width,
+                color,
+            } => {
+                self.stats.primitives += 1;
+                let scale = t.matrix2.determinant().abs().sqrt();
+                self.scratch.clear();
+                self.scratch
+                    .extend(points.iter().map(|p| t.transform_point2(*p)));
+                let pts = std::mem::take(&mut self.scratch);
+                self.polyline(&pts, width * scale, *color);
+                self.scratch = pts;
+            }
+            Primitive::Text(text) => {
+                self.stats.primitives += 1;
+                let w = *t * text.transform;
+                for (cel, cell) in font::layout(&text.string) {
+                    let glyph = Sprite {
+                        image: images.font(),
+                        cel,
+                        transform: Affine2::from_translation(cell),
+                        tint: text.color,
+                    };
+                    self.sprite(&glyph, &w, images);
+                }
+            }
+            Primitive::Mesh { .. } => self.stats.skipped += 1,
+        }
+    }
+
+    /// Appends one sprite instance; false when its image is unknown.
+    fn sprite(&mut self, s: &Sprite, t: &Affine2, images: &Images) -> bool {
+        let Some(img) = images.entry(s.image) else {
+            return false;
+        };
+        let w = *t * s.transform;
+        let (uv_min, uv_size) = img.cel_uv(s.cel);
+        let kind = if img.translucent || s.tint.a < 255 {
+            BatchKind::SpritesBlended
+        } else {
+            BatchKind::SpritesOpaque
+        };
+        let start = self.sprites.len() as u32;
+        self.sprites.push(SpriteInstance {
+            axis_x: w.matrix2.x_axis.to_array(),
+            axis_y: w.matrix2.y_axis.to_array(),
+            origin: w.translation.to_array(),
+            uv_min,
+            uv_size,
+            tint: s.tint.to_array(),
+            mode: img.mode,
+        });
+        self.extend_batch(kind, start..start + 1);
+        true
+    }
+
+    fn polygon(&mut self, points: &[Vec2], t: &Affine2, color: Color) {
+        self.scratch.clear();
+        self.scratch
+            .extend(points.iter().map(|p| t.transform_point2(*p)));
+        triangulate(&self.scratch, &mut self.triangles);
+        let start = self.shapes.len() as u32;
+        let c = color.to_array();
+        for tri in &self.triangles {
+            for &i in tri {
+                self.shapes.push(ShapeVertex {
+                    pos: self.scratch[i as usize].to_array(),
+                    color: c,
+                });
+            }
+        }
+        self.extend_batch(shape_kind(color), start..self.shapes.len() as u32);
+    }
+
+    /// World-space polyline: one quad per segment, each extended by half
+    /// the width at both ends (square caps) so joints have no gaps.
+    fn polyline(&mut self, points: &[Vec2], width: f32, color: Color) {
+        let half = width * 0.5;
+        let start = self.shapes.len() as u32;
+        let c = color.to_array();
+        for w in points.windows(2) {
+            let d = (w[1] - w[0]).normalize_or_zero() * half;
+            if d == Vec2::ZERO {
+                continue;
+            }
+            let n = d.perp();
+            let (a, b) = (w[0] - d, w[1] + d);
+            for p in [a + n, b + n, b - n, a + n, b - n, a - n] {
+                self.shapes.push(ShapeVertex {
+                    pos: p.to_array(),
+                    color: c,
+                });
+            }
+        }
+        self.extend_batch(shape_kind(color), start..self.shapes.len() as u32);
+    }
+
+    /// An outline around a highlighted segment's world bounds.
+    fn highlight(&mut self, prims: &[Primitive], t: &Affine2) {
+        let Some(r) = prims
+            .iter()
+            .filter_map(|p| p.bounds())
+            .map(|b| b.transformed(t))
+            .reduce(Rect::union)
+        else {
+            return;
+        };
+        let r = r.grow(HIGHLIGHT_WIDTH);
+        let outline = [
+            r.min,
+            Vec2::new(r.max.x, r.min.y),
+            r.max,
+            Vec2::new(r.min.x, r.max.y),
+            r.min,
+        ];
+        self.polyline(&outline, HIGHLIGHT_WIDTH, HIGHLIGHT);
+    }
+
+    /// Appends `range` to the last batch when it continues it with the same
+    /// pipeline, else starts a new batch.
+    fn extend_batch(&mut self, kind: BatchKind, range: Range<u32>) {
+        if range.is_empty() {
+            return;
+        }
+        match self.batches.last_mut() {
+            Some(b) if b.kind == kind && b.range.end == range.start => b.range.end = range.end,
+            _ => self.batches.push(Batch { kind, range }),
+        }
+    }
+}
+
+fn shape_kind(color: Color) -> BatchKind {
+    if color.a < 255 {
+        BatchKind::ShapesBlended
+    } else {
+        BatchKind::ShapesOpaque
+    }
+}

@@ -1,0 +1,124 @@
+//! Finding a GPU — or the software rasterizer standing in for one.
+
+use thiserror::Error;
+
+/// Why rendering could not start or go on.
+#[derive(Debug, Error)]
+pub enum RenderError {
+    /// No adapter at all: no GPU driver and no software rasterizer.
+    #[error(
+        "no graphics adapter found: install a GPU driver, or Mesa's software \
+         rasterizer (Debian/Ubuntu: apt install mesa-vulkan-drivers libvulkan1)"
+    )]
+    NoAdapter,
+    /// The adapter refused to create a device.
+    #[error("the graphics adapter refused to create a device: {0}")]
+    Device(#[from] wgpu::RequestDeviceError),
+    /// A window surface could not be made.
+    #[error("cannot draw into the window: {0}")]
+    Surface(#[from] wgpu::CreateSurfaceError),
+    /// Reading a frame back from the GPU failed.
+    #[error("reading the frame back from the GPU failed: {0}")]
+    Readback(String),
+    /// The image does not fit in what is left of the atlas.
+    #[error("no room for a {width}x{height} image in the {atlas_size}x{atlas_size} atlas")]
+    AtlasFull {
+        /// Image width.
+        width: u32,
+        /// Image height.
+        height: u32,
+        /// Side of the atlas texture.
+        atlas_size: u32,
+    },
+    /// Every palette row is taken.
+    #[error("all {0} palettes are in use")]
+    PalettesFull(u32),
+    /// Pixel data does not match the size given with it.
+    #[error("image data has {got} bytes where {width}x{height} needs {expected}")]
+    BadImageData {
+        /// Width given.
+        width: u32,
+        /// Height given.
+        height: u32,
+        /// Bytes needed.
+        expected: usize,
+        /// Bytes given.
+        got: usize,
+    },
+    /// An image file could not be read or decoded.
+    #[error("{path}: {source}")]
+    ImageFile {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        source: image::ImageError,
+    },
+}
+
+/// The device the renderer draws with.
+#[derive(Clone, Debug)]
+pub struct Gpu {
+    /// The wgpu instance.
+    pub instance: wgpu::Instance,
+    /// The adapter chosen.
+    pub adapter: wgpu::Adapter,
+    /// The device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+}
+
+impl Gpu {
+    /// A device for offscreen rendering. Honours `WGPU_BACKEND`
+    /// (`vulkan`, `gl`, ...) to force a backend.
+    pub fn headless() -> Result<Gpu, RenderError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        pollster::block_on(Gpu::with_instance(instance, None))
+    }
+
+    /// A device on `instance` able to draw into `surface` when one is given:
+    /// a hardware adapter if there is one, else a software one.
+    pub async fn with_instance(
+        instance: wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Gpu, RenderError> {
+        let mut adapter = None;
+        for fallback in [false, true] {
+            let options = wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                force_fallback_adapter: fallback,
+                compatible_surface: surface,
+                apply_limit_buckets: false,
+            };
+            if let Ok(a) = instance.request_adapter(&options).await {
+                adapter = Some(a);
+                break;
+            }
+        }
+        let adapter = adapter.ok_or(RenderError::NoAdapter)?;
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("zoetrope"),
+                required_limits: wgpu::Limits::downlevel_webgl2_defaults()
+                    .using_resolution(adapter.limits()),
+                ..Default::default()
+            })
+            .await?;
+        let gpu = Gpu {
+            instance,
+            adapter,
+            device,
+            queue,
+        };
+        log::info!("zoetrope: drawing with {}", gpu.adapter_summary());
+        Ok(gpu)
+    }
+
+    /// One line naming the adapter, its backend and kind, e.g.
+    /// `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)`.
+    pub fn adapter_summary(&self) -> String {
+        let info = self.adapter.get_info();
+        format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
+    }
+}

@@ -1,0 +1,193 @@
+//! The images a renderer knows: where each lies in the atlas, its cel grid,
+//! and whether it needs blending.
+//!
+//! All RGBA images share one atlas texture and all palette-indexed images
+//! one R8 atlas, so sprites of any image batch together. Images are packed
+//! in shelves with a one-texel gap, so no image bleeds into its neighbour.
+
+use glam::UVec2;
+
+use crate::primitive::ImageId;
+
+/// Side of each atlas texture, in texels: the size every GPU supports.
+pub const ATLAS_SIZE: u32 = 2048;
+const GAP: u32 = 1;
+
+/// Where an image's texels are and how to draw them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Entry {
+    uv_origin: [f32; 2],
+    cel_uv: [f32; 2],
+    columns: u32,
+    cels: u32,
+    pub(crate) translucent: bool,
+    pub(crate) mode: u32,
+    pub(crate) size: UVec2,
+    pub(crate) cel_size: UVec2,
+}
+
+impl Entry {
+    /// Texture origin and extent of cel `cel` (wrapping past the last).
+    pub(crate) fn cel_uv(&self, cel: u32) -> ([f32; 2], [f32; 2]) {
+        if cel == 0 || self.cels <= 1 {
+            return (self.uv_origin, self.cel_uv);
+        }
+        let c = cel % self.cels;
+        let (col, row) = (c % self.columns, c / self.columns);
+        (
+            [
+                self.uv_origin[0] + col as f32 * self.cel_uv[0],
+                self.uv_origin[1] + row as f32 * self.cel_uv[1],
+            ],
+            self.cel_uv,
+        )
+    }
+}
+
+/// Shelf packing into a square texture.
+#[derive(Clone, Debug, Default)]
+struct Shelves {
+    x: u32,
+    y: u32,
+    height: u32,
+}
+
+impl Shelves {
+    fn place(&mut self, size: UVec2) -> Option<UVec2> {
+        if size.x > ATLAS_SIZE || size.y > ATLAS_SIZE {
+            return None;
+        }
+        if self.x + size.x > ATLAS_SIZE {
+            self.y += self.height + GAP;
+            self.x = 0;
+            self.height = 0;
+        }
+        if self.y + size.y > ATLAS_SIZE {
+            return None;
+        }
+        let at = UVec2::new(self.x, self.y);
+        self.x += size.x + GAP;
+        self.height = self.height.max(size.y);
+        Some(at)
+    }
+}
+
+/// Which atlas an image lives in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum AtlasKind {
+    Rgba,
+    Indexed,
+}
+
+/// The registry of a renderer's images. Read by [`Frame::encode`](super::Frame::encode).
+#[derive(Clone, Debug, Default)]
+pub struct Images {
+    entries: Vec<Entry>,
+    rgba: Shelves,
+    indexed: Shelves,
+    font: ImageId,
+}
+
+impl Images {
+    pub(crate) fn entry(&self, id: ImageId) -> Option<&Entry> {
+        self.entries.get(id.0 as usize)
+    }
+
+    /// Number of registered images (the font included).
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// True when no image is registered.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    /// Size in texels of a registered image.
+    pub fn size(&self, id: ImageId) -> Option<UVec2> {
+        self.entry(id).map(|e| e.size)
+    }
+
+    /// Size in texels of one cel of a registered image.
+    pub fn cel_size(&self, id: ImageId) -> Option<UVec2> {
+        self.entry(id).map(|e| e.cel_size)
+    }
+
+    pub(crate) fn font(&self) -> ImageId {
+        self.font
+    }
+
+    pub(crate) fn set_font(&mut self, id: ImageId) {
+        self.font = id;
+    }
+
+    /// Reserves atlas space for an image of `size` cut into cels of
+    /// `cel_size`; returns its id and texel position, or `None` when the
+    /// atlas is full.
+    pub(crate) fn reserve(
+        &mut self,
+        atlas: AtlasKind,
+        size: UVec2,
+        cel_size: UVec2,
+        translucent: bool,
+        mode: u32,
+    ) -> Option<(ImageId, UVec2)> {
+        let at = match atlas {
+            AtlasKind::Rgba => self.rgba.place(size),
+            AtlasKind::Indexed => self.indexed.place(size),
+        }?;
+        let cel_size = cel_size.clamp(UVec2::ONE, size.max(UVec2::ONE));
+        let columns = (size.x / cel_size.x).max(1);
+        let rows = (size.y / cel_size.y).max(1);
+        let scale = 1.0 / ATLAS_SIZE as f32;
+        self.entries.push(Entry {
+            uv_origin: [at.x as f32 * scale, at.y as f32 * scale],
+            cel_uv: [cel_size.x as f32 * scale, cel_size.y as f32 * scale],
+            columns,
+            cels: columns * rows,
+            translucent,
+            mode,
+            size,
+            cel_size,
+        });
+        Some((ImageId(self.entries.len() as u32 - 1), at))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Images pack left to right, then on a new shelf, with a gap.
+    #[test]
+    fn shelf_packing() {
+        let mut s = Shelves::default();
+        assert_eq!(s.place(UVec2::new(1000, 10)), Some(UVec2::new(0, 0)));
+        assert_eq!(s.place(UVec2::new(1000, 20)), Some(UVec2::new(1001, 0)));
+        assert_eq!(s.place(UVec2::new(100, 5)), Some(UVec2::new(0, 21)));
+        assert_eq!(s.place(UVec2::new(3000, 5)), None);
+        assert_eq!(s.place(UVec2::new(10, 2040)), None);
+    }
+
+    /// Cels step across then down the sheet and wrap past the last.
+    #[test]
+    fn cel_coordinates() {
+        let mut images = Images::default();
+        let (id, at) = images
+            .reserve(
+                AtlasKind::Rgba,
+                UVec2::new(64, 32),
+                UVec2::new(16, 16),
+                false,
+                0,
+            )
+            .unwrap();
+        assert_eq!(at, UVec2::ZERO);
+        let e = images.entry(id).unwrap();
+        let texel = |uv: [f32; 2]| [uv[0] * ATLAS_SIZE as f32, uv[1] * ATLAS_SIZE as f32];
+        assert_eq!(texel(e.cel_uv(0).0), [0.0, 0.0]);
+        assert_eq!(texel(e.cel_uv(5).0), [16.0, 16.0]);
+        assert_eq!(texel(e.cel_uv(8).0), [0.0, 0.0]);
+        assert_eq!(texel(e.cel_uv(3).1), [16.0, 16.0]);
+    }
+}

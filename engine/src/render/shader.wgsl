@@ -1,0 +1,90 @@
+// Zoetrope's 2D pipelines: instanced sprites (RGBA or palette-indexed) and
+// coloured triangles for polygons and polylines.
+
+struct View {
+    // Virtual pixels -> clip space, composed with the camera.
+    clip_from_world: mat4x4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> view: View;
+@group(0) @binding(1) var atlas: texture_2d<f32>;
+@group(0) @binding(2) var index_atlas: texture_2d<f32>;
+@group(0) @binding(3) var palettes: texture_2d<f32>;
+@group(0) @binding(4) var nearest: sampler;
+
+struct SpriteIn {
+    @builtin(vertex_index) corner: u32,
+    @location(0) axis_x: vec2<f32>,
+    @location(1) axis_y: vec2<f32>,
+    @location(2) origin: vec2<f32>,
+    @location(3) uv_min: vec2<f32>,
+    @location(4) uv_size: vec2<f32>,
+    @location(5) tint: vec4<f32>,
+    @location(6) mode: u32,
+};
+
+struct SpriteOut {
+    @builtin(position) position: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    @location(1) tint: vec4<f32>,
+    @location(2) @interpolate(flat) mode: u32,
+};
+
+@vertex
+fn sprite_vs(in: SpriteIn) -> SpriteOut {
+    // Triangle strip: (0,0) (1,0) (0,1) (1,1).
+    let unit = vec2<f32>(f32(in.corner & 1u), f32(in.corner >> 1u));
+    let world = in.origin + in.axis_x * unit.x + in.axis_y * unit.y;
+    var out: SpriteOut;
+    out.position = view.clip_from_world * vec4<f32>(world, 0.0, 1.0);
+    out.uv = in.uv_min + in.uv_size * unit;
+    out.tint = in.tint;
+    out.mode = in.mode;
+    return out;
+}
+
+fn texel(in: SpriteOut) -> vec4<f32> {
+    if (in.mode & 0xffu) == 1u {
+        // Palette-indexed: the R8 texel picks a column of the palette row.
+        let index = textureSampleLevel(index_atlas, nearest, in.uv, 0.0).r;
+        let column = i32(round(index * 255.0));
+        let row = i32(in.mode >> 8u);
+        return textureLoad(palettes, vec2<i32>(column, row), 0);
+    }
+    return textureSampleLevel(atlas, nearest, in.uv, 0.0);
+}
+
+// Opaque and cut-out sprites: no blending, transparent texels discarded.
+@fragment
+fn sprite_cutout_fs(in: SpriteOut) -> @location(0) vec4<f32> {
+    let c = texel(in) * in.tint;
+    if c.a < 0.5 {
+        discard;
+    }
+    return vec4<f32>(c.rgb, 1.0);
+}
+
+// Translucent sprites, blended (premultiplied output).
+@fragment
+fn sprite_blend_fs(in: SpriteOut) -> @location(0) vec4<f32> {
+    let c = texel(in) * in.tint;
+    return vec4<f32>(c.rgb * c.a, c.a);
+}
+
+struct ShapeOut {
+    @builtin(position) position: vec4<f32>,
+    @location(0) color: vec4<f32>,
+};
+
+@vertex
+fn shape_vs(@location(0) pos: vec2<f32>, @location(1) color: vec4<f32>) -> ShapeOut {
+    var out: ShapeOut;
+    out.position = view.clip_from_world * vec4<f32>(pos, 0.0, 1.0);
+    out.color = color;
+    return out;
+}
+
+@fragment
+fn shape_fs(in: ShapeOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(in.color.rgb * in.color.a, in.color.a);
+}

@@ -1,0 +1,447 @@
+//! Golden images of every primitive kind and display-file attribute,
+//! rendered offscreen on whatever adapter exists (lavapipe in CI).
+
+mod support;
+
+use std::f32::consts::FRAC_PI_6;
+
+use image::RgbaImage;
+use zoetrope::glam::{UVec2, Vec2};
+use zoetrope::{
+    Camera2d, Color, DisplayFile, Gpu, ImageId, Offscreen, Primitive, Renderer, Sprite,
+    SpriteParams, Text,
+};
+
+const W: u32 = 96;
+const H: u32 = 64;
+const SKY: Color = Color::rgb(40, 60, 110);
+
+struct Scene {
+    gpu: Gpu,
+    renderer: Renderer,
+    file: DisplayFile,
+    camera: Camera2d,
+}
+
+impl Scene {
+    fn new() -> Scene {
+        let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+        let mut renderer = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+        renderer.clear_color = SKY;
+        Scene {
+            gpu,
+            renderer,
+            file: DisplayFile::new(),
+            camera: Camera2d::new(W as f32, H as f32),
+        }
+    }
+
+    fn segment(&mut self, name: &str, prims: Vec<Primitive>) {
+        self.file.create(name).unwrap();
+        self.file.extend(prims).unwrap();
+        self.file.close().unwrap();
+    }
+
+    fn render(&mut self, size: UVec2) -> RgbaImage {
+        let target = Offscreen::new(&self.gpu, size);
+        self.renderer
+            .render(&self.file, &self.camera, target.view(), size);
+        target.read(&self.gpu).unwrap()
+    }
+}
+
+/// An 8x8 test card: four coloured quadrants, a white top-left texel and
+/// a transparent bottom-right one.
+fn card() -> Vec<u8> {
+    let mut px = Vec::new();
+    for y in 0..8 {
+        for x in 0..8 {
+            let c = match (x < 4, y < 4) {
+                (true, true) => [220, 40, 40, 255],
+                (false, true) => [40, 200, 60, 255],
+                (true, false) => [40, 80, 230, 255],
+                (false, false) => [240, 220, 40, 255],
+            };
+            let c = if (x, y) == (0, 0) {
+                [255, 255, 255, 255]
+            } else if (x, y) == (7, 7) {
+                [0, 0, 0, 0]
+            } else {
+                c
+            };
+            px.extend_from_slice(&c);
+        }
+    }
+    px
+}
+
+fn quad(x: f32, y: f32, w: f32, h: f32, color: Color) -> Primitive {
+    Primitive::polygon(
+        vec![
+            Vec2::new(x, y),
+            Vec2::new(x + w, y),
+            Vec2::new(x + w, y + h),
+            Vec2::new(x, y + h),
+        ],
+        color,
+    )
+}
+
+fn pixel(img: &RgbaImage, x: u32, y: u32) -> [u8; 4] {
+    img.get_pixel(x, y).0
+}
+
+/// Sprites at integer zoom keep exact texels; tint, flip and rotation.
+#[test]
+fn sprite() {
+    let mut s = Scene::new();
+    let card = s.renderer.add_image(&card(), UVec2::new(8, 8)).unwrap();
+    let sprite = |p: SpriteParams| Primitive::Sprite(Sprite::ex(card, p));
+    s.segment(
+        "sprites",
+        vec![
+            sprite(SpriteParams {
+                pos: Vec2::new(4.0, 4.0),
+                size: Vec2::splat(16.0),
+                ..Default::default()
+            }),
+            sprite(SpriteParams {
+                pos: Vec2::new(28.0, 4.0),
+                size: Vec2::splat(16.0),
+                flip_x: true,
+                tint: Color::rgb(128, 128, 128),
+                ..Default::default()
+            }),
+            sprite(SpriteParams {
+                pos: Vec2::new(56.0, 8.0),
+                size: Vec2::splat(16.0),
+                pivot: Vec2::splat(0.5),
+                rotation: FRAC_PI_6,
+                scale: Vec2::splat(1.5),
+                ..Default::default()
+            }),
+            sprite(SpriteParams {
+                pos: Vec2::new(4.0, 36.0),
+                size: Vec2::new(32.0, 16.0),
+                tint: Color::rgba(255, 255, 255, 128),
+                ..Default::default()
+            }),
+        ],
+    );
+    let img = s.render(UVec2::new(W, H));
+    // Exact texels at 2x: the white corner texel is 2x2 pixels at (4, 4).
+    assert_eq!(pixel(&img, 4, 4), [255, 255, 255, 255]);
+    assert_eq!(pixel(&img, 5, 5), [255, 255, 255, 255]);
+    assert_eq!(pixel(&img, 6, 4), [220, 40, 40, 255]);
+    // The transparent texel shows the sky.
+    assert_eq!(pixel(&img, 18, 18), SKY.to_array());
+    // Flipped and tinted: the white texel is now top-right, at half brightness.
+    assert_eq!(pixel(&img, 43, 4), [128, 128, 128, 255]);
+    support::check("sprite", &img);
+}
+
+/// Cels of a sheet: each cel of a 4-cel sheet drawn once.
+#[test]
+fn cel_from_atlas() {
+    let mut s = Scene::new();
+    let mut sheet = Vec::new();
+    let colors = [
+        [255, 0, 0, 255],
+        [0, 255, 0, 255],
+        [0, 0, 255, 255],
+        [255, 255, 255, 255],
+    ];
+    for y in 0..16 {
+        for x in 0..16 {
+            let cel = (y / 8) * 2 + x / 8;
+            let border = x % 8 == 0 || y % 8 == 0;
+            sheet.extend_from_slice(if border {
+                &[0, 0, 0, 255]
+            } else {
+                &colors[cel]
+            });
+        }
+    }
+    let id = s
+        .renderer
+        .add_sheet(&sheet, UVec2::new(16, 16), UVec2::splat(8))
+        .unwrap();
+    let cels = (0..4)
+        .map(|cel| {
+            Primitive::Sprite(Sprite::ex(
+                id,
+                SpriteParams {
+                    pos: Vec2::new(4.0 + cel as f32 * 22.0, 20.0),
+                    size: Vec2::splat(16.0),
+                    cel,
+                    ..Default::default()
+                },
+            ))
+        })
+        .collect();
+    s.segment("cels", cels);
+    let img = s.render(UVec2::new(W, H));
+    for (cel, c) in colors.iter().enumerate() {
+        assert_eq!(pixel(&img, 4 + cel as u32 * 22 + 8, 28), *c, "cel {cel}");
+    }
+    support::check("cel_from_atlas", &img);
+}
+
+/// A palette-indexed sprite takes its colours from the palette, and
+/// rewriting the palette recolours it without touching the indices.
+#[test]
+fn palette_indexed_sprite() {
+    let mut s = Scene::new();
+    let mut palette = [Color::TRANSPARENT; 256];
+    for (i, c) in palette.iter_mut().enumerate().skip(1) {
+        let k = (i % 16) as u8;
+        *c = Color::rgb(k * 16, 255 - k * 16, 128);
+    }
+    let pal = s.renderer.add_palette(&palette).unwrap();
+    // 16x8 stripes of indices 0..16 (index 0 transparent).
+    let indices: Vec<u8> = (0..8).flat_map(|_| 0..16u8).collect();
+    let id = s
+        .renderer
+        .add_indexed(&indices, UVec2::new(16, 8), UVec2::new(16, 8), pal)
+        .unwrap();
+    s.segment(
+        "waterfall",
+        vec![Primitive::Sprite(Sprite::new(
+            id,
+            Vec2::new(0.0, 8.0),
+            Vec2::new(96.0, 48.0),
+        ))],
+    );
+    let before = s.render(UVec2::new(W, H));
+    assert_eq!(
+        pixel(&before, 2, 20),
+        SKY.to_array(),
+        "index 0 is transparent"
+    );
+    assert_eq!(pixel(&before, 6 * 5 + 2, 20), palette[5].to_array());
+    support::check("palette_before", &before);
+    // Cycle the palette by one step.
+    let mut cycled = palette;
+    cycled[1..16].rotate_left(1);
+    s.renderer.set_palette(pal, &cycled);
+    let after = s.render(UVec2::new(W, H));
+    assert_eq!(pixel(&after, 6 * 5 + 2, 20), palette[6].to_array());
+    support::check("palette_after", &after);
+}
+
+/// Concave polygon fill and wide polylines.
+#[test]
+fn polygon_and_polyline() {
+    let mut s = Scene::new();
+    let l = Primitive::polygon(
+        vec![
+            Vec2::new(4.0, 4.0),
+            Vec2::new(40.0, 4.0),
+            Vec2::new(40.0, 20.0),
+            Vec2::new(20.0, 20.0),
+            Vec2::new(20.0, 56.0),
+            Vec2::new(4.0, 56.0),
+        ],
+        Color::rgb(70, 160, 60),
+    );
+    let zigzag = Primitive::polyline(
+        vec![
+            Vec2::new(48.0, 56.0),
+            Vec2::new(60.0, 12.0),
+            Vec2::new(72.0, 56.0),
+            Vec2::new(88.0, 12.0),
+        ],
+        4.0,
+        Color::rgb(250, 250, 250),
+    );
+    let veil = quad(30.0, 30.0, 40.0, 20.0, Color::rgba(255, 0, 0, 128));
+    s.segment("shapes", vec![l, zigzag, veil]);
+    let img = s.render(UVec2::new(W, H));
+    assert_eq!(pixel(&img, 10, 10), [70, 160, 60, 255], "inside the L");
+    // Half-transparent red over sky: (255 + 40) / 2, (0 + 60) / 2, (0 + 110) / 2.
+    let veiled = pixel(&img, 60, 34);
+    assert!(
+        veiled[0].abs_diff(148) <= 2 && veiled[1].abs_diff(30) <= 2 && veiled[2].abs_diff(55) <= 2,
+        "{veiled:?}"
+    );
+    assert_eq!(
+        pixel(&img, 34, 26),
+        SKY.to_array(),
+        "the notch of the L is empty"
+    );
+    support::check("polygon_and_polyline", &img);
+}
+
+/// Text in the shipped bitmap font, at 1x and 2x.
+#[test]
+fn text() {
+    let mut s = Scene::new();
+    s.segment(
+        "text",
+        vec![
+            Primitive::Text(Text::new("Hello,", Vec2::new(2.0, 2.0), 8.0, Color::WHITE)),
+            Primitive::Text(Text::new(
+                "Meadow!",
+                Vec2::new(2.0, 12.0),
+                8.0,
+                Color::rgb(250, 210, 60),
+            )),
+            Primitive::Text(Text::new(
+                "ZOE",
+                Vec2::new(2.0, 28.0),
+                16.0,
+                Color::rgb(120, 220, 255),
+            )),
+        ],
+    );
+    let img = s.render(UVec2::new(W, H));
+    // 'H' at (2,2): its left stem is the cell's column 1, rows 0..7.
+    assert_eq!(pixel(&img, 3, 2), [255, 255, 255, 255]);
+    assert_eq!(pixel(&img, 2, 2), SKY.to_array());
+    support::check("text", &img);
+}
+
+fn camera_scene(s: &mut Scene) {
+    s.segment(
+        "ground",
+        vec![quad(0.0, 40.0, 96.0, 24.0, Color::rgb(70, 150, 60))],
+    );
+    s.segment(
+        "house",
+        vec![
+            quad(30.0, 20.0, 24.0, 20.0, Color::rgb(200, 180, 150)),
+            Primitive::polygon(
+                vec![
+                    Vec2::new(26.0, 20.0),
+                    Vec2::new(58.0, 20.0),
+                    Vec2::new(42.0, 8.0),
+                ],
+                Color::rgb(160, 40, 40),
+            ),
+        ],
+    );
+}
+
+/// Pan, zoom and tilt; world_to_screen agrees with what is drawn.
+#[test]
+fn camera_pan_zoom_tilt() {
+    let mut s = Scene::new();
+    camera_scene(&mut s);
+    s.camera.center = Vec2::new(42.0, 28.0);
+    s.camera.zoom = 2.0;
+    let zoomed = s.render(UVec2::new(W, H));
+    let roof = s
+        .camera
+        .world_to_screen(Vec2::new(42.0, 14.0), UVec2::new(W, H));
+    assert_eq!(
+        pixel(&zoomed, roof.x as u32, roof.y as u32),
+        [160, 40, 40, 255]
+    );
+    support::check("camera_zoom", &zoomed);
+    s.camera.tilt = FRAC_PI_6;
+    s.camera.zoom = 1.0;
+    s.camera.center = Vec2::new(48.0, 32.0);
+    let tilted = s.render(UVec2::new(W, H));
+    let wall = s
+        .camera
+        .world_to_screen(Vec2::new(42.0, 30.0), UVec2::new(W, H));
+    assert_eq!(
+        pixel(&tilted, wall.x as u32, wall.y as u32),
+        [200, 180, 150, 255]
+    );
+    support::check("camera_tilt", &tilted);
+}
+
+/// Priority decides what is on top; hidden segments are not drawn;
+/// highlighted segments get an outline.
+#[test]
+fn priority_hidden_and_highlight() {
+    let mut s = Scene::new();
+    s.segment(
+        "red",
+        vec![quad(10.0, 10.0, 30.0, 30.0, Color::rgb(220, 40, 40))],
+    );
+    s.segment(
+        "blue",
+        vec![quad(25.0, 25.0, 30.0, 30.0, Color::rgb(40, 80, 230))],
+    );
+    s.segment("ghost", vec![quad(60.0, 10.0, 20.0, 20.0, Color::WHITE)]);
+    s.segment(
+        "tree",
+        vec![quad(66.0, 40.0, 10.0, 16.0, Color::rgb(30, 110, 40))],
+    );
+    s.file.set_priority("red", 1).unwrap();
+    s.file.set_visibility("ghost", false).unwrap();
+    s.file.set_highlighting("tree", true).unwrap();
+    let img = s.render(UVec2::new(W, H));
+    assert_eq!(
+        pixel(&img, 30, 30),
+        [220, 40, 40, 255],
+        "red has the higher priority"
+    );
+    assert_eq!(pixel(&img, 50, 50), [40, 80, 230, 255]);
+    assert_eq!(pixel(&img, 70, 20), SKY.to_array(), "ghost is hidden");
+    assert_eq!(
+        pixel(&img, 63, 45),
+        zoetrope::render::HIGHLIGHT.to_array(),
+        "outline left of the tree"
+    );
+    support::check("priority_hidden_highlight", &img);
+}
+
+/// A 96x64 virtual screen in a 160x80 target: bars left and right, the
+/// picture scaled to 120x80 in the middle.
+#[test]
+fn letterboxing() {
+    let mut s = Scene::new();
+    camera_scene(&mut s);
+    s.renderer.letterbox_color = Color::rgb(10, 10, 10);
+    let size = UVec2::new(160, 80);
+    let img = s.render(size);
+    assert_eq!(pixel(&img, 5, 40), [10, 10, 10, 255], "left bar");
+    assert_eq!(pixel(&img, 155, 40), [10, 10, 10, 255], "right bar");
+    assert_eq!(pixel(&img, 25, 5), SKY.to_array(), "inside, sky");
+    assert_eq!(pixel(&img, 80, 75), [70, 150, 60, 255], "inside, ground");
+    let ground = s.camera.screen_to_world(Vec2::new(80.0, 75.0), size);
+    assert!(ground.y > 40.0 && ground.y < 64.0, "{ground}");
+    support::check("letterbox", &img);
+}
+
+/// 10,000 sprites of one image are one draw call.
+#[test]
+fn sprites_batch_into_one_draw() {
+    let mut s = Scene::new();
+    let card = s.renderer.add_image(&card(), UVec2::new(8, 8)).unwrap();
+    let sprites = (0..10_000)
+        .map(|i| {
+            Primitive::Sprite(Sprite::new(
+                card,
+                Vec2::new((i % 90) as f32, (i / 90 % 60) as f32),
+                Vec2::splat(4.0),
+            ))
+        })
+        .collect();
+    s.segment("many", sprites);
+    s.segment(
+        "missing",
+        vec![Primitive::Sprite(Sprite::new(
+            ImageId(999),
+            Vec2::ZERO,
+            Vec2::ONE,
+        ))],
+    );
+    let target = Offscreen::new(&s.gpu, UVec2::new(W, H));
+    let stats = s
+        .renderer
+        .render(&s.file, &s.camera, target.view(), UVec2::new(W, H));
+    assert_eq!(
+        (stats.segments, stats.primitives, stats.skipped),
+        (2, 10_000, 1)
+    );
+    assert_eq!((stats.draw_calls, stats.instances), (1, 10_000));
+    assert!(
+        stats.bytes_uploaded >= 10_000 * 48,
+        "{}",
+        stats.bytes_uploaded
+    );
+}

@@ -1,0 +1,83 @@
+//! Golden-image comparison shared by the rendering tests.
+//!
+//! References are PNGs in `tests/golden/`. A test renders offscreen and
+//! compares: a pixel differs when any channel is off by more than
+//! `TOLERANCE`; the test fails when more than `MAX_DIFFERING` of the pixels
+//! differ. On failure it writes `NAME-actual.png` and `NAME-difference.png`
+//! beside the reference (git-ignored) and names them. References are
+//! written only on request: `ZOETROPE_BLESS=1 cargo test`.
+
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+use image::{Rgba, RgbaImage};
+
+/// Largest per-channel difference that still counts as equal: software
+/// and hardware rasterizers may round differently.
+pub const TOLERANCE: u8 = 3;
+/// Fraction of pixels allowed to differ (edge pixels on other rasterizers).
+pub const MAX_DIFFERING: f64 = 0.005;
+
+fn golden_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+}
+
+/// Compares `actual` with the reference `tests/golden/{name}.png`.
+pub fn check(name: &str, actual: &RgbaImage) {
+    let dir = golden_dir();
+    let reference_path = dir.join(format!("{name}.png"));
+    if std::env::var_os("ZOETROPE_BLESS").is_some() {
+        actual.save(&reference_path).expect("write reference");
+        eprintln!("wrote reference {}", reference_path.display());
+        return;
+    }
+    let actual_path = dir.join(format!("{name}-actual.png"));
+    let diff_path = dir.join(format!("{name}-difference.png"));
+    let reference = match image::open(&reference_path) {
+        Ok(img) => img.to_rgba8(),
+        Err(e) => {
+            actual.save(&actual_path).ok();
+            panic!(
+                "no reference {} ({e}); the actual image is {}; \
+                 run with ZOETROPE_BLESS=1 to accept it",
+                reference_path.display(),
+                actual_path.display()
+            );
+        }
+    };
+    if reference.dimensions() != actual.dimensions() {
+        actual.save(&actual_path).ok();
+        panic!(
+            "{name}: size {:?} differs from the reference's {:?}; actual image: {}",
+            actual.dimensions(),
+            reference.dimensions(),
+            actual_path.display()
+        );
+    }
+    let mut diff = RgbaImage::new(actual.width(), actual.height());
+    let mut differing = 0usize;
+    for (x, y, a) in actual.enumerate_pixels() {
+        let r = reference.get_pixel(x, y);
+        let worst = (0..4).map(|c| a[c].abs_diff(r[c])).max().unwrap_or(0);
+        if worst > TOLERANCE {
+            differing += 1;
+            diff.put_pixel(x, y, Rgba([255, 0, 255, 255]));
+        } else {
+            let g = (a[0] as u16 + a[1] as u16 + a[2] as u16) / 12;
+            diff.put_pixel(x, y, Rgba([g as u8, g as u8, g as u8, 255]));
+        }
+    }
+    let allowed = (actual.width() * actual.height()) as f64 * MAX_DIFFERING;
+    if differing as f64 > allowed {
+        actual.save(&actual_path).ok();
+        diff.save(&diff_path).ok();
+        panic!(
+            "{name}: {differing} pixels differ from {} by more than {TOLERANCE} \
+             (at most {allowed:.0} may); see {} and {}",
+            reference_path.display(),
+            actual_path.display(),
+            diff_path.display()
+        );
+    }
+}
