@@ -11,6 +11,12 @@ echo "== cargo clippy"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 echo "== cargo test"
 cargo test --workspace --quiet
+echo "== hello_sprite example, headless"
+out="$(mktemp -d)"
+root="$(pwd)"
+(cd "$out" && cargo run --quiet --manifest-path "$root/Cargo.toml" --example hello_sprite -- --headless)
+test -s "$out/hello_sprite.png"
+rm -rf "$out"
 echo "== cargo bench --no-run"
 cargo bench --workspace --no-run --quiet
 echo "== all checks passed"

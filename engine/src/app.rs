@@ -1,0 +1,334 @@
+//! Running a game: in a window (winit) or headless (offscreen frames).
+//!
+//! Both drive the same [`Game`] with the same [`FixedClock`] and draw with
+//! the same [`Renderer`]; only the target differs. The window side copes
+//! with what desktops do to windows: resizes, minimising to zero size,
+//! scale-factor changes, lost or outdated surfaces (reconfigured), and a
+//! close in the middle of a frame.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use glam::UVec2;
+use thiserror::Error;
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, KeyEvent, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::keyboard::{Key, NamedKey};
+use winit::window::{Fullscreen, Window, WindowId};
+
+use crate::render::{Camera2d, Gpu, OFFSCREEN_FORMAT, Offscreen, RenderError, Renderer};
+use crate::segment::DisplayFile;
+use crate::time::{FixedClock, Tick};
+
+/// A game the app module can run.
+pub trait Game {
+    /// Called once, when the renderer exists: load images and palettes.
+    fn init(&mut self, renderer: &mut Renderer) -> Result<(), RenderError> {
+        let _ = renderer;
+        Ok(())
+    }
+
+    /// Advances the simulation by one fixed step.
+    fn update(&mut self, tick: Tick);
+
+    /// Called before each frame is drawn, to change palettes and the like.
+    fn prepare(&mut self, renderer: &mut Renderer) {
+        let _ = renderer;
+    }
+
+    /// What to draw: the display file and the camera.
+    fn scene(&self) -> (&DisplayFile, &Camera2d);
+
+    /// A window event, for input. Called before the app's own handling.
+    fn window_event(&mut self, event: &WindowEvent) {
+        let _ = event;
+    }
+}
+
+/// How to run a game. Fill with `..Default::default()`.
+#[derive(Clone, Debug)]
+pub struct AppConfig {
+    /// Window title.
+    pub title: String,
+    /// Initial window size in logical pixels, and the headless frame size.
+    pub size: UVec2,
+    /// Wait for the display's refresh (no tearing, less power).
+    pub vsync: bool,
+    /// Start borderless full screen (F11 toggles it).
+    pub fullscreen: bool,
+    /// Fixed steps per second.
+    pub step_hz: u32,
+}
+
+impl Default for AppConfig {
+    fn default() -> Self {
+        AppConfig {
+            title: "Zoetrope".into(),
+            size: UVec2::new(1280, 720),
+            vsync: true,
+            fullscreen: false,
+            step_hz: crate::time::DEFAULT_STEP_HZ,
+        }
+    }
+}
+
+/// Why a game could not run.
+#[derive(Debug, Error)]
+pub enum AppError {
+    /// The renderer failed.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    /// No window system (no display, or no permission to use it).
+    #[error("cannot open a window: {0}")]
+    Window(String),
+}
+
+/// Runs `game` headless for `frames` frames of `frame_time` each and
+/// returns the last frame as an image.
+pub fn run_headless<G: Game>(
+    config: &AppConfig,
+    game: &mut G,
+    frames: u32,
+    frame_time: Duration,
+) -> Result<image::RgbaImage, AppError> {
+    let gpu = Gpu::headless()?;
+    let mut renderer = Renderer::new(&gpu, OFFSCREEN_FORMAT);
+    game.init(&mut renderer)?;
+    let target = Offscreen::new(&gpu, config.size);
+    let mut clock = FixedClock::new(config.step_hz);
+    for _ in 0..frames {
+        for tick in clock.advance(frame_time) {
+            game.update(tick);
+        }
+        game.prepare(&mut renderer);
+        let (file, camera) = game.scene();
+        renderer.render(file, camera, target.view(), target.size());
+    }
+    Ok(target.read(&gpu)?)
+}
+
+/// Opens a window and runs `game` until the window is closed or Esc is
+/// pressed.
+pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<(), AppError> {
+    let event_loop = EventLoop::new().map_err(|e| AppError::Window(e.to_string()))?;
+    let mut app = WindowApp {
+        clock: FixedClock::new(config.step_hz),
+        config,
+        game,
+        state: None,
+        last_frame: None,
+        error: None,
+    };
+    event_loop
+        .run_app(&mut app)
+        .map_err(|e| AppError::Window(e.to_string()))?;
+    match app.error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+struct WindowState {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    surface_config: wgpu::SurfaceConfiguration,
+    gpu: Gpu,
+    renderer: Renderer,
+}
+
+struct WindowApp<G> {
+    config: AppConfig,
+    game: G,
+    clock: FixedClock,
+    state: Option<WindowState>,
+    last_frame: Option<Instant>,
+    error: Option<AppError>,
+}
+
+impl<G: Game> WindowApp<G> {
+    fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<WindowState, AppError> {
+        let mut attributes = Window::default_attributes()
+            .with_title(self.config.title.clone())
+            .with_inner_size(winit::dpi::LogicalSize::new(
+                self.config.size.x,
+                self.config.size.y,
+            ));
+        if self.config.fullscreen {
+            attributes = attributes.with_fullscreen(Some(Fullscreen::Borderless(None)));
+        }
+        let window = Arc::new(
+            event_loop
+                .create_window(attributes)
+                .map_err(|e| AppError::Window(e.to_string()))?,
+        );
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
+                Box::new(event_loop.owned_display_handle()),
+            ));
+        let surface = instance
+            .create_surface(window.clone())
+            .map_err(RenderError::from)?;
+        let gpu = pollster::block_on(Gpu::with_instance(instance, Some(&surface)))?;
+        let caps = surface.get_capabilities(&gpu.adapter);
+        // A linear 8-bit format: colours are stored as authored, and
+        // blending is half the cost of an sRGB target on software rasterizers.
+        let format = caps
+            .formats
+            .iter()
+            .copied()
+            .find(|f| {
+                matches!(
+                    f,
+                    wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm
+                )
+            })
+            .or(caps.formats.first().copied())
+            .ok_or_else(|| AppError::Window("the window surface offers no format".into()))?;
+        let size = window.inner_size();
+        let surface_config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode: if self.config.vsync {
+                wgpu::PresentMode::AutoVsync
+            } else {
+                wgpu::PresentMode::AutoNoVsync
+            },
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps.alpha_modes.first().copied().unwrap_or_default(),
+            view_formats: vec![],
+            color_space: wgpu::SurfaceColorSpace::Auto,
+        };
+        surface.configure(&gpu.device, &surface_config);
+        let mut renderer = Renderer::new(&gpu, format);
+        self.game.init(&mut renderer)?;
+        log::info!(
+            "zoetrope: window {}x{} (scale {}), {:?}",
+            size.width,
+            size.height,
+            window.scale_factor(),
+            format
+        );
+        Ok(WindowState {
+            window,
+            surface,
+            surface_config,
+            gpu,
+            renderer,
+        })
+    }
+
+    fn frame(&mut self) {
+        let now = Instant::now();
+        let elapsed = self.last_frame.map_or(Duration::ZERO, |t| now - t);
+        self.last_frame = Some(now);
+        for tick in self.clock.advance(elapsed) {
+            self.game.update(tick);
+        }
+        let Some(state) = &mut self.state else {
+            return;
+        };
+        let c = &state.surface_config;
+        if c.width == 0 || c.height == 0 {
+            return; // minimised
+        }
+        let frame = match state.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(f) => f,
+            wgpu::CurrentSurfaceTexture::Suboptimal(f) => {
+                state
+                    .surface
+                    .configure(&state.gpu.device, &state.surface_config);
+                f
+            }
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                state
+                    .surface
+                    .configure(&state.gpu.device, &state.surface_config);
+                return;
+            }
+            wgpu::CurrentSurfaceTexture::Validation => {
+                log::error!("zoetrope: the window surface failed validation; skipping a frame");
+                return;
+            }
+        };
+        let view = frame.texture.create_view(&Default::default());
+        self.game.prepare(&mut state.renderer);
+        let (file, camera) = self.game.scene();
+        let size = UVec2::new(state.surface_config.width, state.surface_config.height);
+        state.renderer.render(file, camera, &view, size);
+        state.window.pre_present_notify();
+        state.gpu.queue.present(frame);
+    }
+}
+
+impl<G: Game> ApplicationHandler for WindowApp<G> {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.state.is_some() {
+            return;
+        }
+        match self.start(event_loop) {
+            Ok(state) => self.state = Some(state),
+            Err(e) => {
+                self.error = Some(e);
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        self.game.window_event(&event);
+        match event {
+            WindowEvent::CloseRequested => {
+                // Drop the surface before the window goes, mid-frame or not.
+                self.state = None;
+                event_loop.exit();
+            }
+            WindowEvent::Resized(size) => {
+                if let Some(state) = &mut self.state {
+                    state.surface_config.width = size.width;
+                    state.surface_config.height = size.height;
+                    if size.width > 0 && size.height > 0 {
+                        state
+                            .surface
+                            .configure(&state.gpu.device, &state.surface_config);
+                    }
+                }
+            }
+            WindowEvent::KeyboardInput {
+                event:
+                    KeyEvent {
+                        logical_key,
+                        state: ElementState::Pressed,
+                        repeat: false,
+                        ..
+                    },
+                ..
+            } => match logical_key {
+                Key::Named(NamedKey::Escape) => {
+                    self.state = None;
+                    event_loop.exit();
+                }
+                Key::Named(NamedKey::F11) => {
+                    if let Some(state) = &self.state {
+                        let full = state.window.fullscreen().is_some();
+                        state
+                            .window
+                            .set_fullscreen((!full).then_some(Fullscreen::Borderless(None)));
+                    }
+                }
+                _ => {}
+            },
+            WindowEvent::RedrawRequested => self.frame(),
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+        if let Some(state) = &self.state {
+            state.window.request_redraw();
+        }
+    }
+}

@@ -1,0 +1,99 @@
+//! A real window under Xvfb: the hello_sprite example opens a winit window,
+//! draws its sprite, and a screenshot of the X screen shows it.
+//!
+//! Needs Xvfb and ImageMagick's `import` (tools/setup.sh installs both);
+//! skipped with a message where they are missing.
+
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+struct Killed(Child);
+
+impl Drop for Killed {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn have(tool: &str) -> bool {
+    Command::new("sh")
+        .args(["-c", &format!("command -v {tool}")])
+        .stdout(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+fn example(name: &str) -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    exe.parent()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .join("examples")
+        .join(name)
+}
+
+#[test]
+fn hello_sprite_draws_in_a_window() {
+    if !have("Xvfb") || !have("import") {
+        eprintln!("skipped: Xvfb or ImageMagick missing (run tools/setup.sh)");
+        return;
+    }
+    let display = format!(":{}", 90 + std::process::id() % 9);
+    let _xvfb = Killed(
+        Command::new("Xvfb")
+            .args([
+                display.as_str(),
+                "-screen",
+                "0",
+                "800x600x24",
+                "-nolisten",
+                "tcp",
+            ])
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("start Xvfb"),
+    );
+    std::thread::sleep(Duration::from_millis(500));
+    let _app = Killed(
+        Command::new(example("hello_sprite"))
+            .env("DISPLAY", &display)
+            .env_remove("WAYLAND_DISPLAY")
+            .spawn()
+            .expect("start the hello_sprite example (cargo test builds it)"),
+    );
+    let shot = std::env::temp_dir().join(format!("zoetrope-window-{}.png", std::process::id()));
+    // The sprite's centre texel (8, 8) is colour (136, 119, 200); at 2x
+    // scale it lands at window pixel (320, 180), the window at the origin.
+    let expected = [136u8, 119, 200];
+    let deadline = Instant::now() + Duration::from_secs(30);
+    let mut last = None;
+    while Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(500));
+        let ok = Command::new("import")
+            .args(["-display", &display, "-window", "root"])
+            .arg(&shot)
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success());
+        if !ok {
+            continue;
+        }
+        if let Ok(img) = image::open(&shot) {
+            let img = img.to_rgb8();
+            let p = img.get_pixel(320, 180).0;
+            let corner = img.get_pixel(10, 10).0;
+            if p == expected && corner == [0, 0, 0] {
+                let _ = std::fs::remove_file(&shot);
+                return;
+            }
+            last = Some((p, corner));
+        }
+    }
+    panic!(
+        "the window never showed the sprite: centre and corner pixels were {last:?}; screenshot {}",
+        shot.display()
+    );
+}
