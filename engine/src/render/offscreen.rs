@@ -19,20 +19,13 @@ impl Offscreen {
     /// A `size` target in [`OFFSCREEN_FORMAT`]. Zero sizes are taken as 1.
     pub fn new(gpu: &Gpu, size: UVec2) -> Offscreen {
         let size = size.max(UVec2::ONE);
-        let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("offscreen target"),
-            size: wgpu::Extent3d {
-                width: size.x,
-                height: size.y,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: OFFSCREEN_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+        let texture = super::texture_2d(
+            &gpu.device,
+            "offscreen target",
+            size,
+            OFFSCREEN_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
         let view = texture.create_view(&Default::default());
         Offscreen {
             texture,
