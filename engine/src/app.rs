@@ -44,6 +44,11 @@ pub trait Game {
     fn window_event(&mut self, event: &WindowEvent) {
         let _ = event;
     }
+
+    /// Asked after every frame: true ends the run (the window closes).
+    fn finished(&self) -> bool {
+        false
+    }
 }
 
 /// How to run a game. Fill with `..Default::default()`.
@@ -84,8 +89,10 @@ pub enum AppError {
     Window(String),
 }
 
-/// Runs `game` headless for `frames` frames of `frame_time` each and
-/// returns the last frame as an image.
+/// Runs `game` headless for `frames` frames of `frame_time` each (fewer
+/// if [`Game::finished`] says so) and returns the last frame as an image.
+/// Each frame waits for the GPU, so a game timing its frames measures
+/// what a frame costs.
 pub fn run_headless<G: Game>(
     config: &AppConfig,
     game: &mut G,
@@ -104,12 +111,19 @@ pub fn run_headless<G: Game>(
         game.prepare(&mut renderer);
         let (file, camera) = game.scene();
         renderer.render(file, camera, target.view(), target.size());
+        gpu.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        if game.finished() {
+            break;
+        }
     }
     Ok(target.read(&gpu)?)
 }
 
-/// Opens a window and runs `game` until the window is closed or Esc is
-/// pressed.
+/// Opens a window and runs `game` until the window is closed, Esc is
+/// pressed or [`Game::finished`] says so. F11 toggles full screen, F10
+/// toggles vsync.
 pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<(), AppError> {
     let event_loop = EventLoop::new().map_err(|e| AppError::Window(e.to_string()))?;
     let mut app = WindowApp {
@@ -191,11 +205,7 @@ impl<G: Game> WindowApp<G> {
             format,
             width: size.width.max(1),
             height: size.height.max(1),
-            present_mode: if self.config.vsync {
-                wgpu::PresentMode::AutoVsync
-            } else {
-                wgpu::PresentMode::AutoNoVsync
-            },
+            present_mode: present_mode(self.config.vsync),
             desired_maximum_frame_latency: 2,
             alpha_mode: caps.alpha_modes.first().copied().unwrap_or_default(),
             view_formats: vec![],
@@ -262,6 +272,31 @@ impl<G: Game> WindowApp<G> {
         state.window.pre_present_notify();
         state.gpu.queue.present(frame);
     }
+
+    fn toggle_vsync(&mut self) {
+        let Some(state) = &mut self.state else {
+            return;
+        };
+        self.config.vsync = !self.config.vsync;
+        state.surface_config.present_mode = present_mode(self.config.vsync);
+        if state.surface_config.width > 0 && state.surface_config.height > 0 {
+            state
+                .surface
+                .configure(&state.gpu.device, &state.surface_config);
+        }
+        log::info!(
+            "zoetrope: vsync {}",
+            if self.config.vsync { "on" } else { "off" }
+        );
+    }
+}
+
+fn present_mode(vsync: bool) -> wgpu::PresentMode {
+    if vsync {
+        wgpu::PresentMode::AutoVsync
+    } else {
+        wgpu::PresentMode::AutoNoVsync
+    }
 }
 
 impl<G: Game> ApplicationHandler for WindowApp<G> {
@@ -311,6 +346,7 @@ impl<G: Game> ApplicationHandler for WindowApp<G> {
                     self.state = None;
                     event_loop.exit();
                 }
+                Key::Named(NamedKey::F10) => self.toggle_vsync(),
                 Key::Named(NamedKey::F11) => {
                     if let Some(state) = &self.state {
                         let full = state.window.fullscreen().is_some();
@@ -321,7 +357,13 @@ impl<G: Game> ApplicationHandler for WindowApp<G> {
                 }
                 _ => {}
             },
-            WindowEvent::RedrawRequested => self.frame(),
+            WindowEvent::RedrawRequested => {
+                self.frame();
+                if self.game.finished() {
+                    self.state = None;
+                    event_loop.exit();
+                }
+            }
             _ => {}
         }
     }

@@ -42,11 +42,13 @@
 
 pub mod app;
 mod primitive;
+pub mod profile;
 pub mod render;
 pub mod segment;
 pub mod time;
 
 pub use primitive::{Color, ImageId, MeshId, Primitive, Rect, Sprite, SpriteParams, Text};
+pub use profile::FrameTimes;
 pub use render::{Camera2d, FrameStats, Gpu, Offscreen, PaletteId, RenderError, Renderer};
 pub use segment::{Attributes, DisplayFile, RowState, SegmentError, SegmentRow, SegmentView};
 pub use time::{FixedClock, Steps, Tick};

@@ -35,7 +35,7 @@ use wgpu::util::DeviceExt;
 
 use crate::primitive::{Color, ImageId};
 use crate::segment::DisplayFile;
-use images::AtlasKind;
+use images::{AtlasKind, Coverage};
 
 /// Number of palette rows (each 256 colours) a renderer holds.
 pub const MAX_PALETTES: u32 = 64;
@@ -49,7 +49,7 @@ pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
     format: wgpu::TextureFormat,
-    pipelines: [wgpu::RenderPipeline; 4],
+    pipelines: [wgpu::RenderPipeline; BatchKind::ALL.len()],
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     atlas: wgpu::Texture,
@@ -61,6 +61,7 @@ pub struct Renderer {
     background_buffer: GrowingBuffer,
     images: Images,
     frame: Frame,
+    adapter: String,
     /// Colour of the virtual screen where nothing is drawn.
     pub clear_color: Color,
     /// Colour of the letterbox bars.
@@ -158,17 +159,17 @@ impl Renderer {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = |label, kind: BatchKind| {
-            let sprites = matches!(kind, BatchKind::SpritesOpaque | BatchKind::SpritesBlended);
-            let blend = matches!(kind, BatchKind::SpritesBlended | BatchKind::ShapesBlended);
-            let (vs, fs, layout, topology) = if sprites {
+        let pipeline = |kind: BatchKind| {
+            let (vs, fs, layout, topology) = if kind.is_sprites() {
+                let fs = match kind {
+                    BatchKind::SpritesOpaque => "sprite_opaque_fs",
+                    BatchKind::SpritesCutout => "sprite_cutout_fs",
+                    BatchKind::SpritesIndexed => "sprite_indexed_fs",
+                    _ => "sprite_blend_fs",
+                };
                 (
                     "sprite_vs",
-                    if blend {
-                        "sprite_blend_fs"
-                    } else {
-                        "sprite_cutout_fs"
-                    },
+                    fs,
                     SPRITE_LAYOUT,
                     wgpu::PrimitiveTopology::TriangleStrip,
                 )
@@ -180,8 +181,9 @@ impl Renderer {
                     wgpu::PrimitiveTopology::TriangleList,
                 )
             };
+            let label = format!("{kind:?}");
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
+                label: Some(&label),
                 layout: Some(&pipeline_layout),
                 vertex: wgpu::VertexState {
                     module: &shader,
@@ -201,7 +203,9 @@ impl Renderer {
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
-                        blend: blend.then_some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                        blend: kind
+                            .blends()
+                            .then_some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),
@@ -209,12 +213,7 @@ impl Renderer {
                 cache: None,
             })
         };
-        let pipelines = [
-            pipeline("sprites opaque", BatchKind::SpritesOpaque),
-            pipeline("sprites blended", BatchKind::SpritesBlended),
-            pipeline("shapes opaque", BatchKind::ShapesOpaque),
-            pipeline("shapes blended", BatchKind::ShapesBlended),
-        ];
+        let pipelines = BatchKind::ALL.map(pipeline);
         let mut renderer = Renderer {
             sprite_buffer: GrowingBuffer::new("sprite instances"),
             shape_buffer: GrowingBuffer::new("shape vertices"),
@@ -231,6 +230,7 @@ impl Renderer {
             palette_count: 0,
             images: Images::default(),
             frame: Frame::default(),
+            adapter: gpu.adapter_summary(),
             clear_color: Color::BLACK,
             letterbox_color: Color::BLACK,
         };
@@ -245,6 +245,11 @@ impl Renderer {
     /// The texture format this renderer draws into.
     pub fn format(&self) -> wgpu::TextureFormat {
         self.format
+    }
+
+    /// The adapter drawing, in one line (see [`Gpu::adapter_summary`]).
+    pub fn adapter(&self) -> &str {
+        &self.adapter
     }
 
     /// The registered images.
@@ -266,11 +271,9 @@ impl Renderer {
         cel_size: UVec2,
     ) -> Result<ImageId, RenderError> {
         check_len(rgba.len(), size, 4)?;
-        // Alpha other than 0 or 255 needs blending; 0/255 is a cut-out.
-        let translucent = rgba.chunks_exact(4).any(|p| p[3] != 0 && p[3] != 255);
         let (id, at) = self
             .images
-            .reserve(AtlasKind::Rgba, size, cel_size, translucent, 0)
+            .reserve(AtlasKind::Rgba, size, cel_size, Coverage::of_rgba(rgba), 0)
             .ok_or(atlas_full(size))?;
         self.upload(&self.atlas, at, size, rgba, 4);
         Ok(id)
@@ -308,7 +311,7 @@ impl Renderer {
         let mode = 1 | (palette.0 << 8);
         let (id, at) = self
             .images
-            .reserve(AtlasKind::Indexed, size, cel_size, false, mode)
+            .reserve(AtlasKind::Indexed, size, cel_size, Coverage::Cutout, mode)
             .ok_or(atlas_full(size))?;
         self.upload(&self.index_atlas, at, size, indices, 1);
         Ok(id)
@@ -428,21 +431,16 @@ impl Renderer {
                 for batch in &frame.batches {
                     let pipeline = &self.pipelines[batch.kind as usize];
                     pass.set_pipeline(pipeline);
-                    match batch.kind {
-                        BatchKind::SpritesOpaque | BatchKind::SpritesBlended => {
-                            if let Some(b) = self.sprite_buffer.buffer() {
-                                pass.set_vertex_buffer(0, b.slice(..));
-                                pass.draw(0..4, batch.range.clone());
-                                draw_calls += 1;
-                            }
+                    if batch.kind.is_sprites() {
+                        if let Some(b) = self.sprite_buffer.buffer() {
+                            pass.set_vertex_buffer(0, b.slice(..));
+                            pass.draw(0..4, batch.range.clone());
+                            draw_calls += 1;
                         }
-                        BatchKind::ShapesOpaque | BatchKind::ShapesBlended => {
-                            if let Some(b) = self.shape_buffer.buffer() {
-                                pass.set_vertex_buffer(0, b.slice(..));
-                                pass.draw(batch.range.clone(), 0..1);
-                                draw_calls += 1;
-                            }
-                        }
+                    } else if let Some(b) = self.shape_buffer.buffer() {
+                        pass.set_vertex_buffer(0, b.slice(..));
+                        pass.draw(batch.range.clone(), 0..1);
+                        draw_calls += 1;
                     }
                 }
                 debug_assert_eq!(draw_calls, frame.batches.len());

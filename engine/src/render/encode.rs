@@ -13,7 +13,7 @@ use glam::{Affine2, Vec2};
 
 use crate::primitive::{Color, Primitive, Rect, Sprite, to_affine2};
 use crate::render::font;
-use crate::render::images::Images;
+use crate::render::images::{Coverage, Images};
 use crate::render::triangulate::triangulate;
 use crate::segment::DisplayFile;
 
@@ -53,17 +53,46 @@ pub struct ShapeVertex {
     pub color: [u8; 4],
 }
 
-/// Which pipeline draws a batch.
+/// Which pipeline draws a batch. Sprites are split four ways because on a
+/// software rasterizer (and on small GPUs) what a fragment costs is what a
+/// frame costs: an opaque image needs neither `discard` nor blending, and
+/// only palette-indexed images pay for the palette lookup.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BatchKind {
-    /// Opaque or cut-out sprites: no blending.
+    /// Sprites whose texels are all opaque: no discard, no blending.
     SpritesOpaque,
+    /// Cut-out sprites (alpha 0 or 255): transparent texels discarded.
+    SpritesCutout,
+    /// Palette-indexed sprites, drawn as cut-outs.
+    SpritesIndexed,
     /// Translucent sprites, blended.
     SpritesBlended,
     /// Opaque triangles.
     ShapesOpaque,
     /// Translucent triangles, blended.
     ShapesBlended,
+}
+
+impl BatchKind {
+    /// Every kind, in the order of their `as usize` values.
+    pub const ALL: [BatchKind; 6] = [
+        BatchKind::SpritesOpaque,
+        BatchKind::SpritesCutout,
+        BatchKind::SpritesIndexed,
+        BatchKind::SpritesBlended,
+        BatchKind::ShapesOpaque,
+        BatchKind::ShapesBlended,
+    ];
+
+    /// True for instanced sprites, false for triangles.
+    pub fn is_sprites(self) -> bool {
+        !matches!(self, BatchKind::ShapesOpaque | BatchKind::ShapesBlended)
+    }
+
+    /// True when the pipeline blends with what is under it.
+    pub fn blends(self) -> bool {
+        matches!(self, BatchKind::SpritesBlended | BatchKind::ShapesBlended)
+    }
 }
 
 /// A run of instances (sprites) or vertices (shapes) drawn by one call.
@@ -184,10 +213,14 @@ impl Frame {
         };
         let w = *t * s.transform;
         let (uv_min, uv_size) = img.cel_uv(s.cel);
-        let kind = if img.translucent || s.tint.a < 255 {
+        let kind = if img.coverage == Coverage::Translucent || s.tint.a < 255 {
             BatchKind::SpritesBlended
-        } else {
+        } else if img.mode != 0 {
+            BatchKind::SpritesIndexed
+        } else if img.coverage == Coverage::Opaque {
             BatchKind::SpritesOpaque
+        } else {
+            BatchKind::SpritesCutout
         };
         let start = self.sprites.len() as u32;
         self.sprites.push(SpriteInstance {

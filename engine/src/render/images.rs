@@ -13,6 +13,34 @@ use crate::primitive::ImageId;
 pub const ATLAS_SIZE: u32 = 2048;
 const GAP: u32 = 1;
 
+/// How an image's texels cover what lies under them, which picks the
+/// cheapest pipeline that draws it right: on software rasterizers a
+/// `discard` or a blend costs as much as the texture fetch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Coverage {
+    /// Every texel has alpha 255: no discard, no blending.
+    Opaque,
+    /// Alpha is 0 or 255: transparent texels are discarded.
+    Cutout,
+    /// Some alpha is in between: blended.
+    Translucent,
+}
+
+impl Coverage {
+    /// The coverage of RGBA pixels.
+    pub(crate) fn of_rgba(rgba: &[u8]) -> Coverage {
+        let mut coverage = Coverage::Opaque;
+        for p in rgba.chunks_exact(4) {
+            match p[3] {
+                255 => {}
+                0 => coverage = Coverage::Cutout,
+                _ => return Coverage::Translucent,
+            }
+        }
+        coverage
+    }
+}
+
 /// Where an image's texels are and how to draw them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Entry {
@@ -20,7 +48,7 @@ pub(crate) struct Entry {
     cel_uv: [f32; 2],
     columns: u32,
     cels: u32,
-    pub(crate) translucent: bool,
+    pub(crate) coverage: Coverage,
     pub(crate) mode: u32,
     pub(crate) size: UVec2,
     pub(crate) cel_size: UVec2,
@@ -129,7 +157,7 @@ impl Images {
         atlas: AtlasKind,
         size: UVec2,
         cel_size: UVec2,
-        translucent: bool,
+        coverage: Coverage,
         mode: u32,
     ) -> Option<(ImageId, UVec2)> {
         let at = match atlas {
@@ -145,7 +173,7 @@ impl Images {
             cel_uv: [cel_size.x as f32 * scale, cel_size.y as f32 * scale],
             columns,
             cels: columns * rows,
-            translucent,
+            coverage,
             mode,
             size,
             cel_size,
@@ -178,7 +206,7 @@ mod tests {
                 AtlasKind::Rgba,
                 UVec2::new(64, 32),
                 UVec2::new(16, 16),
-                false,
+                Coverage::Opaque,
                 0,
             )
             .unwrap();
@@ -189,5 +217,23 @@ mod tests {
         assert_eq!(texel(e.cel_uv(5).0), [16.0, 16.0]);
         assert_eq!(texel(e.cel_uv(8).0), [0.0, 0.0]);
         assert_eq!(texel(e.cel_uv(3).1), [16.0, 16.0]);
+    }
+
+    /// Any in-between alpha makes an image translucent; only 0 and 255
+    /// make it a cut-out.
+    #[test]
+    fn coverage_of_pixels() {
+        assert_eq!(
+            Coverage::of_rgba(&[1, 2, 3, 255, 4, 5, 6, 255]),
+            Coverage::Opaque
+        );
+        assert_eq!(
+            Coverage::of_rgba(&[1, 2, 3, 0, 4, 5, 6, 255]),
+            Coverage::Cutout
+        );
+        assert_eq!(
+            Coverage::of_rgba(&[1, 2, 3, 0, 4, 5, 6, 128]),
+            Coverage::Translucent
+        );
     }
 }

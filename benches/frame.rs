@@ -1,0 +1,101 @@
+//! Whole frames, headless at 1280x720: N 32x32 sprites from one opaque
+//! image drawn by the engine (display file → encode → upload → draw) and,
+//! in the same run, by a minimal hand-written wgpu renderer drawing the
+//! same sprites (`minimal/`). Each iteration waits for the GPU, so the
+//! time is what a frame costs, rasterizer included.
+
+mod minimal;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use minimal::Minimal;
+use zoetrope::glam::{UVec2, Vec2};
+use zoetrope::{Camera2d, DisplayFile, Gpu, Offscreen, Primitive, Renderer, Sprite};
+
+const SIZE: UVec2 = UVec2::new(1280, 720);
+const SIDE: u32 = 32;
+
+/// Deterministic, evenly spread top-left corners that keep every sprite
+/// on screen.
+fn positions(n: usize) -> Vec<Vec2> {
+    let mut state = 0x9e37_79b9_u32;
+    let mut next = move |range: u32| {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        (state % range) as f32
+    };
+    (0..n)
+        .map(|_| Vec2::new(next(SIZE.x - SIDE), next(SIZE.y - SIDE)))
+        .collect()
+}
+
+/// An opaque 32x32 image with some texture to sample.
+fn image() -> Vec<u8> {
+    (0..SIDE * SIDE)
+        .flat_map(|i| [(i % SIDE * 8) as u8, (i / SIDE * 8) as u8, 160, 255])
+        .collect()
+}
+
+fn wait(gpu: &Gpu) {
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("the GPU finishes the frame");
+}
+
+fn frame(c: &mut Criterion) {
+    let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+    eprintln!("frame bench on {}", gpu.adapter_summary());
+    let mut renderer = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+    let sprite = renderer
+        .add_image(&image(), UVec2::splat(SIDE))
+        .expect("the image fits the atlas");
+    let target = Offscreen::new(&gpu, SIZE);
+    let camera = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
+
+    let mut group = c.benchmark_group("frame");
+    group.sample_size(10);
+    for n in [1_000usize, 10_000] {
+        let at = positions(n);
+        let mut file = DisplayFile::new();
+        for (s, chunk) in at.chunks(100).enumerate() {
+            file.create(&format!("s{s}")).unwrap();
+            file.extend(
+                chunk
+                    .iter()
+                    .map(|&p| Primitive::Sprite(Sprite::new(sprite, p, Vec2::splat(SIDE as f32)))),
+            )
+            .unwrap();
+            file.close().unwrap();
+        }
+        group.bench_function(BenchmarkId::new("engine", n), |b| {
+            b.iter(|| {
+                renderer.render(&file, &camera, target.view(), SIZE);
+                wait(&gpu);
+            })
+        });
+        for (name, format) in [
+            ("minimal_srgb", wgpu::TextureFormat::Rgba8UnormSrgb),
+            ("minimal_linear", wgpu::TextureFormat::Rgba8Unorm),
+        ] {
+            let naive = Minimal::new(
+                &gpu.device,
+                &gpu.queue,
+                format,
+                SIZE,
+                &image(),
+                SIDE,
+                at.clone(),
+            );
+            group.bench_function(BenchmarkId::new(name, n), |b| {
+                b.iter(|| {
+                    naive.frame(&gpu.device, &gpu.queue);
+                    wait(&gpu);
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, frame);
+criterion_main!(benches);

@@ -1,0 +1,206 @@
+//! The sprite stress test other engines run: N bouncing 32x32 sprites from
+//! one texture, moved on the fixed step, drawn at 1280x720 with vsync off.
+//!
+//! cargo run --release --example stress -- --sprites 10000 --frames 600 [--headless]
+//!
+//! After 60 warm-up frames it times `--frames` frames and prints mean, p50
+//! and p99 frame time and the adapter.
+use std::time::Duration;
+
+use zoetrope::app::{AppConfig, Game, run_headless, run_window};
+use zoetrope::glam::{UVec2, Vec2};
+use zoetrope::{
+    Camera2d, DisplayFile, FrameTimes, ImageId, Primitive, RenderError, Renderer, Sprite, Tick,
+};
+
+const SIZE: Vec2 = Vec2::new(1280.0, 720.0);
+const SIDE: f32 = 32.0;
+const WARMUP: u32 = 60;
+
+struct Stress {
+    image: ImageId,
+    at: Vec<Vec2>,
+    velocity: Vec<Vec2>,
+    file: DisplayFile,
+    camera: Camera2d,
+    times: FrameTimes,
+    frames: usize,
+    adapter: String,
+}
+
+impl Stress {
+    fn new(sprites: usize, frames: usize) -> Stress {
+        // A fixed xorshift, so every run starts from the same sprites.
+        let mut state = 0x2545_f491_u32;
+        let mut unit = move || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state as f32 / u32::MAX as f32
+        };
+        let max = SIZE - SIDE;
+        let at = (0..sprites)
+            .map(|_| Vec2::new(unit(), unit()) * max)
+            .collect();
+        let velocity = (0..sprites)
+            .map(|_| (Vec2::new(unit(), unit()) - 0.5) * 400.0)
+            .collect();
+        Stress {
+            image: ImageId(0),
+            at,
+            velocity,
+            file: DisplayFile::new(),
+            camera: Camera2d::new(SIZE.x, SIZE.y),
+            times: FrameTimes::new(WARMUP),
+            frames,
+            adapter: String::new(),
+        }
+    }
+
+    fn report(&self) {
+        match self.times.summary() {
+            Some(s) => println!(
+                "stress: {} sprites, mean {:.2} ms p50 {:.2} ms p99 {:.2} ms ({} frames) on {}",
+                self.at.len(),
+                s.mean.as_secs_f64() * 1e3,
+                s.p50.as_secs_f64() * 1e3,
+                s.p99.as_secs_f64() * 1e3,
+                s.frames,
+                self.adapter
+            ),
+            None => println!("stress: no frames measured"),
+        }
+    }
+}
+
+impl Game for Stress {
+    fn init(&mut self, renderer: &mut Renderer) -> Result<(), RenderError> {
+        let side = SIDE as u32;
+        let pixels: Vec<u8> = (0..side * side)
+            .flat_map(|i| [(i % side * 8) as u8, (i / side * 8) as u8, 200, 255])
+            .collect();
+        self.image = renderer.add_image(&pixels, UVec2::splat(side))?;
+        self.adapter = renderer.adapter().to_owned();
+        Ok(())
+    }
+
+    fn update(&mut self, tick: Tick) {
+        let dt = tick.dt_secs();
+        let max = SIZE - SIDE;
+        for (p, v) in self.at.iter_mut().zip(&mut self.velocity) {
+            *p += *v * dt;
+            // Reflect off the walls, staying inside.
+            if p.x < 0.0 || p.x > max.x {
+                v.x = -v.x;
+                p.x = p.x.clamp(0.0, max.x);
+            }
+            if p.y < 0.0 || p.y > max.y {
+                v.y = -v.y;
+                p.y = p.y.clamp(0.0, max.y);
+            }
+        }
+    }
+
+    /// Once a frame, however many ticks ran: rebuild the one segment.
+    fn prepare(&mut self, _renderer: &mut Renderer) {
+        self.times.frame();
+        let replace = if self.file.row("sprites").is_some() {
+            self.file.begin_replace("sprites")
+        } else {
+            self.file.create("sprites")
+        };
+        let image = self.image;
+        let sprites = self
+            .at
+            .iter()
+            .map(|&p| Primitive::Sprite(Sprite::new(image, p, Vec2::splat(SIDE))));
+        if let Err(e) = replace
+            .and_then(|()| self.file.extend(sprites))
+            .and_then(|()| self.file.close())
+        {
+            eprintln!("stress: {e}");
+        }
+    }
+
+    fn scene(&self) -> (&DisplayFile, &Camera2d) {
+        (&self.file, &self.camera)
+    }
+
+    fn finished(&self) -> bool {
+        self.times.len() >= self.frames
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut sprites = 10_000;
+    let mut frames = 600;
+    let mut headless = false;
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        let mut number = |name: &str| -> Result<usize, String> {
+            args.next()
+                .and_then(|v| v.parse().ok())
+                .ok_or(format!("{name} needs a whole number"))
+        };
+        match arg.as_str() {
+            "--sprites" => sprites = number("--sprites")?,
+            "--frames" => frames = number("--frames")?,
+            "--headless" => headless = true,
+            other => {
+                return Err(format!(
+                    "unknown argument {other}; use --sprites N --frames F [--headless]"
+                )
+                .into());
+            }
+        }
+    }
+    let config = AppConfig {
+        title: format!("Zoetrope stress: {sprites} sprites"),
+        size: SIZE.as_uvec2(),
+        vsync: false,
+        ..Default::default()
+    };
+    let mut game = Stress::new(sprites, frames);
+    if headless {
+        // One frame more than measured: the first only starts the clock.
+        let total = WARMUP + frames as u32 + 1;
+        run_headless(
+            &config,
+            &mut game,
+            total,
+            Duration::from_secs_f64(1.0 / 60.0),
+        )?;
+        game.report();
+        return Ok(());
+    }
+    // The window consumes the game; report from inside it on the way out.
+    run_window(config, Reporting(game))?;
+    Ok(())
+}
+
+/// Prints the report when the windowed run ends.
+struct Reporting(Stress);
+
+impl Drop for Reporting {
+    fn drop(&mut self) {
+        self.0.report();
+    }
+}
+
+impl Game for Reporting {
+    fn init(&mut self, renderer: &mut Renderer) -> Result<(), RenderError> {
+        self.0.init(renderer)
+    }
+    fn update(&mut self, tick: Tick) {
+        self.0.update(tick)
+    }
+    fn prepare(&mut self, renderer: &mut Renderer) {
+        self.0.prepare(renderer)
+    }
+    fn scene(&self) -> (&DisplayFile, &Camera2d) {
+        self.0.scene()
+    }
+    fn finished(&self) -> bool {
+        self.0.finished()
+    }
+}

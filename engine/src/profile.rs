@@ -1,0 +1,160 @@
+//! Frame-time measurement: what stress tests and the demo print on exit.
+
+use std::fmt;
+use std::time::{Duration, Instant};
+
+/// Frame times, recorded one per frame after a warm-up.
+///
+/// Call [`frame`](Self::frame) once per frame; the first call only starts
+/// the clock, and the first `warmup` intervals (shader compilation, buffer
+/// growth, caches) are not kept.
+#[derive(Clone, Debug)]
+pub struct FrameTimes {
+    warmup: u32,
+    last: Option<Instant>,
+    samples: Vec<Duration>,
+}
+
+impl FrameTimes {
+    /// A recorder that drops the first `warmup` frames.
+    pub fn new(warmup: u32) -> Self {
+        FrameTimes {
+            warmup,
+            last: None,
+            samples: Vec::new(),
+        }
+    }
+
+    /// Marks the start of a frame: the time since the previous mark is one
+    /// frame.
+    pub fn frame(&mut self) {
+        let now = Instant::now();
+        if let Some(last) = self.last.replace(now) {
+            self.record(now - last);
+        }
+    }
+
+    /// Records one frame's duration directly.
+    pub fn record(&mut self, frame: Duration) {
+        if self.warmup > 0 {
+            self.warmup -= 1;
+        } else {
+            self.samples.push(frame);
+        }
+    }
+
+    /// Frames kept so far.
+    pub fn len(&self) -> usize {
+        self.samples.len()
+    }
+
+    /// True before any frame is kept.
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
+    }
+
+    /// The kept frame times, in order.
+    pub fn samples(&self) -> &[Duration] {
+        &self.samples
+    }
+
+    /// Mean, percentiles and worst frames; `None` before any frame is kept.
+    pub fn summary(&self) -> Option<Summary> {
+        if self.samples.is_empty() {
+            return None;
+        }
+        let mut sorted = self.samples.clone();
+        sorted.sort_unstable();
+        let n = sorted.len();
+        // Nearest rank: the smallest time at or above p of the frames.
+        let rank = |p: f64| sorted[((p * n as f64).ceil() as usize).clamp(1, n) - 1];
+        let mean = |s: &[Duration]| s.iter().sum::<Duration>() / s.len() as u32;
+        let worst = n.div_ceil(100);
+        Some(Summary {
+            frames: n,
+            mean: mean(&sorted),
+            p50: rank(0.50),
+            p99: rank(0.99),
+            max: sorted[n - 1],
+            low_1pct: mean(&sorted[n - worst..]),
+        })
+    }
+}
+
+/// Frame-time statistics. Display prints one line in milliseconds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Summary {
+    /// Frames measured.
+    pub frames: usize,
+    /// Mean frame time.
+    pub mean: Duration,
+    /// Median (nearest rank).
+    pub p50: Duration,
+    /// 99th percentile (nearest rank).
+    pub p99: Duration,
+    /// Slowest frame.
+    pub max: Duration,
+    /// "1% low": the mean of the slowest 1% of frames (at least one).
+    pub low_1pct: Duration,
+}
+
+impl fmt::Display for Summary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let ms = |d: Duration| d.as_secs_f64() * 1000.0;
+        write!(
+            f,
+            "frames {} mean {:.2} ms p50 {:.2} ms p99 {:.2} ms max {:.2} ms 1% low {:.2} ms",
+            self.frames,
+            ms(self.mean),
+            ms(self.p50),
+            ms(self.p99),
+            ms(self.max),
+            ms(self.low_1pct)
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ms(v: u64) -> Duration {
+        Duration::from_millis(v)
+    }
+
+    /// Warm-up frames are dropped; the statistics use nearest ranks.
+    #[test]
+    fn summary_of_known_frames() {
+        let mut t = FrameTimes::new(2);
+        t.record(ms(500));
+        t.record(ms(400));
+        // 1..=200 ms: mean 100.5, p50 100, p99 198, worst 1% = {199, 200}.
+        for v in (1..=200).rev() {
+            t.record(ms(v));
+        }
+        let s = t.summary().unwrap();
+        assert_eq!(s.frames, 200);
+        assert_eq!(s.mean, Duration::from_micros(100_500));
+        assert_eq!(s.p50, ms(100));
+        assert_eq!(s.p99, ms(198));
+        assert_eq!(s.max, ms(200));
+        assert_eq!(s.low_1pct, Duration::from_micros(199_500));
+        assert_eq!(
+            s.to_string(),
+            "frames 200 mean 100.50 ms p50 100.00 ms p99 198.00 ms max 200.00 ms 1% low 199.50 ms"
+        );
+    }
+
+    /// One frame is its own mean, median and 1% low; none gives no summary.
+    #[test]
+    fn tiny_runs() {
+        let mut t = FrameTimes::new(0);
+        assert_eq!(t.summary(), None);
+        t.record(ms(7));
+        let s = t.summary().unwrap();
+        assert_eq!(
+            (s.mean, s.p50, s.p99, s.low_1pct),
+            (ms(7), ms(7), ms(7), ms(7))
+        );
+    }
+}
