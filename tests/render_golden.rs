@@ -445,3 +445,53 @@ fn sprites_batch_into_one_draw() {
         stats.bytes_uploaded
     );
 }
+
+/// Painter's order survives the depth buffer: opaque primitives drawn
+/// nearest first, blended ones after, in one batch or across several.
+#[test]
+fn painter_order_across_opaque_and_blended() {
+    let mut s = Scene::new();
+    s.renderer.clear_color = Color::BLACK;
+    let solid = |s: &mut Scene, c: [u8; 4]| {
+        s.renderer
+            .add_image(&c.repeat(4 * 4), UVec2::splat(4))
+            .unwrap()
+    };
+    let red = solid(&mut s, [255, 0, 0, 255]);
+    let green = solid(&mut s, [0, 255, 0, 255]);
+    let glass = solid(&mut s, [255, 255, 255, 128]);
+    let sprite = |image, x, y, side| {
+        Primitive::Sprite(Sprite::new(image, Vec2::new(x, y), Vec2::splat(side)))
+    };
+    s.segment(
+        "stack",
+        vec![
+            sprite(red, 0.0, 0.0, 40.0),                         // 1: back
+            sprite(green, 20.0, 0.0, 40.0),                      // 2: same batch, over red
+            sprite(glass, 30.0, 20.0, 40.0),                     // 3: blended over both
+            quad(50.0, 30.0, 20.0, 20.0, Color::rgb(0, 0, 255)), // 4: opaque over glass
+            sprite(red, 80.0, 40.0, 10.0),                       // 5: a later opaque batch
+        ],
+    );
+    let img = s.render(UVec2::new(W, H));
+    let near = |got: [u8; 4], want: [u8; 3]| {
+        got.iter()
+            .zip(want)
+            .all(|(&g, w)| (i32::from(g) - i32::from(w)).abs() <= 2)
+    };
+    for (x, y, want) in [
+        (10, 10, [255, 0, 0]),     // red alone
+        (25, 10, [0, 255, 0]),     // green over red
+        (35, 30, [128, 255, 128]), // glass over green
+        (25, 50, [0, 0, 0]),       // nothing
+        (45, 50, [128, 128, 128]), // glass over black
+        (60, 40, [0, 0, 255]),     // blue over glass
+        (85, 45, [255, 0, 0]),     // last red over blue's neighbourhood
+    ] {
+        let got = pixel(&img, x, y);
+        assert!(
+            near(got, want),
+            "pixel ({x}, {y}) is {got:?}, want {want:?}"
+        );
+    }
+}
