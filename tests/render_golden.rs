@@ -495,3 +495,49 @@ fn painter_order_across_opaque_and_blended() {
         );
     }
 }
+
+/// A PNG on disk loads as a sheet of cels and draws its texels; a missing
+/// or corrupt file is an error naming the file, and registers nothing.
+#[test]
+fn load_image_from_png() {
+    let dir = std::env::temp_dir().join(format!("zoetrope-load-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("card.png");
+    RgbaImage::from_raw(8, 8, card())
+        .unwrap()
+        .save(&png)
+        .unwrap();
+    let mut s = Scene::new();
+    let before = s.renderer.images().len();
+    let sheet = s.renderer.load_image(&png, Some(UVec2::new(4, 4))).unwrap();
+    assert_eq!(s.renderer.images().cel_size(sheet), Some(UVec2::new(4, 4)));
+    let cel = |cel, x| {
+        let mut sprite = Sprite::new(sheet, Vec2::new(x, 4.0), Vec2::splat(8.0));
+        sprite.cel = cel;
+        Primitive::Sprite(sprite)
+    };
+    s.segment("cels", vec![cel(0, 4.0), cel(3, 20.0)]);
+    let img = s.render(UVec2::new(W, H));
+    assert_eq!(pixel(&img, 4, 4), [255, 255, 255, 255]); // cel 0's white texel
+    assert_eq!(pixel(&img, 6, 6), [220, 40, 40, 255]);
+    assert_eq!(pixel(&img, 21, 5), [240, 220, 40, 255]); // cel 3: yellow quadrant
+    assert_eq!(pixel(&img, 27, 11), SKY.to_array()); // its transparent texel
+
+    let missing = dir.join("missing.png");
+    let err = s.renderer.load_image(&missing, None).unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with(&format!("{}: ", missing.display())),
+        "{err}"
+    );
+    let corrupt = dir.join("corrupt.png");
+    std::fs::write(&corrupt, b"\x89PNG\r\n\x1a\nnot really").unwrap();
+    let err = s.renderer.load_image(&corrupt, None).unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with(&format!("{}: ", corrupt.display())),
+        "{err}"
+    );
+    assert_eq!(s.renderer.images().len(), before + 1);
+    std::fs::remove_dir_all(&dir).ok();
+}

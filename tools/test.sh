@@ -17,6 +17,8 @@ root="$(pwd)"
 (cd "$out" && cargo run --quiet --manifest-path "$root/Cargo.toml" --example hello_sprite -- --headless)
 test -s "$out/hello_sprite.png"
 rm -rf "$out"
+echo "== stress example, headless, a short run"
+cargo run --quiet --example stress -- --sprites 1000 --frames 10 --headless | grep -q "^stress: 1000 sprites, mean"
 echo "== cargo bench --no-run"
 cargo bench --workspace --no-run --quiet
 echo "== all checks passed"
