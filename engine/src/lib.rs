@@ -40,6 +40,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod anim;
 pub mod app;
 mod primitive;
 pub mod profile;

@@ -44,6 +44,31 @@ impl Color {
     pub const fn to_array(self) -> [u8; 4] {
         [self.r, self.g, self.b, self.a]
     }
+
+    /// Channel-wise product (as tints combine): white is the identity.
+    pub fn modulate(self, other: Color) -> Color {
+        let m = |a: u8, b: u8| ((u16::from(a) * u16::from(b) + 127) / 255) as u8;
+        Color::rgba(
+            m(self.r, other.r),
+            m(self.g, other.g),
+            m(self.b, other.b),
+            m(self.a, other.a),
+        )
+    }
+
+    /// The colour a fraction `t` of the way to `other` (0: self, 1: other),
+    /// per channel in the stored (sRGB) values.
+    pub fn lerp(self, other: Color, t: f32) -> Color {
+        let l = |a: u8, b: u8| {
+            (f32::from(a) + (f32::from(b) - f32::from(a)) * t.clamp(0.0, 1.0)).round() as u8
+        };
+        Color::rgba(
+            l(self.r, other.r),
+            l(self.g, other.g),
+            l(self.b, other.b),
+            l(self.a, other.a),
+        )
+    }
 }
 
 /// A handle to an image (a texture or an atlas region) registered with the

@@ -70,7 +70,7 @@ use std::collections::{BTreeMap, HashMap};
 
 use glam::{Affine3A, Vec2};
 
-use crate::primitive::{Primitive, Rect, to_affine2};
+use crate::primitive::{Color, Primitive, Rect, to_affine2};
 use fenwick::Fenwick;
 
 /// The first location of the display file, as the textbook numbers them.
@@ -96,6 +96,9 @@ pub struct Attributes {
     pub detectable: bool,
     /// Segment transformation, applied after the parent's (if any).
     pub transform: Affine3A,
+    /// Multiplies the colour of every primitive (and of the descendants'):
+    /// white leaves them as they are; alpha fades the segment.
+    pub tint: Color,
 }
 
 impl Default for Attributes {
@@ -106,6 +109,7 @@ impl Default for Attributes {
             priority: 0,
             detectable: true,
             transform: Affine3A::IDENTITY,
+            tint: Color::WHITE,
         }
     }
 }
@@ -152,6 +156,8 @@ pub struct SegmentView<'a> {
     pub highlighted: bool,
     /// Its priority.
     pub priority: i32,
+    /// Its tint composed with its ancestors'.
+    pub tint: Color,
     /// Changes whenever the segment's primitives or attributes change (or
     /// an ancestor's transform or visibility), so a renderer may cache
     /// what it builds from a segment.
@@ -387,6 +393,11 @@ impl DisplayFile {
         self.update_attributes(name, |a| a.detectable = detectable)
     }
 
+    /// Sets a segment's tint (see [`Attributes::tint`]).
+    pub fn set_tint(&mut self, name: &str, tint: Color) -> Result<()> {
+        self.update_attributes(name, |a| a.tint = tint)
+    }
+
     /// Sets a segment's transformation.
     pub fn set_transform(&mut self, name: &str, transform: Affine3A) -> Result<()> {
         self.update_attributes(name, |a| a.transform = transform)
@@ -507,7 +518,7 @@ impl DisplayFile {
                 return None;
             }
             let bounds = seg.bounds?;
-            let (transform, _) = self.world(slot)?;
+            let (transform, _, _) = self.world(slot)?;
             let to_local = to_affine2(&transform).inverse();
             let local = to_local.transform_point2(p);
             if !local.is_finite() || !bounds.contains(local) {
@@ -728,14 +739,15 @@ impl DisplayFile {
         }
     }
 
-    /// Composed transform and the newest revision along the parent chain,
-    /// or `None` when the segment or an ancestor is hidden.
-    fn world(&self, slot: u32) -> Option<(Affine3A, u64)> {
+    /// Composed transform, tint and the newest revision along the parent
+    /// chain, or `None` when the segment or an ancestor is hidden.
+    fn world(&self, slot: u32) -> Option<(Affine3A, Color, u64)> {
         let seg = self.seg(slot);
         if !seg.attributes.visible {
             return None;
         }
         let mut transform = seg.attributes.transform;
+        let mut tint = seg.attributes.tint;
         let mut revision = seg.revision;
         let mut cursor = self.parent_of(slot);
         while let Some(p) = cursor {
@@ -744,14 +756,15 @@ impl DisplayFile {
                 return None;
             }
             transform = parent.attributes.transform * transform;
+            tint = tint.modulate(parent.attributes.tint);
             revision = revision.max(parent.revision);
             cursor = self.parent_of(p);
         }
-        Some((transform, revision))
+        Some((transform, tint, revision))
     }
 
     fn view(&self, slot: u32) -> Option<SegmentView<'_>> {
-        let (transform, revision) = self.world(slot)?;
+        let (transform, tint, revision) = self.world(slot)?;
         let seg = self.seg(slot);
         Some(SegmentView {
             name: &seg.name,
@@ -759,6 +772,7 @@ impl DisplayFile {
             transform,
             highlighted: seg.attributes.highlighted,
             priority: seg.attributes.priority,
+            tint,
             revision,
         })
     }

@@ -151,7 +151,7 @@ impl Frame {
             self.stats.segments += 1;
             let t = to_affine2(&seg.transform);
             for prim in seg.primitives {
-                self.primitive(prim, &t, images);
+                self.primitive(prim, &t, seg.tint, images);
             }
             if seg.highlighted {
                 self.highlight(seg.primitives, &t);
@@ -162,10 +162,16 @@ impl Frame {
         self.stats.vertices = self.shapes.len() as u32;
     }
 
-    fn primitive(&mut self, prim: &Primitive, t: &Affine2, images: &Images) {
+    /// Appends one primitive, its colours multiplied by the segment's
+    /// `tint`.
+    fn primitive(&mut self, prim: &Primitive, t: &Affine2, tint: Color, images: &Images) {
         match prim {
             Primitive::Sprite(s) => {
-                if self.sprite(s, t, images) {
+                let tinted = Sprite {
+                    tint: s.tint.modulate(tint),
+                    ..*s
+                };
+                if self.sprite(&tinted, t, images) {
                     self.stats.primitives += 1;
                 } else {
                     self.stats.skipped += 1;
@@ -173,7 +179,7 @@ impl Frame {
             }
             Primitive::Polygon { points, color } => {
                 self.stats.primitives += 1;
-                self.polygon(points, t, *color);
+                self.polygon(points, t, color.modulate(tint));
             }
             Primitive::Polyline {
                 points,
@@ -186,7 +192,7 @@ impl Frame {
                 self.scratch
                     .extend(points.iter().map(|p| t.transform_point2(*p)));
                 let pts = std::mem::take(&mut self.scratch);
-                self.polyline(&pts, width * scale, *color);
+                self.polyline(&pts, width * scale, color.modulate(tint));
                 self.scratch = pts;
             }
             Primitive::Text(text) => {
@@ -197,7 +203,7 @@ impl Frame {
                         image: images.font(),
                         cel,
                         transform: Affine2::from_translation(cell),
-                        tint: text.color,
+                        tint: text.color.modulate(tint),
                     };
                     self.sprite(&glyph, &w, images);
                 }

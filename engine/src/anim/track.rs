@@ -1,0 +1,157 @@
+//! Key frames and in-betweens: a track holds values at chosen ticks and
+//! gives the in-between at any tick, eased per key.
+
+use glam::{Vec2, Vec3};
+
+use super::ease::Ease;
+use crate::primitive::Color;
+
+/// A value that can be in-betweened.
+pub trait Animatable: Clone {
+    /// The value `t` of the way from `self` to `to` (`t` in `[0, 1]`).
+    fn lerp_to(&self, to: &Self, t: f32) -> Self;
+}
+
+impl Animatable for f32 {
+    fn lerp_to(&self, to: &Self, t: f32) -> Self {
+        self + (to - self) * t
+    }
+}
+
+impl Animatable for Vec2 {
+    fn lerp_to(&self, to: &Self, t: f32) -> Self {
+        self.lerp(*to, t)
+    }
+}
+
+impl Animatable for Vec3 {
+    fn lerp_to(&self, to: &Self, t: f32) -> Self {
+        self.lerp(*to, t)
+    }
+}
+
+impl Animatable for Color {
+    fn lerp_to(&self, to: &Self, t: f32) -> Self {
+        self.lerp(*to, t)
+    }
+}
+
+/// Visibility and other switches change at the next key.
+impl Animatable for bool {
+    fn lerp_to(&self, to: &Self, t: f32) -> Self {
+        if t >= 1.0 { *to } else { *self }
+    }
+}
+
+/// A key frame: a value at a tick, and how the in-betweens leading to the
+/// next key are spaced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Key<T> {
+    /// When.
+    pub tick: u64,
+    /// What.
+    pub value: T,
+    /// Spacing of the in-betweens from this key to the next.
+    pub ease: Ease,
+}
+
+/// Key frames of one attribute, in tick order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Track<T> {
+    keys: Vec<Key<T>>,
+}
+
+impl<T> Default for Track<T> {
+    fn default() -> Self {
+        Track { keys: Vec::new() }
+    }
+}
+
+impl<T: Animatable> Track<T> {
+    /// An empty track.
+    pub fn new() -> Self {
+        Track::default()
+    }
+
+    /// Adds (or replaces) the key at `tick`; returns the track for chaining.
+    pub fn key(mut self, tick: u64, value: T, ease: Ease) -> Self {
+        self.insert(Key { tick, value, ease });
+        self
+    }
+
+    /// Adds (or replaces) a key, keeping tick order.
+    pub fn insert(&mut self, key: Key<T>) {
+        match self.keys.binary_search_by_key(&key.tick, |k| k.tick) {
+            Ok(i) => self.keys[i] = key,
+            Err(i) => self.keys.insert(i, key),
+        }
+    }
+
+    /// The keys, in tick order.
+    pub fn keys(&self) -> &[Key<T>] {
+        &self.keys
+    }
+
+    /// Tick of the last key (0 when empty).
+    pub fn end(&self) -> u64 {
+        self.keys.last().map_or(0, |k| k.tick)
+    }
+
+    /// The value at `tick`: the first key's before it, the last key's
+    /// after, in-betweened between. `None` for an empty track.
+    pub fn sample(&self, tick: f64) -> Option<T> {
+        let first = self.keys.first()?;
+        if tick <= first.tick as f64 {
+            return Some(first.value.clone());
+        }
+        // The last key at or before `tick`.
+        let i = self.keys.partition_point(|k| k.tick as f64 <= tick) - 1;
+        let a = &self.keys[i];
+        let Some(b) = self.keys.get(i + 1) else {
+            return Some(a.value.clone());
+        };
+        let t = (tick - a.tick as f64) / (b.tick - a.tick) as f64;
+        Some(a.value.lerp_to(&b.value, a.ease.apply(t as f32)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Linear and eased in-betweens at given ticks; clamped outside.
+    #[test]
+    fn values_at_ticks() {
+        let t = Track::new()
+            .key(10, Vec2::new(0.0, 0.0), Ease::Linear)
+            .key(30, Vec2::new(100.0, 50.0), Ease::SineInOut)
+            .key(40, Vec2::new(100.0, 0.0), Ease::Linear);
+        assert_eq!(t.sample(0.0), Some(Vec2::ZERO));
+        assert_eq!(t.sample(15.0), Some(Vec2::new(25.0, 12.5)));
+        assert_eq!(t.sample(30.0), Some(Vec2::new(100.0, 50.0)));
+        // Halfway through a sine in-out is halfway.
+        let mid = t.sample(35.0).unwrap();
+        assert!((mid.y - 25.0).abs() < 1e-4, "{mid}");
+        // A quarter of the way: (1 - cos(pi/4)) / 2 = 0.1464 done.
+        let q = t.sample(32.5).unwrap();
+        assert!((q.y - 50.0 * (1.0 - 0.146447)).abs() < 1e-3, "{q}");
+        assert_eq!(t.sample(1000.0), Some(Vec2::new(100.0, 0.0)));
+        assert_eq!(Track::<f32>::new().sample(3.0), None);
+    }
+
+    /// Keys may come in any order; a key at the same tick replaces.
+    #[test]
+    fn keys_stay_ordered() {
+        let t = Track::new()
+            .key(20, 2.0f32, Ease::Linear)
+            .key(0, 0.0, Ease::Linear)
+            .key(20, 4.0, Ease::Linear);
+        assert_eq!(t.keys().len(), 2);
+        assert_eq!(t.sample(10.0), Some(2.0));
+        let vis = Track::new()
+            .key(0, true, Ease::Linear)
+            .key(5, false, Ease::Linear);
+        assert_eq!(vis.sample(4.9), Some(true));
+        assert_eq!(vis.sample(5.0), Some(false));
+    }
+}
