@@ -3,52 +3,15 @@
 
 mod support;
 
+use support::{H, Scene, W};
+
 use std::f32::consts::FRAC_PI_6;
 
 use image::RgbaImage;
 use zoetrope::glam::{UVec2, Vec2};
-use zoetrope::{
-    Camera2d, Color, DisplayFile, Gpu, ImageId, Offscreen, Primitive, Renderer, Sprite,
-    SpriteParams, Text,
-};
+use zoetrope::{Color, ImageId, Offscreen, Primitive, Sprite, SpriteParams, Text};
 
-const W: u32 = 96;
-const H: u32 = 64;
 const SKY: Color = Color::rgb(40, 60, 110);
-
-struct Scene {
-    gpu: Gpu,
-    renderer: Renderer,
-    file: DisplayFile,
-    camera: Camera2d,
-}
-
-impl Scene {
-    fn new() -> Scene {
-        let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
-        let mut renderer = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
-        renderer.clear_color = SKY;
-        Scene {
-            gpu,
-            renderer,
-            file: DisplayFile::new(),
-            camera: Camera2d::new(W as f32, H as f32),
-        }
-    }
-
-    fn segment(&mut self, name: &str, prims: Vec<Primitive>) {
-        self.file.create(name).unwrap();
-        self.file.extend(prims).unwrap();
-        self.file.close().unwrap();
-    }
-
-    fn render(&mut self, size: UVec2) -> RgbaImage {
-        let target = Offscreen::new(&self.gpu, size);
-        self.renderer
-            .render(&self.file, &self.camera, target.view(), size);
-        target.read(&self.gpu).unwrap()
-    }
-}
 
 /// An 8x8 test card: four coloured quadrants, a white top-left texel and
 /// a transparent bottom-right one.
@@ -76,15 +39,7 @@ fn card() -> Vec<u8> {
 }
 
 fn quad(x: f32, y: f32, w: f32, h: f32, color: Color) -> Primitive {
-    Primitive::polygon(
-        vec![
-            Vec2::new(x, y),
-            Vec2::new(x + w, y),
-            Vec2::new(x + w, y + h),
-            Vec2::new(x, y + h),
-        ],
-        color,
-    )
+    Primitive::rect(Vec2::new(x, y), Vec2::new(w, h), color)
 }
 
 fn pixel(img: &RgbaImage, x: u32, y: u32) -> [u8; 4] {
@@ -94,7 +49,7 @@ fn pixel(img: &RgbaImage, x: u32, y: u32) -> [u8; 4] {
 /// Sprites at integer zoom keep exact texels; tint, flip and rotation.
 #[test]
 fn sprite() {
-    let mut s = Scene::new();
+    let mut s = Scene::new(SKY);
     let card = s.renderer.add_image(&card(), UVec2::new(8, 8)).unwrap();
     let sprite = |p: SpriteParams| Primitive::Sprite(Sprite::ex(card, p));
     s.segment(
@@ -143,7 +98,7 @@ fn sprite() {
 /// Cels of a sheet: each cel of a 4-cel sheet drawn once.
 #[test]
 fn cel_from_atlas() {
-    let mut s = Scene::new();
+    let mut s = Scene::new(SKY);
     let mut sheet = Vec::new();
     let colors = [
         [255, 0, 0, 255],
@@ -191,7 +146,7 @@ fn cel_from_atlas() {
 /// rewriting the palette recolours it without touching the indices.
 #[test]
 fn palette_indexed_sprite() {
-    let mut s = Scene::new();
+    let mut s = Scene::new(SKY);
     let mut palette = [Color::TRANSPARENT; 256];
     for (i, c) in palette.iter_mut().enumerate().skip(1) {
         let k = (i % 16) as u8;
@@ -232,7 +187,7 @@ fn palette_indexed_sprite() {
 /// Concave polygon fill and wide polylines.
 #[test]
 fn polygon_and_polyline() {
-    let mut s = Scene::new();
+    let mut s = Scene::new(SKY);
     let l = Primitive::polygon(
         vec![
             Vec2::new(4.0, 4.0),
@@ -275,7 +230,7 @@ fn polygon_and_polyline() {
 /// Text in the shipped bitmap font, at 1x and 2x.
 #[test]
 fn text() {
-    let mut s = Scene::new();
+    let mut s = Scene::new(SKY);
     s.segment(
         "text",
         vec![
@@ -325,7 +280,7 @@ fn camera_scene(s: &mut Scene) {
 /// Pan, zoom and tilt; world_to_screen agrees with what is drawn.
 #[test]
 fn camera_pan_zoom_tilt() {
-    let mut s = Scene::new();
+    let mut s = Scene::new(SKY);
     camera_scene(&mut s);
     s.camera.center = Vec2::new(42.0, 28.0);
     s.camera.zoom = 2.0;
@@ -356,7 +311,7 @@ fn camera_pan_zoom_tilt() {
 /// highlighted segments get an outline.
 #[test]
 fn priority_hidden_and_highlight() {
-    let mut s = Scene::new();
+    let mut s = Scene::new(SKY);
     s.segment(
         "red",
         vec![quad(10.0, 10.0, 30.0, 30.0, Color::rgb(220, 40, 40))],
@@ -393,7 +348,7 @@ fn priority_hidden_and_highlight() {
 /// picture scaled to 120x80 in the middle.
 #[test]
 fn letterboxing() {
-    let mut s = Scene::new();
+    let mut s = Scene::new(SKY);
     camera_scene(&mut s);
     s.renderer.letterbox_color = Color::rgb(10, 10, 10);
     let size = UVec2::new(160, 80);
@@ -410,7 +365,7 @@ fn letterboxing() {
 /// 10,000 sprites of one image are one draw call.
 #[test]
 fn sprites_batch_into_one_draw() {
-    let mut s = Scene::new();
+    let mut s = Scene::new(SKY);
     let card = s.renderer.add_image(&card(), UVec2::new(8, 8)).unwrap();
     let sprites = (0..10_000)
         .map(|i| {
@@ -450,7 +405,7 @@ fn sprites_batch_into_one_draw() {
 /// nearest first, blended ones after, in one batch or across several.
 #[test]
 fn painter_order_across_opaque_and_blended() {
-    let mut s = Scene::new();
+    let mut s = Scene::new(SKY);
     s.renderer.clear_color = Color::BLACK;
     let solid = |s: &mut Scene, c: [u8; 4]| {
         s.renderer
@@ -507,7 +462,7 @@ fn load_image_from_png() {
         .unwrap()
         .save(&png)
         .unwrap();
-    let mut s = Scene::new();
+    let mut s = Scene::new(SKY);
     let before = s.renderer.images().len();
     let sheet = s.renderer.load_image(&png, Some(UVec2::new(4, 4))).unwrap();
     assert_eq!(s.renderer.images().cel_size(sheet), Some(UVec2::new(4, 4)));

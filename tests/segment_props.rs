@@ -49,15 +49,7 @@ fn op() -> impl Strategy<Value = Op> {
 
 fn rect(x: i8, y: i8, w: u8, h: u8) -> Primitive {
     let (x, y, w, h) = (x as f32, y as f32, w as f32, h as f32);
-    Primitive::polygon(
-        vec![
-            Vec2::new(x, y),
-            Vec2::new(x + w, y),
-            Vec2::new(x + w, y + h),
-            Vec2::new(x, y + h),
-        ],
-        Color::WHITE,
-    )
+    Primitive::rect(Vec2::new(x, y), Vec2::new(w, h), Color::WHITE)
 }
 
 fn translate(x: f32, y: f32) -> Affine3A {

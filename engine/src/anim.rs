@@ -41,5 +41,5 @@ pub use player::{CameraPose, Pose, ScriptEvent, ScriptPlayer, ScriptWatcher};
 pub use script::{Action, Axis, MAX_FRAME, Script, Spacing, Statement};
 pub use set::{AnimSet, Sheet};
 pub use source::{Diagnostic, SourceError};
-pub use track::{Animatable, Key, Track};
+pub use track::{Animatable, CameraTracks, Key, SegmentTracks, Track};
 pub use transition::{MAX_SECONDS as TRANSITION_MAX_SECONDS, Transition};

@@ -278,6 +278,19 @@ impl Primitive {
         }
     }
 
+    /// A filled axis-aligned rectangle: top-left corner `pos`, `size`.
+    pub fn rect(pos: Vec2, size: Vec2, color: Color) -> Primitive {
+        Primitive::polygon(
+            vec![
+                pos,
+                Vec2::new(pos.x + size.x, pos.y),
+                pos + size,
+                Vec2::new(pos.x, pos.y + size.y),
+            ],
+            color,
+        )
+    }
+
     /// The primitive with `t` applied to its geometry (GKS INSERT SEGMENT).
     /// 2D primitives use the x/y part of `t`.
     pub fn transformed(&self, t: &Affine3A) -> Primitive {
@@ -417,6 +430,16 @@ pub fn to_affine2(t: &Affine3A) -> Affine2 {
         matrix2: Mat2::from_cols(t.matrix3.x_axis.truncate(), t.matrix3.y_axis.truncate()),
         translation: t.translation.truncate(),
     }
+}
+
+/// A 2D affine as the 3D affine segments hold (z untouched).
+pub fn to_affine3(t: &Affine2) -> Affine3A {
+    Affine3A::from_cols(
+        t.matrix2.x_axis.extend(0.0).into(),
+        t.matrix2.y_axis.extend(0.0).into(),
+        glam::Vec3A::Z,
+        t.translation.extend(0.0).into(),
+    )
 }
 
 fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {

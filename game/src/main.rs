@@ -5,8 +5,10 @@
 //! double-buffered segment replacement, and prints the segment table. The
 //! window and the game itself come with the renderer.
 
+use std::process::ExitCode;
 use std::time::Duration;
 
+use zoetrope::anim::{AnimSet, Script};
 use zoetrope::glam::Vec2;
 use zoetrope::{Color, DisplayFile, FixedClock, Primitive, SegmentError};
 
@@ -44,13 +46,9 @@ fn build_scene(file: &mut DisplayFile) -> Result<(), SegmentError> {
     file.append(Primitive::polygon(sun, Color::rgb(250, 210, 60)))?;
     file.close()?;
     file.create("tree")?;
-    file.append(Primitive::polygon(
-        vec![
-            Vec2::new(150.0, 250.0),
-            Vec2::new(160.0, 250.0),
-            Vec2::new(160.0, 200.0),
-            Vec2::new(150.0, 200.0),
-        ],
+    file.append(Primitive::rect(
+        Vec2::new(150.0, 200.0),
+        Vec2::new(10.0, 50.0),
         Color::rgb(110, 70, 30),
     ))?;
     file.append(Primitive::polygon(
@@ -92,9 +90,44 @@ fn run() -> Result<(), SegmentError> {
     Ok(())
 }
 
-fn main() {
+/// `meadow --check-script FILE...`: parses each script (or `.anim` file),
+/// prints every error, and says whether all were valid.
+fn check_scripts(files: &[String]) -> ExitCode {
+    if files.is_empty() {
+        eprintln!("meadow: --check-script needs one or more files");
+        return ExitCode::from(2);
+    }
+    let mut ok = true;
+    for file in files {
+        let result = if file.ends_with(".anim") {
+            AnimSet::load(file)
+                .map(|set| format!("{} clips, {} costumes", set.clips.len(), set.costumes.len()))
+        } else {
+            Script::load(file).map(|s| format!("{} statements", s.statements.len()))
+        };
+        match result {
+            Ok(summary) => println!("{file}: ok ({summary})"),
+            Err(e) => {
+                eprintln!("{e}");
+                ok = false;
+            }
+        }
+    }
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().map(String::as_str) == Some("--check-script") {
+        return check_scripts(&args[1..]);
+    }
     if let Err(e) = run() {
         eprintln!("meadow: {e}");
-        std::process::exit(1);
+        return ExitCode::FAILURE;
     }
+    ExitCode::SUCCESS
 }

@@ -12,6 +12,13 @@
 use std::path::PathBuf;
 
 use image::{Rgba, RgbaImage};
+use zoetrope::glam::UVec2;
+use zoetrope::{Camera2d, Color, DisplayFile, Gpu, Offscreen, Primitive, Renderer};
+
+/// Virtual screen size of test scenes.
+pub const W: u32 = 96;
+/// Virtual screen height of test scenes.
+pub const H: u32 = 64;
 
 /// Largest per-channel difference that still counts as equal: software
 /// and hardware rasterizers may round differently.
@@ -79,5 +86,43 @@ pub fn check(name: &str, actual: &RgbaImage) {
             actual_path.display(),
             diff_path.display()
         );
+    }
+}
+
+/// A renderer, a display file and a camera over a small offscreen target.
+pub struct Scene {
+    pub gpu: Gpu,
+    pub renderer: Renderer,
+    pub file: DisplayFile,
+    pub camera: Camera2d,
+}
+
+impl Scene {
+    /// A `W`x`H` virtual screen cleared to `clear`.
+    pub fn new(clear: Color) -> Scene {
+        let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+        let mut renderer = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+        renderer.clear_color = clear;
+        Scene {
+            gpu,
+            renderer,
+            file: DisplayFile::new(),
+            camera: Camera2d::new(W as f32, H as f32),
+        }
+    }
+
+    /// Creates segment `name` holding `prims`.
+    pub fn segment(&mut self, name: &str, prims: Vec<Primitive>) {
+        self.file.create(name).unwrap();
+        self.file.extend(prims).unwrap();
+        self.file.close().unwrap();
+    }
+
+    /// Renders the file into a fresh `size` target and reads it back.
+    pub fn render(&mut self, size: UVec2) -> RgbaImage {
+        let target = Offscreen::new(&self.gpu, size);
+        self.renderer
+            .render(&self.file, &self.camera, target.view(), size);
+        target.read(&self.gpu).unwrap()
     }
 }

@@ -155,3 +155,126 @@ mod tests {
         assert_eq!(vis.sample(5.0), Some(false));
     }
 }
+
+/// Key-framed attributes of one segment. Empty tracks leave their
+/// attribute alone.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SegmentTracks {
+    /// Translation.
+    pub position: Track<Vec2>,
+    /// Rotation in radians about the segment's origin.
+    pub rotation: Track<f32>,
+    /// Scale.
+    pub scale: Track<Vec2>,
+    /// Tint, alpha included.
+    pub tint: Track<Color>,
+    /// Visibility.
+    pub visible: Track<bool>,
+}
+
+impl SegmentTracks {
+    /// Sets segment `name` to the tracks' values at `tick`.
+    pub fn apply(
+        &self,
+        file: &mut crate::segment::DisplayFile,
+        name: &str,
+        tick: f64,
+    ) -> Result<(), crate::segment::SegmentError> {
+        let (p, r, s) = (
+            self.position.sample(tick),
+            self.rotation.sample(tick),
+            self.scale.sample(tick),
+        );
+        if p.is_some() || r.is_some() || s.is_some() {
+            let t = glam::Affine2::from_scale_angle_translation(
+                s.unwrap_or(Vec2::ONE),
+                r.unwrap_or(0.0),
+                p.unwrap_or(Vec2::ZERO),
+            );
+            file.set_transform(name, crate::primitive::to_affine3(&t))?;
+        }
+        if let Some(c) = self.tint.sample(tick) {
+            file.set_tint(name, c)?;
+        }
+        if let Some(v) = self.visible.sample(tick) {
+            file.set_visibility(name, v)?;
+        }
+        Ok(())
+    }
+}
+
+/// Key-framed camera moves.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CameraTracks {
+    /// The point the camera looks at.
+    pub center: Track<Vec2>,
+    /// Zoom.
+    pub zoom: Track<f32>,
+    /// Tilt (roll) in radians.
+    pub tilt: Track<f32>,
+}
+
+impl CameraTracks {
+    /// Sets `camera` to the tracks' values at `tick`.
+    pub fn apply(&self, camera: &mut crate::render::Camera2d, tick: f64) {
+        if let Some(c) = self.center.sample(tick) {
+            camera.center = c;
+        }
+        if let Some(z) = self.zoom.sample(tick) {
+            camera.zoom = z;
+        }
+        if let Some(t) = self.tilt.sample(tick) {
+            camera.tilt = t;
+        }
+    }
+}
+
+#[cfg(test)]
+mod apply_tests {
+    use super::*;
+    use crate::primitive::Primitive;
+    use crate::render::Camera2d;
+    use crate::segment::DisplayFile;
+
+    /// Segment and camera attributes follow their tracks tick by tick.
+    #[test]
+    fn tracks_drive_segments_and_camera() {
+        let mut file = DisplayFile::new();
+        file.create("sun").unwrap();
+        file.append(Primitive::polygon(
+            vec![Vec2::ZERO, Vec2::X, Vec2::Y],
+            Color::WHITE,
+        ))
+        .unwrap();
+        file.close().unwrap();
+        let tracks = SegmentTracks {
+            position: Track::new()
+                .key(0, Vec2::new(0.0, 100.0), Ease::Linear)
+                .key(60, Vec2::new(0.0, 40.0), Ease::Linear),
+            tint: Track::new()
+                .key(0, Color::rgba(255, 255, 255, 0), Ease::Linear)
+                .key(30, Color::WHITE, Ease::Linear),
+            visible: Track::new()
+                .key(0, false, Ease::Linear)
+                .key(10, true, Ease::Linear),
+            ..Default::default()
+        };
+        tracks.apply(&mut file, "sun", 15.0).unwrap();
+        let a = file.row("sun").unwrap().attributes;
+        assert_eq!(a.transform.translation, glam::Vec3A::new(0.0, 85.0, 0.0));
+        assert_eq!(a.tint.a, 128);
+        assert!(a.visible);
+        assert!(tracks.apply(&mut file, "moon", 0.0).is_err());
+
+        let mut camera = Camera2d::new(320.0, 180.0);
+        let cam = CameraTracks {
+            zoom: Track::new()
+                .key(0, 1.0, Ease::Linear)
+                .key(20, 3.0, Ease::Linear),
+            ..Default::default()
+        };
+        let center = camera.center;
+        cam.apply(&mut camera, 10.0);
+        assert_eq!((camera.zoom, camera.center), (2.0, center));
+    }
+}
