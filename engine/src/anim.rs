@@ -27,7 +27,7 @@ mod path;
 mod player;
 mod script;
 mod set;
-mod source;
+pub(crate) mod source;
 mod track;
 mod transition;
 

@@ -42,6 +42,8 @@
 
 pub mod anim;
 pub mod app;
+pub mod behaviour;
+pub mod motion;
 mod primitive;
 pub mod profile;
 pub mod render;

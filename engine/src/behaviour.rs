@@ -1,0 +1,18 @@
+//! Goal-directed behaviour on walkable floors.
+//!
+//! A [`Floor`] of SCUMM-style walk boxes routes actors around holes and
+//! locked doors. A [`Stage`] holds the floor, the [`Actor`]s and the
+//! [`Item`]s; a [`Goal`] given to an actor ("walk to", "pick up", "give")
+//! is interpreted into component motions — walking a route, facing,
+//! playing a clip, moving an item — ticked on the fixed step. Each goal
+//! reports a [`Status`]; what happens is reported as [`Event`]s for sound
+//! and interface code. The stage is plain data: a replay of the same
+//! commands gives the same state tick for tick.
+
+mod commands;
+mod floor;
+mod stage;
+
+pub use commands::{Command, Commands};
+pub use floor::{BoxId, Floor, FloorError, Gate, Route, WalkBox};
+pub use stage::{Actor, ActorId, Event, Goal, Item, Stage, Status};

@@ -1,0 +1,529 @@
+//! Walkable floors: SCUMM-style walk boxes.
+//!
+//! A floor is a set of convex boxes. Boxes that share part of an edge are
+//! neighbours, and the shared part is their gate. A next-hop matrix over
+//! all pairs of boxes (Floyd–Warshall on gate-to-gate distances) says which
+//! box to enter next on the way to any other; it is rebuilt when a box is
+//! locked or unlocked. A route crosses each gate at the point nearest the
+//! target that the gate allows, and is then smoothed by dropping every
+//! waypoint the walker can see past. Targets off the floor are clamped to
+//! the nearest point of an unlocked box.
+//!
+//! Floor files use the animation files' lexer, one box a line:
+//!
+//! ```text
+//! # name  scale  x y  x y  x y ...   [locked] [invisible]
+//! box lawn 1.0   0 200  300 200  300 260  0 260
+//! box door 0.9   300 200  330 200  330 260  300 260  locked
+//! ```
+
+use std::path::Path;
+
+use glam::Vec2;
+use thiserror::Error;
+
+use crate::anim::SourceError;
+use crate::anim::source::{Cursor, Diagnostics, Tok, lex};
+
+/// Box index in a floor.
+pub type BoxId = usize;
+
+const NONE: u16 = u16::MAX;
+const EPS: f32 = 1e-3;
+
+/// A convex walkable area.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WalkBox {
+    /// Its name (for doors and messages).
+    pub name: String,
+    /// Corners of a convex polygon, in either winding.
+    pub points: Vec<Vec2>,
+    /// Scale of actors standing in it (smaller further away).
+    pub scale: f32,
+    /// A locked box cannot be entered (a closed door).
+    pub locked: bool,
+    /// Not drawn in debug views; walkable all the same.
+    pub invisible: bool,
+}
+
+impl WalkBox {
+    /// A box of `points` at actor scale 1.
+    pub fn new(name: &str, points: Vec<Vec2>) -> Self {
+        WalkBox {
+            name: name.to_owned(),
+            points,
+            scale: 1.0,
+            locked: false,
+            invisible: false,
+        }
+    }
+
+    /// True when `p` is inside or on the edge.
+    pub fn contains(&self, p: Vec2) -> bool {
+        let n = self.points.len();
+        let sign = self.winding();
+        (0..n).all(|i| {
+            let (a, b) = (self.points[i], self.points[(i + 1) % n]);
+            (b - a).perp_dot(p - a) * sign >= -EPS * (b - a).length()
+        })
+    }
+
+    /// The point of the box nearest `p` (`p` itself when inside).
+    pub fn nearest(&self, p: Vec2) -> Vec2 {
+        if self.contains(p) {
+            return p;
+        }
+        let n = self.points.len();
+        (0..n)
+            .map(|i| closest_on_segment(p, self.points[i], self.points[(i + 1) % n]))
+            .min_by(|a, b| a.distance_squared(p).total_cmp(&b.distance_squared(p)))
+            .unwrap_or(p)
+    }
+
+    fn winding(&self) -> f32 {
+        let n = self.points.len();
+        let area: f32 = (0..n)
+            .map(|i| self.points[i].perp_dot(self.points[(i + 1) % n]))
+            .sum();
+        area.signum()
+    }
+
+    fn is_convex(&self) -> bool {
+        let n = self.points.len();
+        if n < 3 {
+            return false;
+        }
+        let sign = self.winding();
+        sign != 0.0
+            && (0..n).all(|i| {
+                let (a, b, c) = (
+                    self.points[i],
+                    self.points[(i + 1) % n],
+                    self.points[(i + 2) % n],
+                );
+                (b - a).perp_dot(c - b) * sign >= -EPS
+            })
+    }
+
+    fn centroid(&self) -> Vec2 {
+        self.points.iter().copied().sum::<Vec2>() / self.points.len() as f32
+    }
+}
+
+/// Where two neighbouring boxes meet.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gate {
+    /// The neighbour.
+    pub to: BoxId,
+    /// One end of the shared edge.
+    pub a: Vec2,
+    /// The other end.
+    pub b: Vec2,
+}
+
+/// Why a floor could not be built or a route found.
+#[derive(Debug, Error, PartialEq)]
+pub enum FloorError {
+    /// A box is not a convex polygon of at least 3 corners.
+    #[error("walk box {0} is not a convex polygon of 3 or more corners")]
+    NotConvex(String),
+    /// More boxes than a floor holds.
+    #[error("a floor holds at most {max} boxes; this one has {got}")]
+    TooManyBoxes {
+        /// The limit.
+        max: usize,
+        /// Boxes given.
+        got: usize,
+    },
+    /// Every box is locked, or the floor is empty.
+    #[error("there is no unlocked walk box to stand in")]
+    NoFloor,
+    /// No route joins the two boxes (a locked box is in the way?).
+    #[error("no way from walk box {from} to walk box {to}")]
+    Unreachable {
+        /// The start's box.
+        from: String,
+        /// The target's box.
+        to: String,
+    },
+}
+
+/// A route: waypoints to walk through, the last being the target.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Route {
+    /// Points to walk to in order; the last is the (clamped) target.
+    pub waypoints: Vec<Vec2>,
+    /// The boxes the route passes through, start to target.
+    pub boxes: Vec<BoxId>,
+}
+
+/// Walk boxes, their gates and the next-hop matrix.
+#[derive(Clone, Debug)]
+pub struct Floor {
+    boxes: Vec<WalkBox>,
+    gates: Vec<Vec<Gate>>,
+    next: Vec<u16>,
+    revision: u64,
+}
+
+impl Floor {
+    /// The most boxes a floor holds (the matrix stores 16-bit hops).
+    pub const MAX_BOXES: usize = 4096;
+
+    /// Builds a floor: finds the gates and the next hops.
+    pub fn new(boxes: Vec<WalkBox>) -> Result<Floor, FloorError> {
+        if boxes.len() > Self::MAX_BOXES {
+            return Err(FloorError::TooManyBoxes {
+                max: Self::MAX_BOXES,
+                got: boxes.len(),
+            });
+        }
+        if let Some(b) = boxes.iter().find(|b| !b.is_convex()) {
+            return Err(FloorError::NotConvex(b.name.clone()));
+        }
+        let n = boxes.len();
+        let mut gates = vec![Vec::new(); n];
+        for i in 0..n {
+            for j in i + 1..n {
+                if let Some((a, b)) = shared_edge(&boxes[i], &boxes[j]) {
+                    gates[i].push(Gate { to: j, a, b });
+                    gates[j].push(Gate { to: i, a, b });
+                }
+            }
+        }
+        let mut floor = Floor {
+            boxes,
+            gates,
+            next: Vec::new(),
+            revision: 0,
+        };
+        floor.rebuild();
+        Ok(floor)
+    }
+
+    /// Reads a floor file (see the [module docs](self)).
+    pub fn load(path: impl AsRef<Path>) -> Result<Floor, SourceError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| SourceError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Floor::parse(&path.display().to_string(), &text)
+    }
+
+    /// Parses the text of a floor file named `file`.
+    pub fn parse(file: &str, text: &str) -> Result<Floor, SourceError> {
+        let mut errors = Diagnostics::default();
+        let mut boxes = Vec::new();
+        let mut lines = Vec::new();
+        for (i, line) in text.lines().enumerate() {
+            let tokens = lex(i + 1, line, &mut errors);
+            if tokens.is_empty() {
+                continue;
+            }
+            let mut c = Cursor::new(&tokens, i + 1, line);
+            if c.keyword("BOX", &mut errors).is_none() {
+                continue;
+            }
+            let Some(name) = c.word("the box's name", &mut errors) else {
+                continue;
+            };
+            let Some(scale) = c.number("the actor scale", &mut errors) else {
+                continue;
+            };
+            let name_str = match &name.tok {
+                Tok::Word(w) => w.clone(),
+                _ => String::new(),
+            };
+            let mut b = WalkBox::new(&name_str, Vec::new());
+            b.scale = scale as f32;
+            let mut ok = true;
+            while let Some(t) = c.peek() {
+                match t.keyword().as_deref() {
+                    Some("LOCKED") => b.locked = true,
+                    Some("INVISIBLE") => b.invisible = true,
+                    Some(_) => {
+                        errors.at(
+                            t,
+                            format!(
+                                "unexpected {}; expected a corner's x or `locked`/`invisible`",
+                                t.describe()
+                            ),
+                        );
+                        ok = false;
+                        break;
+                    }
+                    None => {
+                        let Some(x) = c.number("a corner's x", &mut errors) else {
+                            ok = false;
+                            break;
+                        };
+                        let Some(y) = c.number("a corner's y", &mut errors) else {
+                            ok = false;
+                            break;
+                        };
+                        b.points.push(Vec2::new(x as f32, y as f32));
+                        continue;
+                    }
+                }
+                c.next();
+            }
+            if !ok {
+                continue;
+            }
+            if scale <= 0.0 {
+                errors.at(&tokens[2], "the actor scale must be above 0");
+            } else if !b.is_convex() {
+                errors.at(
+                    name,
+                    format!(
+                        "box {} is not a convex polygon of 3 or more corners",
+                        b.name
+                    ),
+                );
+            } else if boxes.iter().any(|o: &WalkBox| o.name == b.name) {
+                errors.at(name, format!("there is already a box named {}", b.name));
+            } else {
+                lines.push(i + 1);
+                boxes.push(b);
+            }
+        }
+        let floor = Floor::new(boxes);
+        match floor {
+            Ok(f) => errors.finish(file, text, f),
+            Err(e) => {
+                errors.at_end(lines.last().copied().unwrap_or(1), "", e.to_string());
+                errors.finish(file, text, Floor::empty())
+            }
+        }
+    }
+
+    fn empty() -> Floor {
+        Floor {
+            boxes: Vec::new(),
+            gates: Vec::new(),
+            next: Vec::new(),
+            revision: 0,
+        }
+    }
+
+    /// The boxes.
+    pub fn boxes(&self) -> &[WalkBox] {
+        &self.boxes
+    }
+
+    /// The gates of box `id`.
+    pub fn gates(&self, id: BoxId) -> &[Gate] {
+        self.gates.get(id).map_or(&[], Vec::as_slice)
+    }
+
+    /// The box named `name`.
+    pub fn find(&self, name: &str) -> Option<BoxId> {
+        self.boxes.iter().position(|b| b.name == name)
+    }
+
+    /// Changes whenever a box is locked or unlocked.
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// Locks or unlocks box `id` and rebuilds the next hops. Unknown ids
+    /// are ignored.
+    pub fn set_locked(&mut self, id: BoxId, locked: bool) {
+        if let Some(b) = self.boxes.get_mut(id)
+            && b.locked != locked
+        {
+            b.locked = locked;
+            self.rebuild();
+        }
+    }
+
+    /// The next box on the way from `from` to `to`: `to` itself when they
+    /// are neighbours, `None` when no way joins them or either is locked.
+    pub fn next_hop(&self, from: BoxId, to: BoxId) -> Option<BoxId> {
+        let n = self.boxes.len();
+        if from >= n || to >= n {
+            return None;
+        }
+        let h = self.next[from * n + to];
+        (h != NONE).then_some(h as BoxId)
+    }
+
+    /// The unlocked box holding `p`; with a `hint` (the box an actor was in)
+    /// it and its neighbours are tried first.
+    pub fn box_at(&self, p: Vec2, hint: Option<BoxId>) -> Option<BoxId> {
+        let walkable = |i: BoxId| !self.boxes[i].locked && self.boxes[i].contains(p);
+        if let Some(h) = hint.filter(|&h| h < self.boxes.len()) {
+            if walkable(h) {
+                return Some(h);
+            }
+            if let Some(g) = self.gates[h].iter().find(|g| walkable(g.to)) {
+                return Some(g.to);
+            }
+        }
+        (0..self.boxes.len()).find(|&i| walkable(i))
+    }
+
+    /// The nearest point of any unlocked box to `p`, and that box.
+    pub fn clamp(&self, p: Vec2) -> Option<(BoxId, Vec2)> {
+        if let Some(b) = self.box_at(p, None) {
+            return Some((b, p));
+        }
+        self.boxes
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| !b.locked)
+            .map(|(i, b)| (i, b.nearest(p)))
+            .min_by(|a, b| a.1.distance_squared(p).total_cmp(&b.1.distance_squared(p)))
+    }
+
+    /// Actor scale at `p` (1 off the floor).
+    pub fn scale_at(&self, p: Vec2, hint: Option<BoxId>) -> f32 {
+        self.box_at(p, hint).map_or(1.0, |b| self.boxes[b].scale)
+    }
+
+    /// A route from `from` to `to` (clamped onto the floor).
+    pub fn route(&self, from: Vec2, to: Vec2) -> Result<Route, FloorError> {
+        let (start_box, start) = self.clamp(from).ok_or(FloorError::NoFloor)?;
+        let (end_box, target) = self.clamp(to).ok_or(FloorError::NoFloor)?;
+        let mut boxes = vec![start_box];
+        let mut points = vec![start];
+        let mut at = start_box;
+        while at != end_box {
+            let next = self
+                .next_hop(at, end_box)
+                .ok_or_else(|| FloorError::Unreachable {
+                    from: self.boxes[start_box].name.clone(),
+                    to: self.boxes[end_box].name.clone(),
+                })?;
+            let gate = self.gates[at]
+                .iter()
+                .find(|g| g.to == next)
+                .copied()
+                .ok_or_else(|| FloorError::Unreachable {
+                    from: self.boxes[at].name.clone(),
+                    to: self.boxes[next].name.clone(),
+                })?;
+            points.push(gate_point(&gate, target));
+            boxes.push(next);
+            at = next;
+        }
+        points.push(target);
+        let waypoints = self.smooth(&points, &boxes);
+        Ok(Route { waypoints, boxes })
+    }
+
+    /// Drops waypoints the walker can see past: from each kept point, the
+    /// farthest later point in a straight line over the route's boxes.
+    fn smooth(&self, points: &[Vec2], boxes: &[BoxId]) -> Vec<Vec2> {
+        let mut out = Vec::new();
+        let mut i = 0;
+        while i + 1 < points.len() {
+            let mut j = points.len() - 1;
+            while j > i + 1 && !self.clear_line(points[i], points[j], boxes) {
+                j -= 1;
+            }
+            out.push(points[j]);
+            i = j;
+        }
+        if out.is_empty() {
+            out.push(points[points.len() - 1]);
+        }
+        out
+    }
+
+    /// True when the segment stays inside the given boxes (sampled every
+    /// world unit, so it cannot cut a corner by more than that).
+    fn clear_line(&self, a: Vec2, b: Vec2, boxes: &[BoxId]) -> bool {
+        let steps = (a.distance(b).ceil() as usize).clamp(1, 4096);
+        (0..=steps).all(|k| {
+            let p = a.lerp(b, k as f32 / steps as f32);
+            boxes.iter().any(|&i| self.boxes[i].contains(p))
+        })
+    }
+
+    /// Floyd–Warshall over gate-to-gate distances between unlocked boxes.
+    fn rebuild(&mut self) {
+        self.revision += 1;
+        let n = self.boxes.len();
+        let centre: Vec<Vec2> = self.boxes.iter().map(WalkBox::centroid).collect();
+        let mut dist = vec![f32::INFINITY; n * n];
+        self.next = vec![NONE; n * n];
+        for i in 0..n {
+            if self.boxes[i].locked {
+                continue;
+            }
+            dist[i * n + i] = 0.0;
+            self.next[i * n + i] = i as u16;
+            for g in &self.gates[i] {
+                if self.boxes[g.to].locked {
+                    continue;
+                }
+                let mid = (g.a + g.b) * 0.5;
+                dist[i * n + g.to] = centre[i].distance(mid) + mid.distance(centre[g.to]);
+                self.next[i * n + g.to] = g.to as u16;
+            }
+        }
+        for k in 0..n {
+            for i in 0..n {
+                let ik = dist[i * n + k];
+                if !ik.is_finite() {
+                    continue;
+                }
+                let hop = self.next[i * n + k];
+                for j in 0..n {
+                    let d = ik + dist[k * n + j];
+                    if d < dist[i * n + j] {
+                        dist[i * n + j] = d;
+                        self.next[i * n + j] = hop;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The point of the gate nearest `target`, kept off the gate's ends so a
+/// walker does not scrape a corner.
+fn gate_point(g: &Gate, target: Vec2) -> Vec2 {
+    let len = g.a.distance(g.b);
+    let margin = (len * 0.5).min(4.0) / len.max(EPS);
+    let (a, b) = (g.a.lerp(g.b, margin), g.b.lerp(g.a, margin));
+    closest_on_segment(target, a, b)
+}
+
+fn closest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
+    let ab = b - a;
+    let len2 = ab.length_squared();
+    if len2 <= 0.0 {
+        return a;
+    }
+    a + ab * ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+}
+
+/// The part of an edge two boxes share, if any (collinear edges that
+/// overlap by more than a hair).
+fn shared_edge(p: &WalkBox, q: &WalkBox) -> Option<(Vec2, Vec2)> {
+    let (np, nq) = (p.points.len(), q.points.len());
+    for i in 0..np {
+        let (a, b) = (p.points[i], p.points[(i + 1) % np]);
+        let ab = b - a;
+        let len = ab.length();
+        if len <= EPS {
+            continue;
+        }
+        for j in 0..nq {
+            let (c, d) = (q.points[j], q.points[(j + 1) % nq]);
+            if ab.perp_dot(c - a).abs() > EPS * len || ab.perp_dot(d - a).abs() > EPS * len {
+                continue;
+            }
+            let t = |x: Vec2| (x - a).dot(ab) / (len * len);
+            let (tc, td) = (t(c), t(d));
+            let (lo, hi) = (tc.min(td).max(0.0), tc.max(td).min(1.0));
+            if (hi - lo) * len > EPS * 10.0 {
+                return Some((a + ab * lo, a + ab * hi));
+            }
+        }
+    }
+    None
+}

@@ -1,0 +1,681 @@
+//! Actors, items and the goals that move them.
+
+use glam::Vec2;
+
+use super::floor::{BoxId, Floor};
+use crate::anim::{CelEvent, CostumePlayer, Direction};
+use crate::segment::DisplayFile;
+
+/// Actor index in a stage.
+pub type ActorId = usize;
+
+/// What an actor is asked to do. Goals compose: a [`Goal::Sequence`] runs
+/// its goals one after another, a [`Goal::Together`] runs them at once
+/// (say something while walking).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Goal {
+    /// Walk to a point (clamped onto the floor).
+    WalkTo(Vec2),
+    /// Run to a point: faster, with the `run` clip if the costume has one.
+    RunTo(Vec2),
+    /// Turn to face a direction.
+    Face(Direction),
+    /// Walk to the item, face it, play `pickup`, take it on the `grab` cel.
+    PickUp(String),
+    /// Use a carried item on another item (walks to the target first).
+    Use {
+        /// The carried item.
+        item: String,
+        /// What it is used on.
+        target: String,
+    },
+    /// Walk to another actor and hand over a carried item.
+    Give {
+        /// The carried item.
+        item: String,
+        /// Who gets it.
+        to: String,
+    },
+    /// Show a line of speech for some ticks.
+    Say {
+        /// What is said.
+        text: String,
+        /// For how long.
+        ticks: u32,
+    },
+    /// One after another; fails at the first failure.
+    Sequence(Vec<Goal>),
+    /// All at once; done when all are, failed when one fails.
+    Together(Vec<Goal>),
+}
+
+/// How a goal is doing.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Still at it.
+    Running,
+    /// Done.
+    Succeeded,
+    /// Given up, and why.
+    Failed(String),
+}
+
+/// What happened on a tick, for sound, interface and game logic.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Event {
+    /// A limb's clip entered a cel with an event (`footstep`, `grab`).
+    Cel {
+        /// Who.
+        actor: ActorId,
+        /// The clip event.
+        event: CelEvent,
+    },
+    /// A walk reached its target.
+    Arrived {
+        /// Who.
+        actor: ActorId,
+        /// Where.
+        at: Vec2,
+    },
+    /// An item went into an actor's inventory.
+    PickedUp {
+        /// Who.
+        actor: ActorId,
+        /// The item.
+        item: String,
+    },
+    /// An item was used on a target.
+    Used {
+        /// Who.
+        actor: ActorId,
+        /// The item.
+        item: String,
+        /// The target.
+        target: String,
+    },
+    /// An item changed hands.
+    Gave {
+        /// The giver.
+        actor: ActorId,
+        /// The item.
+        item: String,
+        /// The receiver.
+        to: ActorId,
+    },
+    /// An actor started saying something.
+    Said {
+        /// Who.
+        actor: ActorId,
+        /// What.
+        text: String,
+    },
+    /// The actor's current command finished.
+    Done {
+        /// Who.
+        actor: ActorId,
+        /// How it ended.
+        status: Status,
+    },
+}
+
+/// A thing that can be picked up or used.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Item {
+    /// Its name (goals refer to it).
+    pub name: String,
+    /// Where it lies.
+    pub pos: Vec2,
+    /// Where an actor stands to take or use it.
+    pub approach: Vec2,
+    /// The segment that draws it, hidden once it is carried.
+    pub segment: Option<String>,
+    /// Who carries it.
+    pub holder: Option<ActorId>,
+    /// Can it be picked up (a gate cannot)?
+    pub portable: bool,
+}
+
+impl Item {
+    /// A portable item lying at `pos`, approached from `approach`.
+    pub fn new(name: &str, pos: Vec2, approach: Vec2) -> Self {
+        Item {
+            name: name.to_owned(),
+            pos,
+            approach,
+            segment: None,
+            holder: None,
+            portable: true,
+        }
+    }
+}
+
+/// Someone who walks the floor and does things.
+#[derive(Clone, Debug)]
+pub struct Actor {
+    /// Its name.
+    pub name: String,
+    /// Where its feet are.
+    pub pos: Vec2,
+    /// Which way it faces.
+    pub facing: Direction,
+    /// Walking speed at scale 1, world units per tick.
+    pub walk_speed: f32,
+    /// Running speed at scale 1, world units per tick.
+    pub run_speed: f32,
+    /// Its costume, if drawn with one.
+    pub costume: Option<CostumePlayer>,
+    /// Items carried, in the order taken.
+    pub inventory: Vec<String>,
+    /// What it is saying and for how many more ticks.
+    pub speech: Option<(String, u32)>,
+    /// How its current command is doing (`Succeeded` when idle).
+    pub status: Status,
+    box_hint: Option<BoxId>,
+    task: Option<Task>,
+}
+
+impl Actor {
+    /// An idle actor at `pos` walking 1.5 and running 3 units a tick.
+    pub fn new(name: &str, pos: Vec2) -> Self {
+        Actor {
+            name: name.to_owned(),
+            pos,
+            facing: Direction::South,
+            walk_speed: 1.5,
+            run_speed: 3.0,
+            costume: None,
+            inventory: Vec::new(),
+            speech: None,
+            status: Status::Succeeded,
+            box_hint: None,
+            task: None,
+        }
+    }
+
+    /// True while a command runs.
+    pub fn busy(&self) -> bool {
+        self.task.is_some()
+    }
+
+    fn animate(&mut self, animation: &str) {
+        let facing = self.facing;
+        if let Some(c) = &mut self.costume
+            && !c.play(animation, facing)
+            && animation == "run"
+        {
+            c.play("walk", facing);
+        }
+    }
+}
+
+/// The floor, the actors and the items.
+#[derive(Clone, Debug)]
+pub struct Stage {
+    /// Where actors can walk.
+    pub floor: Floor,
+    /// Everyone.
+    pub actors: Vec<Actor>,
+    /// Everything.
+    pub items: Vec<Item>,
+}
+
+impl Stage {
+    /// A stage on `floor`, empty.
+    pub fn new(floor: Floor) -> Self {
+        Stage {
+            floor,
+            actors: Vec::new(),
+            items: Vec::new(),
+        }
+    }
+
+    /// Adds an actor; returns its id.
+    pub fn add_actor(&mut self, actor: Actor) -> ActorId {
+        self.actors.push(actor);
+        self.actors.len() - 1
+    }
+
+    /// The actor named `name`.
+    pub fn actor(&self, name: &str) -> Option<ActorId> {
+        self.actors.iter().position(|a| a.name == name)
+    }
+
+    /// The item named `name`.
+    pub fn item(&self, name: &str) -> Option<&Item> {
+        self.items.iter().find(|i| i.name == name)
+    }
+
+    /// Gives `actor` a new command, interrupting the one it had: a second
+    /// click re-targets a walk cleanly. Unknown actors are ignored.
+    pub fn command(&mut self, actor: ActorId, goal: Goal) {
+        if let Some(a) = self.actors.get_mut(actor) {
+            a.task = Some(Task::new(goal));
+            a.status = Status::Running;
+        }
+    }
+
+    /// One fixed step for every actor; what happened goes into `events`.
+    pub fn tick(&mut self, events: &mut Vec<Event>) {
+        for id in 0..self.actors.len() {
+            let cels = match &mut self.actors[id].costume {
+                Some(c) => c.advance(),
+                None => Vec::new(),
+            };
+            let grabbed = cels.iter().any(|c| c.event == "grab");
+            events.extend(
+                cels.into_iter()
+                    .map(|event| Event::Cel { actor: id, event }),
+            );
+            if let Some((_, left)) = &mut self.actors[id].speech {
+                *left = left.saturating_sub(1);
+                if *left == 0 {
+                    self.actors[id].speech = None;
+                }
+            }
+            let Some(mut task) = self.actors[id].task.take() else {
+                continue;
+            };
+            let status = task.tick(self, id, grabbed, events);
+            if status == Status::Running {
+                self.actors[id].task = Some(task);
+            } else {
+                let a = &mut self.actors[id];
+                a.animate("idle");
+                a.status = status.clone();
+                events.push(Event::Done { actor: id, status });
+            }
+        }
+    }
+
+    /// Writes what the display needs to know: carried items' segments are
+    /// hidden, lying ones shown.
+    pub fn sync(&self, file: &mut DisplayFile) {
+        for item in &self.items {
+            if let Some(seg) = &item.segment {
+                let _ = file.set_visibility(seg, item.holder.is_none());
+            }
+        }
+    }
+
+    fn item_index(&self, name: &str) -> Option<usize> {
+        self.items.iter().position(|i| i.name == name)
+    }
+}
+
+/// A goal being carried out.
+#[derive(Clone, Debug)]
+enum Task {
+    Start(Goal),
+    Done,
+    Walk(Walk),
+    Act(Act),
+    Say(u32),
+    Sequence { rest: Vec<Goal>, current: Box<Task> },
+    Together(Vec<Task>),
+}
+
+#[derive(Clone, Debug)]
+struct Walk {
+    target: Vec2,
+    run: bool,
+    waypoints: Vec<Vec2>,
+    next: usize,
+    revision: u64,
+}
+
+/// The part of pick up / use / give after the walk.
+#[derive(Clone, Debug)]
+enum ActKind {
+    PickUp(usize),
+    Use { item: String, target: String },
+    Give { item: String, to: ActorId },
+}
+
+#[derive(Clone, Debug)]
+struct Act {
+    kind: ActKind,
+    walk: Option<Walk>,
+    face: Vec2,
+    /// Set once the act has begun (the clip started, or none to play).
+    playing: bool,
+    /// A costume clip for the act is playing.
+    clip: bool,
+    done: bool,
+}
+
+impl Task {
+    fn new(goal: Goal) -> Task {
+        Task::Start(goal)
+    }
+
+    /// Runs one tick of the task for actor `id`.
+    fn tick(
+        &mut self,
+        stage: &mut Stage,
+        id: ActorId,
+        grabbed: bool,
+        events: &mut Vec<Event>,
+    ) -> Status {
+        if let Task::Start(goal) = self {
+            match start(
+                std::mem::replace(goal, Goal::Sequence(Vec::new())),
+                stage,
+                id,
+                events,
+            ) {
+                Ok(task) => *self = task,
+                Err(reason) => return Status::Failed(reason),
+            }
+        }
+        match self {
+            Task::Start(_) | Task::Done => Status::Succeeded,
+            Task::Walk(w) => w.tick(stage, id, events),
+            Task::Act(a) => a.tick(stage, id, grabbed, events),
+            Task::Say(left) => {
+                *left = left.saturating_sub(1);
+                if *left == 0 {
+                    Status::Succeeded
+                } else {
+                    Status::Running
+                }
+            }
+            Task::Sequence { rest, current } => loop {
+                match current.tick(stage, id, grabbed, events) {
+                    Status::Succeeded if !rest.is_empty() => {
+                        **current = Task::new(rest.remove(0));
+                        // Instant goals (face) chain on the same tick; others
+                        // start on the next.
+                        if !matches!(**current, Task::Start(Goal::Face(_))) {
+                            return Status::Running;
+                        }
+                    }
+                    other => return other,
+                }
+            },
+            Task::Together(tasks) => {
+                let mut all = true;
+                for t in tasks.iter_mut() {
+                    match t.tick(stage, id, grabbed, events) {
+                        Status::Running => all = false,
+                        Status::Succeeded => *t = Task::Done,
+                        f @ Status::Failed(_) => return f,
+                    }
+                }
+                if all {
+                    Status::Succeeded
+                } else {
+                    Status::Running
+                }
+            }
+        }
+    }
+}
+
+/// Interprets a goal into its component motions, or fails at once.
+fn start(
+    goal: Goal,
+    stage: &mut Stage,
+    id: ActorId,
+    events: &mut Vec<Event>,
+) -> Result<Task, String> {
+    let held = |stage: &Stage, item: &str| stage.actors[id].inventory.iter().any(|i| i == item);
+    Ok(match goal {
+        Goal::WalkTo(p) => Task::Walk(Walk::new(stage, id, p, false)?),
+        Goal::RunTo(p) => Task::Walk(Walk::new(stage, id, p, true)?),
+        Goal::Face(d) => {
+            let a = &mut stage.actors[id];
+            a.facing = d;
+            a.animate("idle");
+            Task::Done
+        }
+        Goal::PickUp(name) => {
+            let i = stage
+                .item_index(&name)
+                .ok_or(format!("there is no {name} here"))?;
+            let item = &stage.items[i];
+            if !item.portable {
+                return Err(format!("the {name} cannot be picked up"));
+            }
+            if item.holder.is_some() {
+                return Err(format!("the {name} is already taken"));
+            }
+            let (approach, face) = (item.approach, item.pos);
+            Task::Act(Act::new(stage, id, ActKind::PickUp(i), approach, face)?)
+        }
+        Goal::Use { item, target } => {
+            if !held(stage, &item) {
+                return Err(format!("{} has no {item}", stage.actors[id].name));
+            }
+            let t = stage
+                .item(&target)
+                .ok_or(format!("there is no {target} here"))?;
+            let (approach, face) = (t.approach, t.pos);
+            Task::Act(Act::new(
+                stage,
+                id,
+                ActKind::Use { item, target },
+                approach,
+                face,
+            )?)
+        }
+        Goal::Give { item, to } => {
+            if !held(stage, &item) {
+                return Err(format!("{} has no {item}", stage.actors[id].name));
+            }
+            let other = stage.actor(&to).ok_or(format!("there is no {to} here"))?;
+            let (me, them) = (stage.actors[id].pos, stage.actors[other].pos);
+            // Stand a step short of them, on our side.
+            let approach = them + (me - them).normalize_or(Vec2::X) * 20.0;
+            Task::Act(Act::new(
+                stage,
+                id,
+                ActKind::Give { item, to: other },
+                approach,
+                them,
+            )?)
+        }
+        Goal::Say { text, ticks } => {
+            stage.actors[id].speech = Some((text.clone(), ticks.max(1)));
+            events.push(Event::Said { actor: id, text });
+            Task::Say(ticks.max(1))
+        }
+        Goal::Sequence(mut goals) => {
+            if goals.is_empty() {
+                return Ok(Task::Done);
+            }
+            let first = goals.remove(0);
+            Task::Sequence {
+                rest: goals,
+                current: Box::new(Task::new(first)),
+            }
+        }
+        Goal::Together(goals) => Task::Together(goals.into_iter().map(Task::new).collect()),
+    })
+}
+
+impl Walk {
+    fn new(stage: &Stage, id: ActorId, target: Vec2, run: bool) -> Result<Walk, String> {
+        let from = stage.actors[id].pos;
+        let route = stage.floor.route(from, target).map_err(|e| e.to_string())?;
+        Ok(Walk {
+            target,
+            run,
+            waypoints: route.waypoints,
+            next: 0,
+            revision: stage.floor.revision(),
+        })
+    }
+
+    fn tick(&mut self, stage: &mut Stage, id: ActorId, events: &mut Vec<Event>) -> Status {
+        if stage.floor.revision() != self.revision {
+            // A door opened or closed: find the way again from here, and
+            // stop if there is none (no walking on the spot).
+            match Walk::new(stage, id, self.target, self.run) {
+                Ok(w) => *self = w,
+                Err(reason) => return Status::Failed(format!("the way is blocked: {reason}")),
+            }
+        }
+        let a = &mut stage.actors[id];
+        let hint = stage.floor.box_at(a.pos, a.box_hint);
+        a.box_hint = hint;
+        let scale = hint.map_or(1.0, |b| stage.floor.boxes()[b].scale);
+        let mut budget = if self.run { a.run_speed } else { a.walk_speed } * scale;
+        while budget > 0.0 {
+            let Some(&goal) = self.waypoints.get(self.next) else {
+                events.push(Event::Arrived {
+                    actor: id,
+                    at: a.pos,
+                });
+                return Status::Succeeded;
+            };
+            let to = goal - a.pos;
+            let d = to.length();
+            if let Some(dir) = Direction::of(to) {
+                a.facing = dir;
+            }
+            if d <= budget {
+                a.pos = goal;
+                budget -= d;
+                self.next += 1;
+            } else {
+                a.pos += to * (budget / d);
+                budget = 0.0;
+            }
+        }
+        a.animate(if self.run { "run" } else { "walk" });
+        if self.next >= self.waypoints.len() {
+            events.push(Event::Arrived {
+                actor: id,
+                at: a.pos,
+            });
+            return Status::Succeeded;
+        }
+        Status::Running
+    }
+}
+
+impl Act {
+    fn new(
+        stage: &Stage,
+        id: ActorId,
+        kind: ActKind,
+        approach: Vec2,
+        face: Vec2,
+    ) -> Result<Act, String> {
+        Ok(Act {
+            kind,
+            walk: Some(Walk::new(stage, id, approach, false)?),
+            face,
+            playing: false,
+            clip: false,
+            done: false,
+        })
+    }
+
+    fn tick(
+        &mut self,
+        stage: &mut Stage,
+        id: ActorId,
+        grabbed: bool,
+        events: &mut Vec<Event>,
+    ) -> Status {
+        if let Some(w) = &mut self.walk {
+            match w.tick(stage, id, events) {
+                Status::Succeeded => self.walk = None,
+                other => return other,
+            }
+            return Status::Running;
+        }
+        if !self.playing {
+            self.playing = true;
+            let a = &mut stage.actors[id];
+            if let Some(d) = Direction::of(self.face - a.pos) {
+                a.facing = d;
+            }
+            let clip = match self.kind {
+                ActKind::PickUp(_) => "pickup",
+                ActKind::Use { .. } => "use",
+                ActKind::Give { .. } => "give",
+            };
+            a.animate("idle");
+            let facing = a.facing;
+            self.clip = a.costume.as_mut().is_some_and(|c| c.play(clip, facing));
+            if !self.clip {
+                // Nothing to wait for: act now.
+                return self.act(stage, id, events);
+            }
+            return Status::Running;
+        }
+        if grabbed
+            && !self.done
+            && let f @ Status::Failed(_) = self.act(stage, id, events)
+        {
+            return f;
+        }
+        let finished = stage.actors[id]
+            .costume
+            .as_ref()
+            .is_none_or(CostumePlayer::finished);
+        if finished {
+            // A clip without a `grab` cel still completes the act.
+            if !self.done {
+                return self.act(stage, id, events);
+            }
+            return Status::Succeeded;
+        }
+        Status::Running
+    }
+
+    /// Does the thing: takes, uses or hands over the item.
+    fn act(&mut self, stage: &mut Stage, id: ActorId, events: &mut Vec<Event>) -> Status {
+        self.done = true;
+        match &self.kind {
+            ActKind::PickUp(i) => {
+                let item = &mut stage.items[*i];
+                if item.holder.is_some() {
+                    return Status::Failed(format!("the {} is already taken", item.name));
+                }
+                item.holder = Some(id);
+                stage.actors[id].inventory.push(item.name.clone());
+                events.push(Event::PickedUp {
+                    actor: id,
+                    item: item.name.clone(),
+                });
+            }
+            ActKind::Use { item, target } => events.push(Event::Used {
+                actor: id,
+                item: item.clone(),
+                target: target.clone(),
+            }),
+            ActKind::Give { item, to } => {
+                let inv = &mut stage.actors[id].inventory;
+                let Some(at) = inv.iter().position(|i| i == item) else {
+                    return Status::Failed(format!(
+                        "{} no longer has the {item}",
+                        stage.actors[id].name
+                    ));
+                };
+                inv.remove(at);
+                stage.actors[*to].inventory.push(item.clone());
+                if let Some(i) = stage.item_index(item) {
+                    stage.items[i].holder = Some(*to);
+                }
+                events.push(Event::Gave {
+                    actor: id,
+                    item: item.clone(),
+                    to: *to,
+                });
+            }
+        }
+        let still_playing = self.clip
+            && stage.actors[id]
+                .costume
+                .as_ref()
+                .is_some_and(|c| !c.finished());
+        if still_playing {
+            Status::Running
+        } else {
+            Status::Succeeded
+        }
+    }
+}
