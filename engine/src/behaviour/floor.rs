@@ -163,6 +163,8 @@ pub struct Floor {
     boxes: Vec<WalkBox>,
     gates: Vec<Vec<Gate>>,
     next: Vec<u16>,
+    /// Each box's winding (+1 or −1), for containment tests.
+    sign: Vec<f32>,
     revision: u64,
 }
 
@@ -191,10 +193,12 @@ impl Floor {
                 }
             }
         }
+        let sign = boxes.iter().map(WalkBox::winding).collect();
         let mut floor = Floor {
             boxes,
             gates,
             next: Vec::new(),
+            sign,
             revision: 0,
         };
         floor.rebuild();
@@ -303,6 +307,7 @@ impl Floor {
             boxes: Vec::new(),
             gates: Vec::new(),
             next: Vec::new(),
+            sign: Vec::new(),
             revision: 0,
         }
     }
@@ -352,7 +357,7 @@ impl Floor {
     /// The unlocked box holding `p`; with a `hint` (the box an actor was in)
     /// it and its neighbours are tried first.
     pub fn box_at(&self, p: Vec2, hint: Option<BoxId>) -> Option<BoxId> {
-        let walkable = |i: BoxId| !self.boxes[i].locked && self.boxes[i].contains(p);
+        let walkable = |i: BoxId| !self.boxes[i].locked && self.inside(i, p);
         if let Some(h) = hint.filter(|&h| h < self.boxes.len()) {
             if walkable(h) {
                 return Some(h);
@@ -413,18 +418,21 @@ impl Floor {
         Ok(Route { waypoints, boxes })
     }
 
-    /// Drops waypoints the walker can see past: from each kept point, the
-    /// farthest later point in a straight line over the route's boxes.
+    /// Drops waypoints the walker can see past: from each kept point, walk
+    /// forward while the next point is still in a straight line of sight,
+    /// and keep the last one that was.
     fn smooth(&self, points: &[Vec2], boxes: &[BoxId]) -> Vec<Vec2> {
         let mut out = Vec::new();
-        let mut i = 0;
-        while i + 1 < points.len() {
-            let mut j = points.len() - 1;
-            while j > i + 1 && !self.clear_line(points[i], points[j], boxes) {
-                j -= 1;
+        let mut anchor = 0;
+        let mut j = 1;
+        while j < points.len() {
+            if j + 1 < points.len() && self.clear_line(points[anchor], points[j + 1], boxes) {
+                j += 1;
+                continue;
             }
             out.push(points[j]);
-            i = j;
+            anchor = j;
+            j += 1;
         }
         if out.is_empty() {
             out.push(points[points.len() - 1]);
@@ -432,13 +440,67 @@ impl Floor {
         out
     }
 
-    /// True when the segment stays inside the given boxes (sampled every
-    /// world unit, so it cannot cut a corner by more than that).
+    /// True when the segment stays inside the given boxes: it is followed
+    /// box by box, clipped against each convex box, and must leave each
+    /// one into another of them.
     fn clear_line(&self, a: Vec2, b: Vec2, boxes: &[BoxId]) -> bool {
-        let steps = (a.distance(b).ceil() as usize).clamp(1, 4096);
-        (0..=steps).all(|k| {
-            let p = a.lerp(b, k as f32 / steps as f32);
-            boxes.iter().any(|&i| self.boxes[i].contains(p))
+        let d = b - a;
+        let len = d.length();
+        if len <= EPS {
+            return true;
+        }
+        // A hair past each exit point, to land in the next box.
+        let nudge = 0.01 / len;
+        let Some(mut current) = boxes.iter().copied().find(|&i| self.inside(i, a)) else {
+            return false;
+        };
+        let mut t = 0.0;
+        for _ in 0..=boxes.len() {
+            t = self.exit(current, a, d).max(t);
+            if t >= 1.0 {
+                return true;
+            }
+            let q = a + d * (t + nudge).min(1.0);
+            match boxes
+                .iter()
+                .copied()
+                .find(|&i| i != current && self.inside(i, q))
+            {
+                Some(next) => current = next,
+                None => return false,
+            }
+        }
+        false
+    }
+
+    /// How far along `a + t d` the segment stays in box `i` (from `a`,
+    /// which is inside): the smallest `t` at which it crosses an edge
+    /// outwards, 1 or more when it never leaves before `b`.
+    fn exit(&self, i: BoxId, a: Vec2, d: Vec2) -> f32 {
+        let pts = &self.boxes[i].points;
+        let sign = self.sign[i];
+        let n = pts.len();
+        let mut t_max = f32::INFINITY;
+        for k in 0..n {
+            let (p, q) = (pts[k], pts[(k + 1) % n]);
+            let e = q - p;
+            let rate = e.perp_dot(d) * sign;
+            if rate < 0.0 {
+                let now = e.perp_dot(a - p) * sign;
+                t_max = t_max.min(now.max(0.0) / -rate);
+            }
+        }
+        t_max
+    }
+
+    /// `WalkBox::contains` with the box's winding cached.
+    fn inside(&self, i: BoxId, p: Vec2) -> bool {
+        let pts = &self.boxes[i].points;
+        let sign = self.sign[i];
+        let n = pts.len();
+        (0..n).all(|k| {
+            let (a, b) = (pts[k], pts[(k + 1) % n]);
+            (b - a).perp_dot(p - a) * sign >= -EPS * (b - a).length()
         })
     }
 
