@@ -42,6 +42,7 @@
 
 pub mod anim;
 pub mod app;
+pub mod audio;
 pub mod behaviour;
 pub mod motion;
 mod primitive;

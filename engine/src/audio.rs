@@ -1,0 +1,261 @@
+//! Sound through kira: effects triggered by game events, a music loop with
+//! volume and mute, and no panic without a sound card.
+//!
+//! With no audio device (servers, CI, these machines) [`Audio::new`] logs
+//! one warning and returns a silent `Audio` that still records what it was
+//! asked to play, so game logic and tests behave the same. Tests use kira's
+//! mock backend through [`Audio::with_backend`].
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use kira::backend::{Backend, DefaultBackend};
+use kira::sound::static_sound::{StaticSoundData, StaticSoundHandle};
+use kira::{AudioManager, AudioManagerSettings, Decibels, Tween};
+use thiserror::Error;
+
+/// Why a sound could not be loaded.
+#[derive(Debug, Error)]
+pub enum AudioError {
+    /// The file is missing, unreadable or not a sound kira decodes.
+    #[error("{path}: {message}")]
+    File {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// Sounds, music and the mapping from game events to sounds.
+pub struct Audio<B: Backend = DefaultBackend> {
+    manager: Option<AudioManager<B>>,
+    sounds: HashMap<String, StaticSoundData>,
+    reactions: HashMap<String, String>,
+    music: Option<(String, StaticSoundHandle)>,
+    music_volume: f32,
+    muted: bool,
+    started: Vec<String>,
+}
+
+impl Audio<DefaultBackend> {
+    /// Audio on the default output device, or silent (one warning logged)
+    /// when there is none.
+    pub fn new() -> Self {
+        match AudioManager::<DefaultBackend>::new(AudioManagerSettings::default()) {
+            Ok(m) => Audio::from_manager(Some(m)),
+            Err(e) => {
+                log::warn!("zoetrope: no audio device ({e}); the game goes on silent");
+                Audio::from_manager(None)
+            }
+        }
+    }
+}
+
+impl Default for Audio<DefaultBackend> {
+    fn default() -> Self {
+        Audio::new()
+    }
+}
+
+impl<B: Backend> Audio<B> {
+    /// Audio on a chosen backend (kira's mock backend in tests); silent if
+    /// the backend cannot start.
+    pub fn with_backend(settings: AudioManagerSettings<B>) -> Self
+    where
+        B::Error: std::fmt::Debug,
+    {
+        match AudioManager::<B>::new(settings) {
+            Ok(m) => Audio::from_manager(Some(m)),
+            Err(e) => {
+                log::warn!("zoetrope: audio backend failed ({e:?}); the game goes on silent");
+                Audio::from_manager(None)
+            }
+        }
+    }
+
+    /// Audio that plays nothing but records what it is asked to.
+    pub fn silent() -> Self {
+        Audio::from_manager(None)
+    }
+
+    fn from_manager(manager: Option<AudioManager<B>>) -> Self {
+        Audio {
+            manager,
+            sounds: HashMap::new(),
+            reactions: HashMap::new(),
+            music: None,
+            music_volume: 1.0,
+            muted: false,
+            started: Vec::new(),
+        }
+    }
+
+    /// True when sound reaches a device (or a mock backend).
+    pub fn is_audible(&self) -> bool {
+        self.manager.is_some()
+    }
+
+    /// Loads a WAV or OGG file as sound `name`.
+    pub fn load(&mut self, name: &str, path: impl AsRef<Path>) -> Result<(), AudioError> {
+        let path = path.as_ref();
+        let data = StaticSoundData::from_file(path).map_err(|e| AudioError::File {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        self.sounds.insert(name.to_owned(), data);
+        Ok(())
+    }
+
+    /// Decodes a WAV or OGG file held in memory as sound `name`; `label`
+    /// names it in errors.
+    pub fn load_bytes(
+        &mut self,
+        name: &str,
+        label: &str,
+        bytes: Vec<u8>,
+    ) -> Result<(), AudioError> {
+        let data = StaticSoundData::from_cursor(std::io::Cursor::new(bytes)).map_err(|e| {
+            AudioError::File {
+                path: label.to_owned(),
+                message: e.to_string(),
+            }
+        })?;
+        self.sounds.insert(name.to_owned(), data);
+        Ok(())
+    }
+
+    /// True when sound `name` is loaded.
+    pub fn has(&self, name: &str) -> bool {
+        self.sounds.contains_key(name)
+    }
+
+    /// Plays sound `name` once. Unknown names are logged and skipped.
+    /// Returns true when it was started.
+    pub fn play(&mut self, name: &str) -> bool {
+        let Some(data) = self.sounds.get(name) else {
+            log::warn!("zoetrope: no sound named {name}");
+            return false;
+        };
+        self.started.push(name.to_owned());
+        match &mut self.manager {
+            Some(m) => m.play(data.clone()).is_ok(),
+            None => true,
+        }
+    }
+
+    /// Plays sound `sound` whenever [`react`](Self::react) is told of
+    /// `event` (a cel event such as `footstep`, or a game event).
+    pub fn on(&mut self, event: &str, sound: &str) {
+        self.reactions.insert(event.to_owned(), sound.to_owned());
+    }
+
+    /// Plays the sound bound to `event`, if any.
+    pub fn react(&mut self, event: &str) -> bool {
+        match self.reactions.get(event).cloned() {
+            Some(sound) => self.play(&sound),
+            None => false,
+        }
+    }
+
+    /// Starts sound `name` as the music, looping; replaces the music
+    /// playing.
+    pub fn play_music(&mut self, name: &str) -> bool {
+        let Some(data) = self.sounds.get(name) else {
+            log::warn!("zoetrope: no music named {name}");
+            return false;
+        };
+        let data = data
+            .loop_region(..)
+            .volume(amplitude_to_db(self.music_volume));
+        self.started.push(name.to_owned());
+        if let Some((_, mut old)) = self.music.take() {
+            old.stop(Tween::default());
+        }
+        if let Some(m) = &mut self.manager
+            && let Ok(handle) = m.play(data)
+        {
+            self.music = Some((name.to_owned(), handle));
+        }
+        true
+    }
+
+    /// The music's volume, 0 (silent) to 1 (as recorded).
+    pub fn set_music_volume(&mut self, volume: f32) {
+        self.music_volume = volume.clamp(0.0, 1.0);
+        if let Some((_, h)) = &mut self.music {
+            h.set_volume(amplitude_to_db(self.music_volume), Tween::default());
+        }
+    }
+
+    /// The music's volume.
+    pub fn music_volume(&self) -> f32 {
+        self.music_volume
+    }
+
+    /// Mutes or unmutes everything (the main track).
+    pub fn set_muted(&mut self, muted: bool) {
+        self.muted = muted;
+        if let Some(m) = &mut self.manager {
+            let volume = if muted {
+                Decibels::SILENCE
+            } else {
+                Decibels::IDENTITY
+            };
+            m.main_track().set_volume(volume, Tween::default());
+        }
+    }
+
+    /// Flips mute; returns the new state.
+    pub fn toggle_mute(&mut self) -> bool {
+        self.set_muted(!self.muted);
+        self.muted
+    }
+
+    /// True when muted.
+    pub fn muted(&self) -> bool {
+        self.muted
+    }
+
+    /// Names of every sound started so far, in order (music included).
+    pub fn started(&self) -> &[String] {
+        &self.started
+    }
+
+    /// The backend, to drive a mock one by hand.
+    pub fn backend_mut(&mut self) -> Option<&mut B> {
+        self.manager.as_mut().map(AudioManager::backend_mut)
+    }
+}
+
+/// Linear amplitude (0 to 1) as kira's decibels (silence at 0).
+fn amplitude_to_db(a: f32) -> Decibels {
+    if a <= 0.001 {
+        Decibels::SILENCE
+    } else {
+        Decibels(20.0 * a.log10())
+    }
+}
+
+/// A mono 16-bit PCM WAV file of `samples` (−1 to 1) at `sample_rate`:
+/// what the asset generator writes and tests load.
+pub fn wav_bytes(samples: &[f32], sample_rate: u32) -> Vec<u8> {
+    let data_len = (samples.len() * 2) as u32;
+    let mut out = Vec::with_capacity(44 + data_len as usize);
+    out.extend_from_slice(b"RIFF");
+    out.extend_from_slice(&(36 + data_len).to_le_bytes());
+    out.extend_from_slice(b"WAVEfmt ");
+    out.extend_from_slice(&16u32.to_le_bytes()); // fmt chunk size
+    out.extend_from_slice(&1u16.to_le_bytes()); // PCM
+    out.extend_from_slice(&1u16.to_le_bytes()); // mono
+    out.extend_from_slice(&sample_rate.to_le_bytes());
+    out.extend_from_slice(&(sample_rate * 2).to_le_bytes()); // bytes a second
+    out.extend_from_slice(&2u16.to_le_bytes()); // block align
+    out.extend_from_slice(&16u16.to_le_bytes()); // bits a sample
+    out.extend_from_slice(b"data");
+    out.extend_from_slice(&data_len.to_le_bytes());
+    for s in samples {
+        out.extend_from_slice(&((s.clamp(-1.0, 1.0) * 32767.0) as i16).to_le_bytes());
+    }
+    out
+}
