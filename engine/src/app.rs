@@ -17,6 +17,7 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Fullscreen, Window, WindowId};
 
+use crate::profile::Profiler;
 use crate::render::{Camera2d, Gpu, OFFSCREEN_FORMAT, Offscreen, RenderError, Renderer};
 use crate::segment::DisplayFile;
 use crate::time::{FixedClock, Tick};
@@ -49,6 +50,13 @@ pub trait Game {
     fn finished(&self) -> bool {
         false
     }
+
+    /// Called after every frame with the app's profiler (recording when
+    /// [`AppConfig::profile`] is set): draw an overlay from it, or export
+    /// it at the end.
+    fn frame_done(&mut self, profiler: &Profiler) {
+        let _ = profiler;
+    }
 }
 
 /// How to run a game. Fill with `..Default::default()`.
@@ -64,6 +72,9 @@ pub struct AppConfig {
     pub fullscreen: bool,
     /// Fixed steps per second.
     pub step_hz: u32,
+    /// Time the phases of every frame (see [`Game::frame_done`]); keeps
+    /// every frame for export when on.
+    pub profile: bool,
 }
 
 impl Default for AppConfig {
@@ -74,6 +85,7 @@ impl Default for AppConfig {
             vsync: true,
             fullscreen: false,
             step_hz: crate::time::DEFAULT_STEP_HZ,
+            profile: false,
         }
     }
 }
@@ -104,21 +116,48 @@ pub fn run_headless<G: Game>(
     game.init(&mut renderer)?;
     let target = Offscreen::new(&gpu, config.size);
     let mut clock = FixedClock::new(config.step_hz);
+    let mut profiler = app_profiler(config);
     for _ in 0..frames {
-        for tick in clock.advance(frame_time) {
-            game.update(tick);
-        }
-        game.prepare(&mut renderer);
+        profiler.begin_frame();
+        update(&mut profiler, &mut clock, frame_time, game);
+        profiler.scope("prepare", |_| game.prepare(&mut renderer));
         let (file, camera) = game.scene();
-        renderer.render(file, camera, target.view(), target.size());
+        profiler.scope("render", |_| {
+            renderer.render(file, camera, target.view(), target.size())
+        });
+        profiler.begin("gpu wait");
         gpu.device
             .poll(wgpu::PollType::wait_indefinitely())
             .map_err(|e| RenderError::Readback(e.to_string()))?;
+        profiler.end();
+        profiler.end_frame();
+        game.frame_done(&profiler);
         if game.finished() {
             break;
         }
     }
     Ok(target.read(&gpu)?)
+}
+
+fn app_profiler(config: &AppConfig) -> Profiler {
+    let p = Profiler::new(config.profile);
+    if config.profile { p.record_all() } else { p }
+}
+
+/// The frame's fixed updates, timed as one span counting them.
+fn update<G: Game>(
+    profiler: &mut Profiler,
+    clock: &mut FixedClock,
+    elapsed: Duration,
+    game: &mut G,
+) {
+    profiler.begin("update");
+    let mut steps = 0;
+    for tick in clock.advance(elapsed) {
+        game.update(tick);
+        steps += 1;
+    }
+    profiler.end_with_count(steps);
 }
 
 /// Opens a window and runs `game` until the window is closed, Esc is
@@ -128,6 +167,7 @@ pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<(), AppError> {
     let event_loop = EventLoop::new().map_err(|e| AppError::Window(e.to_string()))?;
     let mut app = WindowApp {
         clock: FixedClock::new(config.step_hz),
+        profiler: app_profiler(&config),
         config,
         game,
         state: None,
@@ -155,6 +195,7 @@ struct WindowApp<G> {
     config: AppConfig,
     game: G,
     clock: FixedClock,
+    profiler: Profiler,
     state: Option<WindowState>,
     last_frame: Option<Instant>,
     error: Option<AppError>,
@@ -234,9 +275,14 @@ impl<G: Game> WindowApp<G> {
         let now = Instant::now();
         let elapsed = self.last_frame.map_or(Duration::ZERO, |t| now - t);
         self.last_frame = Some(now);
-        for tick in self.clock.advance(elapsed) {
-            self.game.update(tick);
-        }
+        self.profiler.begin_frame();
+        update(&mut self.profiler, &mut self.clock, elapsed, &mut self.game);
+        self.draw();
+        self.profiler.end_frame();
+        self.game.frame_done(&self.profiler);
+    }
+
+    fn draw(&mut self) {
         let Some(state) = &mut self.state else {
             return;
         };
@@ -265,12 +311,17 @@ impl<G: Game> WindowApp<G> {
             }
         };
         let view = frame.texture.create_view(&Default::default());
-        self.game.prepare(&mut state.renderer);
+        let p = &mut self.profiler;
+        p.scope("prepare", |_| self.game.prepare(&mut state.renderer));
         let (file, camera) = self.game.scene();
         let size = UVec2::new(state.surface_config.width, state.surface_config.height);
-        state.renderer.render(file, camera, &view, size);
+        p.scope("render", |_| {
+            state.renderer.render(file, camera, &view, size)
+        });
+        p.begin("present");
         state.window.pre_present_notify();
         state.gpu.queue.present(frame);
+        p.end();
     }
 
     fn toggle_vsync(&mut self) {

@@ -1,4 +1,10 @@
-//! Frame-time measurement: what stress tests and the demo print on exit.
+//! Frame-time measurement: [`FrameTimes`] for the summary a stress test or
+//! the demo prints on exit, and [`Profiler`] for nested spans per phase of
+//! a frame, an overlay graph and Chrome trace / CSV export.
+
+mod profiler;
+
+pub use profiler::{FrameRecord, GpuTiming, Profiler, RING_FRAMES, Span};
 
 use std::fmt;
 use std::time::{Duration, Instant};

@@ -1,0 +1,99 @@
+//! The app's frame profiler: a headless run's Chrome trace parses as JSON
+//! with a complete event for each phase of each frame, the update span
+//! counts the fixed steps, and the CSV has a row per frame.
+
+use std::time::Duration;
+
+use zoetrope::app::{AppConfig, Game, run_headless};
+use zoetrope::glam::{UVec2, Vec2};
+use zoetrope::profile::Profiler;
+use zoetrope::{Camera2d, Color, DisplayFile, Primitive, Tick};
+
+struct Probe {
+    file: DisplayFile,
+    camera: Camera2d,
+    ticks: u64,
+    trace: String,
+    csv: String,
+    overlay_ok: bool,
+}
+
+impl Game for Probe {
+    fn update(&mut self, _tick: Tick) {
+        self.ticks += 1;
+    }
+    fn scene(&self) -> (&DisplayFile, &Camera2d) {
+        (&self.file, &self.camera)
+    }
+    fn frame_done(&mut self, profiler: &Profiler) {
+        self.trace = profiler.chrome_trace();
+        self.csv = profiler.csv();
+        self.overlay_ok = profiler
+            .overlay(
+                &mut self.file,
+                "overlay",
+                Vec2::new(4.0, 4.0),
+                Vec2::new(120.0, 40.0),
+            )
+            .is_ok();
+    }
+}
+
+#[test]
+fn headless_trace_and_csv() {
+    let mut game = Probe {
+        file: DisplayFile::new(),
+        camera: Camera2d::new(160.0, 90.0),
+        ticks: 0,
+        trace: String::new(),
+        csv: String::new(),
+        overlay_ok: false,
+    };
+    game.file.create("thing").unwrap();
+    game.file
+        .append(Primitive::rect(
+            Vec2::splat(10.0),
+            Vec2::splat(20.0),
+            Color::WHITE,
+        ))
+        .unwrap();
+    game.file.close().unwrap();
+    let config = AppConfig {
+        size: UVec2::new(160, 90),
+        profile: true,
+        ..Default::default()
+    };
+    // 20 ms frames at 60 Hz: 1 or 2 fixed steps a frame.
+    run_headless(&config, &mut game, 12, Duration::from_millis(20)).unwrap();
+    assert!(game.overlay_ok);
+
+    let json: serde_json::Value = serde_json::from_str(&game.trace).expect("the trace is JSON");
+    let events = json["traceEvents"].as_array().unwrap();
+    for phase in ["frame", "update", "prepare", "render", "gpu wait"] {
+        let n = events
+            .iter()
+            .filter(|e| {
+                e["name"] == phase && e["ph"] == "X" && e["dur"].as_f64().is_some_and(|d| d >= 0.0)
+            })
+            .count();
+        assert_eq!(n, 12, "{phase}: {n} complete events");
+    }
+    let steps: u64 = events
+        .iter()
+        .filter(|e| e["name"] == "update")
+        .map(|e| e["args"]["count"].as_u64().unwrap())
+        .sum();
+    assert_eq!(steps, game.ticks);
+    assert_eq!(game.ticks, 14); // 240 ms of 16.67 ms steps
+    assert_eq!(json["otherData"]["timing"], "cpu-only");
+    for e in events {
+        assert!(e["ts"].as_f64().is_some() && e["pid"] == 1 && e["tid"] == 1);
+    }
+
+    let rows: Vec<&str> = game.csv.lines().collect();
+    assert_eq!(
+        rows[0],
+        "frame,total_ms,update_ms,prepare_ms,render_ms,gpu wait_ms"
+    );
+    assert_eq!(rows.len(), 13);
+}
