@@ -51,6 +51,17 @@ pub trait Game {
         false
     }
 
+    /// Asked after every headless frame: true reads the frame back and hands
+    /// it to [`captured`](Self::captured) (screenshots at chosen ticks).
+    fn wants_capture(&self) -> bool {
+        false
+    }
+
+    /// The frame asked for by [`wants_capture`](Self::wants_capture).
+    fn captured(&mut self, image: image::RgbaImage) {
+        let _ = image;
+    }
+
     /// Called after every frame with the app's profiler (recording when
     /// [`AppConfig::profile`] is set): draw an overlay from it, or export
     /// it at the end.
@@ -130,6 +141,11 @@ pub fn run_headless<G: Game>(
             .poll(wgpu::PollType::wait_indefinitely())
             .map_err(|e| RenderError::Readback(e.to_string()))?;
         profiler.end();
+        if game.wants_capture() {
+            profiler.begin("readback");
+            game.captured(target.read(&gpu)?);
+            profiler.end();
+        }
         profiler.end_frame();
         game.frame_done(&profiler);
         if game.finished() {

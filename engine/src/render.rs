@@ -41,7 +41,7 @@ use images::{AtlasKind, Coverage};
 pub const MAX_PALETTES: u32 = 64;
 
 /// A 256-entry colour table for palette-indexed images.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
 pub struct PaletteId(pub u32);
 
 /// Draws display files. See the [module docs](self).

@@ -1,93 +1,149 @@
 //! Meadow, the demo game of the Zoetrope framework.
 //!
-//! This first version builds the textbook's scene — hills, sun, tree and a
-//! bird, each a segment — flies the bird for two simulated seconds by
-//! double-buffered segment replacement, and prints the segment table. The
-//! window and the game itself come with the renderer.
+//! ```text
+//! meadow                          play in a window (headless walkthrough if there is no display)
+//! meadow --headless [--frames N]  render offscreen; without --frames, until the replay ends
+//!        --replay FILE            feed recorded input (default in headless: assets/walkthrough.replay)
+//!        --screenshot TICK:PATH   save the frame at TICK (repeatable)
+//!        --profile PATH.json      write a Chrome trace (opens in Perfetto)
+//!        --profile-csv PATH       write one row of phase times per frame
+//! meadow --check-script FILE...   validate scripts and .anim files
+//! ```
+//!
+//! Keys: Esc quits, F3 frame-time overlay, F11 full screen, M mute.
 
+mod meadow;
+mod replay;
+
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
 
 use zoetrope::anim::{AnimSet, Script};
-use zoetrope::glam::Vec2;
-use zoetrope::{Color, DisplayFile, FixedClock, Primitive, SegmentError};
+use zoetrope::app::{AppConfig, AppError, run_headless, run_window};
 
-fn bird(at: Vec2, wings_up: bool) -> Vec<Primitive> {
-    let tip = if wings_up { -6.0 } else { 6.0 };
-    vec![Primitive::polyline(
-        vec![at + Vec2::new(-8.0, tip), at, at + Vec2::new(8.0, tip)],
-        2.0,
-        Color::BLACK,
-    )]
+use meadow::{Meadow, SCREEN};
+use replay::Replay;
+
+/// Options from the command line.
+#[derive(Debug, Default)]
+struct Options {
+    headless: bool,
+    frames: Option<u32>,
+    replay: Option<PathBuf>,
+    screenshots: Vec<(u64, PathBuf)>,
+    profile: Option<PathBuf>,
+    profile_csv: Option<PathBuf>,
 }
 
-fn build_scene(file: &mut DisplayFile) -> Result<(), SegmentError> {
-    file.create("hills")?;
-    file.append(Primitive::polygon(
-        vec![
-            Vec2::new(0.0, 300.0),
-            Vec2::new(120.0, 200.0),
-            Vec2::new(260.0, 280.0),
-            Vec2::new(400.0, 180.0),
-            Vec2::new(640.0, 300.0),
-            Vec2::new(640.0, 360.0),
-            Vec2::new(0.0, 360.0),
-        ],
-        Color::rgb(70, 150, 60),
-    ))?;
-    file.close()?;
-    file.create("sun")?;
-    let sun: Vec<Vec2> = (0..16)
-        .map(|i| {
-            let a = i as f32 / 16.0 * std::f32::consts::TAU;
-            Vec2::new(520.0, 70.0) + 30.0 * Vec2::from_angle(a)
-        })
-        .collect();
-    file.append(Primitive::polygon(sun, Color::rgb(250, 210, 60)))?;
-    file.close()?;
-    file.create("tree")?;
-    file.append(Primitive::rect(
-        Vec2::new(150.0, 200.0),
-        Vec2::new(10.0, 50.0),
-        Color::rgb(110, 70, 30),
-    ))?;
-    file.append(Primitive::polygon(
-        vec![
-            Vec2::new(125.0, 205.0),
-            Vec2::new(185.0, 205.0),
-            Vec2::new(155.0, 140.0),
-        ],
-        Color::rgb(30, 110, 40),
-    ))?;
-    file.close()?;
-    file.create("bird")?;
-    file.extend(bird(Vec2::new(40.0, 100.0), true))?;
-    file.close()
-}
-
-fn run() -> Result<(), SegmentError> {
-    let mut file = DisplayFile::new();
-    build_scene(&mut file)?;
-    let mut clock = FixedClock::new(60);
-    let mut x = 40.0;
-    while clock.tick() < 120 {
-        for tick in clock.advance(Duration::from_micros(16_667)) {
-            x += 120.0 * tick.dt_secs();
-            file.begin_replace("bird")?;
-            file.extend(bird(Vec2::new(x, 100.0), tick.index / 8 % 2 == 0))?;
-            file.close()?;
+fn parse(args: &[String]) -> Result<Options, String> {
+    let mut o = Options::default();
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut value = |name: &str| it.next().cloned().ok_or(format!("{name} needs a value"));
+        match a.as_str() {
+            "--headless" => o.headless = true,
+            "--frames" => {
+                o.frames = Some(
+                    value("--frames")?
+                        .parse()
+                        .map_err(|_| "--frames needs a whole number")?,
+                )
+            }
+            "--replay" => o.replay = Some(value("--replay")?.into()),
+            "--screenshot" => {
+                let v = value("--screenshot")?;
+                let (tick, path) = v.split_once(':').ok_or("--screenshot needs TICK:PATH")?;
+                let tick = tick
+                    .parse()
+                    .map_err(|_| format!("--screenshot: `{tick}` is not a tick"))?;
+                o.screenshots.push((tick, path.into()));
+            }
+            "--profile" => o.profile = Some(value("--profile")?.into()),
+            "--profile-csv" => o.profile_csv = Some(value("--profile-csv")?.into()),
+            other => return Err(format!("unknown option {other}; see `meadow --help`")),
         }
     }
-    println!("Meadow: {} ticks simulated; segment table:", clock.tick());
-    println!("{:<8} {:>6} {:>5} visible", "name", "start", "size");
-    for row in file.rows() {
-        println!(
-            "{:<8} {:>6} {:>5} {}",
-            row.name, row.start, row.size, row.attributes.visible
-        );
+    Ok(o)
+}
+
+/// Meadow's files: `assets/` under the working directory, else the
+/// repository's.
+fn assets() -> PathBuf {
+    let here = Path::new("assets");
+    if here.join("meadow").is_dir() {
+        here.to_owned()
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets")
     }
-    println!("free index {}", file.free_index());
-    Ok(())
+}
+
+fn config(o: &Options) -> AppConfig {
+    AppConfig {
+        title: "Meadow".into(),
+        size: SCREEN.as_uvec2() * 2,
+        profile: o.profile.is_some() || o.profile_csv.is_some(),
+        ..Default::default()
+    }
+}
+
+fn headless(mut o: Options) -> Result<ExitCode, String> {
+    let root = assets();
+    let replay_path = o
+        .replay
+        .clone()
+        .unwrap_or_else(|| root.join("walkthrough.replay"));
+    let replay = Replay::load(&replay_path).map_err(|e| e.to_string())?;
+    let mut game = Meadow::load(&root.join("meadow"), replay).map_err(|e| e.to_string())?;
+    game.screenshots = std::mem::take(&mut o.screenshots);
+    let frames = o.frames.unwrap_or(u32::MAX);
+    let config = config(&o);
+    run_headless(&config, &mut game, frames, Duration::from_nanos(16_666_667))
+        .map_err(|e| e.to_string())?;
+    if let Some((trace, csv)) = game.profile() {
+        if let Some(p) = &o.profile {
+            std::fs::write(p, trace).map_err(|e| format!("{}: {e}", p.display()))?;
+        }
+        if let Some(p) = &o.profile_csv {
+            std::fs::write(p, csv).map_err(|e| format!("{}: {e}", p.display()))?;
+        }
+    }
+    match game.times.summary() {
+        Some(s) => println!("meadow: {s} on {}", game.adapter()),
+        None => println!("meadow: no frames drawn on {}", game.adapter()),
+    }
+    match game.check_expectations() {
+        Ok(()) => Ok(ExitCode::SUCCESS),
+        Err(failures) if o.frames.is_none() => {
+            for f in failures {
+                eprintln!("meadow: {}: {f}", replay_path.display());
+            }
+            eprintln!("meadow: what happened: {}", game.log.join("; "));
+            Ok(ExitCode::FAILURE)
+        }
+        // A run cut short by --frames is not expected to reach the end.
+        Err(_) => Ok(ExitCode::SUCCESS),
+    }
+}
+
+fn windowed(o: Options) -> Result<ExitCode, String> {
+    let root = assets();
+    let replay = match &o.replay {
+        Some(p) => Replay::load(p).map_err(|e| e.to_string())?,
+        None => Replay::default(),
+    };
+    let game = Meadow::load(&root.join("meadow"), replay).map_err(|e| e.to_string())?;
+    match run_window(config(&o), game) {
+        Ok(()) => Ok(ExitCode::SUCCESS),
+        Err(AppError::Window(why)) => {
+            println!("meadow: no display ({why}); running the headless walkthrough instead");
+            headless(Options {
+                headless: true,
+                ..o
+            })
+        }
+        Err(e) => Err(e.to_string()),
+    }
 }
 
 /// `meadow --check-script FILE...`: parses each script (or `.anim` file),
@@ -122,12 +178,29 @@ fn check_scripts(files: &[String]) -> ExitCode {
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    if args.first().map(String::as_str) == Some("--check-script") {
-        return check_scripts(&args[1..]);
+    match args.first().map(String::as_str) {
+        Some("--check-script") => return check_scripts(&args[1..]),
+        Some("--help" | "-h") => {
+            println!(
+                "{}",
+                include_str!("main.rs")
+                    .lines()
+                    .skip(3)
+                    .take(10)
+                    .map(|l| l.trim_start_matches("//! "))
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            );
+            return ExitCode::SUCCESS;
+        }
+        _ => {}
     }
-    if let Err(e) = run() {
-        eprintln!("meadow: {e}");
-        return ExitCode::FAILURE;
+    let result = parse(&args).and_then(|o| if o.headless { headless(o) } else { windowed(o) });
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("meadow: {e}");
+            ExitCode::FAILURE
+        }
     }
-    ExitCode::SUCCESS
 }

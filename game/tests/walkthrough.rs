@@ -1,0 +1,183 @@
+//! Meadow headless: the shipped walkthrough wins the game, screenshots at
+//! three ticks match their references, the Chrome trace parses with an
+//! event per phase, the summary line is printed, and a broken asset is an
+//! error naming the file.
+
+// The engine's golden-image comparison, shared (references in game/tests/golden).
+#[path = "../../tests/support/mod.rs"]
+mod support;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn meadow(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_meadow"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("meadow runs");
+    let stderr = String::from_utf8_lossy(&out.stderr)
+        .lines()
+        .filter(|l| !l.starts_with("ALSA lib")) // alsa-lib's own noise without a sound card
+        .collect::<Vec<_>>()
+        .join("\n");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr,
+    )
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("meadow-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+#[test]
+fn walkthrough_wins_with_screenshots_and_trace() {
+    let dir = scratch("walk");
+    let shot = |t: u32| format!("{t}:{}", dir.join(format!("shot{t}.png")).display());
+    let trace = dir.join("trace.json");
+    let csv = dir.join("frames.csv");
+    let (code, out, err) = meadow(
+        &repo(),
+        &[
+            "--headless",
+            "--screenshot",
+            &shot(120),
+            "--screenshot",
+            &shot(420),
+            "--screenshot",
+            &shot(700),
+            "--profile",
+            trace.to_str().unwrap(),
+            "--profile-csv",
+            csv.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, 0, "{out}\n{err}");
+    // One summary line: frames, mean, p50, p99, max, 1% low, adapter.
+    let summary = out
+        .lines()
+        .find(|l| l.starts_with("meadow: frames "))
+        .expect(&out);
+    for part in [" mean ", " p50 ", " p99 ", " max ", " 1% low ", " ms on "] {
+        assert!(summary.contains(part), "{summary}");
+    }
+    for (t, name) in [
+        (120, "meadow_120"),
+        (420, "meadow_420"),
+        (700, "meadow_700"),
+    ] {
+        let img = image::open(dir.join(format!("shot{t}.png")))
+            .unwrap()
+            .to_rgba8();
+        support::check(name, &img);
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&trace).unwrap()).unwrap();
+    let events = json["traceEvents"].as_array().unwrap();
+    let frames = events.iter().filter(|e| e["name"] == "frame").count();
+    assert!(frames > 500, "{frames} frames");
+    for phase in ["update", "prepare", "render", "gpu wait"] {
+        let n = events
+            .iter()
+            .filter(|e| e["name"] == phase && e["ph"] == "X")
+            .count();
+        assert_eq!(n, frames, "{phase}");
+    }
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap().lines().count(),
+        frames + 1
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A replay whose expected end is not reached fails the run.
+#[test]
+fn unmet_expectations_fail() {
+    let dir = scratch("unmet");
+    let replay = dir.join("short.replay");
+    std::fs::write(
+        &replay,
+        "30 click 160 246\nexpect carrying apple\nexpect ended\n",
+    )
+    .unwrap();
+    let (code, _, err) = meadow(
+        &repo(),
+        &["--headless", "--replay", replay.to_str().unwrap()],
+    );
+    assert_eq!(code, 1);
+    assert!(err.contains("the game did not end"), "{err}");
+    assert!(
+        !err.contains("the hero carries"),
+        "the apple was picked up: {err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A corrupt sprite sheet or a missing sound stops the game with one line
+/// naming the file.
+#[test]
+fn broken_assets_name_the_file() {
+    for (file, corrupt) in [("hero.png", true), ("step.wav", false)] {
+        let dir = scratch(&format!("broken-{file}"));
+        let assets = dir.join("assets/meadow");
+        std::fs::create_dir_all(&assets).unwrap();
+        for e in std::fs::read_dir(repo().join("assets/meadow"))
+            .unwrap()
+            .flatten()
+        {
+            std::fs::copy(e.path(), assets.join(e.file_name())).unwrap();
+        }
+        std::fs::copy(
+            repo().join("assets/walkthrough.replay"),
+            dir.join("assets/walkthrough.replay"),
+        )
+        .unwrap();
+        if corrupt {
+            std::fs::write(assets.join(file), b"\x89PNG\r\n\x1a\nbroken").unwrap();
+        } else {
+            std::fs::remove_file(assets.join(file)).unwrap();
+        }
+        let (code, _, err) = meadow(&dir, &["--headless", "--frames", "5"]);
+        assert_eq!(code, 1, "{err}");
+        let line = err.lines().find(|l| l.starts_with("meadow: ")).expect(&err);
+        assert!(line.contains(&format!("assets/meadow/{file}")), "{line}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
+
+/// The committed assets are exactly what the generator paints.
+#[test]
+fn assets_come_from_the_generator() {
+    let dir = scratch("gen");
+    let status = Command::new(env!("CARGO_BIN_EXE_meadow-assets"))
+        .arg(&dir)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    for name in [
+        "hero.png",
+        "farmer.png",
+        "bird.png",
+        "apple.png",
+        "sky.png",
+        "river.png",
+        "step.wav",
+        "music.wav",
+    ] {
+        let made = std::fs::read(dir.join(name)).unwrap();
+        let committed = std::fs::read(repo().join("assets/meadow").join(name)).unwrap();
+        assert!(
+            made == committed,
+            "{name} differs from the generator's output"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
