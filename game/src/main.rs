@@ -132,8 +132,10 @@ fn windowed(o: Options) -> Result<ExitCode, String> {
         Some(p) => Replay::load(p).map_err(|e| e.to_string())?,
         None => Replay::default(),
     };
-    let game = Meadow::load(&root.join("meadow"), replay).map_err(|e| e.to_string())?;
-    match run_window(config(&o), game) {
+    let mut game = Meadow::load(&root.join("meadow"), replay).map_err(|e| e.to_string())?;
+    let config = config(&o);
+    game.set_window(config.size);
+    match run_window(config, game) {
         Ok(()) => Ok(ExitCode::SUCCESS),
         Err(AppError::Window(why)) => {
             println!("meadow: no display ({why}); running the headless walkthrough instead");

@@ -211,6 +211,11 @@ impl Meadow {
         })
     }
 
+    /// The window's size in physical pixels, until the window says.
+    pub fn set_window(&mut self, size: UVec2) {
+        self.window = size;
+    }
+
     /// The adapter's one-line name (after init).
     pub fn adapter(&self) -> &str {
         &self.adapter
@@ -512,6 +517,9 @@ impl Meadow {
                 {
                     self.note(format!("{} home", self.tick));
                     self.story = Story::Ending(self.tick);
+                }
+                Event::Arrived { actor: HERO, at } => {
+                    self.note(format!("{} arrived at {at}", self.tick));
                 }
                 _ => {}
             }

@@ -1,0 +1,100 @@
+//! Meadow in a real window under Xvfb: a click (sent with xdotool) on the
+//! meadow walks the hero there. Needs Xvfb and xdotool (tools/setup.sh
+//! installs them); skipped with a message where they are missing.
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+struct Killed(Child);
+
+impl Drop for Killed {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn have(tool: &str) -> bool {
+    Command::new("sh")
+        .args(["-c", &format!("command -v {tool}")])
+        .stdout(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+#[test]
+fn a_click_walks_the_hero() {
+    if !have("Xvfb") || !have("xdotool") {
+        eprintln!("skipped: Xvfb or xdotool missing (run tools/setup.sh)");
+        return;
+    }
+    let display = format!(":{}", 80 + std::process::id() % 9);
+    let _xvfb = Killed(
+        Command::new("Xvfb")
+            .args([
+                display.as_str(),
+                "-screen",
+                "0",
+                "1280x720x24",
+                "-nolisten",
+                "tcp",
+            ])
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("start Xvfb"),
+    );
+    std::thread::sleep(Duration::from_millis(500));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_meadow"))
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .env("DISPLAY", &display)
+        .env("MEADOW_LOG", "1")
+        .env_remove("WAYLAND_DISPLAY")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start meadow");
+    let stdout = child.stdout.take().unwrap();
+    let _app = Killed(child);
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+            let _ = tx.send(line);
+        }
+    });
+    // The window fills the screen's top-left 1280x720 (no window manager):
+    // world point (320, 280) of the 640x360 screen is pixel (640, 560).
+    let deadline = Instant::now() + Duration::from_secs(60);
+    let mut seen = Vec::new();
+    let mut clicked = Instant::now() - Duration::from_secs(10);
+    while Instant::now() < deadline {
+        if clicked.elapsed() > Duration::from_secs(3)
+            && !seen.iter().any(|l: &String| l.contains("click at"))
+        {
+            let _ = Command::new("xdotool")
+                .env("DISPLAY", &display)
+                .args(["mousemove", "640", "560", "click", "1"])
+                .status();
+            clicked = Instant::now();
+        }
+        while let Ok(line) = rx.try_recv() {
+            seen.push(line);
+        }
+        // The intro zooms the camera, so the click lands near (320, 280).
+        let near = |l: &String| {
+            l.split("arrived at [").nth(1).and_then(|r| {
+                let (x, y) = r.trim_end_matches(']').split_once(", ")?;
+                Some(
+                    (x.parse::<f32>().ok()? - 320.0).abs() < 8.0
+                        && (y.parse::<f32>().ok()? - 280.0).abs() < 8.0,
+                )
+            }) == Some(true)
+        };
+        if seen.iter().any(near) {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    panic!("the hero never arrived; meadow said: {seen:?}");
+}
