@@ -51,8 +51,9 @@ pub trait Game {
         false
     }
 
-    /// Asked after every headless frame: true reads the frame back and hands
-    /// it to [`captured`](Self::captured) (screenshots at chosen ticks).
+    /// Asked after every frame: true reads the frame back and hands it to
+    /// [`captured`](Self::captured) (screenshots at chosen ticks, or on a
+    /// key in a window).
     fn wants_capture(&self) -> bool {
         false
     }
@@ -257,8 +258,11 @@ impl<G: Game> WindowApp<G> {
             .or(caps.formats.first().copied())
             .ok_or_else(|| AppError::Window("the window surface offers no format".into()))?;
         let size = window.inner_size();
+        // Copying frames out (screenshots) needs COPY_SRC where offered.
+        let usage =
+            wgpu::TextureUsages::RENDER_ATTACHMENT | (caps.usages & wgpu::TextureUsages::COPY_SRC);
         let surface_config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            usage,
             format,
             width: size.width.max(1),
             height: size.height.max(1),
@@ -334,6 +338,22 @@ impl<G: Game> WindowApp<G> {
         p.scope("render", |_| {
             state.renderer.render(file, camera, &view, size)
         });
+        if self.game.wants_capture() {
+            if state
+                .surface_config
+                .usage
+                .contains(wgpu::TextureUsages::COPY_SRC)
+            {
+                p.begin("readback");
+                match crate::render::read_texture(&state.gpu, &frame.texture) {
+                    Ok(img) => self.game.captured(img),
+                    Err(e) => log::warn!("zoetrope: screenshot failed: {e}"),
+                }
+                p.end();
+            } else {
+                log::warn!("zoetrope: this window surface cannot be read back for a screenshot");
+            }
+        }
         p.begin("present");
         state.window.pre_present_notify();
         state.gpu.queue.present(frame);

@@ -26,6 +26,7 @@ pub use encode::{
 };
 pub use gpu::{Gpu, RenderError};
 pub use images::{ATLAS_SIZE, Images};
+pub(crate) use offscreen::read_texture;
 pub use offscreen::{OFFSCREEN_FORMAT, Offscreen};
 
 use std::path::Path;

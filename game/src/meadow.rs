@@ -168,6 +168,9 @@ impl Meadow {
         let mut camera = Camera2d::new(SCREEN.x, SCREEN.y);
         camera.integer_scale = false;
         let mut audio = Audio::new();
+        if !audio.is_audible() {
+            eprintln!("meadow: no audio device; the game plays silent");
+        }
         for name in ["step", "pickup", "gate", "chirp", "music"] {
             audio
                 .load(name, dir.join(format!("{name}.wav")))
@@ -465,6 +468,11 @@ impl Meadow {
     fn key(&mut self, key: &str) {
         match key {
             "F3" => self.overlay = !self.overlay,
+            "F12" => {
+                let path = PathBuf::from(format!("meadow-{}.png", self.tick));
+                self.note(format!("{} screenshot {}", self.tick, path.display()));
+                self.screenshots.push((self.tick, path));
+            }
             "M" | "m" => {
                 self.audio.toggle_mute();
             }
@@ -762,6 +770,7 @@ impl Game for Meadow {
             {
                 match &event.logical_key {
                     Key::Named(NamedKey::F3) => self.key("F3"),
+                    Key::Named(NamedKey::F12) => self.key("F12"),
                     Key::Character(c) => self.key(c.as_str()),
                     _ => {}
                 }
@@ -777,17 +786,22 @@ impl Game for Meadow {
     }
 
     fn wants_capture(&self) -> bool {
-        self.screenshots.iter().any(|(t, _)| *t == self.tick)
+        self.screenshots.iter().any(|(t, _)| *t <= self.tick)
     }
 
     fn captured(&mut self, image: image::RgbaImage) {
         let tick = self.tick;
-        for (_, path) in self.screenshots.iter().filter(|(t, _)| *t == tick) {
-            if let Err(e) = image.save(path) {
-                eprintln!("meadow: {}: {e}", path.display());
+        for (_, path) in self.screenshots.iter().filter(|(t, _)| *t <= tick) {
+            match image.save(path) {
+                Ok(()) => {
+                    if std::env::var_os("MEADOW_LOG").is_some() {
+                        println!("meadow: {tick} saved {}", path.display());
+                    }
+                }
+                Err(e) => eprintln!("meadow: {}: {e}", path.display()),
             }
         }
-        self.screenshots.retain(|(t, _)| *t != tick);
+        self.screenshots.retain(|(t, _)| *t > tick);
     }
 
     fn frame_done(&mut self, profiler: &Profiler) {

@@ -181,3 +181,27 @@ fn assets_come_from_the_generator() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// With no display at all, plain `meadow` says so in one line and plays
+/// the headless walkthrough instead of failing.
+#[test]
+fn no_display_falls_back_to_headless() {
+    let out = Command::new(env!("CARGO_BIN_EXE_meadow"))
+        .current_dir(repo())
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("meadow runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    let first = stdout.lines().next().unwrap_or("");
+    assert!(first.starts_with("meadow: no display ("), "{stdout}");
+    assert!(
+        first.ends_with("running the headless walkthrough instead"),
+        "{first}"
+    );
+    assert!(
+        stdout.lines().any(|l| l.starts_with("meadow: frames ")),
+        "{stdout}"
+    );
+}

@@ -1,5 +1,5 @@
 //! Meadow in a real window under Xvfb: a click (sent with xdotool) on the
-//! meadow walks the hero there. Needs Xvfb and xdotool (tools/setup.sh
+//! meadow walks the hero there, and F12 saves a screenshot of the window. Needs Xvfb and xdotool (tools/setup.sh
 //! installs them); skipped with a message where they are missing.
 
 use std::io::{BufRead, BufReader};
@@ -46,8 +46,12 @@ fn a_click_walks_the_hero() {
             .expect("start Xvfb"),
     );
     std::thread::sleep(Duration::from_millis(500));
+    // Screenshots land in the working directory; the assets are found
+    // through the build's own path.
+    let work = std::env::temp_dir().join(format!("meadow-window-{}", std::process::id()));
+    std::fs::create_dir_all(&work).unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_meadow"))
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .current_dir(&work)
         .env("DISPLAY", &display)
         .env("MEADOW_LOG", "1")
         .env_remove("WAYLAND_DISPLAY")
@@ -68,6 +72,7 @@ fn a_click_walks_the_hero() {
     let deadline = Instant::now() + Duration::from_secs(60);
     let mut seen = Vec::new();
     let mut clicked = Instant::now() - Duration::from_secs(10);
+    let mut pressed = false;
     while Instant::now() < deadline {
         if clicked.elapsed() > Duration::from_secs(3)
             && !seen.iter().any(|l: &String| l.contains("click at"))
@@ -91,10 +96,43 @@ fn a_click_walks_the_hero() {
                 )
             }) == Some(true)
         };
-        if seen.iter().any(near) {
+        if seen.iter().any(near) && !pressed {
+            // No window manager: give the window the keyboard focus first.
+            let _ = Command::new("xdotool")
+                .env("DISPLAY", &display)
+                .args([
+                    "search",
+                    "--name",
+                    "Meadow",
+                    "windowfocus",
+                    "--sync",
+                    "key",
+                    "F12",
+                ])
+                .status();
+            pressed = true;
+        }
+        if let Some(line) = seen.iter().find(|l| l.contains(" saved ")) {
+            let name = line.rsplit(' ').next().unwrap();
+            let shot = image::open(work.join(name))
+                .expect("the screenshot is a PNG")
+                .to_rgba8();
+            assert_eq!(shot.dimensions(), (1280, 720));
+            // The river along the bottom is blue, the meadow above it green.
+            let river = shot.get_pixel(640, 700).0;
+            let grass = shot.get_pixel(100, 600).0;
+            assert!(
+                river[2] > river[1] && river[2] > river[0],
+                "river {river:?}"
+            );
+            assert!(
+                grass[1] > grass[0] && grass[1] > grass[2],
+                "grass {grass:?}"
+            );
+            std::fs::remove_dir_all(&work).ok();
             return;
         }
         std::thread::sleep(Duration::from_millis(200));
     }
-    panic!("the hero never arrived; meadow said: {seen:?}");
+    panic!("the hero never arrived, or no screenshot was saved; meadow said: {seen:?}");
 }
