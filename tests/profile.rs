@@ -85,15 +85,27 @@ fn headless_trace_and_csv() {
         .sum();
     assert_eq!(steps, game.ticks);
     assert_eq!(game.ticks, 14); // 240 ms of 16.67 ms steps
-    assert_eq!(json["otherData"]["timing"], "cpu-only");
+    // lavapipe and most GPUs have timestamp queries: then the 2D pass has
+    // GPU times on their own track (a frame or two late, so not the first).
+    let gpu = events
+        .iter()
+        .filter(|e| e["name"] == "gpu: 2d pass" && e["tid"] == 2)
+        .count();
+    match json["otherData"]["timing"].as_str() {
+        Some("gpu-timestamps") => assert!(gpu >= 8, "{gpu} GPU pass times in 12 frames"),
+        Some("cpu-only") => assert_eq!(gpu, 0),
+        other => panic!("timing {other:?}"),
+    }
     for e in events {
-        assert!(e["ts"].as_f64().is_some() && e["pid"] == 1 && e["tid"] == 1);
+        assert!(e["ts"].as_f64().is_some() && e["pid"] == 1);
     }
 
     let rows: Vec<&str> = game.csv.lines().collect();
-    assert_eq!(
-        rows[0],
-        "frame,total_ms,update_ms,prepare_ms,render_ms,gpu wait_ms"
+    let header = "frame,total_ms,update_ms,prepare_ms,render_ms,gpu wait_ms";
+    assert!(
+        rows[0] == header || rows[0] == format!("{header},gpu_pass_ms"),
+        "{}",
+        rows[0]
     );
     assert_eq!(rows.len(), 13);
 }

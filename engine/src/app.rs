@@ -17,7 +17,7 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Fullscreen, Window, WindowId};
 
-use crate::profile::Profiler;
+use crate::profile::{GpuTiming, Profiler};
 use crate::render::{Camera2d, Gpu, OFFSCREEN_FORMAT, Offscreen, RenderError, Renderer};
 use crate::segment::DisplayFile;
 use crate::time::{FixedClock, Tick};
@@ -129,6 +129,7 @@ pub fn run_headless<G: Game>(
     let target = Offscreen::new(&gpu, config.size);
     let mut clock = FixedClock::new(config.step_hz);
     let mut profiler = app_profiler(config);
+    profiler.set_gpu_timing(gpu_timing(config, &mut renderer));
     for _ in 0..frames {
         profiler.begin_frame();
         update(&mut profiler, &mut clock, frame_time, game);
@@ -137,6 +138,9 @@ pub fn run_headless<G: Game>(
         profiler.scope("render", |_| {
             renderer.render(file, camera, target.view(), target.size())
         });
+        if let Some(t) = renderer.gpu_time() {
+            profiler.gpu_pass(t);
+        }
         profiler.begin("gpu wait");
         gpu.device
             .poll(wgpu::PollType::wait_indefinitely())
@@ -154,6 +158,16 @@ pub fn run_headless<G: Game>(
         }
     }
     Ok(target.read(&gpu)?)
+}
+
+/// Turns GPU pass timing on when profiling, and says where times come from.
+fn gpu_timing(config: &AppConfig, renderer: &mut Renderer) -> GpuTiming {
+    renderer.set_gpu_timing(config.profile);
+    if renderer.has_gpu_timing() {
+        GpuTiming::Timestamps
+    } else {
+        GpuTiming::CpuOnly("the adapter has no timestamp queries".into())
+    }
 }
 
 fn app_profiler(config: &AppConfig) -> Profiler {
@@ -275,6 +289,8 @@ impl<G: Game> WindowApp<G> {
         surface.configure(&gpu.device, &surface_config);
         let mut renderer = Renderer::new(&gpu, format);
         self.game.init(&mut renderer)?;
+        self.profiler
+            .set_gpu_timing(gpu_timing(&self.config, &mut renderer));
         log::info!(
             "zoetrope: window {}x{} (scale {}), {:?}",
             size.width,
@@ -338,6 +354,9 @@ impl<G: Game> WindowApp<G> {
         p.scope("render", |_| {
             state.renderer.render(file, camera, &view, size)
         });
+        if let Some(t) = state.renderer.gpu_time() {
+            p.gpu_pass(t);
+        }
         if self.game.wants_capture() {
             if state
                 .surface_config

@@ -18,6 +18,7 @@ mod font;
 mod gpu;
 mod images;
 mod offscreen;
+mod timer;
 mod triangulate;
 
 pub use camera::{Camera2d, Viewport};
@@ -63,6 +64,8 @@ pub struct Renderer {
     images: Images,
     frame: Frame,
     adapter: String,
+    timer: Option<timer::GpuTimer>,
+    time_gpu: bool,
     /// Colour of the virtual screen where nothing is drawn.
     pub clear_color: Color,
     /// Colour of the letterbox bars.
@@ -232,6 +235,8 @@ impl Renderer {
             images: Images::default(),
             frame: Frame::default(),
             adapter: gpu.adapter_summary(),
+            timer: timer::GpuTimer::new(&gpu.device, &gpu.queue),
+            time_gpu: false,
             clear_color: Color::BLACK,
             letterbox_color: Color::BLACK,
         };
@@ -251,6 +256,24 @@ impl Renderer {
     /// The adapter drawing, in one line (see [`Gpu::adapter_summary`]).
     pub fn adapter(&self) -> &str {
         &self.adapter
+    }
+
+    /// How long the GPU took over a recent frame's 2D pass, from timestamp
+    /// queries; `None` when the adapter has none (or none is back yet).
+    pub fn gpu_time(&self) -> Option<std::time::Duration> {
+        self.timer.as_ref().and_then(timer::GpuTimer::last)
+    }
+
+    /// True when the adapter times passes with timestamp queries.
+    pub fn has_gpu_timing(&self) -> bool {
+        self.timer.is_some()
+    }
+
+    /// Times the 2D pass on the GPU from now on (off by default: the
+    /// queries cost a little every frame). No effect without
+    /// [`has_gpu_timing`](Self::has_gpu_timing).
+    pub fn set_gpu_timing(&mut self, on: bool) {
+        self.time_gpu = on;
     }
 
     /// The registered images.
@@ -396,6 +419,8 @@ impl Renderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("zoetrope frame"),
             });
+        let timed = self.time_gpu && self.timer.as_mut().is_some_and(timer::GpuTimer::ready);
+        let frame = &self.frame;
         {
             let clear = if full {
                 self.clear_color
@@ -414,7 +439,11 @@ impl Renderer {
                     },
                 })],
                 depth_stencil_attachment: None,
-                timestamp_writes: None,
+                timestamp_writes: if timed {
+                    self.timer.as_ref().map(timer::GpuTimer::writes)
+                } else {
+                    None
+                },
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
@@ -447,7 +476,14 @@ impl Renderer {
                 debug_assert_eq!(draw_calls, frame.batches.len());
             }
         }
+        if timed && let Some(t) = &self.timer {
+            t.resolve(&mut encoder);
+        }
         self.queue.submit([encoder.finish()]);
+        if timed && let Some(t) = &mut self.timer {
+            t.start_read();
+        }
+        let frame = &self.frame;
         let mut stats = frame.stats;
         stats.bytes_uploaded += uploaded;
         self.frame.stats.bytes_uploaded = 0;

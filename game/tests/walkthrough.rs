@@ -147,7 +147,9 @@ fn broken_assets_name_the_file() {
         }
         let (code, _, err) = meadow(&dir, &["--headless", "--frames", "5"]);
         assert_eq!(code, 1, "{err}");
-        let line = err.lines().find(|l| l.starts_with("meadow: ")).expect(&err);
+        // The last line is the error (a "no audio device" note may come first).
+        let line = err.lines().last().expect(&err);
+        assert!(line.starts_with("meadow: "), "{err}");
         assert!(line.contains(&format!("assets/meadow/{file}")), "{line}");
         std::fs::remove_dir_all(&dir).ok();
     }

@@ -40,11 +40,16 @@ pub struct FrameRecord {
     pub total: Duration,
     /// Spans in the order they ended.
     pub spans: Vec<Span>,
+    /// GPU time of the frame's 2D pass, from timestamp queries (a recent
+    /// frame's: results come back a frame or two late).
+    pub gpu: Option<Duration>,
 }
 
 /// Where GPU times come from.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum GpuTiming {
+    /// GPU pass times come from timestamp queries.
+    Timestamps,
     /// Only CPU times are measured, and why.
     CpuOnly(String),
 }
@@ -118,6 +123,18 @@ impl Profiler {
         &self.gpu
     }
 
+    /// Says where GPU times come from (the app drivers ask the renderer).
+    pub fn set_gpu_timing(&mut self, timing: GpuTiming) {
+        self.gpu = timing;
+    }
+
+    /// Records the GPU time of the current frame's pass.
+    pub fn gpu_pass(&mut self, duration: Duration) {
+        if self.enabled && self.frame_start.is_some() {
+            self.current.gpu = Some(duration);
+        }
+    }
+
     /// Starts a frame.
     pub fn begin_frame(&mut self) {
         if !self.enabled {
@@ -131,6 +148,7 @@ impl Profiler {
             start: now - self.origin,
             total: Duration::ZERO,
             spans: Vec::new(),
+            gpu: None,
         };
         self.next_index += 1;
     }
@@ -246,11 +264,25 @@ impl Profiler {
                 );
                 event(s.name, us(s.start), us(s.duration), 1, args);
             }
+            // The GPU's clock is not the CPU's: its passes go on their own
+            // track, placed at the frame's start.
+            if let Some(g) = f.gpu {
+                event(
+                    "gpu: 2d pass",
+                    us(f.start),
+                    us(g),
+                    2,
+                    format!("\"frame\":{}", f.index),
+                );
+            }
         }
-        let GpuTiming::CpuOnly(why) = &self.gpu;
+        let (timing, why) = match &self.gpu {
+            GpuTiming::Timestamps => ("gpu-timestamps", "timestamp queries"),
+            GpuTiming::CpuOnly(why) => ("cpu-only", why.as_str()),
+        };
         let _ = write!(
             out,
-            "],\"displayTimeUnit\":\"ms\",\"otherData\":{{\"timing\":\"cpu-only\",\"why\":{}}}}}",
+            "],\"displayTimeUnit\":\"ms\",\"otherData\":{{\"timing\":\"{timing}\",\"why\":{}}}}}",
             json_string(why)
         );
         out
@@ -269,9 +301,13 @@ impl Profiler {
                 }
             }
         }
+        let gpu = frames.iter().any(|f| f.gpu.is_some());
         let mut out = String::from("frame,total_ms");
         for n in &names {
             let _ = write!(out, ",{n}_ms");
+        }
+        if gpu {
+            out.push_str(",gpu_pass_ms");
         }
         out.push('\n');
         let ms = |d: Duration| d.as_secs_f64() * 1e3;
@@ -285,6 +321,14 @@ impl Profiler {
                     .map(|s| s.duration)
                     .sum();
                 let _ = write!(out, ",{:.4}", ms(sum));
+            }
+            if gpu {
+                match f.gpu {
+                    Some(g) => {
+                        let _ = write!(out, ",{:.4}", ms(g));
+                    }
+                    None => out.push(','),
+                }
             }
             out.push('\n');
         }
