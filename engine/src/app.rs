@@ -38,6 +38,21 @@ pub trait Game {
         let _ = renderer;
     }
 
+    /// [`update`](Self::update) with the app's profiler, for a game that
+    /// times its own phases (behaviours, animation) as nested spans. The
+    /// app calls this; the default just updates.
+    fn update_profiled(&mut self, tick: Tick, profiler: &mut Profiler) {
+        let _ = profiler;
+        self.update(tick);
+    }
+
+    /// [`prepare`](Self::prepare) with the app's profiler (see
+    /// [`update_profiled`](Self::update_profiled)).
+    fn prepare_profiled(&mut self, renderer: &mut Renderer, profiler: &mut Profiler) {
+        let _ = profiler;
+        self.prepare(renderer);
+    }
+
     /// What to draw: the display file and the camera.
     fn scene(&self) -> (&DisplayFile, &Camera2d);
 
@@ -133,7 +148,7 @@ pub fn run_headless<G: Game>(
     for _ in 0..frames {
         profiler.begin_frame();
         update(&mut profiler, &mut clock, frame_time, game);
-        profiler.scope("prepare", |_| game.prepare(&mut renderer));
+        profiler.scope("prepare", |p| game.prepare_profiled(&mut renderer, p));
         let (file, camera) = game.scene();
         profiler.scope("render", |_| {
             renderer.render(file, camera, target.view(), target.size())
@@ -185,7 +200,7 @@ fn update<G: Game>(
     profiler.begin("update");
     let mut steps = 0;
     for tick in clock.advance(elapsed) {
-        game.update(tick);
+        game.update_profiled(tick, profiler);
         steps += 1;
     }
     profiler.end_with_count(steps);
@@ -199,6 +214,7 @@ pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<(), AppError> {
     let mut app = WindowApp {
         clock: FixedClock::new(config.step_hz),
         profiler: app_profiler(&config),
+        events_time: Duration::ZERO,
         config,
         game,
         state: None,
@@ -227,6 +243,8 @@ struct WindowApp<G> {
     game: G,
     clock: FixedClock,
     profiler: Profiler,
+    /// Time the game spent on window events since the last frame.
+    events_time: Duration,
     state: Option<WindowState>,
     last_frame: Option<Instant>,
     error: Option<AppError>,
@@ -312,6 +330,8 @@ impl<G: Game> WindowApp<G> {
         let elapsed = self.last_frame.map_or(Duration::ZERO, |t| now - t);
         self.last_frame = Some(now);
         self.profiler.begin_frame();
+        self.profiler
+            .add_span("events", std::mem::take(&mut self.events_time));
         update(&mut self.profiler, &mut self.clock, elapsed, &mut self.game);
         self.draw();
         self.profiler.end_frame();
@@ -348,7 +368,9 @@ impl<G: Game> WindowApp<G> {
         };
         let view = frame.texture.create_view(&Default::default());
         let p = &mut self.profiler;
-        p.scope("prepare", |_| self.game.prepare(&mut state.renderer));
+        p.scope("prepare", |p| {
+            self.game.prepare_profiled(&mut state.renderer, p)
+        });
         let (file, camera) = self.game.scene();
         let size = UVec2::new(state.surface_config.width, state.surface_config.height);
         p.scope("render", |_| {
@@ -420,7 +442,9 @@ impl<G: Game> ApplicationHandler for WindowApp<G> {
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let started = Instant::now();
         self.game.window_event(&event);
+        self.events_time += started.elapsed();
         match event {
             WindowEvent::CloseRequested => {
                 // Drop the surface before the window goes, mid-frame or not.

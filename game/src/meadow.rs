@@ -684,11 +684,16 @@ impl Game for Meadow {
     }
 
     fn update(&mut self, tick: Tick) {
+        self.update_profiled(tick, &mut Profiler::default());
+    }
+
+    fn update_profiled(&mut self, tick: Tick, p: &mut Profiler) {
         self.tick = tick.index;
         let inputs: Vec<Input> = self.replay.due(self.tick).cloned().collect();
         for i in &inputs {
             self.input(i);
         }
+        p.begin("animation");
         for e in self
             .script
             .apply(self.tick as u32, &mut self.file, &mut self.camera)
@@ -712,9 +717,12 @@ impl Game for Meadow {
                 Affine3A::from_translation(Vec3::new(d.x, d.y, 0.0)),
             );
         }
+        p.end();
+        p.begin("behaviour");
         self.stage.tick(&mut self.events);
         self.story_events();
         self.stage.sync(&mut self.file);
+        p.end();
         if let Story::Ending(start) = self.story
             && self.tick >= start + ENDING_TICKS
         {
@@ -724,10 +732,17 @@ impl Game for Meadow {
     }
 
     fn prepare(&mut self, renderer: &mut Renderer) {
+        self.prepare_profiled(renderer, &mut Profiler::default());
+    }
+
+    fn prepare_profiled(&mut self, renderer: &mut Renderer, p: &mut Profiler) {
         self.times.frame();
+        p.begin("palettes");
         renderer.set_palette(self.art.sky_palette, &self.sky.palette(self.tick).0);
         renderer.set_palette(self.art.river_palette, &self.river.palette(self.tick).0);
-        self.draw_dynamic();
+        p.end();
+        p.scope("display list", |_| self.draw_dynamic());
+        p.begin("pick");
         let hovered = self
             .file
             .pick(self.cursor)
@@ -742,6 +757,7 @@ impl Game for Meadow {
             }
             self.hovered = hovered;
         }
+        p.end();
     }
 
     fn scene(&self) -> (&DisplayFile, &Camera2d) {

@@ -84,6 +84,14 @@ fn walkthrough_wins_with_screenshots_and_trace() {
     let events = json["traceEvents"].as_array().unwrap();
     let frames = events.iter().filter(|e| e["name"] == "frame").count();
     assert!(frames > 500, "{frames} frames");
+    // The game's own phases, nested in update and prepare.
+    for phase in ["animation", "behaviour", "palettes", "display list", "pick"] {
+        let nested = events
+            .iter()
+            .filter(|e| e["name"] == phase && e["args"]["depth"] == 1)
+            .count();
+        assert!(nested >= frames - 1, "{phase}: {nested} of {frames}");
+    }
     for phase in ["update", "prepare", "render", "gpu wait"] {
         let n = events
             .iter()

@@ -81,6 +81,14 @@ pub struct Profiler {
     gpu: GpuTiming,
 }
 
+impl Default for Profiler {
+    /// Off, holding nothing: cheap to make where a profiler is wanted but
+    /// nothing is measured.
+    fn default() -> Self {
+        Profiler::new(false)
+    }
+}
+
 impl Profiler {
     /// A profiler, on or off. Its ring holds the last [`RING_FRAMES`].
     pub fn new(enabled: bool) -> Self {
@@ -90,7 +98,11 @@ impl Profiler {
             frame_start: None,
             open: Vec::new(),
             current: FrameRecord::default(),
-            ring: VecDeque::with_capacity(RING_FRAMES),
+            ring: if enabled {
+                VecDeque::with_capacity(RING_FRAMES)
+            } else {
+                VecDeque::new()
+            },
             keep_all: false,
             all: Vec::new(),
             next_index: 0,
@@ -179,6 +191,25 @@ impl Profiler {
             duration: start.elapsed(),
             depth: self.open.len() as u32,
             count,
+        });
+    }
+
+    /// Records a span measured elsewhere (work done between frames, such as
+    /// input events), ending now.
+    pub fn add_span(&mut self, name: &'static str, duration: Duration) {
+        if !self.enabled || self.frame_start.is_none() {
+            return;
+        }
+        let now = Instant::now();
+        self.current.spans.push(Span {
+            name,
+            start: now
+                .checked_sub(duration)
+                .unwrap_or(self.origin)
+                .saturating_duration_since(self.origin),
+            duration,
+            depth: self.open.len() as u32,
+            count: 0,
         });
     }
 
