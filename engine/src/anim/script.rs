@@ -95,6 +95,7 @@ impl Spacing {
         }
         match self {
             Spacing::Ease(e) => e.apply(k as f32 / n as f32),
+            Spacing::Table(w) if w.is_empty() => k as f32 / n as f32,
             Spacing::Table(w) => {
                 // Frame j (1..=n) takes the weight of the table entry at the
                 // middle of its share of the table.
@@ -636,5 +637,7 @@ TABLE C = 0, 0
         assert_eq!(p, [0.0, 1.0 / 6.0, 0.5, 5.0 / 6.0, 1.0]);
         assert_eq!(Spacing::Ease(Ease::Linear).progress(1, 4), 0.25);
         assert_eq!(Spacing::Ease(Ease::Linear).progress(0, 0), 1.0);
+        // An empty table (only code can make one) spreads evenly.
+        assert_eq!(Spacing::Table(Vec::new()).progress(1, 4), 0.25);
     }
 }
