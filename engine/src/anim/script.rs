@@ -238,12 +238,8 @@ pub const MAX_FRAME: i64 = 1 << 22;
 impl Script {
     /// Reads and parses a script file.
     pub fn load(path: impl AsRef<Path>) -> Result<Script, SourceError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| SourceError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
-        Script::parse(&path.display().to_string(), &text)
+        let (name, text) = super::source::read(path.as_ref())?;
+        Script::parse(&name, &text)
     }
 
     /// Parses script text; `file` names it in messages.

@@ -57,12 +57,8 @@ impl AnimSet {
     /// Reads and parses an animation file.
     pub fn load(path: impl AsRef<Path>) -> Result<AnimSet, SourceError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| SourceError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
-        let dir = path.parent().unwrap_or(Path::new(""));
-        AnimSet::parse(&path.display().to_string(), &text, dir)
+        let (name, text) = super::source::read(path)?;
+        AnimSet::parse(&name, &text, path.parent().unwrap_or(Path::new("")))
     }
 
     /// Parses the text of an animation file named `file` (for messages);

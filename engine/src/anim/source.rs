@@ -123,6 +123,15 @@ fn render(file: &str, text: &str, diagnostics: &[Diagnostic]) -> String {
     out
 }
 
+/// Reads a source file: its name as messages give it, and its text.
+pub(crate) fn read(path: &std::path::Path) -> Result<(String, String), SourceError> {
+    let name = path.display().to_string();
+    match std::fs::read_to_string(path) {
+        Ok(text) => Ok((name, text)),
+        Err(source) => Err(SourceError::Io { path: name, source }),
+    }
+}
+
 /// Collects diagnostics while a file is parsed.
 #[derive(Debug, Default)]
 pub(crate) struct Diagnostics(pub Vec<Diagnostic>);

@@ -41,12 +41,8 @@ pub struct Commands {
 impl Commands {
     /// Reads a command file.
     pub fn load(path: impl AsRef<Path>) -> Result<Commands, SourceError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| SourceError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
-        Commands::parse(&path.display().to_string(), &text)
+        let (name, text) = crate::anim::source::read(path.as_ref())?;
+        Commands::parse(&name, &text)
     }
 
     /// Parses command text; `file` names it in messages.

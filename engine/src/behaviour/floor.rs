@@ -207,12 +207,8 @@ impl Floor {
 
     /// Reads a floor file (see the [module docs](self)).
     pub fn load(path: impl AsRef<Path>) -> Result<Floor, SourceError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| SourceError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
-        Floor::parse(&path.display().to_string(), &text)
+        let (name, text) = crate::anim::source::read(path.as_ref())?;
+        Floor::parse(&name, &text)
     }
 
     /// Parses the text of a floor file named `file`.
