@@ -397,3 +397,35 @@ fn deleted_rows_are_purged() {
     assert_eq!(f.row("last").unwrap().start, 3);
     assert_eq!(f.free_index(), 6);
 }
+
+/// `replace_with` creates a segment the first time and double-buffers it
+/// afterwards: same row, same attributes, new primitives, no temporary left.
+#[test]
+fn replace_with_creates_then_replaces() {
+    let mut file = DisplayFile::new();
+    file.replace_with(
+        "sprites",
+        [Primitive::polygon(
+            vec![Vec2::ZERO, Vec2::X, Vec2::Y],
+            Color::WHITE,
+        )],
+    )
+    .unwrap();
+    file.set_priority("sprites", 7).unwrap();
+    let square = Primitive::rect(Vec2::ZERO, Vec2::ONE, Color::BLACK);
+    file.replace_with("sprites", [square.clone(), square.clone()])
+        .unwrap();
+    assert_eq!(file.len(), 1);
+    assert_eq!(
+        file.primitives("sprites").unwrap(),
+        [square.clone(), square]
+    );
+    let row = file.row("sprites").unwrap();
+    assert_eq!((row.start, row.size, row.attributes.priority), (1, 2, 7));
+    assert!(file.row("sprites~").is_none());
+    file.create("open").unwrap();
+    assert!(
+        file.replace_with("sprites", []).is_err(),
+        "a segment is open"
+    );
+}

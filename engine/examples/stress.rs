@@ -104,20 +104,12 @@ impl Game for Stress {
     /// Once a frame, however many ticks ran: rebuild the one segment.
     fn prepare(&mut self, _renderer: &mut Renderer) {
         self.times.frame();
-        let replace = if self.file.row("sprites").is_some() {
-            self.file.begin_replace("sprites")
-        } else {
-            self.file.create("sprites")
-        };
         let image = self.image;
         let sprites = self
             .at
             .iter()
             .map(|&p| Primitive::Sprite(Sprite::new(image, p, Vec2::splat(SIDE))));
-        if let Err(e) = replace
-            .and_then(|()| self.file.extend(sprites))
-            .and_then(|()| self.file.close())
-        {
+        if let Err(e) = self.file.replace_with("sprites", sprites) {
             eprintln!("stress: {e}");
         }
     }

@@ -296,6 +296,23 @@ impl DisplayFile {
         Ok(())
     }
 
+    /// Makes segment `name` hold exactly `primitives`: created when there is
+    /// none, else replaced by double buffering (keeping its attributes and
+    /// place in the table) — what a segment rebuilt every frame needs.
+    pub fn replace_with(
+        &mut self,
+        name: &str,
+        primitives: impl IntoIterator<Item = Primitive>,
+    ) -> Result<()> {
+        if self.names.contains_key(name) {
+            self.begin_replace(name)?;
+        } else {
+            self.create(name)?;
+        }
+        self.extend(primitives)?;
+        self.close()
+    }
+
     /// Copies the primitives of `source` into the open segment, transformed
     /// by `source`'s own segment transformation and then by `transform`
     /// (GKS INSERT SEGMENT).

@@ -619,12 +619,10 @@ impl Meadow {
     }
 }
 
-/// Rebuilds segment `name` with `prims` (double-buffered).
+/// Rebuilds segment `name` with `prims` (double-buffered); the segments
+/// drawn this way are made in `build_scene`, so this cannot fail.
 fn replace(f: &mut DisplayFile, name: &str, prims: Vec<Primitive>) {
-    let _ = f
-        .begin_replace(name)
-        .and_then(|()| f.extend(prims))
-        .and_then(|()| f.close());
+    let _ = f.replace_with(name, prims);
 }
 
 /// The closing animation `elapsed` ticks in: the scene darkens, then the

@@ -390,11 +390,7 @@ impl ScriptPlayer {
             color: from.1.lerp(to.1, p),
         };
         let segment = self.bound[object].segment.clone();
-        let replaced = file
-            .begin_replace(&segment)
-            .and_then(|()| file.append(polygon))
-            .and_then(|()| file.close());
-        if let Err(e) = replaced {
+        if let Err(e) = file.replace_with(&segment, [polygon]) {
             log::warn!("script: cannot morph \"{object}\": {e}");
         }
         if let Some(b) = self.bound.get_mut(object) {

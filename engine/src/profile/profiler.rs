@@ -419,13 +419,7 @@ impl Profiler {
                 Color::WHITE,
             )));
         }
-        if file.row(name).is_some() {
-            file.begin_replace(name)?;
-        } else {
-            file.create(name)?;
-        }
-        file.extend(prims)?;
-        file.close()?;
+        file.replace_with(name, prims)?;
         file.set_priority(name, i32::MAX)
     }
 }
