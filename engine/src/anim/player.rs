@@ -235,12 +235,15 @@ pub struct ScriptPlayer {
     camera: Option<Camera2d>,
     frame: u32,
     warned: Vec<String>,
+    /// The script's objects, listed once per script rather than per frame.
+    objects: Vec<String>,
 }
 
 impl ScriptPlayer {
     /// A player at frame 0.
     pub fn new(script: Script) -> Self {
         ScriptPlayer {
+            objects: owned_objects(&script),
             script,
             names: HashMap::new(),
             bound: HashMap::new(),
@@ -264,6 +267,7 @@ impl ScriptPlayer {
     /// Swaps in a changed script, keeping the frame and what the objects
     /// were before the old script moved them.
     pub fn replace_script(&mut self, script: Script) {
+        self.objects = owned_objects(&script);
         self.script = script;
     }
 
@@ -286,12 +290,7 @@ impl ScriptPlayer {
         camera: &mut Camera2d,
     ) -> Vec<ScriptEvent> {
         self.frame = frame;
-        let objects: Vec<String> = self
-            .script
-            .objects()
-            .into_iter()
-            .map(str::to_owned)
-            .collect();
+        let objects = std::mem::take(&mut self.objects);
         for object in &objects {
             if self.bind_now(object, file).is_none() {
                 continue;
@@ -309,6 +308,7 @@ impl ScriptPlayer {
                 self.morph(object, &target, p, file);
             }
         }
+        self.objects = objects;
         let base = *self.camera.get_or_insert(*camera);
         let c = self.script.camera(frame);
         camera.center = base.center + c.pan;
@@ -397,6 +397,10 @@ impl ScriptPlayer {
             b.morph_shown = Some(key);
         }
     }
+}
+
+fn owned_objects(script: &Script) -> Vec<String> {
+    script.objects().into_iter().map(str::to_owned).collect()
 }
 
 /// A script file watched for changes, for editing while the game runs.
