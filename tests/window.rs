@@ -4,26 +4,13 @@
 //! Needs Xvfb and ImageMagick's `import` (tools/setup.sh installs both);
 //! skipped with a message where they are missing.
 
+mod support;
+
 use std::path::PathBuf;
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
+
 use std::time::{Duration, Instant};
-
-struct Killed(Child);
-
-impl Drop for Killed {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-fn have(tool: &str) -> bool {
-    Command::new("sh")
-        .args(["-c", &format!("command -v {tool}")])
-        .stdout(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success())
-}
+use support::{Killed, have};
 
 fn example(name: &str) -> PathBuf {
     let exe = std::env::current_exe().unwrap();

@@ -2,27 +2,16 @@
 //! meadow walks the hero there, and F12 saves a screenshot of the window. Needs Xvfb and xdotool (tools/setup.sh
 //! installs them); skipped with a message where they are missing.
 
+// The engine's test helpers: Xvfb process handling.
+#[path = "../../tests/support/mod.rs"]
+mod support;
+
 use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
+
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
-
-struct Killed(Child);
-
-impl Drop for Killed {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-fn have(tool: &str) -> bool {
-    Command::new("sh")
-        .args(["-c", &format!("command -v {tool}")])
-        .stdout(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success())
-}
+use support::{Killed, have};
 
 #[test]
 fn a_click_walks_the_hero() {

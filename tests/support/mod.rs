@@ -10,6 +10,7 @@
 #![allow(dead_code)]
 
 use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
 
 use image::{Rgba, RgbaImage};
 use zoetrope::glam::UVec2;
@@ -125,4 +126,23 @@ impl Scene {
             .render(&self.file, &self.camera, target.view(), size);
         target.read(&self.gpu).unwrap()
     }
+}
+
+/// A child process killed (and reaped) when the test ends, passed or not.
+pub struct Killed(pub Child);
+
+impl Drop for Killed {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// True when `tool` is on the PATH (window tests skip without Xvfb).
+pub fn have(tool: &str) -> bool {
+    Command::new("sh")
+        .args(["-c", &format!("command -v {tool}")])
+        .stdout(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
 }
