@@ -132,6 +132,37 @@ fn file_errors_name_the_file() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Ogg Vorbis loads: Meadow's music, made by the project's own encoder in
+/// `meadow-assets`, decodes to its full 4 s and plays as music; an Ogg
+/// whose setup header is lost is an error naming the file.
+#[test]
+fn ogg_vorbis_loads_and_a_broken_one_names_its_file() {
+    let mut audio = mock();
+    let music = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/meadow/music.ogg");
+    audio.load("music", &music).unwrap();
+    assert_eq!(
+        audio.duration("music"),
+        Some(std::time::Duration::from_secs(4))
+    );
+    assert!(audio.play_music("music"));
+    assert_eq!(audio.duration("never loaded"), None);
+
+    let bytes = std::fs::read(&music).unwrap();
+    // The identification header is alone on the first page (58 bytes);
+    // what follows is replaced by noise.
+    assert_eq!(&bytes[58..62], b"OggS");
+    let mut broken = bytes[..58].to_vec();
+    broken.extend((0..4000u32).map(|i| (i.wrapping_mul(2_654_435_761) >> 24) as u8));
+    let dir = std::env::temp_dir().join(format!("zoetrope-audio-ogg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("broken.ogg");
+    std::fs::write(&path, broken).unwrap();
+    let err = audio.load("broken", &path).unwrap_err().to_string();
+    assert!(err.starts_with(&format!("{}: ", path.display())), "{err}");
+    assert!(!audio.has("broken"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// Whatever the machine has — a sound card or none, as in CI — `Audio::new`
 /// returns, and playing works the same (silent audio still records).
 #[test]

@@ -130,6 +130,11 @@ impl<B: Backend> Audio<B> {
         self.sounds.contains_key(name)
     }
 
+    /// How long sound `name` plays, once decoded; `None` when not loaded.
+    pub fn duration(&self, name: &str) -> Option<std::time::Duration> {
+        self.sounds.get(name).map(StaticSoundData::duration)
+    }
+
     /// Plays sound `name` once. Unknown names are logged and skipped.
     /// Returns true when it was started.
     pub fn play(&mut self, name: &str) -> bool {

@@ -171,10 +171,15 @@ impl Meadow {
         if !audio.is_audible() {
             eprintln!("meadow: no audio device; the game plays silent");
         }
-        for name in ["step", "pickup", "gate", "chirp", "music"] {
-            audio
-                .load(name, dir.join(format!("{name}.wav")))
-                .map_err(err)?;
+        for file in [
+            "step.wav",
+            "pickup.wav",
+            "gate.wav",
+            "chirp.wav",
+            "music.ogg",
+        ] {
+            let name = file.split('.').next().unwrap_or(file);
+            audio.load(name, dir.join(file)).map_err(err)?;
         }
         audio.on("footstep", "step");
         audio.set_music_volume(0.4);

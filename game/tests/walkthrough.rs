@@ -180,7 +180,7 @@ fn assets_come_from_the_generator() {
         "sky.png",
         "river.png",
         "step.wav",
-        "music.wav",
+        "music.ogg",
     ] {
         let made = std::fs::read(dir.join(name)).unwrap();
         let committed = std::fs::read(repo().join("assets/meadow").join(name)).unwrap();

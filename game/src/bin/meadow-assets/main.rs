@@ -1,9 +1,14 @@
 //! Paints Meadow's sprite sheets and indexed backgrounds with `image` and
-//! synthesises its sounds, into `assets/meadow/` (or the folder given).
+//! synthesises its sounds (effects as WAV, the music as Ogg Vorbis through
+//! the small encoder in `vorbis`), into `assets/meadow/` (or the folder
+//! given).
 //! Everything is computed, nothing downloaded; the output is committed and
 //! a test checks that running this again gives the same bytes.
 //!
 //! cargo run -p meadow --bin meadow-assets [-- OUT_DIR]
+
+mod ogg;
+mod vorbis;
 
 use std::f32::consts::TAU;
 use std::path::{Path, PathBuf};
@@ -51,10 +56,10 @@ fn generate(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
         ("pickup.wav", pickup()),
         ("gate.wav", gate()),
         ("chirp.wav", chirp()),
-        ("music.wav", music()),
     ] {
         std::fs::write(out.join(name), wav_bytes(&samples, RATE))?;
     }
+    std::fs::write(out.join("music.ogg"), vorbis::encode(&music(), RATE)?)?;
     Ok(())
 }
 
@@ -294,4 +299,35 @@ fn music() -> Vec<f32> {
             ((t * f * TAU).sin() * 0.18 + (t * f * 0.5 * TAU).sin() * 0.08) * env
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kira::sound::static_sound::StaticSoundData;
+
+    /// The committed music decodes (through kira, as the game loads it) to
+    /// the synthesised samples: same length, and close.
+    #[test]
+    fn music_ogg_decodes_to_the_synthesis() {
+        let source = music();
+        let ogg = vorbis::encode(&source, RATE).unwrap();
+        let wav_len = wav_bytes(&source, RATE).len();
+        let data = StaticSoundData::from_cursor(std::io::Cursor::new(ogg.clone())).unwrap();
+        assert_eq!(data.sample_rate, RATE);
+        assert_eq!(data.frames.len(), source.len());
+        let (mut signal, mut noise) = (0.0f64, 0.0f64);
+        for (s, f) in source.iter().zip(data.frames.iter()) {
+            signal += f64::from(*s).powi(2);
+            noise += f64::from(s - f.left).powi(2);
+        }
+        let snr = 10.0 * (signal / noise).log10();
+        eprintln!(
+            "music: {} bytes ogg, {} wav, SNR {snr:.1} dB",
+            ogg.len(),
+            wav_len
+        );
+        assert!(snr > 45.0, "SNR {snr:.1} dB");
+        assert!(ogg.len() * 4 < wav_len, "{} bytes", ogg.len());
+    }
 }
