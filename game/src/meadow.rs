@@ -1,6 +1,6 @@
 //! Meadow: a small point-and-click adventure in the seed's scene — hills,
 //! sun, tree and a bird, each a segment. Pick up the apple, give it to the
-//! farmer, who opens the gate, and walk home.
+//! farmer, who hands over his key; use the key on the gate, and walk home.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -62,6 +62,7 @@ struct Art {
     farmer: ImageId,
     bird: ImageId,
     apple: ImageId,
+    key: ImageId,
     sky: ImageId,
     river: ImageId,
     sky_palette: PaletteId,
@@ -135,6 +136,7 @@ impl Meadow {
         let mut farmer_look = CostumePlayer::new(costume(&farmer_set, "farmer", "farmer.anim")?);
         farmer_look.play("idle", zoetrope::anim::Direction::South);
         farmer.costume = Some(farmer_look);
+        farmer.inventory.push("key".into());
         stage.add_actor(farmer);
         let mut apple = Item::new("apple", Vec2::new(164.0, 246.0), Vec2::new(150.0, 256.0));
         apple.segment = Some("apple".into());
@@ -441,7 +443,8 @@ impl Meadow {
             let text = match target.as_deref() {
                 Some("apple") => "A ripe apple.",
                 Some("farmer") => "The farmer. He looks hungry.",
-                Some("gate" | "fence") => "The gate home.",
+                Some("gate" | "fence") if self.story == Story::Playing => "The gate home. Locked.",
+                Some("gate" | "fence") => "The gate home, open.",
                 Some("tree") => "An apple tree.",
                 Some("sun") => "It is a fine day.",
                 _ => "Grass, as far as the eye can see.",
@@ -449,7 +452,8 @@ impl Meadow {
             hero.speech = Some((text.to_owned(), 120));
             return;
         }
-        let has_apple = hero.inventory.iter().any(|i| i == "apple");
+        let has = |item: &str| hero.inventory.iter().any(|i| i == item);
+        let (has_apple, has_key) = (has("apple"), has("key"));
         let say = |text: &str| Goal::Say {
             text: text.into(),
             ticks: 120,
@@ -464,6 +468,10 @@ impl Meadow {
                 Goal::WalkTo(Vec2::new(400.0, 270.0)),
                 say("\"I'd open the gate for an apple.\""),
             ]),
+            Some("gate" | "fence") if self.story == Story::Playing && has_key => Goal::Use {
+                item: "key".into(),
+                target: "gate".into(),
+            },
             Some("gate" | "fence") if self.story == Story::Playing => say("The gate is locked."),
             _ => Goal::WalkTo(point),
         };
@@ -507,13 +515,32 @@ impl Meadow {
                     item, to: FARMER, ..
                 } if item == "apple" => {
                     self.note(format!("{} gave the apple", self.tick));
+                    // The farmer thanks the hero, then walks up with his key.
                     self.stage.command(
                         FARMER,
-                        Goal::Say {
-                            text: "\"Thank you! The gate is open.\"".into(),
-                            ticks: 150,
-                        },
+                        Goal::Sequence(vec![
+                            Goal::Say {
+                                text: "\"Thank you! Take my key to the gate.\"".into(),
+                                ticks: 90,
+                            },
+                            Goal::Give {
+                                item: "key".into(),
+                                to: "hero".into(),
+                            },
+                        ]),
                     );
+                }
+                Event::Gave { item, to: HERO, .. } => {
+                    self.note(format!("{} got the {item}", self.tick));
+                }
+                Event::Used {
+                    actor: HERO,
+                    item,
+                    target,
+                } if item == "key" && target == "gate" => {
+                    self.note(format!("{} unlocked the gate", self.tick));
+                    // The key stays in the lock.
+                    self.stage.actors[HERO].inventory.retain(|i| i != "key");
                     if let Some(gate) = self.stage.floor.find("gate") {
                         self.stage.floor.set_locked(gate, false);
                     }
@@ -592,13 +619,16 @@ impl Meadow {
             )),
         ];
         for (i, item) in hero.inventory.iter().enumerate() {
-            if item == "apple" {
-                bar.push(Primitive::Sprite(Sprite::new(
-                    self.art.apple,
-                    Vec2::new(96.0 + i as f32 * 14.0, 4.0),
-                    Vec2::splat(10.0),
-                )));
-            }
+            let (image, size) = match item.as_str() {
+                "apple" => (self.art.apple, Vec2::splat(10.0)),
+                "key" => (self.art.key, Vec2::new(15.0, 10.0)),
+                _ => continue,
+            };
+            bar.push(Primitive::Sprite(Sprite::new(
+                image,
+                Vec2::new(96.0 + i as f32 * 18.0, 4.0),
+                size,
+            )));
         }
         replace(f, "inventory", bar);
         let mut speech = Vec::new();
@@ -663,6 +693,7 @@ impl Game for Meadow {
         let (bird, bird_cel) = sheet(&self.sets[2], "bird.png");
         self.art.bird = renderer.load_image(bird, Some(bird_cel))?;
         self.art.apple = renderer.load_image(self.dir.join("apple.png"), None)?;
+        self.art.key = renderer.load_image(self.dir.join("key.png"), None)?;
         for (name, which) in [("sky.png", 0), ("river.png", 1)] {
             let path = self.dir.join(name);
             let img = IndexedImage::load(&path).map_err(|e| RenderError::ImageFile {

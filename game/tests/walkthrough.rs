@@ -14,6 +14,7 @@ fn meadow(dir: &Path, args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_meadow"))
         .current_dir(dir)
         .args(args)
+        .env("MEADOW_LOG", "1") // the story's steps, one a line
         .output()
         .expect("meadow runs");
     let stderr = String::from_utf8_lossy(&out.stderr)
@@ -51,7 +52,7 @@ fn walkthrough_wins_with_screenshots_and_trace() {
             "--screenshot",
             &shot(120),
             "--screenshot",
-            &shot(420),
+            &shot(600),
             "--screenshot",
             &shot(700),
             "--profile",
@@ -61,6 +62,28 @@ fn walkthrough_wins_with_screenshots_and_trace() {
         ],
     );
     assert_eq!(code, 0, "{out}\n{err}");
+    // The chain of goals, in order: pick up, give, receive, use, walk home.
+    let story: Vec<&str> = out
+        .lines()
+        .filter_map(|l| l.strip_prefix("meadow: "))
+        .filter_map(|l| l.split_once(' ').map(|(_, what)| what))
+        .filter(|what| {
+            ["picked up", "gave", "got", "unlocked", "home", "the end"]
+                .iter()
+                .any(|s| what.starts_with(s))
+        })
+        .collect();
+    assert_eq!(
+        story,
+        [
+            "picked up apple",
+            "gave the apple",
+            "got the key",
+            "unlocked the gate",
+            "home",
+            "the end"
+        ]
+    );
     // One summary line: frames, mean, p50, p99, max, 1% low, adapter.
     let summary = out
         .lines()
@@ -71,7 +94,7 @@ fn walkthrough_wins_with_screenshots_and_trace() {
     }
     for (t, name) in [
         (120, "meadow_120"),
-        (420, "meadow_420"),
+        (600, "meadow_600"),
         (700, "meadow_700"),
     ] {
         let img = image::open(dir.join(format!("shot{t}.png")))
@@ -177,6 +200,7 @@ fn assets_come_from_the_generator() {
         "farmer.png",
         "bird.png",
         "apple.png",
+        "key.png",
         "sky.png",
         "river.png",
         "step.wav",

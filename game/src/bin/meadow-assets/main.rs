@@ -47,6 +47,7 @@ fn generate(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
     .save(out.join("farmer.png"))?;
     bird().save(out.join("bird.png"))?;
     apple().save(out.join("apple.png"))?;
+    key().save(out.join("key.png"))?;
     let (sky, sky_palette) = sky();
     write_indexed(&out.join("sky.png"), 640, 200, &sky, &sky_palette)?;
     let (river, river_palette) = river();
@@ -156,6 +157,18 @@ fn apple() -> RgbaImage {
     disc(&mut img, 4.0, 4.5, 3.5, [200, 30, 30, 255]);
     fill(&mut img, 4, 0, 1, 2, [90, 60, 20, 255]);
     fill(&mut img, 5, 1, 2, 1, [60, 150, 50, 255]);
+    img
+}
+
+/// The farmer's gate key, 12x8: a ring, a shaft and two teeth.
+fn key() -> RgbaImage {
+    let mut img = RgbaImage::from_pixel(12, 8, Rgba(CLEAR));
+    let brass: Px = [220, 180, 60, 255];
+    disc(&mut img, 3.5, 4.0, 3.2, brass);
+    disc(&mut img, 3.5, 4.0, 1.5, CLEAR);
+    fill(&mut img, 7, 3, 5, 2, brass);
+    fill(&mut img, 9, 5, 1, 2, brass);
+    fill(&mut img, 11, 5, 1, 3, brass);
     img
 }
 
