@@ -16,6 +16,8 @@ struct Probe {
     trace: String,
     csv: String,
     overlay_ok: bool,
+    frames_done: u32,
+    stopped: u32,
 }
 
 impl Game for Probe {
@@ -26,8 +28,7 @@ impl Game for Probe {
         (&self.file, &self.camera)
     }
     fn frame_done(&mut self, profiler: &Profiler) {
-        self.trace = profiler.chrome_trace();
-        self.csv = profiler.csv();
+        self.frames_done += 1;
         self.overlay_ok = profiler
             .overlay(
                 &mut self.file,
@@ -36,6 +37,13 @@ impl Game for Probe {
                 Vec2::new(120.0, 40.0),
             )
             .is_ok();
+    }
+    fn stopped(&mut self, profiler: &Profiler) {
+        // Once, after the last frame, with every frame kept.
+        self.stopped += 1;
+        assert_eq!(profiler.frames().len() as u32, self.frames_done);
+        self.trace = profiler.chrome_trace();
+        self.csv = profiler.csv();
     }
 }
 
@@ -48,6 +56,8 @@ fn headless_trace_and_csv() {
         trace: String::new(),
         csv: String::new(),
         overlay_ok: false,
+        frames_done: 0,
+        stopped: 0,
     };
     game.file.create("thing").unwrap();
     game.file
@@ -66,6 +76,7 @@ fn headless_trace_and_csv() {
     // 20 ms frames at 60 Hz: 1 or 2 fixed steps a frame.
     run_headless(&config, &mut game, 12, Duration::from_millis(20)).unwrap();
     assert!(game.overlay_ok);
+    assert_eq!((game.frames_done, game.stopped), (12, 1));
 
     let json: serde_json::Value = serde_json::from_str(&game.trace).expect("the trace is JSON");
     let events = json["traceEvents"].as_array().unwrap();

@@ -46,5 +46,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .save("hello_sprite.png")?;
         return Ok(());
     }
-    Ok(run_window(config, game)?)
+    run_window(config, game)?;
+    Ok(())
 }

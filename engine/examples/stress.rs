@@ -165,34 +165,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         game.report();
         return Ok(());
     }
-    // The window consumes the game; report from inside it on the way out.
-    run_window(config, Reporting(game))?;
+    run_window(config, game)?.report();
     Ok(())
-}
-
-/// Prints the report when the windowed run ends.
-struct Reporting(Stress);
-
-impl Drop for Reporting {
-    fn drop(&mut self) {
-        self.0.report();
-    }
-}
-
-impl Game for Reporting {
-    fn init(&mut self, renderer: &mut Renderer) -> Result<(), RenderError> {
-        self.0.init(renderer)
-    }
-    fn update(&mut self, tick: Tick) {
-        self.0.update(tick)
-    }
-    fn prepare(&mut self, renderer: &mut Renderer) {
-        self.0.prepare(renderer)
-    }
-    fn scene(&self) -> (&DisplayFile, &Camera2d) {
-        self.0.scene()
-    }
-    fn finished(&self) -> bool {
-        self.0.finished()
-    }
 }

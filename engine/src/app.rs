@@ -79,9 +79,15 @@ pub trait Game {
     }
 
     /// Called after every frame with the app's profiler (recording when
-    /// [`AppConfig::profile`] is set): draw an overlay from it, or export
-    /// it at the end.
+    /// [`AppConfig::profile`] is set), e.g. to draw an overlay from it.
     fn frame_done(&mut self, profiler: &Profiler) {
+        let _ = profiler;
+    }
+
+    /// Called once when the run ends — the game finished, the frame count
+    /// ran out or the window closed — with the profiler holding every
+    /// frame when profiling: export the trace here.
+    fn stopped(&mut self, profiler: &Profiler) {
         let _ = profiler;
     }
 }
@@ -172,6 +178,7 @@ pub fn run_headless<G: Game>(
             break;
         }
     }
+    game.stopped(&profiler);
     Ok(target.read(&gpu)?)
 }
 
@@ -207,9 +214,9 @@ fn update<G: Game>(
 }
 
 /// Opens a window and runs `game` until the window is closed, Esc is
-/// pressed or [`Game::finished`] says so. F11 toggles full screen, F10
-/// toggles vsync.
-pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<(), AppError> {
+/// pressed or [`Game::finished`] says so, then hands the game back (for
+/// its report). F11 toggles full screen, F10 toggles vsync.
+pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<G, AppError> {
     let event_loop = EventLoop::new().map_err(|e| AppError::Window(e.to_string()))?;
     let mut app = WindowApp {
         clock: FixedClock::new(config.step_hz),
@@ -224,10 +231,11 @@ pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<(), AppError> {
     event_loop
         .run_app(&mut app)
         .map_err(|e| AppError::Window(e.to_string()))?;
-    match app.error {
-        Some(e) => Err(e),
-        None => Ok(()),
+    if let Some(e) = app.error {
+        return Err(e);
     }
+    app.game.stopped(&app.profiler);
+    Ok(app.game)
 }
 
 struct WindowState {

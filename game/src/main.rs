@@ -1,7 +1,8 @@
 //! Meadow, the demo game of the Zoetrope framework.
 //!
 //! ```text
-//! meadow                          play in a window (headless walkthrough if there is no display)
+//! meadow                          play in a window (headless walkthrough if there is no display);
+//!                                 --profile, --profile-csv and --replay work here too
 //! meadow --headless [--frames N]  render offscreen; without --frames, until the replay ends
 //!        --replay FILE            feed recorded input (default in headless: assets/walkthrough.replay)
 //!        --screenshot TICK:PATH   save the frame at TICK (repeatable)
@@ -10,7 +11,7 @@
 //! meadow --check-script FILE...   validate scripts and .anim files
 //! ```
 //!
-//! Keys: Esc quits, F3 frame-time overlay, F11 full screen, M mute.
+//! Keys: Esc quits, F3 frame-time overlay, F10 vsync, F11 full screen, F12 screenshot, M mute.
 
 mod meadow;
 mod replay;
@@ -100,18 +101,7 @@ fn headless(mut o: Options) -> Result<ExitCode, String> {
     let config = config(&o);
     run_headless(&config, &mut game, frames, Duration::from_nanos(16_666_667))
         .map_err(|e| e.to_string())?;
-    if let Some((trace, csv)) = game.profile() {
-        if let Some(p) = &o.profile {
-            std::fs::write(p, trace).map_err(|e| format!("{}: {e}", p.display()))?;
-        }
-        if let Some(p) = &o.profile_csv {
-            std::fs::write(p, csv).map_err(|e| format!("{}: {e}", p.display()))?;
-        }
-    }
-    match game.times.summary() {
-        Some(s) => println!("meadow: {s} on {}", game.adapter()),
-        None => println!("meadow: no frames drawn on {}", game.adapter()),
-    }
+    report(&game, &o)?;
     match game.check_expectations() {
         Ok(()) => Ok(ExitCode::SUCCESS),
         Err(failures) if o.frames.is_none() => {
@@ -126,6 +116,23 @@ fn headless(mut o: Options) -> Result<ExitCode, String> {
     }
 }
 
+/// Writes the profile files asked for and prints the summary line.
+fn report(game: &Meadow, o: &Options) -> Result<(), String> {
+    if let Some((trace, csv)) = game.profile() {
+        if let Some(p) = &o.profile {
+            std::fs::write(p, trace).map_err(|e| format!("{}: {e}", p.display()))?;
+        }
+        if let Some(p) = &o.profile_csv {
+            std::fs::write(p, csv).map_err(|e| format!("{}: {e}", p.display()))?;
+        }
+    }
+    match game.times.summary() {
+        Some(s) => println!("meadow: {s} on {}", game.adapter()),
+        None => println!("meadow: no frames drawn on {}", game.adapter()),
+    }
+    Ok(())
+}
+
 fn windowed(o: Options) -> Result<ExitCode, String> {
     let root = assets();
     let replay = match &o.replay {
@@ -136,7 +143,10 @@ fn windowed(o: Options) -> Result<ExitCode, String> {
     let config = config(&o);
     game.set_window(config.size);
     match run_window(config, game) {
-        Ok(()) => Ok(ExitCode::SUCCESS),
+        Ok(game) => {
+            report(&game, &o)?;
+            Ok(ExitCode::SUCCESS)
+        }
         Err(AppError::Window(why)) => {
             println!("meadow: no display ({why}); running the headless walkthrough instead");
             headless(Options {
@@ -185,11 +195,13 @@ fn main() -> ExitCode {
         Some("--help" | "-h") => {
             println!(
                 "{}",
+                // The usage block and the keys from this file's own docs.
                 include_str!("main.rs")
                     .lines()
+                    .map_while(|l| l.strip_prefix("//!"))
                     .skip(3)
-                    .take(10)
-                    .map(|l| l.trim_start_matches("//! "))
+                    .filter(|l| !l.contains("```") && !l.is_empty())
+                    .map(|l| l.strip_prefix(" ").unwrap_or(l))
                     .collect::<Vec<_>>()
                     .join("\n")
             );

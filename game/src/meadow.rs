@@ -866,7 +866,10 @@ impl Game for Meadow {
         } else if self.file.row("overlay").is_some() {
             let _ = self.file.set_visibility("overlay", false);
         }
-        if profiler.enabled() && self.finished() {
+    }
+
+    fn stopped(&mut self, profiler: &Profiler) {
+        if profiler.enabled() {
             self.last_profile = Some((profiler.chrome_trace(), profiler.csv()));
         }
     }

@@ -239,3 +239,35 @@ fn no_display_falls_back_to_headless() {
         "{stdout}"
     );
 }
+
+/// A run cut short by `--frames` (the game not ended) still writes its
+/// profile: every frame, in the trace and the CSV.
+#[test]
+fn short_run_writes_its_profile() {
+    let dir = scratch("short-profile");
+    let (trace, csv) = (dir.join("t.json"), dir.join("f.csv"));
+    let (code, out, err) = meadow(
+        &repo(),
+        &[
+            "--headless",
+            "--frames",
+            "30",
+            "--profile",
+            trace.to_str().unwrap(),
+            "--profile-csv",
+            csv.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, 0, "{out}\n{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&trace).unwrap()).unwrap();
+    let frames = json["traceEvents"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["name"] == "frame")
+        .count();
+    assert_eq!(frames, 30);
+    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 31);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,6 +1,8 @@
 //! Meadow in a real window under Xvfb: a click (sent with xdotool) on the
-//! meadow walks the hero there, and F12 saves a screenshot of the window. Needs Xvfb and xdotool (tools/setup.sh
-//! installs them); skipped with a message where they are missing.
+//! meadow walks the hero there, F12 saves a screenshot of the window, and
+//! Esc ends the run with the profile written and the summary printed.
+//! Needs Xvfb and xdotool (tools/setup.sh installs them); skipped with a
+//! message where they are missing.
 
 // The engine's test helpers: Xvfb process handling.
 #[path = "../../tests/support/mod.rs"]
@@ -41,6 +43,7 @@ fn a_click_walks_the_hero() {
     std::fs::create_dir_all(&work).unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_meadow"))
         .current_dir(&work)
+        .args(["--profile-csv", "frames.csv"])
         .env("DISPLAY", &display)
         .env("MEADOW_LOG", "1")
         .env_remove("WAYLAND_DISPLAY")
@@ -118,6 +121,30 @@ fn a_click_walks_the_hero() {
                 grass[1] > grass[0] && grass[1] > grass[2],
                 "grass {grass:?}"
             );
+            // Esc closes the window; the game comes back to `main`, which
+            // writes the profile and prints the summary line.
+            let _ = Command::new("xdotool")
+                .env("DISPLAY", &display)
+                .args([
+                    "search",
+                    "--name",
+                    "Meadow",
+                    "windowfocus",
+                    "--sync",
+                    "key",
+                    "Escape",
+                ])
+                .status();
+            let until = Instant::now() + Duration::from_secs(20);
+            let summary = std::iter::from_fn(|| {
+                rx.recv_timeout(until.saturating_duration_since(Instant::now()))
+                    .ok()
+            })
+            .find(|l| l.starts_with("meadow: frames "))
+            .expect("a summary line within 20 s of Esc");
+            let rows = std::fs::read_to_string(work.join("frames.csv")).unwrap();
+            assert!(rows.starts_with("frame,total_ms,"), "{rows}");
+            assert!(rows.lines().count() > 10, "{summary}");
             std::fs::remove_dir_all(&work).ok();
             return;
         }
