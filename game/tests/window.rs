@@ -89,19 +89,7 @@ fn a_click_walks_the_hero() {
             }) == Some(true)
         };
         if seen.iter().any(near) && !pressed {
-            // No window manager: give the window the keyboard focus first.
-            let _ = Command::new("xdotool")
-                .env("DISPLAY", &display)
-                .args([
-                    "search",
-                    "--name",
-                    "Meadow",
-                    "windowfocus",
-                    "--sync",
-                    "key",
-                    "F12",
-                ])
-                .status();
+            press(&display, "F12");
             pressed = true;
         }
         if let Some(line) = seen.iter().find(|l| l.contains(" saved ")) {
@@ -123,18 +111,7 @@ fn a_click_walks_the_hero() {
             );
             // Esc closes the window; the game comes back to `main`, which
             // writes the profile and prints the summary line.
-            let _ = Command::new("xdotool")
-                .env("DISPLAY", &display)
-                .args([
-                    "search",
-                    "--name",
-                    "Meadow",
-                    "windowfocus",
-                    "--sync",
-                    "key",
-                    "Escape",
-                ])
-                .status();
+            press(&display, "Escape");
             let until = Instant::now() + Duration::from_secs(20);
             let summary = std::iter::from_fn(|| {
                 rx.recv_timeout(until.saturating_duration_since(Instant::now()))
@@ -151,4 +128,21 @@ fn a_click_walks_the_hero() {
         std::thread::sleep(Duration::from_millis(200));
     }
     panic!("the hero never arrived, or no screenshot was saved; meadow said: {seen:?}");
+}
+
+/// Presses `key` in Meadow's window. There is no window manager, so the
+/// window is given the keyboard focus first.
+fn press(display: &str, key: &str) {
+    let _ = Command::new("xdotool")
+        .env("DISPLAY", display)
+        .args([
+            "search",
+            "--name",
+            "Meadow",
+            "windowfocus",
+            "--sync",
+            "key",
+            key,
+        ])
+        .status();
 }
