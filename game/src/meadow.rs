@@ -464,10 +464,21 @@ impl Meadow {
                 item: "apple".into(),
                 to: "farmer".into(),
             },
-            Some("farmer") => Goal::Sequence(vec![
-                Goal::WalkTo(Vec2::new(400.0, 270.0)),
-                say("\"I'd open the gate for an apple.\""),
-            ]),
+            Some("farmer") => {
+                // The farmer answers, unless he is busy (bringing the key).
+                let farmer = &self.stage.actors[FARMER];
+                if !farmer.busy() {
+                    let fed = farmer.inventory.iter().any(|i| i == "apple");
+                    let line = if fed {
+                        "\"Safe home! The key opens the gate.\""
+                    } else {
+                        "\"I'd trade my gate key for an apple.\""
+                    };
+                    self.stage.command(FARMER, say(line));
+                    self.note(format!("{} farmer: {line}", self.tick));
+                }
+                Goal::WalkTo(Vec2::new(400.0, 270.0))
+            }
             Some("gate" | "fence") if self.story == Story::Playing && has_key => Goal::Use {
                 item: "key".into(),
                 target: "gate".into(),

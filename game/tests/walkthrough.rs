@@ -152,6 +152,32 @@ fn unmet_expectations_fail() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Clicking the farmer empty-handed walks the hero over and the farmer
+/// names his price; the run ends unmet (no apple, no key).
+#[test]
+fn the_farmer_names_his_price() {
+    let dir = scratch("price");
+    let replay = dir.join("price.replay");
+    std::fs::write(&replay, "30 click 430 250\nexpect ended\n").unwrap();
+    let (code, out, err) = meadow(
+        &repo(),
+        &[
+            "--headless",
+            "--frames",
+            "400",
+            "--replay",
+            replay.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, 0, "a run cut short by --frames passes: {err}");
+    assert!(
+        out.contains("30 farmer: \"I'd trade my gate key for an apple.\""),
+        "{out}"
+    );
+    assert!(out.contains("arrived at [400, 270]"), "{out}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// A corrupt sprite sheet or a missing sound stops the game with one line
 /// naming the file.
 #[test]
