@@ -1,7 +1,7 @@
 //! A real window under Xvfb: the hello_sprite example opens a winit window,
 //! draws its sprite, and a screenshot of the X screen shows it.
 //!
-//! Needs Xvfb and ImageMagick's `import` (tools/setup.sh installs both);
+//! Needs Xvfb and ImageMagick's `import` (.ci/setup.sh installs both);
 //! skipped with a message where they are missing.
 
 mod support;
@@ -25,7 +25,7 @@ fn example(name: &str) -> PathBuf {
 #[test]
 fn hello_sprite_draws_in_a_window() {
     if !have("Xvfb") || !have("import") {
-        eprintln!("skipped: Xvfb or ImageMagick missing (run tools/setup.sh)");
+        eprintln!("skipped: Xvfb or ImageMagick missing (run .ci/setup.sh)");
         return;
     }
     let display = format!(":{}", 90 + std::process::id() % 9);

@@ -1,7 +1,7 @@
 //! Meadow in a real window under Xvfb: a click (sent with xdotool) on the
 //! meadow walks the hero there, F12 saves a screenshot of the window, and
 //! Esc ends the run with the profile written and the summary printed.
-//! Needs Xvfb and xdotool (tools/setup.sh installs them); skipped with a
+//! Needs Xvfb and xdotool (.ci/setup.sh installs them); skipped with a
 //! message where they are missing.
 
 // The engine's test helpers: Xvfb process handling.
@@ -18,7 +18,7 @@ use support::{Killed, have};
 #[test]
 fn a_click_walks_the_hero() {
     if !have("Xvfb") || !have("xdotool") {
-        eprintln!("skipped: Xvfb or xdotool missing (run tools/setup.sh)");
+        eprintln!("skipped: Xvfb or xdotool missing (run .ci/setup.sh)");
         return;
     }
     let display = format!(":{}", 80 + std::process::id() % 9);

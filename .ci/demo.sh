@@ -2,5 +2,5 @@
 # Runs the demo game, Meadow (arguments go to it). Installs what is missing first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-source tools/setup.sh
+source .ci/setup.sh
 cargo run --release --quiet -p meadow -- "$@"

@@ -3,7 +3,7 @@
 # benches so they never rot. Installs what is missing first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-source tools/setup.sh
+source .ci/setup.sh
 
 echo "== cargo fmt --check"
 cargo fmt --all --check
