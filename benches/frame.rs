@@ -2,7 +2,8 @@
 //! image drawn by the engine (display file → encode → upload → draw) and,
 //! in the same run, by a minimal hand-written wgpu renderer drawing the
 //! same sprites (`minimal/`). Each iteration waits for the GPU, so the
-//! time is what a frame costs, rasterizer included.
+//! time is what a frame costs, rasterizer included. The engine runs twice:
+//! with occlusion culling (its default) and drawing every sprite.
 
 mod minimal;
 
@@ -67,12 +68,17 @@ fn frame(c: &mut Criterion) {
             .unwrap();
             file.close().unwrap();
         }
-        group.bench_function(BenchmarkId::new("engine", n), |b| {
-            b.iter(|| {
-                renderer.render(&file, &camera, target.view(), SIZE);
-                wait(&gpu);
-            })
-        });
+        // "engine" culls sprites hidden behind nearer opaque ones (the
+        // default); "engine_all" draws every sprite, as the minimal does.
+        for (name, cull) in [("engine", true), ("engine_all", false)] {
+            renderer.occlusion_culling = cull;
+            group.bench_function(BenchmarkId::new(name, n), |b| {
+                b.iter(|| {
+                    renderer.render(&file, &camera, target.view(), SIZE);
+                    wait(&gpu);
+                })
+            });
+        }
         for (name, format) in [
             ("minimal_srgb", wgpu::TextureFormat::Rgba8UnormSrgb),
             ("minimal_linear", wgpu::TextureFormat::Rgba8Unorm),

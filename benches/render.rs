@@ -3,7 +3,9 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use zoetrope::glam::{UVec2, Vec2};
-use zoetrope::{DisplayFile, Gpu, Primitive, Renderer, Sprite};
+use zoetrope::{Camera2d, DisplayFile, Gpu, Primitive, Renderer, Sprite};
+
+const SIZE: UVec2 = UVec2::new(1280, 720);
 
 fn encode(c: &mut Criterion) {
     let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
@@ -11,6 +13,7 @@ fn encode(c: &mut Criterion) {
     let image = renderer
         .add_image(&[255; 32 * 32 * 4], UVec2::splat(32))
         .unwrap();
+    let camera = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
     let mut group = c.benchmark_group("encode");
     group.sample_size(20);
     for n in [1_000usize, 10_000, 100_000] {
@@ -26,8 +29,13 @@ fn encode(c: &mut Criterion) {
             file.close().unwrap();
         }
         group.throughput(Throughput::Elements(n as u64));
-        group.bench_function(BenchmarkId::from_parameter(n), |b| {
+        group.bench_function(BenchmarkId::new("encode", n), |b| {
             b.iter(|| renderer.encode(&file).sprites.len())
+        });
+        // The same, then occlusion culling for a 1280x720 target, as a
+        // frame is drawn (these rows overlap: most sprites are hidden).
+        group.bench_function(BenchmarkId::new("encode+cull", n), |b| {
+            b.iter(|| renderer.encode_for(&file, &camera, SIZE).sprites.len())
         });
     }
     group.finish();

@@ -386,6 +386,8 @@ fn sprites_batch_into_one_draw() {
         ))],
     );
     let target = Offscreen::new(&s.gpu, UVec2::new(W, H));
+    // The card has a transparent texel, so it hides nothing: every
+    // sprite is drawn, though sprites 5,400 on repeat earlier places.
     let stats = s
         .renderer
         .render(&s.file, &s.camera, target.view(), UVec2::new(W, H));
@@ -393,12 +395,98 @@ fn sprites_batch_into_one_draw() {
         (stats.segments, stats.primitives, stats.skipped),
         (2, 10_000, 1)
     );
-    assert_eq!((stats.draw_calls, stats.instances), (1, 10_000));
+    assert_eq!(
+        (stats.draw_calls, stats.instances, stats.culled),
+        (1, 10_000, 0)
+    );
     assert!(
         stats.bytes_uploaded >= 10_000 * 48,
         "{}",
         stats.bytes_uploaded
     );
+}
+
+/// Occlusion culling changes no pixel. A crowd of overlapping opaque,
+/// cut-out and translucent sprites between shapes and text renders the
+/// same with it on and off under four cameras — plain, zoomed and panned
+/// off the pixel grid, tilted, letterboxed into a wider target — and
+/// drops sprites wherever nothing tilts.
+#[test]
+fn occlusion_culling_changes_no_pixel() {
+    let mut s = Scene::new(SKY);
+    let solid = |s: &mut Scene, c: [u8; 4]| {
+        s.renderer
+            .add_image(&c.repeat(4 * 4), UVec2::splat(4))
+            .unwrap()
+    };
+    let images = [
+        solid(&mut s, [200, 60, 40, 255]),
+        solid(&mut s, [40, 160, 90, 255]),
+        s.renderer.add_image(&card(), UVec2::new(8, 8)).unwrap(),
+        solid(&mut s, [255, 255, 255, 110]),
+    ];
+    // A fixed linear congruential sequence: the same crowd every run.
+    let mut seed = 12_345u32;
+    let mut next = move |n: u32| {
+        seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        (seed >> 8) % n
+    };
+    for seg in 0..6 {
+        let mut prims: Vec<Primitive> = (0..60)
+            .map(|_| {
+                let image = images[next(4) as usize];
+                let at = Vec2::new(next(W) as f32, next(H) as f32) - 8.0;
+                let size = Vec2::new(4.0 + next(40) as f32, 4.0 + next(30) as f32) * 0.75;
+                Primitive::Sprite(Sprite::new(image, at, size))
+            })
+            .collect();
+        prims.insert(
+            30,
+            quad(
+                next(W) as f32,
+                next(H) as f32,
+                30.0,
+                12.0,
+                Color::rgb(90, 90, 20),
+            ),
+        );
+        prims.push(Primitive::Text(Text::new(
+            "HIDE",
+            Vec2::new(10.0, 10.0 * seg as f32),
+            8.0,
+            Color::WHITE,
+        )));
+        s.segment(&format!("crowd{seg}"), prims);
+    }
+    let plain = s.camera;
+    let mut zoomed = plain;
+    zoomed.zoom = 1.37;
+    zoomed.center += Vec2::new(7.3, -4.1);
+    let mut tilted = plain;
+    tilted.tilt = 0.2;
+    let size = UVec2::new(W, H);
+    for (name, camera, target) in [
+        ("plain", plain, size),
+        ("zoomed", zoomed, size),
+        ("tilted", tilted, size),
+        ("letterboxed", plain, UVec2::new(W * 2 + 37, H * 2)),
+    ] {
+        s.camera = camera;
+        let mut shot = |cull: bool| {
+            s.renderer.occlusion_culling = cull;
+            let t = Offscreen::new(&s.gpu, target);
+            let stats = s.renderer.render(&s.file, &s.camera, t.view(), target);
+            (t.read(&s.gpu).unwrap(), stats)
+        };
+        let (all, drawn) = shot(false);
+        let (culled, stats) = shot(true);
+        assert!(all == culled, "{name}: culling changed the picture");
+        assert_eq!(stats.instances + stats.culled, drawn.instances, "{name}");
+        // Tilted, only sprites turned wholly off the target go.
+        if name != "tilted" {
+            assert!(stats.culled >= 20, "{name}: {stats:?}");
+        }
+    }
 }
 
 /// Painter's order survives the depth buffer: opaque primitives drawn

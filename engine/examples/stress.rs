@@ -1,10 +1,12 @@
 //! The sprite stress test other engines run: N bouncing 32x32 sprites from
 //! one texture, moved on the fixed step, drawn at 1280x720 with vsync off.
 //!
-//! cargo run --release --example stress -- --sprites 10000 --frames 600 [--headless]
+//! cargo run --release --example stress -- --sprites 10000 --frames 600 [--headless] [--no-cull]
 //!
 //! After 60 warm-up frames it times `--frames` frames and prints mean, p50
-//! and p99 frame time and the adapter.
+//! and p99 frame time and the adapter. `--no-cull` turns occlusion culling
+//! off (it is on for software rasterizers), so every sprite is drawn as
+//! other engines draw them.
 use std::time::Duration;
 
 use zoetrope::app::{AppConfig, Game, run_headless, run_window};
@@ -26,10 +28,11 @@ struct Stress {
     times: FrameTimes,
     frames: usize,
     adapter: String,
+    cull: bool,
 }
 
 impl Stress {
-    fn new(sprites: usize, frames: usize) -> Stress {
+    fn new(sprites: usize, frames: usize, cull: bool) -> Stress {
         // A fixed xorshift, so every run starts from the same sprites.
         let mut state = 0x2545_f491_u32;
         let mut unit = move || {
@@ -54,14 +57,16 @@ impl Stress {
             times: FrameTimes::new(WARMUP),
             frames,
             adapter: String::new(),
+            cull,
         }
     }
 
     fn report(&self) {
         match self.times.summary() {
             Some(s) => println!(
-                "stress: {} sprites, mean {:.2} ms p50 {:.2} ms p99 {:.2} ms ({} frames) on {}",
+                "stress: {} sprites{}, mean {:.2} ms p50 {:.2} ms p99 {:.2} ms ({} frames) on {}",
                 self.at.len(),
+                if self.cull { "" } else { " (no culling)" },
                 s.mean.as_secs_f64() * 1e3,
                 s.p50.as_secs_f64() * 1e3,
                 s.p99.as_secs_f64() * 1e3,
@@ -80,6 +85,10 @@ impl Game for Stress {
             .flat_map(|i| [(i % side * 8) as u8, (i / side * 8) as u8, 200, 255])
             .collect();
         self.image = renderer.add_image(&pixels, UVec2::splat(side))?;
+        // The renderer's own choice (on for software rasterizers) unless
+        // --no-cull; the report says which ran.
+        renderer.occlusion_culling &= self.cull;
+        self.cull = renderer.occlusion_culling;
         self.adapter = renderer.adapter().to_owned();
         Ok(())
     }
@@ -127,6 +136,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut sprites = 10_000;
     let mut frames = 600;
     let mut headless = false;
+    let mut cull = true;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         let mut number = |name: &str| -> Result<usize, String> {
@@ -138,9 +148,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "--sprites" => sprites = number("--sprites")?,
             "--frames" => frames = number("--frames")?,
             "--headless" => headless = true,
+            "--no-cull" => cull = false,
             other => {
                 return Err(format!(
-                    "unknown argument {other}; use --sprites N --frames F [--headless]"
+                    "unknown argument {other}; use --sprites N --frames F [--headless] [--no-cull]"
                 )
                 .into());
             }
@@ -152,7 +163,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         vsync: false,
         ..Default::default()
     };
-    let mut game = Stress::new(sprites, frames);
+    let mut game = Stress::new(sprites, frames, cull);
     if headless {
         // One frame more than measured: the first only starts the clock.
         let total = WARMUP + frames as u32 + 1;

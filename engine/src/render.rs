@@ -17,6 +17,7 @@ mod encode;
 mod font;
 mod gpu;
 mod images;
+mod occlusion;
 mod offscreen;
 mod timer;
 mod triangulate;
@@ -70,6 +71,13 @@ pub struct Renderer {
     pub clear_color: Color,
     /// Colour of the letterbox bars.
     pub letterbox_color: Color,
+    /// Skip sprites that nearer opaque sprites hide entirely. The picture
+    /// is the same either way. It costs the CPU about 90 ns a sprite and
+    /// saves the rasterizer every hidden texel, so it starts on where the
+    /// rasterizer is the CPU (lavapipe, llvmpipe: 10,000 overlapping
+    /// sprites draw 2.8x faster) and off on GPUs, where fill is cheap and
+    /// the CPU time would likely outweigh it (not measured: no GPU here).
+    pub occlusion_culling: bool,
 }
 
 impl Renderer {
@@ -238,6 +246,7 @@ impl Renderer {
             timer: timer::GpuTimer::new(&gpu.device, &gpu.queue),
             time_gpu: false,
             clear_color: Color::BLACK,
+            occlusion_culling: gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu,
             letterbox_color: Color::BLACK,
         };
         let (w, h, pixels) = font::sheet();
@@ -377,6 +386,26 @@ impl Renderer {
         &self.frame
     }
 
+    /// What [`render`](Self::render) draws of `file` through `camera` on a
+    /// `target_size` surface: the encoded frame, less the sprites that
+    /// [occlusion culling](Self::occlusion_culling) finds hidden.
+    pub fn encode_for(
+        &mut self,
+        file: &DisplayFile,
+        camera: &Camera2d,
+        target_size: UVec2,
+    ) -> &Frame {
+        self.frame.encode(file, &self.images);
+        if self.occlusion_culling {
+            self.frame.cull_hidden(
+                &camera.pixels_from_world(target_size),
+                target_size,
+                camera.viewport(target_size),
+            );
+        }
+        &self.frame
+    }
+
     /// Draws the visible segments of `file` through `camera` into `target`,
     /// a view of a texture of `target_size` in this renderer's format.
     pub fn render(
@@ -386,7 +415,7 @@ impl Renderer {
         target: &wgpu::TextureView,
         target_size: UVec2,
     ) -> FrameStats {
-        self.frame.encode(file, &self.images);
+        self.encode_for(file, camera, target_size);
         let frame = &self.frame;
         let mut uploaded = 0;
         uploaded += self.sprite_buffer.write(

@@ -82,20 +82,25 @@ impl Camera2d {
         ndc * view
     }
 
+    /// World to physical pixels of a `target`-sized surface, from its
+    /// top-left corner: what the GPU's viewport transform does.
+    pub fn pixels_from_world(&self, target: UVec2) -> Affine2 {
+        let vp = self.viewport(target);
+        Affine2::from_translation(vp.origin)
+            * Affine2::from_scale(vp.size / self.virtual_size)
+            * self.view()
+    }
+
     /// Where world point `p` appears on a `target`-sized surface, in
     /// physical pixels from its top-left corner.
     pub fn world_to_screen(&self, p: Vec2, target: UVec2) -> Vec2 {
-        let vp = self.viewport(target);
-        let virt = self.view().transform_point2(p);
-        vp.origin + virt * (vp.size / self.virtual_size)
+        self.pixels_from_world(target).transform_point2(p)
     }
 
     /// The world point under screen pixel `p` of a `target`-sized surface:
     /// what picking needs.
     pub fn screen_to_world(&self, p: Vec2, target: UVec2) -> Vec2 {
-        let vp = self.viewport(target);
-        let virt = (p - vp.origin) / (vp.size / self.virtual_size);
-        self.view().inverse().transform_point2(virt)
+        self.pixels_from_world(target).inverse().transform_point2(p)
     }
 }
 

@@ -9,11 +9,13 @@
 use std::ops::Range;
 
 use bytemuck::{Pod, Zeroable};
-use glam::{Affine2, Vec2};
+use glam::{Affine2, UVec2, Vec2};
 
 use crate::primitive::{Color, Primitive, Rect, Sprite, to_affine2};
+use crate::render::Viewport;
 use crate::render::font;
 use crate::render::images::{Coverage, Images};
+use crate::render::occlusion::{OcclusionMask, PixelRect};
 use crate::render::triangulate::triangulate;
 use crate::segment::DisplayFile;
 
@@ -118,6 +120,9 @@ pub struct FrameStats {
     pub draw_calls: u32,
     /// Sprite instances drawn.
     pub instances: u32,
+    /// Sprites not drawn because nearer opaque sprites hide them entirely
+    /// (see [`Frame::cull_hidden`]).
+    pub culled: u32,
     /// Shape vertices drawn.
     pub vertices: u32,
     /// Bytes written to GPU buffers and textures this frame.
@@ -138,6 +143,9 @@ pub struct Frame {
     pub stats: FrameStats,
     scratch: Vec<Vec2>,
     triangles: Vec<[u32; 3]>,
+    occlusion: OcclusionMask,
+    keep: Vec<bool>,
+    spare_batches: Vec<Batch>,
 }
 
 impl Frame {
@@ -160,6 +168,71 @@ impl Frame {
         self.stats.draw_calls = self.batches.len() as u32;
         self.stats.instances = self.sprites.len() as u32;
         self.stats.vertices = self.shapes.len() as u32;
+    }
+
+    /// Drops the sprites that nearer opaque sprites hide entirely, for a
+    /// `target`-sized surface where `to_pixels` maps world to pixels and
+    /// only `viewport` is drawn; the picture does not change. Sprites are
+    /// visited nearest first; an opaque, axis-aligned one marks the pixels
+    /// it covers, and a sprite all of whose pixels are marked is dropped.
+    /// Batches left empty go, and neighbours that meet merge. Returns the
+    /// number dropped.
+    pub fn cull_hidden(&mut self, to_pixels: &Affine2, target: UVec2, viewport: Viewport) -> u32 {
+        let mut mask = std::mem::take(&mut self.occlusion);
+        let mut keep = std::mem::take(&mut self.keep);
+        mask.reset(target);
+        let clip = PixelRect::touched(
+            viewport.origin,
+            viewport.origin + viewport.size,
+            mask.bounds(),
+        );
+        keep.clear();
+        keep.resize(self.sprites.len(), true);
+        let m = to_pixels.matrix2;
+        let mut culled = 0;
+        for b in self.batches.iter().rev().filter(|b| b.kind.is_sprites()) {
+            let occludes = b.kind == BatchKind::SpritesOpaque;
+            for i in b.range.clone().rev() {
+                let s = &self.sprites[i as usize];
+                let o = to_pixels.transform_point2(Vec2::from(s.origin));
+                let (ex, ey) = (m * Vec2::from(s.axis_x), m * Vec2::from(s.axis_y));
+                let lo = o + ex.min(Vec2::ZERO) + ey.min(Vec2::ZERO);
+                let hi = o + ex.max(Vec2::ZERO) + ey.max(Vec2::ZERO);
+                if mask.covered(PixelRect::touched(lo, hi, clip)) {
+                    keep[i as usize] = false;
+                    culled += 1;
+                } else if occludes && axis_aligned(ex, ey) {
+                    mask.cover(PixelRect::inside(lo, hi, clip));
+                }
+            }
+        }
+        if culled > 0 {
+            let old = std::mem::replace(&mut self.batches, std::mem::take(&mut self.spare_batches));
+            let mut write = 0;
+            for b in &old {
+                if !b.kind.is_sprites() {
+                    self.extend_batch(b.kind, b.range.clone());
+                    continue;
+                }
+                let start = write;
+                for i in b.range.clone() {
+                    if keep[i as usize] {
+                        self.sprites[write as usize] = self.sprites[i as usize];
+                        write += 1;
+                    }
+                }
+                self.extend_batch(b.kind, start..write);
+            }
+            self.sprites.truncate(write as usize);
+            self.spare_batches = old;
+            self.spare_batches.clear();
+        }
+        self.occlusion = mask;
+        self.keep = keep;
+        self.stats.culled = culled;
+        self.stats.draw_calls = self.batches.len() as u32;
+        self.stats.instances = self.sprites.len() as u32;
+        culled
     }
 
     /// Appends one primitive, its colours multiplied by the segment's
@@ -317,10 +390,176 @@ impl Frame {
     }
 }
 
+/// True when a quad with these pixel-space edges has its sides on the
+/// pixel grid's axes (any zoom and pan, flips, quarter turns; no tilt).
+fn axis_aligned(ex: Vec2, ey: Vec2) -> bool {
+    (ex.y == 0.0 && ey.x == 0.0) || (ex.x == 0.0 && ey.y == 0.0)
+}
+
 fn shape_kind(color: Color) -> BatchKind {
     if color.a < 255 {
         BatchKind::ShapesBlended
     } else {
         BatchKind::ShapesOpaque
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::primitive::ImageId;
+    use crate::render::Camera2d;
+    use crate::render::images::AtlasKind;
+
+    const SIZE: UVec2 = UVec2::new(200, 100);
+
+    /// An opaque and a translucent 8x8 image.
+    fn images() -> (Images, ImageId, ImageId) {
+        let mut images = Images::default();
+        let mut add = |coverage| {
+            images
+                .reserve(
+                    AtlasKind::Rgba,
+                    UVec2::splat(8),
+                    UVec2::splat(8),
+                    coverage,
+                    0,
+                )
+                .unwrap()
+                .0
+        };
+        let (opaque, glass) = (add(Coverage::Opaque), add(Coverage::Translucent));
+        (images, opaque, glass)
+    }
+
+    /// Sprites (image, x, y, w, h) back to front, one segment; encoded and
+    /// culled under `camera` on a `SIZE` target.
+    fn cull(
+        images: &Images,
+        camera: &Camera2d,
+        sprites: &[(ImageId, f32, f32, f32, f32)],
+    ) -> Frame {
+        let mut file = DisplayFile::new();
+        file.create("s").unwrap();
+        file.extend(sprites.iter().map(|&(image, x, y, w, h)| {
+            Primitive::Sprite(Sprite::new(image, Vec2::new(x, y), Vec2::new(w, h)))
+        }))
+        .unwrap();
+        file.close().unwrap();
+        let mut frame = Frame::default();
+        frame.encode(&file, images);
+        frame.cull_hidden(&camera.pixels_from_world(SIZE), SIZE, camera.viewport(SIZE));
+        frame
+    }
+
+    fn camera() -> Camera2d {
+        Camera2d::new(SIZE.x as f32, SIZE.y as f32)
+    }
+
+    /// A hidden translucent sprite goes, and the opaque batches either
+    /// side of it meet and merge into one draw.
+    #[test]
+    fn hidden_sprites_go_and_batches_merge() {
+        let (images, opaque, glass) = images();
+        let f = cull(
+            &images,
+            &camera(),
+            &[
+                (opaque, 0.0, 0.0, 10.0, 10.0),
+                (glass, 50.0, 50.0, 10.0, 10.0),
+                (opaque, 100.0, 0.0, 10.0, 10.0),
+                (opaque, 45.0, 45.0, 20.0, 20.0),
+            ],
+        );
+        assert_eq!(f.stats.culled, 1);
+        assert_eq!(f.sprites.len(), 3);
+        assert_eq!(
+            f.batches,
+            [Batch {
+                kind: BatchKind::SpritesOpaque,
+                range: 0..3
+            }]
+        );
+        assert_eq!((f.stats.draw_calls, f.stats.instances), (1, 3));
+        assert_eq!(f.sprites[1].origin, [100.0, 0.0], "order kept");
+    }
+
+    /// Two opaque halves hide what is behind both; neither alone does.
+    #[test]
+    fn a_union_of_occluders_hides() {
+        let (images, opaque, _) = images();
+        let back = (opaque, 2.0, 2.0, 16.0, 16.0);
+        let left = (opaque, 0.0, 0.0, 10.0, 20.0);
+        let right = (opaque, 10.0, 0.0, 10.0, 20.0);
+        assert_eq!(
+            cull(&images, &camera(), &[back, left, right]).stats.culled,
+            1
+        );
+        assert_eq!(cull(&images, &camera(), &[back, left]).stats.culled, 0);
+    }
+
+    /// A sprite showing one column of pixels, or behind glass, stays.
+    #[test]
+    fn partly_visible_and_behind_glass_stay() {
+        let (images, opaque, glass) = images();
+        let back = (opaque, 0.0, 0.0, 20.0, 20.0);
+        let c = camera();
+        assert_eq!(
+            cull(&images, &c, &[back, (opaque, 1.0, 0.0, 20.0, 20.0)])
+                .stats
+                .culled,
+            0
+        );
+        assert_eq!(
+            cull(&images, &c, &[back, (glass, 0.0, 0.0, 20.0, 20.0)])
+                .stats
+                .culled,
+            0
+        );
+        assert_eq!(
+            cull(&images, &c, &[back, (opaque, -1.0, -1.0, 22.0, 22.0)])
+                .stats
+                .culled,
+            1
+        );
+    }
+
+    /// Off the pixel grid the test is exact: an occluder ending at 10.3
+    /// covers pixel 9 (centre 9.5) but not pixel 10 (centre 10.5), so a
+    /// sprite ending at 10.6 still shows there; one ending at 10.4 does not
+    /// reach pixel 10's centre and is hidden.
+    #[test]
+    fn fractional_edges_are_exact() {
+        let (images, opaque, _) = images();
+        let c = camera();
+        let front = (opaque, 0.0, 0.0, 10.3, 10.0);
+        assert_eq!(
+            cull(&images, &c, &[(opaque, 0.0, 0.0, 10.6, 10.0), front])
+                .stats
+                .culled,
+            0
+        );
+        let mut zoomed = c;
+        zoomed.zoom = 2.0;
+        zoomed.center = Vec2::new(50.0, 25.0);
+        // Zoomed ×2 from the origin: 5.15 world units are 10.3 pixels.
+        let front = (opaque, 0.0, 0.0, 5.15, 5.0);
+        let back = (opaque, 0.0, 0.0, 5.3, 5.0);
+        assert_eq!(cull(&images, &zoomed, &[back, front]).stats.culled, 0);
+        let back = (opaque, 0.0, 0.0, 5.0, 5.0);
+        assert_eq!(cull(&images, &zoomed, &[back, front]).stats.culled, 1);
+    }
+
+    /// Under a tilted camera nothing occludes, but what lies wholly off
+    /// the target is still dropped.
+    #[test]
+    fn tilt_occludes_nothing_and_offscreen_goes() {
+        let (images, opaque, _) = images();
+        let mut c = camera();
+        c.tilt = 0.3;
+        let s = (opaque, 40.0, 40.0, 20.0, 20.0);
+        assert_eq!(cull(&images, &c, &[s, s]).stats.culled, 0);
+        let far = (opaque, 1000.0, 1000.0, 5.0, 5.0);
+        assert_eq!(cull(&images, &c, &[far, s]).stats.culled, 1);
     }
 }
