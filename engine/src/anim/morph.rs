@@ -1,18 +1,4 @@
-//! Morphing between polygon key frames with different numbers of edges or
-//! vertices: the smaller key frame is equalised first, by the seed's
-//! rules, then the two are in-betweened vertex by vertex.
-//!
-//! Edge rule, for key frames of `Lk` and `Lk+1` edges: `Lmax`, `Lmin` the
-//! larger and smaller counts, `Ne = Lmax mod Lmin`, `Ns = int(Lmax / Lmin)`;
-//! `Ne` edges of the smaller frame are divided into `Ns + 1` sections and
-//! the other `Lmin − Ne` into `Ns` sections, `Lmax` in all.
-//!
-//! Vertex rule, for `Vmax` and `Vmin` vertices: `Nls = (Vmax − 1) mod
-//! (Vmin − 1)`, `Np = int((Vmax − 1) / (Vmin − 1))`; `Np` points are added
-//! to `Nls` line sections and `Np − 1` to each of the others, `Vmax` in all.
-//!
-//! Added points divide an edge evenly, so they lie on the original edges
-//! and a morph at t = 0 draws exactly the first key frame.
+//! Morphing between polygon key frames (the rules are on [`Morph`]).
 
 use glam::Vec2;
 
@@ -43,6 +29,22 @@ pub enum Rule {
 
 /// Two key frames equalised to the same number of vertices, ready to
 /// in-between.
+///
+/// Morphing between polygon key frames with different numbers of edges or
+/// vertices: the smaller key frame is equalised first, by the seed's
+/// rules, then the two are in-betweened vertex by vertex.
+///
+/// Edge rule, for key frames of `Lk` and `Lk+1` edges: `Lmax`, `Lmin` the
+/// larger and smaller counts, `Ne = Lmax mod Lmin`, `Ns = int(Lmax / Lmin)`;
+/// `Ne` edges of the smaller frame are divided into `Ns + 1` sections and
+/// the other `Lmin − Ne` into `Ns` sections, `Lmax` in all.
+///
+/// Vertex rule, for `Vmax` and `Vmin` vertices: `Nls = (Vmax − 1) mod
+/// (Vmin − 1)`, `Np = int((Vmax − 1) / (Vmin − 1))`; `Np` points are added
+/// to `Nls` line sections and `Np − 1` to each of the others, `Vmax` in all.
+///
+/// Added points divide an edge evenly, so they lie on the original edges
+/// and a morph at t = 0 draws exactly the first key frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Morph {
     from: Vec<Vec2>,

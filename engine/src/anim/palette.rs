@@ -1,14 +1,4 @@
-//! Colour-table animation: 256-entry palettes whose ranges cycle, fade and
-//! flash while the index pixels stay as they are. Only the palette changes,
-//! so a frame uploads 1 KiB (see [`Renderer::set_palette`]).
-//!
-//! Cycles follow Canvas Cycle (after Mark Ferrari's art): `{low, high,
-//! rate, mode}` with rate in steps per second, modes forward, reverse,
-//! ping-pong and two sine waves (amplitudes a quarter and a half of the
-//! range), and an optional blend between neighbouring colours so a slow
-//! cycle moves smoothly between whole steps.
-//!
-//! [`Renderer::set_palette`]: crate::Renderer::set_palette
+//! Colour-table animation (described on [`PaletteAnimator`]).
 
 use std::path::Path;
 
@@ -293,6 +283,18 @@ impl IndexedImage {
 /// A palette over time: a base palette with cycling ranges, and on top a
 /// fade to another palette and a flash, all functions of the tick so a
 /// replay shows the same colours.
+///
+/// Colour-table animation: 256-entry palettes whose ranges cycle, fade and
+/// flash while the index pixels stay as they are. Only the palette changes,
+/// so a frame uploads 1 KiB (see [`Renderer::set_palette`]).
+///
+/// Cycles follow Canvas Cycle (after Mark Ferrari's art): `{low, high,
+/// rate, mode}` with rate in steps per second, modes forward, reverse,
+/// ping-pong and two sine waves (amplitudes a quarter and a half of the
+/// range), and an optional blend between neighbouring colours so a slow
+/// cycle moves smoothly between whole steps.
+///
+/// [`Renderer::set_palette`]: crate::Renderer::set_palette
 #[derive(Clone, Debug, PartialEq)]
 pub struct PaletteAnimator {
     /// The palette as painted.

@@ -1,51 +1,4 @@
-//! Linear-list animation scripts, after the textbook's notation:
-//!
-//! ```text
-//! 30, 50 A ROTATE "TREE", 3 BY 45
-//! ```
-//!
-//! — between frames 30 and 50 rotate the object TREE about axis 3 by 45
-//! degrees, the amount at each frame taken from table A. Frames are fixed
-//! ticks counted from the script's start.
-//!
-//! # Grammar
-//!
-//! One statement a line; `#` starts a comment; keywords and table names
-//! are case-insensitive, object names (in quotes) are not.
-//!
-//! ```text
-//! line      = [ statement | table ] [ "#" comment ]
-//! table     = "TABLE" NAME "=" weight { "," weight }
-//! statement = FRAME "," FRAME [ NAME ] action       # start, end (end >= start), table
-//! action    = "ROTATE" OBJECT "," AXIS "BY" degrees  # AXIS 1 = x, 2 = y, 3 = z (in the picture plane)
-//!           | "MOVE" OBJECT "BY" dx "," dy
-//!           | "SCALE" OBJECT "BY" factor [ "," factor_y ]
-//!           | "FADE" OBJECT "TO" alpha                # 0 (gone) to 1 (opaque)
-//!           | "SHOW" OBJECT | "HIDE" OBJECT          # at the start frame
-//!           | "PLAY" OBJECT "," CLIP                  # starts a cel clip (an event)
-//!           | "CYCLE" PALETTE "," low "," high "BY" rate [ MODE ]   # palette range, steps/s
-//!           | "MORPH" OBJECT "TO" OBJECT              # polygon in-betweens
-//!           | "ZOOM" "BY" factor | "PAN" "BY" dx "," dy | "TILT" "BY" degrees   # camera
-//!           | "SOUND" NAME_STRING                     # an event for the audio layer
-//! ```
-//!
-//! **Tables** space an action's amount over its frames. The built-in ones
-//! are the easing curves: `LINEAR` (the default), `EASEIN`, `EASEOUT`,
-//! `EASE`, `QUADIN`, `QUADOUT`, `QUAD`, `CUBICIN`, `CUBICOUT`, `CUBIC`,
-//! `HOLD`. A script's own table lists relative amounts per frame,
-//! stretched over the statement's frames: `TABLE A = 1, 2, 3, 2, 1` starts
-//! slowly, peaks midway and slows down again. A table may be defined
-//! anywhere in the file.
-//!
-//! **Order.** Statements carry their own frames, so statements on different
-//! objects or at different times may come in any order. The actions on one
-//! object are applied in order of their start frame; two starting on the
-//! same frame compose in file order (a ROTATE then a MOVE is not a MOVE then
-//! a ROTATE). Rotations and scales turn about the object's centre, where
-//! earlier actions have carried it.
-//!
-//! Every error of a file is reported at once, each with
-//! `file:line:column`, the line, and a caret under the offending token.
+//! Linear-list animation scripts: parsing (the grammar is on [`Script`]).
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -57,6 +10,55 @@ use super::palette::CycleMode;
 use super::source::{Cursor, Diagnostics, SourceError, Tok, Token, lex};
 
 /// A parsed script.
+///
+/// Linear-list animation scripts, after the textbook's notation:
+///
+/// ```text
+/// 30, 50 A ROTATE "TREE", 3 BY 45
+/// ```
+///
+/// — between frames 30 and 50 rotate the object TREE about axis 3 by 45
+/// degrees, the amount at each frame taken from table A. Frames are fixed
+/// ticks counted from the script's start.
+///
+/// # Grammar
+///
+/// One statement a line; `#` starts a comment; keywords and table names
+/// are case-insensitive, object names (in quotes) are not.
+///
+/// ```text
+/// line      = [ statement | table ] [ "#" comment ]
+/// table     = "TABLE" NAME "=" weight { "," weight }
+/// statement = FRAME "," FRAME [ NAME ] action       # start, end (end >= start), table
+/// action    = "ROTATE" OBJECT "," AXIS "BY" degrees  # AXIS 1 = x, 2 = y, 3 = z (in the picture plane)
+///           | "MOVE" OBJECT "BY" dx "," dy
+///           | "SCALE" OBJECT "BY" factor [ "," factor_y ]
+///           | "FADE" OBJECT "TO" alpha                # 0 (gone) to 1 (opaque)
+///           | "SHOW" OBJECT | "HIDE" OBJECT          # at the start frame
+///           | "PLAY" OBJECT "," CLIP                  # starts a cel clip (an event)
+///           | "CYCLE" PALETTE "," low "," high "BY" rate [ MODE ]   # palette range, steps/s
+///           | "MORPH" OBJECT "TO" OBJECT              # polygon in-betweens
+///           | "ZOOM" "BY" factor | "PAN" "BY" dx "," dy | "TILT" "BY" degrees   # camera
+///           | "SOUND" NAME_STRING                     # an event for the audio layer
+/// ```
+///
+/// **Tables** space an action's amount over its frames. The built-in ones
+/// are the easing curves: `LINEAR` (the default), `EASEIN`, `EASEOUT`,
+/// `EASE`, `QUADIN`, `QUADOUT`, `QUAD`, `CUBICIN`, `CUBICOUT`, `CUBIC`,
+/// `HOLD`. A script's own table lists relative amounts per frame,
+/// stretched over the statement's frames: `TABLE A = 1, 2, 3, 2, 1` starts
+/// slowly, peaks midway and slows down again. A table may be defined
+/// anywhere in the file.
+///
+/// **Order.** Statements carry their own frames, so statements on different
+/// objects or at different times may come in any order. The actions on one
+/// object are applied in order of their start frame; two starting on the
+/// same frame compose in file order (a ROTATE then a MOVE is not a MOVE then
+/// a ROTATE). Rotations and scales turn about the object's centre, where
+/// earlier actions have carried it.
+///
+/// Every error of a file is reported at once, each with
+/// `file:line:column`, the line, and a caret under the offending token.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Script {
     /// The statements, in file order.

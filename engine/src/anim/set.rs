@@ -1,24 +1,4 @@
-//! Animation files: the clips, costumes and colour cycles of one sprite
-//! sheet, in a small line-based text file kept beside the sheet's PNG.
-//!
-//! ```text
-//! # hero.anim: one statement a line, `#` starts a comment
-//! sheet "hero.png" 16 24        # the sheet (beside this file) and its cel size
-//! clip walk_e loop              # a clip: once | loop | pingpong
-//! frame 0 6 footstep            #   cel 0 for 6 ticks, firing "footstep"
-//! frame 1 6
-//! clip head_e loop
-//! frame 8 12
-//! costume hero                  # limbs in drawing order, then animations
-//! limb legs -8 -12              #   name, top-left offset from the feet
-//! limb head -8 -24
-//! anim walk east legs=walk_e head=head_e   # limbs not named are not drawn
-//! cycle 32 39 8 forward blend   # palette entries 32..=39, 8 steps/s
-//! ```
-//!
-//! Frames belong to the clip above them, limbs and animations to the
-//! costume above them. Names are words (letters, digits, `_`). Every
-//! error in the file is reported with its line and column.
+//! Animation files: parsing (the format is on [`AnimSet`]).
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -41,6 +21,28 @@ pub struct Sheet {
 }
 
 /// What an animation file holds.
+///
+/// Animation files: the clips, costumes and colour cycles of one sprite
+/// sheet, in a small line-based text file kept beside the sheet's PNG.
+///
+/// ```text
+/// # hero.anim: one statement a line, `#` starts a comment
+/// sheet "hero.png" 16 24        # the sheet (beside this file) and its cel size
+/// clip walk_e loop              # a clip: once | loop | pingpong
+/// frame 0 6 footstep            #   cel 0 for 6 ticks, firing "footstep"
+/// frame 1 6
+/// clip head_e loop
+/// frame 8 12
+/// costume hero                  # limbs in drawing order, then animations
+/// limb legs -8 -12              #   name, top-left offset from the feet
+/// limb head -8 -24
+/// anim walk east legs=walk_e head=head_e   # limbs not named are not drawn
+/// cycle 32 39 8 forward blend   # palette entries 32..=39, 8 steps/s
+/// ```
+///
+/// Frames belong to the clip above them, limbs and animations to the
+/// costume above them. Names are words (letters, digits, `_`). Every
+/// error in the file is reported with its line and column.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct AnimSet {
     /// The sheet, if the file names one.

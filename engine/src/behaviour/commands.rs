@@ -1,16 +1,4 @@
-//! Recorded commands: goals given to actors at chosen ticks, read from a
-//! file, so a walkthrough replays exactly.
-//!
-//! ```text
-//! # tick  actor  goal
-//! 0    hero  walk 300 200
-//! 90   hero  run 100 220
-//! 200  hero  pickup apple
-//! 260  hero  use key gate
-//! 300  hero  give apple farmer
-//! 320  hero  face north
-//! 330  hero  say "Hello!" 90
-//! ```
+//! Recorded commands read from a file (the format is on [`Commands`]).
 
 use std::path::Path;
 
@@ -32,6 +20,20 @@ pub struct Command {
 }
 
 /// Commands in tick order.
+///
+/// Recorded commands: goals given to actors at chosen ticks, read from a
+/// file, so a walkthrough replays exactly.
+///
+/// ```text
+/// # tick  actor  goal
+/// 0    hero  walk 300 200
+/// 90   hero  run 100 220
+/// 200  hero  pickup apple
+/// 260  hero  use key gate
+/// 300  hero  give apple farmer
+/// 320  hero  face north
+/// 330  hero  say "Hello!" 90
+/// ```
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Commands {
     /// The commands, sorted by tick (file order within a tick).

@@ -7,15 +7,8 @@
 //! locked or unlocked. A route crosses each gate at the point nearest the
 //! target that the gate allows, and is then smoothed by dropping every
 //! waypoint the walker can see past. Targets off the floor are clamped to
-//! the nearest point of an unlocked box.
-//!
-//! Floor files use the animation files' lexer, one box a line:
-//!
-//! ```text
-//! # name  scale  x y  x y  x y ...   [locked] [invisible]
-//! box lawn 1.0   0 200  300 200  300 260  0 260
-//! box door 0.9   300 200  330 200  330 260  300 260  locked
-//! ```
+//! the nearest point of an unlocked box. The file format is on
+//! [`Floor::parse`].
 
 use std::path::Path;
 
@@ -205,13 +198,21 @@ impl Floor {
         Ok(floor)
     }
 
-    /// Reads a floor file (see the [module docs](self)).
+    /// Reads a floor file (the format is on [`parse`](Self::parse)).
     pub fn load(path: impl AsRef<Path>) -> Result<Floor, SourceError> {
         let (name, text) = crate::anim::source::read(path.as_ref())?;
         Floor::parse(&name, &text)
     }
 
-    /// Parses the text of a floor file named `file`.
+    /// Parses the text of a floor file named `file`: one box a line, in
+    /// the animation files' lexer (`#` comments, errors by line and
+    /// column).
+    ///
+    /// ```text
+    /// # name  scale  x y  x y  x y ...   [locked] [invisible]
+    /// box lawn 1.0   0 200  300 200  300 260  0 260
+    /// box door 0.9   300 200  330 200  330 260  300 260  locked
+    /// ```
     pub fn parse(file: &str, text: &str) -> Result<Floor, SourceError> {
         let mut errors = Diagnostics::default();
         let mut boxes = Vec::new();

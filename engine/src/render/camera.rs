@@ -1,14 +1,16 @@
-//! The 2D camera and the virtual resolution.
-//!
-//! A game draws in world units against a *virtual* screen of fixed size
-//! (say 640x360). The camera maps world to virtual pixels — pan to a
-//! centre, zoom, tilt (roll about the view axis) — and the virtual screen
-//! is scaled to fit the real target with its aspect ratio kept, the rest
-//! letterboxed. World coordinates have y down, like the screen.
+//! The 2D camera and the virtual resolution (described on [`Camera2d`]).
 
 use glam::{Affine2, Mat4, UVec2, Vec2, Vec3};
 
 /// A 2D camera over a virtual screen.
+///
+/// The 2D camera and the virtual resolution.
+///
+/// A game draws in world units against a *virtual* screen of fixed size
+/// (say 640x360). The camera maps world to virtual pixels — pan to a
+/// centre, zoom, tilt (roll about the view axis) — and the virtual screen
+/// is scaled to fit the real target with its aspect ratio kept, the rest
+/// letterboxed. World coordinates have y down, like the screen.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera2d {
     /// World point at the centre of the view.
