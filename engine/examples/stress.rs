@@ -64,14 +64,14 @@ impl Stress {
     fn report(&self) {
         match self.times.summary() {
             Some(s) => println!(
-                "stress: {} sprites{}, mean {:.2} ms p50 {:.2} ms p99 {:.2} ms ({} frames) on {}",
+                "stress: {} sprites, mean {:.2} ms p50 {:.2} ms p99 {:.2} ms ({} frames) on {}, culling {}",
                 self.at.len(),
-                if self.cull { "" } else { " (no culling)" },
                 s.mean.as_secs_f64() * 1e3,
                 s.p50.as_secs_f64() * 1e3,
                 s.p99.as_secs_f64() * 1e3,
                 s.frames,
-                self.adapter
+                self.adapter,
+                if self.cull { "on" } else { "off" }
             ),
             None => println!("stress: no frames measured"),
         }
