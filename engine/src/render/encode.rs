@@ -562,4 +562,93 @@ mod tests {
         let far = (opaque, 1000.0, 1000.0, 5.0, 5.0);
         assert_eq!(cull(&images, &c, &[far, s]).stats.culled, 1);
     }
+
+    /// What a pixel shows, by brute force: from the top, every sprite
+    /// whose quad holds the pixel's centre, down to the first opaque one
+    /// (nothing under it shows).
+    fn stack(f: &Frame, to_pixels: &Affine2, c: Vec2) -> Vec<SpriteInstance> {
+        let mut out = Vec::new();
+        for b in f.batches.iter().rev() {
+            for i in b.range.clone().rev() {
+                let s = f.sprites[i as usize];
+                let o = to_pixels.transform_point2(Vec2::from(s.origin));
+                let m = glam::Mat2::from_cols(
+                    to_pixels.matrix2 * Vec2::from(s.axis_x),
+                    to_pixels.matrix2 * Vec2::from(s.axis_y),
+                );
+                if m.determinant().abs() < 1e-6 {
+                    continue;
+                }
+                let uv = m.inverse() * (c - o);
+                if (0.0..1.0).contains(&uv.x) && (0.0..1.0).contains(&uv.y) {
+                    out.push(s);
+                    if b.kind == BatchKind::SpritesOpaque {
+                        return out;
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Culling drops only what no pixel shows: for random crowds of
+        /// opaque and translucent sprites — flipped, some turned, under
+        /// zoomed, panned, sometimes tilted cameras, into a target that
+        /// letterboxes — every pixel of the viewport shows the same stack
+        /// of sprites with culling as without.
+        #[test]
+        fn culling_keeps_every_visible_sprite(
+            sprites in proptest::collection::vec(
+                (0..2usize, -20.0f32..90.0, -20.0f32..70.0, -30.0f32..30.0, -30.0f32..30.0, 0..8u8),
+                1..40,
+            ),
+            zoom in 0.5f32..3.0,
+            pan in (-20.0f32..20.0, -20.0f32..20.0),
+            tilt in proptest::prop_oneof![proptest::strategy::Just(0.0f32), -0.5f32..0.5],
+        ) {
+            let (images, opaque, glass) = images();
+            let mut file = DisplayFile::new();
+            file.create("crowd").unwrap();
+            for &(kind, x, y, w, h, turn) in &sprites {
+                let image = if kind == 0 { opaque } else { glass };
+                // Grid-snapped places (tenths of a unit) put edges on pixel
+                // centres often; a few sprites turn.
+                let snap = |v: f32| (v * 10.0).round() / 10.0;
+                file.append(Primitive::Sprite(Sprite::ex(image, crate::primitive::SpriteParams {
+                    pos: Vec2::new(snap(x), snap(y)),
+                    size: Vec2::new(snap(w), snap(h)),
+                    flip_x: turn & 1 != 0,
+                    flip_y: turn & 2 != 0,
+                    rotation: if turn == 7 { 0.3 } else { 0.0 },
+                    ..Default::default()
+                }))).unwrap();
+            }
+            file.close().unwrap();
+            let mut camera = Camera2d::new(64.0, 48.0);
+            camera.zoom = zoom;
+            camera.center += Vec2::new(pan.0, pan.1);
+            camera.tilt = tilt;
+            let target = UVec2::new(80, 48);
+            let to_pixels = camera.pixels_from_world(target);
+            let vp = camera.viewport(target);
+            let mut all = Frame::default();
+            all.encode(&file, &images);
+            let mut culled = all.clone();
+            culled.cull_hidden(&to_pixels, target, vp);
+            proptest::prop_assert_eq!(culled.sprites.len() + culled.stats.culled as usize, all.sprites.len());
+            let (lo, hi) = (vp.origin.as_uvec2(), (vp.origin + vp.size).as_uvec2());
+            for py in lo.y..hi.y {
+                for px in lo.x..hi.x {
+                    let c = Vec2::new(px as f32 + 0.5, py as f32 + 0.5);
+                    proptest::prop_assert_eq!(
+                        stack(&culled, &to_pixels, c),
+                        stack(&all, &to_pixels, c),
+                        "pixel ({}, {})", px, py
+                    );
+                }
+            }
+        }
+    }
 }
