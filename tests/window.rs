@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
 use std::time::{Duration, Instant};
-use support::{Killed, have};
+use support::{Killed, have, xvfb};
 
 fn example(name: &str) -> PathBuf {
     let exe = std::env::current_exe().unwrap();
@@ -28,22 +28,7 @@ fn hello_sprite_draws_in_a_window() {
         eprintln!("skipped: Xvfb or ImageMagick missing (run .ci/setup.sh)");
         return;
     }
-    let display = format!(":{}", 90 + std::process::id() % 9);
-    let _xvfb = Killed(
-        Command::new("Xvfb")
-            .args([
-                display.as_str(),
-                "-screen",
-                "0",
-                "800x600x24",
-                "-nolisten",
-                "tcp",
-            ])
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("start Xvfb"),
-    );
-    std::thread::sleep(Duration::from_millis(500));
+    let (display, _xvfb) = xvfb(90, "800x600x24");
     let _app = Killed(
         Command::new(example("hello_sprite"))
             .env("DISPLAY", &display)

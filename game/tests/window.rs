@@ -13,7 +13,7 @@ use std::process::{Command, Stdio};
 
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
-use support::{Killed, have};
+use support::{Killed, have, xvfb};
 
 #[test]
 fn a_click_walks_the_hero() {
@@ -21,22 +21,7 @@ fn a_click_walks_the_hero() {
         eprintln!("skipped: Xvfb or xdotool missing (run .ci/setup.sh)");
         return;
     }
-    let display = format!(":{}", 80 + std::process::id() % 9);
-    let _xvfb = Killed(
-        Command::new("Xvfb")
-            .args([
-                display.as_str(),
-                "-screen",
-                "0",
-                "1280x720x24",
-                "-nolisten",
-                "tcp",
-            ])
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("start Xvfb"),
-    );
-    std::thread::sleep(Duration::from_millis(500));
+    let (display, _xvfb) = xvfb(80, "1280x720x24");
     // Screenshots land in the working directory; the assets are found
     // through the build's own path.
     let work = std::env::temp_dir().join(format!("meadow-window-{}", std::process::id()));

@@ -146,3 +146,20 @@ pub fn have(tool: &str) -> bool {
         .status()
         .is_ok_and(|s| s.success())
 }
+
+/// A virtual X display of `screen` (e.g. `"1280x720x24"`) for a window
+/// test, numbered from `first` by this process's id so test binaries
+/// running side by side do not collide, given half a second to come up.
+/// Returns its `DISPLAY` name and the server, stopped when dropped.
+pub fn xvfb(first: u32, screen: &str) -> (String, Killed) {
+    let display = format!(":{}", first + std::process::id() % 9);
+    let server = Killed(
+        Command::new("Xvfb")
+            .args([display.as_str(), "-screen", "0", screen, "-nolisten", "tcp"])
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("start Xvfb"),
+    );
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    (display, server)
+}
