@@ -268,9 +268,7 @@ impl Meadow {
                    prio: i32,
                    prims: Vec<Primitive>|
          -> Result<(), MeadowError> {
-            f.create(name).map_err(err)?;
-            f.extend(prims).map_err(err)?;
-            f.close().map_err(err)?;
+            f.replace_with(name, prims).map_err(err)?;
             f.set_priority(name, prio).map_err(err)
         };
         let a = &self.art;
@@ -398,9 +396,9 @@ impl Meadow {
                 Vec2::splat(8.0),
             ))],
         )?;
+        // Rebuilt every frame by draw_dynamic; empty until then.
         for name in ["hero", "farmer", "bird", "inventory", "speech", "ending"] {
-            f.create(name).map_err(err)?;
-            f.close().map_err(err)?;
+            f.replace_with(name, []).map_err(err)?;
         }
         for (name, p) in [
             ("inventory", 1000),
