@@ -165,6 +165,12 @@ impl Frame {
                 self.highlight(seg.primitives, &t);
             }
         }
+        self.count();
+    }
+
+    /// The draw-call, instance and vertex counts of what is now in the
+    /// frame.
+    fn count(&mut self) {
         self.stats.draw_calls = self.batches.len() as u32;
         self.stats.instances = self.sprites.len() as u32;
         self.stats.vertices = self.shapes.len() as u32;
@@ -230,8 +236,7 @@ impl Frame {
         self.occlusion = mask;
         self.keep = keep;
         self.stats.culled = culled;
-        self.stats.draw_calls = self.batches.len() as u32;
-        self.stats.instances = self.sprites.len() as u32;
+        self.count();
         culled
     }
 
