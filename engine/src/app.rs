@@ -108,6 +108,12 @@ pub struct AppConfig {
     /// Time the phases of every frame (see [`Game::frame_done`]); keeps
     /// every frame for export when on.
     pub profile: bool,
+    /// Advance the clock by this much every window frame instead of by the
+    /// wall-clock time between frames: the window then steps exactly as a
+    /// headless run with this frame time does, tick for tick (recording a
+    /// video, comparing a window with headless frames). `None`, the
+    /// default, plays in real time.
+    pub frame_time: Option<Duration>,
 }
 
 impl Default for AppConfig {
@@ -119,6 +125,7 @@ impl Default for AppConfig {
             fullscreen: false,
             step_hz: crate::time::DEFAULT_STEP_HZ,
             profile: false,
+            frame_time: None,
         }
     }
 }
@@ -274,6 +281,7 @@ impl<G: Game> WindowApp<G> {
                 .create_window(attributes)
                 .map_err(|e| AppError::Window(e.to_string()))?,
         );
+        crate::render::avoid_driver_faults();
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
                 Box::new(event_loop.owned_display_handle()),
@@ -335,7 +343,8 @@ impl<G: Game> WindowApp<G> {
 
     fn frame(&mut self) {
         let now = Instant::now();
-        let elapsed = self.last_frame.map_or(Duration::ZERO, |t| now - t);
+        let measured = self.last_frame.map_or(Duration::ZERO, |t| now - t);
+        let elapsed = self.config.frame_time.unwrap_or(measured);
         self.last_frame = Some(now);
         self.profiler.begin_frame();
         self.profiler

@@ -63,6 +63,9 @@ pub use glam;
 /// The window events [`app::Game::window_event`] receives, re-exported so a
 /// game matches them without its own `winit` dependency.
 pub use winit;
+/// The GPU API the renderer draws with, re-exported for its texture formats
+/// and for games that add passes of their own.
+pub use wgpu;
 
 // The README's example is compiled and run as a doctest, so it never rots.
 #[cfg(doctest)]

@@ -26,7 +26,7 @@ pub use camera::{Camera2d, Viewport};
 pub use encode::{
     Batch, BatchKind, Frame, FrameStats, HIGHLIGHT, HIGHLIGHT_WIDTH, ShapeVertex, SpriteInstance,
 };
-pub use gpu::{Gpu, RenderError};
+pub use gpu::{Gpu, RenderError, avoid_driver_faults};
 pub use images::{ATLAS_SIZE, Images};
 pub(crate) use offscreen::read_texture;
 pub use offscreen::{OFFSCREEN_FORMAT, Offscreen};

@@ -8,6 +8,8 @@
 //!        --screenshot TICK:PATH   save the frame at TICK (repeatable)
 //!        --profile PATH.json      write a Chrome trace (opens in Perfetto)
 //!        --profile-csv PATH       write one row of phase times per frame
+//!        --fixed-frames           advance 1/60 s every frame, whatever the clock says, so a
+//!                                 window shows exactly the headless frames, tick for tick
 //! meadow --check-script FILE...   validate scripts and .anim files
 //! ```
 //!
@@ -35,6 +37,7 @@ struct Options {
     screenshots: Vec<(u64, PathBuf)>,
     profile: Option<PathBuf>,
     profile_csv: Option<PathBuf>,
+    fixed_frames: bool,
 }
 
 fn parse(args: &[String]) -> Result<Options, String> {
@@ -62,6 +65,7 @@ fn parse(args: &[String]) -> Result<Options, String> {
             }
             "--profile" => o.profile = Some(value("--profile")?.into()),
             "--profile-csv" => o.profile_csv = Some(value("--profile-csv")?.into()),
+            "--fixed-frames" => o.fixed_frames = true,
             other => return Err(format!("unknown option {other}; see `meadow --help`")),
         }
     }
@@ -79,11 +83,15 @@ fn assets() -> PathBuf {
     }
 }
 
+/// The headless frame time, and the window's with `--fixed-frames`.
+const FRAME_TIME: Duration = Duration::from_nanos(16_666_667);
+
 fn config(o: &Options) -> AppConfig {
     AppConfig {
         title: "Meadow".into(),
         size: SCREEN.as_uvec2() * 2,
         profile: o.profile.is_some() || o.profile_csv.is_some(),
+        frame_time: o.fixed_frames.then_some(FRAME_TIME),
         ..Default::default()
     }
 }
@@ -99,7 +107,7 @@ fn headless(mut o: Options) -> Result<ExitCode, String> {
     game.screenshots = std::mem::take(&mut o.screenshots);
     let frames = o.frames.unwrap_or(u32::MAX);
     let config = config(&o);
-    run_headless(&config, &mut game, frames, Duration::from_nanos(16_666_667))
+    run_headless(&config, &mut game, frames, FRAME_TIME)
         .map_err(|e| e.to_string())?;
     report(&game, &o)?;
     match game.check_expectations() {
@@ -140,6 +148,7 @@ fn windowed(o: Options) -> Result<ExitCode, String> {
         None => Replay::default(),
     };
     let mut game = Meadow::load(&root.join("meadow"), replay).map_err(|e| e.to_string())?;
+    game.screenshots = o.screenshots.clone();
     let config = config(&o);
     game.set_window(config.size);
     match run_window(config, game) {
@@ -189,6 +198,8 @@ fn check_scripts(files: &[String]) -> ExitCode {
 }
 
 fn main() -> ExitCode {
+    // Before the audio threads start (see its docs).
+    zoetrope::render::avoid_driver_faults();
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("--check-script") => return check_scripts(&args[1..]),

@@ -1,6 +1,7 @@
 //! Meadow in a real window under Xvfb: a click (sent with xdotool) on the
 //! meadow walks the hero there, F12 saves a screenshot of the window, and
-//! Esc ends the run with the profile written and the summary printed.
+//! Esc ends the run with the profile written and the summary printed; and
+//! the window's frames are the headless frames, pixel for pixel.
 //! Needs Xvfb and xdotool (.ci/setup.sh installs them); skipped with a
 //! message where they are missing.
 
@@ -113,6 +114,71 @@ fn a_click_walks_the_hero() {
         std::thread::sleep(Duration::from_millis(200));
     }
     panic!("the hero never arrived, or no screenshot was saved; meadow said: {seen:?}");
+}
+
+/// The window shows what headless rendering shows: the walkthrough played
+/// in a window, one 1/60 s step a frame, gives at ticks 120, 600 and 700
+/// whole frames that match the headless references of the same ticks
+/// (game/tests/golden, checked by the walkthrough test) within the golden
+/// tolerance. On Mesa's llvmpipe the window surface is BGRA, whose linear
+/// rasteriser once swapped red and blue in 64x64 tiles: one texel could
+/// not see it, a whole frame does.
+#[test]
+fn window_frames_are_the_headless_frames() {
+    if !have("Xvfb") || !have("xdotool") {
+        eprintln!("skipped: Xvfb or xdotool missing (run .ci/setup.sh)");
+        return;
+    }
+    // The screen is larger than the window, and the pointer is parked
+    // outside it, so no hover highlight appears that headless lacks.
+    let (display, _xvfb) = xvfb(90, "1400x800x24");
+    let _ = Command::new("xdotool")
+        .env("DISPLAY", &display)
+        .args(["mousemove", "1390", "790"])
+        .status();
+    let work = std::env::temp_dir().join(format!("meadow-frames-{}", std::process::id()));
+    std::fs::create_dir_all(&work).unwrap();
+    let replay = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/walkthrough.replay");
+    let ticks = [120, 600, 700];
+    let mut args = vec!["--replay".to_owned(), replay.to_owned(), "--fixed-frames".into()];
+    for t in ticks {
+        args.extend(["--screenshot".into(), format!("{t}:window{t}.png")]);
+    }
+    let mut child = Command::new(env!("CARGO_BIN_EXE_meadow"))
+        .current_dir(&work)
+        .args(&args)
+        .env("DISPLAY", &display)
+        .env("MEADOW_LOG", "1")
+        .env_remove("WAYLAND_DISPLAY")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start meadow");
+    let stdout = child.stdout.take().unwrap();
+    let _app = Killed(child);
+    let mut saved = Vec::new();
+    let mut said = Vec::new();
+    for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+        if line.contains(" saved window") {
+            saved.push(line.clone());
+        }
+        said.push(line);
+        if saved.len() == ticks.len() {
+            break;
+        }
+    }
+    assert_eq!(saved.len(), ticks.len(), "meadow said: {said:?}");
+    for t in ticks {
+        assert!(
+            saved.iter().any(|l| l.ends_with(&format!("meadow: {t} saved window{t}.png"))),
+            "the frame of tick {t} was not the one saved: {saved:?}"
+        );
+        let shot = image::open(work.join(format!("window{t}.png")))
+            .expect("the screenshot is a PNG")
+            .to_rgba8();
+        support::check(&format!("meadow_{t}"), &shot);
+    }
+    std::fs::remove_dir_all(&work).ok();
 }
 
 /// Presses `key` in Meadow's window. There is no window manager, so the

@@ -72,13 +72,15 @@ impl Gpu {
     /// A device for offscreen rendering. Honours `WGPU_BACKEND`
     /// (`vulkan`, `gl`, ...) to force a backend.
     pub fn headless() -> Result<Gpu, RenderError> {
+        avoid_driver_faults();
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         pollster::block_on(Gpu::with_instance(instance, None))
     }
 
     /// A device on `instance` able to draw into `surface` when one is given:
-    /// a hardware adapter if there is one, else a software one.
+    /// a hardware adapter if there is one, else a software one. Call
+    /// [`avoid_driver_faults`] before creating `instance`.
     pub async fn with_instance(
         instance: wgpu::Instance,
         surface: Option<&wgpu::Surface<'_>>,
@@ -123,4 +125,32 @@ impl Gpu {
         let info = self.adapter.get_info();
         format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
     }
+}
+
+/// Turns off driver paths known to draw wrong pixels, for this process.
+/// Call it before the first `wgpu::Instance` is created; [`Gpu::headless`]
+/// and [`app::run_window`](crate::app::run_window) do.
+///
+/// Mesa's llvmpipe (lavapipe, the software Vulkan driver of Debian 12 and
+/// of most VMs and CI machines) has a "linear rasteriser" fast path for
+/// simple shaders drawing into BGRA targets — and window surfaces are BGRA
+/// there. In Mesa 22.3 it swaps red and blue of RGBA textures and blends
+/// with coarser alpha, in whole 64x64 tiles: the meadow's green turns grey,
+/// a blue hero magenta, a fade a checkerboard. Setting
+/// `LP_PERF=no_rast_linear` makes llvmpipe draw every tile through its
+/// general path, which draws exactly what an RGBA offscreen target gets;
+/// measured on this project's CI machine it costs nothing a game notices
+/// (see benches/README.md). Other drivers ignore the variable. A user who
+/// sets `LP_PERF` themselves keeps their value.
+pub fn avoid_driver_faults() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        if std::env::var_os("LP_PERF").is_none() {
+            // SAFETY: this runs once, before the first graphics instance —
+            // at start-up, before the game's render or audio threads ask
+            // for the environment — and Mesa reads the variable only when
+            // that instance creates its device list.
+            unsafe { std::env::set_var("LP_PERF", "no_rast_linear") };
+        }
+    });
 }

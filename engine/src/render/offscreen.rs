@@ -18,12 +18,19 @@ pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unor
 impl Offscreen {
     /// A `size` target in [`OFFSCREEN_FORMAT`]. Zero sizes are taken as 1.
     pub fn new(gpu: &Gpu, size: UVec2) -> Offscreen {
+        Offscreen::with_format(gpu, size, OFFSCREEN_FORMAT)
+    }
+
+    /// A `size` target in `format`, one of the 8-bit RGBA/BGRA formats (a
+    /// window surface's, to draw offscreen exactly what a window shows).
+    /// Zero sizes are taken as 1.
+    pub fn with_format(gpu: &Gpu, size: UVec2, format: wgpu::TextureFormat) -> Offscreen {
         let size = size.max(UVec2::ONE);
         let texture = super::texture_2d(
             &gpu.device,
             "offscreen target",
             size,
-            OFFSCREEN_FORMAT,
+            format,
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         );
         let view = texture.create_view(&Default::default());
