@@ -584,3 +584,50 @@ fn load_image_from_png() {
     assert_eq!(s.renderer.images().len(), before + 1);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A 1280x720 frame of 16x16 sprites over bands of colour, without the
+/// sprites listed in `missing`.
+fn crowd(missing: &[usize]) -> RgbaImage {
+    let mut s = Scene::new(SKY);
+    s.camera = zoetrope::Camera2d::new(1280.0, 720.0);
+    let card = s.renderer.add_image(&card(), UVec2::new(8, 8)).unwrap();
+    let bands = (0..6)
+        .map(|i| {
+            let shade = 60 + i as u8 * 30;
+            quad(
+                0.0,
+                i as f32 * 120.0,
+                1280.0,
+                120.0,
+                Color::rgb(shade, 150, 90),
+            )
+        })
+        .collect();
+    s.segment("bands", bands);
+    let sprites = (0..300)
+        .filter(|i| !missing.contains(i))
+        .map(|i| {
+            let at = Vec2::new((i % 20) as f32 * 62.0 + 12.0, (i / 20) as f32 * 46.0 + 8.0);
+            Primitive::Sprite(Sprite::new(card, at, Vec2::splat(16.0)))
+        })
+        .collect();
+    s.segment("sprites", sprites);
+    s.render(UVec2::new(1280, 720))
+}
+
+/// A whole 1280x720 frame matches its reference, and the same frame with
+/// one 16x16 sprite missing does not: the comparison allows a handful of
+/// pixels, not a fraction of the frame (0.5% was 4,608 pixels, 18
+/// sprites' worth).
+#[test]
+fn a_missing_sprite_fails_the_golden() {
+    support::check("crowd", &crowd(&[]));
+    let (why, _) = support::compare("crowd", &crowd(&[137]))
+        .expect_err("a frame without sprite 137 must not match the reference");
+    assert!(why.contains("pixels differ"), "{why}");
+    // The sprite is 256 pixels; its transparent corner texel (2x2 pixels)
+    // shows the band whether the sprite is there or not.
+    let reference = support::reference("crowd").unwrap();
+    let (differing, _) = support::difference(&reference, &crowd(&[137]));
+    assert_eq!(differing, 16 * 16 - 4);
+}

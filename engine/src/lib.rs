@@ -60,12 +60,12 @@ pub use time::{FixedClock, Steps, Tick};
 /// The math types the API uses, re-exported so a game needs no direct
 /// dependency on `glam`.
 pub use glam;
-/// The window events [`app::Game::window_event`] receives, re-exported so a
-/// game matches them without its own `winit` dependency.
-pub use winit;
 /// The GPU API the renderer draws with, re-exported for its texture formats
 /// and for games that add passes of their own.
 pub use wgpu;
+/// The window events [`app::Game::window_event`] receives, re-exported so a
+/// game matches them without its own `winit` dependency.
+pub use winit;
 
 // The README's example is compiled and run as a doctest, so it never rots.
 #[cfg(doctest)]

@@ -107,8 +107,7 @@ fn headless(mut o: Options) -> Result<ExitCode, String> {
     game.screenshots = std::mem::take(&mut o.screenshots);
     let frames = o.frames.unwrap_or(u32::MAX);
     let config = config(&o);
-    run_headless(&config, &mut game, frames, FRAME_TIME)
-        .map_err(|e| e.to_string())?;
+    run_headless(&config, &mut game, frames, FRAME_TIME).map_err(|e| e.to_string())?;
     report(&game, &o)?;
     match game.check_expectations() {
         Ok(()) => Ok(ExitCode::SUCCESS),

@@ -140,7 +140,11 @@ fn window_frames_are_the_headless_frames() {
     std::fs::create_dir_all(&work).unwrap();
     let replay = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/walkthrough.replay");
     let ticks = [120, 600, 700];
-    let mut args = vec!["--replay".to_owned(), replay.to_owned(), "--fixed-frames".into()];
+    let mut args = vec![
+        "--replay".to_owned(),
+        replay.to_owned(),
+        "--fixed-frames".into(),
+    ];
     for t in ticks {
         args.extend(["--screenshot".into(), format!("{t}:window{t}.png")]);
     }
@@ -170,7 +174,9 @@ fn window_frames_are_the_headless_frames() {
     assert_eq!(saved.len(), ticks.len(), "meadow said: {said:?}");
     for t in ticks {
         assert!(
-            saved.iter().any(|l| l.ends_with(&format!("meadow: {t} saved window{t}.png"))),
+            saved
+                .iter()
+                .any(|l| l.ends_with(&format!("meadow: {t} saved window{t}.png"))),
             "the frame of tick {t} was not the one saved: {saved:?}"
         );
         let shot = image::open(work.join(format!("window{t}.png")))

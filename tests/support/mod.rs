@@ -2,10 +2,12 @@
 //!
 //! References are PNGs in `tests/golden/`. A test renders offscreen and
 //! compares: a pixel differs when any channel is off by more than
-//! `TOLERANCE`; the test fails when more than `MAX_DIFFERING` of the pixels
-//! differ. On failure it writes `NAME-actual.png` and `NAME-difference.png`
-//! beside the reference (git-ignored) and names them. References are
-//! written only on request: `ZOETROPE_BLESS=1 cargo test`.
+//! `TOLERANCE`; the test fails when more than `MAX_DIFFERING` pixels
+//! differ — a handful whatever the image size, so a missing 4x4 sprite
+//! fails a 1280x720 frame. On failure it writes `NAME-actual.png` and
+//! `NAME-difference.png` beside the reference (git-ignored) and names
+//! them. References are written only on request: `ZOETROPE_BLESS=1 cargo
+//! test`.
 
 #![allow(dead_code)]
 
@@ -24,45 +26,20 @@ pub const H: u32 = 64;
 /// Largest per-channel difference that still counts as equal: software
 /// and hardware rasterizers may round differently.
 pub const TOLERANCE: u8 = 3;
-/// Fraction of pixels allowed to differ (edge pixels on other rasterizers).
-pub const MAX_DIFFERING: f64 = 0.005;
+/// Pixels allowed to differ by more than `TOLERANCE`, in any image: edge
+/// pixels another rasterizer may place differently. A fraction would
+/// grow with the image (0.5% of 1280x720 is 4,608 pixels, more than a
+/// whole actor); an absolute count does not.
+pub const MAX_DIFFERING: usize = 8;
 
 fn golden_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
-/// Compares `actual` with the reference `tests/golden/{name}.png`.
-pub fn check(name: &str, actual: &RgbaImage) {
-    let dir = golden_dir();
-    let reference_path = dir.join(format!("{name}.png"));
-    if std::env::var_os("ZOETROPE_BLESS").is_some() {
-        actual.save(&reference_path).expect("write reference");
-        eprintln!("wrote reference {}", reference_path.display());
-        return;
-    }
-    let actual_path = dir.join(format!("{name}-actual.png"));
-    let diff_path = dir.join(format!("{name}-difference.png"));
-    let reference = match image::open(&reference_path) {
-        Ok(img) => img.to_rgba8(),
-        Err(e) => {
-            actual.save(&actual_path).ok();
-            panic!(
-                "no reference {} ({e}); the actual image is {}; \
-                 run with ZOETROPE_BLESS=1 to accept it",
-                reference_path.display(),
-                actual_path.display()
-            );
-        }
-    };
-    if reference.dimensions() != actual.dimensions() {
-        actual.save(&actual_path).ok();
-        panic!(
-            "{name}: size {:?} differs from the reference's {:?}; actual image: {}",
-            actual.dimensions(),
-            reference.dimensions(),
-            actual_path.display()
-        );
-    }
+/// How `actual` differs from a reference of the same size: the count of
+/// pixels off by more than `TOLERANCE`, and an image marking them magenta
+/// over a dimmed copy of `actual`.
+pub fn difference(reference: &RgbaImage, actual: &RgbaImage) -> (usize, RgbaImage) {
     let mut diff = RgbaImage::new(actual.width(), actual.height());
     let mut differing = 0usize;
     for (x, y, a) in actual.enumerate_pixels() {
@@ -76,18 +53,67 @@ pub fn check(name: &str, actual: &RgbaImage) {
             diff.put_pixel(x, y, Rgba([g as u8, g as u8, g as u8, 255]));
         }
     }
-    let allowed = (actual.width() * actual.height()) as f64 * MAX_DIFFERING;
-    if differing as f64 > allowed {
-        actual.save(&actual_path).ok();
-        diff.save(&diff_path).ok();
-        panic!(
-            "{name}: {differing} pixels differ from {} by more than {TOLERANCE} \
-             (at most {allowed:.0} may); see {} and {}",
-            reference_path.display(),
-            actual_path.display(),
-            diff_path.display()
-        );
+    (differing, diff)
+}
+
+/// The reference `tests/golden/{name}.png`.
+pub fn reference(name: &str) -> Result<RgbaImage, String> {
+    let path = golden_dir().join(format!("{name}.png"));
+    image::open(&path)
+        .map(|img| img.to_rgba8())
+        .map_err(|e| format!("no reference {} ({e})", path.display()))
+}
+
+/// Whether `actual` matches the reference `tests/golden/{name}.png`; why
+/// not, and the difference image, when it does not.
+pub fn compare(name: &str, actual: &RgbaImage) -> Result<(), (String, Option<RgbaImage>)> {
+    let reference = reference(name).map_err(|e| (e, None))?;
+    if reference.dimensions() != actual.dimensions() {
+        return Err((
+            format!(
+                "{name}: size {:?} differs from the reference's {:?}",
+                actual.dimensions(),
+                reference.dimensions()
+            ),
+            None,
+        ));
     }
+    let (differing, diff) = difference(&reference, actual);
+    if differing > MAX_DIFFERING {
+        return Err((
+            format!(
+                "{name}: {differing} pixels differ from the reference by more than \
+                 {TOLERANCE} (at most {MAX_DIFFERING} may)"
+            ),
+            Some(diff),
+        ));
+    }
+    Ok(())
+}
+
+/// Compares `actual` with the reference `tests/golden/{name}.png` and
+/// fails the test, writing the actual and difference images, when they
+/// differ.
+pub fn check(name: &str, actual: &RgbaImage) {
+    let dir = golden_dir();
+    if std::env::var_os("ZOETROPE_BLESS").is_some() {
+        let path = dir.join(format!("{name}.png"));
+        actual.save(&path).expect("write reference");
+        eprintln!("wrote reference {}", path.display());
+        return;
+    }
+    let Err((why, diff)) = compare(name, actual) else {
+        return;
+    };
+    let actual_path = dir.join(format!("{name}-actual.png"));
+    actual.save(&actual_path).ok();
+    let mut seen = format!("the actual image is {}", actual_path.display());
+    if let Some(diff) = diff {
+        let diff_path = dir.join(format!("{name}-difference.png"));
+        diff.save(&diff_path).ok();
+        seen += &format!(", the difference {}", diff_path.display());
+    }
+    panic!("{why}; {seen}; run with ZOETROPE_BLESS=1 to accept it");
 }
 
 /// A renderer, a display file and a camera over a small offscreen target.
