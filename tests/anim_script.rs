@@ -190,7 +190,7 @@ fn morph_statement() {
     let mut player =
         ScriptPlayer::new(Script::parse("m.script", "0, 10 MORPH \"a\" TO \"b\"\n").unwrap());
     player.apply(5, &mut file, &mut camera);
-    let Primitive::Polygon { points, color } = &file.primitives("a").unwrap()[0] else {
+    let Primitive::Polygon { points, color, .. } = &file.primitives("a").unwrap()[0] else {
         panic!("a polygon")
     };
     assert_eq!(points.len(), 4);

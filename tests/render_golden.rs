@@ -9,7 +9,9 @@ use std::f32::consts::FRAC_PI_6;
 
 use image::RgbaImage;
 use zoetrope::glam::{UVec2, Vec2};
-use zoetrope::{Color, ImageId, Offscreen, Primitive, Sprite, SpriteParams, Text};
+use zoetrope::{
+    Color, ImageId, LineCap, LineJoin, LineStyle, Offscreen, Primitive, Sprite, SpriteParams, Text,
+};
 
 const SKY: Color = Color::rgb(40, 60, 110);
 
@@ -225,6 +227,77 @@ fn polygon_and_polyline() {
         "the notch of the L is empty"
     );
     support::check("polygon_and_polyline", &img);
+}
+
+/// The even-odd rule: a self-intersecting star has a hollow centre, a
+/// ring inside an outline is a hole; joins (miter, round, bevel) and caps
+/// (butt, square, round) of wide polylines.
+#[test]
+fn even_odd_fill_joins_and_caps() {
+    let mut s = Scene::new(SKY);
+    let star: Vec<Vec2> = (0..5)
+        .map(|i| {
+            let a = (i * 2) as f32 * std::f32::consts::TAU / 5.0 - std::f32::consts::FRAC_PI_2;
+            Vec2::new(18.0, 18.0) + 15.0 * Vec2::from_angle(a)
+        })
+        .collect();
+    let frame = Primitive::polygon_with_holes(
+        vec![
+            Vec2::new(40.0, 4.0),
+            Vec2::new(68.0, 4.0),
+            Vec2::new(68.0, 32.0),
+            Vec2::new(40.0, 4.0 + 28.0),
+        ],
+        vec![vec![
+            Vec2::new(48.0, 12.0),
+            Vec2::new(60.0, 12.0),
+            Vec2::new(60.0, 24.0),
+            Vec2::new(48.0, 24.0),
+        ]],
+        Color::rgb(230, 160, 40),
+    );
+    let mut shapes = vec![Primitive::polygon(star, Color::rgb(250, 214, 80)), frame];
+    for (i, (join, cap)) in [
+        (LineJoin::Miter, LineCap::Butt),
+        (LineJoin::Round, LineCap::Round),
+        (LineJoin::Bevel, LineCap::Square),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let x = 8.0 + i as f32 * 30.0;
+        shapes.push(Primitive::polyline_ex(
+            vec![
+                Vec2::new(x, 58.0),
+                Vec2::new(x + 8.0, 42.0),
+                Vec2::new(x + 18.0, 58.0),
+            ],
+            5.0,
+            Color::rgba(250, 250, 250, 200),
+            LineStyle { join, cap },
+        ));
+    }
+    s.segment("shapes", shapes);
+    let img = s.render(UVec2::new(W, H));
+    assert_eq!(
+        pixel(&img, 18, 18),
+        SKY.to_array(),
+        "the star's centre is out"
+    );
+    assert_eq!(
+        pixel(&img, 18, 6),
+        [250, 214, 80, 255],
+        "its top point is in"
+    );
+    assert_eq!(pixel(&img, 54, 18), SKY.to_array(), "the hole is out");
+    assert_eq!(pixel(&img, 44, 18), [230, 160, 40, 255], "the frame is in");
+    // Picking agrees at the same points.
+    for (x, y) in [(18, 18), (18, 6), (54, 18), (44, 18)] {
+        let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+        let drawn = pixel(&img, x, y) != SKY.to_array();
+        assert_eq!(s.file.pick(p).is_some(), drawn, "({x}, {y})");
+    }
+    support::check("even_odd_joins_caps", &img);
 }
 
 /// Text in the shipped bitmap font, at 1x and 2x.

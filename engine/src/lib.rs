@@ -51,7 +51,10 @@ pub mod render;
 pub mod segment;
 pub mod time;
 
-pub use primitive::{Color, ImageId, MeshId, Primitive, Rect, Sprite, SpriteParams, Text};
+pub use primitive::{
+    Color, ImageId, LineCap, LineJoin, LineStyle, MeshId, Primitive, Rect, Sprite, SpriteParams,
+    Text,
+};
 pub use profile::FrameTimes;
 pub use render::{Camera2d, FrameStats, Gpu, Offscreen, PaletteId, RenderError, Renderer};
 pub use segment::{Attributes, DisplayFile, RowState, SegmentError, SegmentRow, SegmentView};

@@ -236,12 +236,20 @@ pub enum Primitive {
         width: f32,
         /// Line colour.
         color: Color,
+        /// Joins and caps.
+        style: LineStyle,
     },
-    /// A filled polygon (convex or concave; the even-odd rule decides
-    /// what is inside a self-intersecting one).
+    /// A filled polygon, convex or concave, with holes. The even-odd rule
+    /// decides what is inside, for drawing and picking alike: a point is
+    /// inside when a ray from it crosses the outline and the holes an odd
+    /// number of times, so a self-intersecting star has a hollow centre
+    /// and a hole inside the outline cuts it out.
     Polygon {
-        /// The vertices, in order; the last joins the first.
+        /// The outline's vertices, in order; the last joins the first.
         points: Vec<Vec2>,
+        /// Further rings, each closed like the outline: holes where they
+        /// lie inside it.
+        holes: Vec<Vec<Vec2>>,
         /// Fill colour.
         color: Color,
     },
@@ -261,19 +269,41 @@ pub enum Primitive {
 }
 
 impl Primitive {
-    /// A polyline.
+    /// A polyline with mitred joins and square caps ([`LineStyle`]'s
+    /// default).
     pub fn polyline(points: impl Into<Vec<Vec2>>, width: f32, color: Color) -> Primitive {
+        Primitive::polyline_ex(points, width, color, LineStyle::default())
+    }
+
+    /// A polyline with the joins and caps of `style`.
+    pub fn polyline_ex(
+        points: impl Into<Vec<Vec2>>,
+        width: f32,
+        color: Color,
+        style: LineStyle,
+    ) -> Primitive {
         Primitive::Polyline {
             points: points.into(),
             width,
             color,
+            style,
         }
     }
 
     /// A filled polygon.
     pub fn polygon(points: impl Into<Vec<Vec2>>, color: Color) -> Primitive {
+        Primitive::polygon_with_holes(points, Vec::new(), color)
+    }
+
+    /// A filled polygon with holes (see [`Primitive::Polygon`]).
+    pub fn polygon_with_holes(
+        outline: impl Into<Vec<Vec2>>,
+        holes: Vec<Vec<Vec2>>,
+        color: Color,
+    ) -> Primitive {
         Primitive::Polygon {
-            points: points.into(),
+            points: outline.into(),
+            holes,
             color,
         }
     }
@@ -300,15 +330,25 @@ impl Primitive {
                 points,
                 width,
                 color,
+                style,
             } => Primitive::Polyline {
                 points: points.iter().map(|p| t2.transform_point2(*p)).collect(),
                 width: width * t2.matrix2.determinant().abs().sqrt(),
                 color: *color,
+                style: *style,
             },
-            Primitive::Polygon { points, color } => Primitive::Polygon {
-                points: points.iter().map(|p| t2.transform_point2(*p)).collect(),
-                color: *color,
-            },
+            Primitive::Polygon {
+                points,
+                holes,
+                color,
+            } => {
+                let map = |ring: &[Vec2]| ring.iter().map(|p| t2.transform_point2(*p)).collect();
+                Primitive::Polygon {
+                    points: map(points),
+                    holes: holes.iter().map(|h| map(h)).collect(),
+                    color: *color,
+                }
+            }
             Primitive::Sprite(s) => Primitive::Sprite(Sprite {
                 transform: t2 * s.transform,
                 ..*s
@@ -337,7 +377,9 @@ impl Primitive {
             Primitive::Polyline { points, width, .. } => {
                 Rect::enclosing(points.iter().copied()).map(|r| r.grow(width * 0.5))
             }
-            Primitive::Polygon { points, .. } => Rect::enclosing(points.iter().copied()),
+            Primitive::Polygon { points, holes, .. } => {
+                Rect::enclosing(points.iter().chain(holes.iter().flatten()).copied())
+            }
             Primitive::Sprite(s) => Rect::enclosing(s.corners()),
             Primitive::Text(t) => Rect::enclosing(t.corners()),
             Primitive::Mesh { .. } => None,
@@ -357,12 +399,51 @@ impl Primitive {
                         .any(|w| distance_to_segment(p, w[0], w[1]) <= r),
                 }
             }
-            Primitive::Polygon { points, .. } => point_in_polygon(p, points),
+            Primitive::Polygon { points, holes, .. } => {
+                // Even-odd across every ring: crossings add up.
+                holes.iter().fold(point_in_polygon(p, points), |inside, h| {
+                    inside != point_in_polygon(p, h)
+                })
+            }
             Primitive::Sprite(s) => point_in_polygon(p, &s.corners()),
             Primitive::Text(t) => point_in_polygon(p, &t.corners()),
             Primitive::Mesh { .. } => false,
         }
     }
+}
+
+/// How a polyline's segments meet and end.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct LineStyle {
+    /// Where two segments meet.
+    pub join: LineJoin,
+    /// Both ends.
+    pub cap: LineCap,
+}
+
+/// Where two segments of a polyline meet (as in SVG).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum LineJoin {
+    /// A sharp corner; one sharper than a miter of four line widths (SVG's
+    /// default limit) is bevelled instead.
+    #[default]
+    Miter,
+    /// A rounded corner.
+    Round,
+    /// The corner cut off straight.
+    Bevel,
+}
+
+/// How a polyline ends (as in SVG).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum LineCap {
+    /// Ends exactly at the end points.
+    Butt,
+    /// Extends half the width past the end points.
+    #[default]
+    Square,
+    /// A half circle around each end point.
+    Round,
 }
 
 /// An axis-aligned rectangle.

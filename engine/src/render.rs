@@ -19,8 +19,8 @@ mod gpu;
 mod images;
 mod occlusion;
 mod offscreen;
+mod tessellate;
 mod timer;
-mod triangulate;
 
 pub use camera::{Camera2d, Viewport};
 pub use encode::{

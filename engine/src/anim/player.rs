@@ -348,7 +348,7 @@ impl ScriptPlayer {
             .transform_point3(local_centre.extend(0.0))
             .truncate();
         let shape = prims.iter().find_map(|p| match p {
-            Primitive::Polygon { points, color } => Some((points.clone(), *color)),
+            Primitive::Polygon { points, color, .. } => Some((points.clone(), *color)),
             _ => None,
         });
         self.bound.insert(
@@ -385,10 +385,7 @@ impl ScriptPlayer {
         let Some(m) = Morph::new(&from.0, &to.0, Rule::Edges) else {
             return;
         };
-        let polygon = Primitive::Polygon {
-            points: m.at(p),
-            color: from.1.lerp(to.1, p),
-        };
+        let polygon = Primitive::polygon(m.at(p), from.1.lerp(to.1, p));
         let segment = self.bound[object].segment.clone();
         if let Err(e) = file.replace_with(&segment, [polygon]) {
             log::warn!("script: cannot morph \"{object}\": {e}");

@@ -11,12 +11,12 @@ use std::ops::Range;
 use bytemuck::{Pod, Zeroable};
 use glam::{Affine2, UVec2, Vec2};
 
-use crate::primitive::{Color, Primitive, Rect, Sprite, to_affine2};
+use crate::primitive::{Color, LineStyle, Primitive, Rect, Sprite, to_affine2};
 use crate::render::Viewport;
 use crate::render::font;
 use crate::render::images::{Coverage, Images};
 use crate::render::occlusion::{OcclusionMask, PixelRect};
-use crate::render::triangulate::triangulate;
+use crate::render::tessellate::Tessellator;
 use crate::segment::DisplayFile;
 
 /// Outline colour of highlighted segments.
@@ -142,7 +142,8 @@ pub struct Frame {
     /// Counts for this frame.
     pub stats: FrameStats,
     scratch: Vec<Vec2>,
-    triangles: Vec<[u32; 3]>,
+    holes: Vec<Vec<Vec2>>,
+    tessellator: Tessellator,
     occlusion: OcclusionMask,
     keep: Vec<bool>,
     spare_batches: Vec<Batch>,
@@ -255,14 +256,19 @@ impl Frame {
                     self.stats.skipped += 1;
                 }
             }
-            Primitive::Polygon { points, color } => {
+            Primitive::Polygon {
+                points,
+                holes,
+                color,
+            } => {
                 self.stats.primitives += 1;
-                self.polygon(points, t, color.modulate(tint));
+                self.polygon(points, holes, t, color.modulate(tint));
             }
             Primitive::Polyline {
                 points,
                 width,
                 color,
+                style,
             } => {
                 self.stats.primitives += 1;
                 let scale = t.matrix2.determinant().abs().sqrt();
@@ -270,7 +276,7 @@ impl Frame {
                 self.scratch
                     .extend(points.iter().map(|p| t.transform_point2(*p)));
                 let pts = std::mem::take(&mut self.scratch);
-                self.polyline(&pts, width * scale, color.modulate(tint));
+                self.polyline(&pts, width * scale, color.modulate(tint), *style, false);
                 self.scratch = pts;
             }
             Primitive::Text(text) => {
@@ -320,44 +326,47 @@ impl Frame {
         true
     }
 
-    fn polygon(&mut self, points: &[Vec2], t: &Affine2, color: Color) {
-        self.scratch.clear();
-        self.scratch
-            .extend(points.iter().map(|p| t.transform_point2(*p)));
-        triangulate(&self.scratch, &mut self.triangles);
-        let start = self.shapes.len() as u32;
-        let c = color.to_array();
-        for tri in &self.triangles {
-            for &i in tri {
-                self.shapes.push(ShapeVertex {
-                    pos: self.scratch[i as usize].to_array(),
-                    color: c,
-                });
-            }
+    /// A polygon and its holes, in world space, filled by the even-odd
+    /// rule.
+    fn polygon(&mut self, points: &[Vec2], holes: &[Vec<Vec2>], t: &Affine2, color: Color) {
+        let world = |ring: &[Vec2], out: &mut Vec<Vec2>| {
+            out.clear();
+            out.extend(ring.iter().map(|p| t.transform_point2(*p)));
+        };
+        world(points, &mut self.scratch);
+        self.holes.resize_with(holes.len(), Vec::new);
+        for (ring, out) in holes.iter().zip(&mut self.holes) {
+            world(ring, out);
         }
-        self.extend_batch(shape_kind(color), start..self.shapes.len() as u32);
+        let rings =
+            std::iter::once(self.scratch.as_slice()).chain(self.holes.iter().map(Vec::as_slice));
+        let count = self.tessellator.fill(rings).len();
+        self.push_shape(count, color);
     }
 
-    /// World-space polyline: one quad per segment, each extended by half
-    /// the width at both ends (square caps) so joints have no gaps.
-    fn polyline(&mut self, points: &[Vec2], width: f32, color: Color) {
-        let half = width * 0.5;
+    /// A world-space polyline `width` wide; `closed` joins its ends.
+    fn polyline(
+        &mut self,
+        points: &[Vec2],
+        width: f32,
+        color: Color,
+        style: LineStyle,
+        closed: bool,
+    ) {
+        let count = self.tessellator.stroke(points, width, style, closed).len();
+        self.push_shape(count, color);
+    }
+
+    /// Appends the tessellator's last `count` triangle corners as one
+    /// shape of `color`.
+    fn push_shape(&mut self, count: usize, color: Color) {
         let start = self.shapes.len() as u32;
         let c = color.to_array();
-        for w in points.windows(2) {
-            let d = (w[1] - w[0]).normalize_or_zero() * half;
-            if d == Vec2::ZERO {
-                continue;
-            }
-            let n = d.perp();
-            let (a, b) = (w[0] - d, w[1] + d);
-            for p in [a + n, b + n, b - n, a + n, b - n, a - n] {
-                self.shapes.push(ShapeVertex {
-                    pos: p.to_array(),
-                    color: c,
-                });
-            }
-        }
+        let corners = self.tessellator.last(count);
+        self.shapes.extend(corners.iter().map(|p| ShapeVertex {
+            pos: p.to_array(),
+            color: c,
+        }));
         self.extend_batch(shape_kind(color), start..self.shapes.len() as u32);
     }
 
@@ -377,9 +386,14 @@ impl Frame {
             Vec2::new(r.max.x, r.min.y),
             r.max,
             Vec2::new(r.min.x, r.max.y),
-            r.min,
         ];
-        self.polyline(&outline, HIGHLIGHT_WIDTH, HIGHLIGHT);
+        self.polyline(
+            &outline,
+            HIGHLIGHT_WIDTH,
+            HIGHLIGHT,
+            LineStyle::default(),
+            true,
+        );
     }
 
     /// Appends `range` to the last batch when it continues it with the same
