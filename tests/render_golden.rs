@@ -689,9 +689,9 @@ fn crowd(missing: &[usize]) -> RgbaImage {
 }
 
 /// A whole 1280x720 frame matches its reference, and the same frame with
-/// one 16x16 sprite missing does not: the comparison allows a handful of
-/// pixels, not a fraction of the frame (0.5% was 4,608 pixels, 18
-/// sprites' worth).
+/// one 16x16 sprite missing, or a 4x4 block repainted, does not: the
+/// comparison allows a handful of pixels, not a fraction of the frame
+/// (0.5% was 4,608 pixels, 18 sprites' worth).
 #[test]
 fn a_missing_sprite_fails_the_golden() {
     support::check("crowd", &crowd(&[]));
@@ -699,8 +699,21 @@ fn a_missing_sprite_fails_the_golden() {
         .expect_err("a frame without sprite 137 must not match the reference");
     assert!(why.contains("pixels differ"), "{why}");
     // The sprite is 256 pixels; its transparent corner texel (2x2 pixels)
-    // shows the band whether the sprite is there or not.
+    // shows the band whether the sprite is there or not. The band shows
+    // through next to the sprite's outer ring and its corner, so those
+    // could be an edge a pixel over; the 14x14 interior less the 4 pixels
+    // touching the corner cannot.
     let reference = support::reference("crowd").unwrap();
-    let (differing, _) = support::difference(&reference, &crowd(&[137]));
-    assert_eq!(differing, 16 * 16 - 4);
+    let d = support::difference(&reference, &crowd(&[137]));
+    assert_eq!(d.differing, 16 * 16 - 4);
+    assert_eq!(d.unexplained, 14 * 14 - 4);
+    // A 4x4 block of the frame repainted fails too: four pixels without
+    // an edge to explain them.
+    let mut patched = crowd(&[]);
+    for y in 300..304 {
+        for x in 600..604 {
+            patched.put_pixel(x, y, image::Rgba([0, 0, 0, 255]));
+        }
+    }
+    assert!(support::compare("crowd", &patched).is_err());
 }

@@ -2,9 +2,11 @@
 //!
 //! References are PNGs in `tests/golden/`. A test renders offscreen and
 //! compares: a pixel differs when any channel is off by more than
-//! `TOLERANCE`; the test fails when more than `MAX_DIFFERING` pixels
-//! differ — a handful whatever the image size, so a missing 4x4 sprite
-//! fails a 1280x720 frame. On failure it writes `NAME-actual.png` and
+//! `TOLERANCE`, and is unexplained when no pixel of the reference's 3x3
+//! neighbourhood matches it either (not an edge one pixel over). The test
+//! fails when more than `MAX_DIFFERING` pixels differ or more than
+//! `MAX_UNEXPLAINED` are unexplained — counts, not fractions, so a missing
+//! 4x4 sprite fails a 1280x720 frame as it fails a small one. On failure it writes `NAME-actual.png` and
 //! `NAME-difference.png` beside the reference (git-ignored) and names
 //! them. References are written only on request: `ZOETROPE_BLESS=1 cargo
 //! test`.
@@ -27,33 +29,63 @@ pub const H: u32 = 64;
 /// and hardware rasterizers may round differently.
 pub const TOLERANCE: u8 = 3;
 /// Pixels allowed to differ by more than `TOLERANCE`, in any image: edge
-/// pixels another rasterizer may place differently. A fraction would
-/// grow with the image (0.5% of 1280x720 is 4,608 pixels, more than a
-/// whole actor); an absolute count does not.
-pub const MAX_DIFFERING: usize = 8;
+/// pixels another rasterizer (or llvmpipe on a BGRA window surface)
+/// breaks a tie for the other way, a few along a long edge. A fraction
+/// would grow with the image (0.5% of 1280x720 is 4,608 pixels, more
+/// than a whole actor); a count does not.
+pub const MAX_DIFFERING: usize = 32;
+/// Differing pixels allowed that no edge shift explains: a 4x4 sprite
+/// missing leaves four.
+pub const MAX_UNEXPLAINED: usize = 2;
 
 fn golden_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
-/// How `actual` differs from a reference of the same size: the count of
-/// pixels off by more than `TOLERANCE`, and an image marking them magenta
-/// over a dimmed copy of `actual`.
-pub fn difference(reference: &RgbaImage, actual: &RgbaImage) -> (usize, RgbaImage) {
-    let mut diff = RgbaImage::new(actual.width(), actual.height());
-    let mut differing = 0usize;
+/// How `actual` differs from a reference of the same size.
+#[derive(Debug)]
+pub struct Difference {
+    /// Pixels off by more than `TOLERANCE`.
+    pub differing: usize,
+    /// Differing pixels that match no pixel of the reference's 3x3
+    /// neighbourhood either.
+    pub unexplained: usize,
+    /// `actual` dimmed, differing pixels yellow, unexplained ones magenta.
+    pub image: RgbaImage,
+}
+
+fn same(a: &Rgba<u8>, b: &Rgba<u8>) -> bool {
+    (0..4).all(|c| a[c].abs_diff(b[c]) <= TOLERANCE)
+}
+
+/// How `actual` differs from `reference` (of the same size).
+pub fn difference(reference: &RgbaImage, actual: &RgbaImage) -> Difference {
+    let (w, h) = actual.dimensions();
+    let mut diff = RgbaImage::new(w, h);
+    let (mut differing, mut unexplained) = (0, 0);
     for (x, y, a) in actual.enumerate_pixels() {
-        let r = reference.get_pixel(x, y);
-        let worst = (0..4).map(|c| a[c].abs_diff(r[c])).max().unwrap_or(0);
-        if worst > TOLERANCE {
+        if !same(a, reference.get_pixel(x, y)) {
             differing += 1;
-            diff.put_pixel(x, y, Rgba([255, 0, 255, 255]));
+            let explained = (y.saturating_sub(1)..(y + 2).min(h)).any(|ny| {
+                (x.saturating_sub(1)..(x + 2).min(w)).any(|nx| same(a, reference.get_pixel(nx, ny)))
+            });
+            let mark = if explained {
+                [255, 220, 0, 255]
+            } else {
+                unexplained += 1;
+                [255, 0, 255, 255]
+            };
+            diff.put_pixel(x, y, Rgba(mark));
         } else {
             let g = (a[0] as u16 + a[1] as u16 + a[2] as u16) / 12;
             diff.put_pixel(x, y, Rgba([g as u8, g as u8, g as u8, 255]));
         }
     }
-    (differing, diff)
+    Difference {
+        differing,
+        unexplained,
+        image: diff,
+    }
 }
 
 /// The reference `tests/golden/{name}.png`.
@@ -78,14 +110,16 @@ pub fn compare(name: &str, actual: &RgbaImage) -> Result<(), (String, Option<Rgb
             None,
         ));
     }
-    let (differing, diff) = difference(&reference, actual);
-    if differing > MAX_DIFFERING {
+    let d = difference(&reference, actual);
+    if d.differing > MAX_DIFFERING || d.unexplained > MAX_UNEXPLAINED {
         return Err((
             format!(
-                "{name}: {differing} pixels differ from the reference by more than \
-                 {TOLERANCE} (at most {MAX_DIFFERING} may)"
+                "{name}: {} pixels differ from the reference by more than {TOLERANCE} \
+                 (at most {MAX_DIFFERING} may), {} of them not at an edge (at most \
+                 {MAX_UNEXPLAINED} may)",
+                d.differing, d.unexplained
             ),
-            Some(diff),
+            Some(d.image),
         ));
     }
     Ok(())
