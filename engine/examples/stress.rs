@@ -22,6 +22,9 @@ const WARMUP: u32 = 60;
 struct Stress {
     image: ImageId,
     at: Vec<Vec2>,
+    /// Where each sprite was when the last tick began: frames between
+    /// ticks draw them on their way (render interpolation).
+    was_at: Vec<Vec2>,
     velocity: Vec<Vec2>,
     file: DisplayFile,
     camera: Camera2d,
@@ -42,7 +45,7 @@ impl Stress {
             state as f32 / u32::MAX as f32
         };
         let max = SIZE - SIDE;
-        let at = (0..sprites)
+        let at: Vec<Vec2> = (0..sprites)
             .map(|_| Vec2::new(unit(), unit()) * max)
             .collect();
         let velocity = (0..sprites)
@@ -50,6 +53,7 @@ impl Stress {
             .collect();
         Stress {
             image: ImageId(0),
+            was_at: at.clone(),
             at,
             velocity,
             file: DisplayFile::new(),
@@ -96,6 +100,7 @@ impl Game for Stress {
     fn update(&mut self, tick: Tick) {
         let dt = tick.dt_secs();
         let max = SIZE - SIDE;
+        self.was_at.clone_from(&self.at);
         for (p, v) in self.at.iter_mut().zip(&mut self.velocity) {
             *p += *v * dt;
             // Reflect off the walls, staying inside.
@@ -110,14 +115,16 @@ impl Game for Stress {
         }
     }
 
-    /// Once a frame, however many ticks ran: rebuild the one segment.
-    fn prepare(&mut self, _renderer: &mut Renderer) {
+    /// Once a frame, however many ticks ran: rebuild the one segment,
+    /// each sprite `alpha` of the way from the last tick's start.
+    fn prepare(&mut self, renderer: &mut Renderer) {
         self.times.frame();
         let image = self.image;
-        let sprites = self
-            .at
-            .iter()
-            .map(|&p| Primitive::Sprite(Sprite::new(image, p, Vec2::splat(SIDE))));
+        let alpha = renderer.alpha;
+        let sprites = self.was_at.iter().zip(&self.at).map(|(&from, &to)| {
+            let p = from.lerp(to, alpha);
+            Primitive::Sprite(Sprite::new(image, p, Vec2::splat(SIDE)))
+        });
         if let Err(e) = self.file.replace_with("sprites", sprites) {
             eprintln!("stress: {e}");
         }

@@ -30,10 +30,15 @@ pub trait Game {
         Ok(())
     }
 
-    /// Advances the simulation by one fixed step.
+    /// Advances the simulation by one fixed step. A game with
+    /// [interpolated](crate::Attributes::interpolated) segments calls
+    /// [`DisplayFile::begin_tick`] first.
     fn update(&mut self, tick: Tick);
 
     /// Called before each frame is drawn, to change palettes and the like.
+    /// [`Renderer::alpha`] says how far the clock is between the last
+    /// tick and the next: a game drawing its own in-between state (a
+    /// camera, a particle) blends by it here.
     fn prepare(&mut self, renderer: &mut Renderer) {
         let _ = renderer;
     }
@@ -161,6 +166,7 @@ pub fn run_headless<G: Game>(
     for _ in 0..frames {
         profiler.begin_frame();
         update(&mut profiler, &mut clock, frame_time, game);
+        renderer.alpha = clock.alpha();
         profiler.scope("prepare", |p| game.prepare_profiled(&mut renderer, p));
         let (file, camera) = game.scene();
         profiler.scope("render", |_| {
@@ -385,6 +391,7 @@ impl<G: Game> WindowApp<G> {
         };
         let view = frame.texture.create_view(&Default::default());
         let p = &mut self.profiler;
+        state.renderer.alpha = self.clock.alpha();
         p.scope("prepare", |p| {
             self.game.prepare_profiled(&mut state.renderer, p)
         });

@@ -78,6 +78,13 @@ pub struct Renderer {
     /// sprites draw 2.8x faster) and off on GPUs, where fill is cheap and
     /// the CPU time would likely outweigh it (not measured: no GPU here).
     pub occlusion_culling: bool,
+    /// How far the clock is past the last tick, as a fraction of a step:
+    /// [interpolated](crate::Attributes::interpolated) segments are drawn
+    /// that far from where the tick found them towards where they are.
+    /// The app sets it from [`FixedClock::alpha`](crate::FixedClock::alpha)
+    /// before every frame's `prepare`, so a game reads it there to draw its
+    /// own state in between ticks. 1.0 (the default) draws the current state.
+    pub alpha: f32,
 }
 
 impl Renderer {
@@ -248,6 +255,7 @@ impl Renderer {
             clear_color: Color::BLACK,
             occlusion_culling: gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu,
             letterbox_color: Color::BLACK,
+            alpha: 1.0,
         };
         let (w, h, pixels) = font::sheet();
         let font = renderer
@@ -382,7 +390,7 @@ impl Renderer {
     /// Builds the frame's instance data from `file` without drawing it
     /// (what [`render`](Self::render) does first; benches time it alone).
     pub fn encode(&mut self, file: &DisplayFile) -> &Frame {
-        self.frame.encode(file, &self.images);
+        self.frame.encode_at(file, &self.images, self.alpha);
         &self.frame
     }
 
@@ -395,7 +403,7 @@ impl Renderer {
         camera: &Camera2d,
         target_size: UVec2,
     ) -> &Frame {
-        self.frame.encode(file, &self.images);
+        self.frame.encode_at(file, &self.images, self.alpha);
         if self.occlusion_culling {
             self.frame.cull_hidden(
                 &camera.pixels_from_world(target_size),

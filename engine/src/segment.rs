@@ -63,8 +63,10 @@
 
 mod error;
 mod fenwick;
+mod interpolation;
 
 pub use error::SegmentError;
+pub use interpolation::lerp_transform;
 
 use std::collections::{BTreeMap, HashMap};
 
@@ -99,6 +101,11 @@ pub struct Attributes {
     /// Multiplies the colour of every primitive (and of the descendants'):
     /// white leaves them as they are; alpha fades the segment.
     pub tint: Color,
+    /// Drawn between where it was at the start of the last tick and where
+    /// it is now, by the frame's alpha, so it moves smoothly on displays
+    /// faster than the tick rate (see [`DisplayFile::begin_tick`]). Its
+    /// descendants follow.
+    pub interpolated: bool,
 }
 
 impl Default for Attributes {
@@ -110,6 +117,7 @@ impl Default for Attributes {
             detectable: true,
             transform: Affine3A::IDENTITY,
             tint: Color::WHITE,
+            interpolated: false,
         }
     }
 }
@@ -180,6 +188,9 @@ struct Segment {
     attributes: Attributes,
     parent: Option<SlotRef>,
     revision: u64,
+    /// The transform at the start of the current tick, for interpolated
+    /// segments; `None` until a tick starts (then drawn where it is).
+    previous: Option<Affine3A>,
     /// Set on a replacement under construction: the original it replaces.
     replaces: Option<u32>,
     /// Set on an original while its replacement is being built.
@@ -420,6 +431,51 @@ impl DisplayFile {
         self.update_attributes(name, |a| a.transform = transform)
     }
 
+    /// Marks a segment as drawn between ticks (see
+    /// [`Attributes::interpolated`]); it starts from where it is.
+    pub fn set_interpolated(&mut self, name: &str, interpolated: bool) -> Result<()> {
+        self.update_attributes(name, |a| a.interpolated = interpolated)?;
+        self.snap(name)
+    }
+
+    /// Starts a fixed step: every interpolated segment remembers its
+    /// transform, and frames drawn until the next tick blend from there to
+    /// wherever the step moves it. Call it first in every update; without
+    /// it, interpolated segments are drawn where they are. O(segments).
+    ///
+    /// ```
+    /// use zoetrope::glam::{Affine3A, Vec3};
+    /// use zoetrope::DisplayFile;
+    ///
+    /// let mut file = DisplayFile::new();
+    /// file.create("ball")?;
+    /// file.close()?;
+    /// file.set_interpolated("ball", true)?;
+    /// for x in [0.0, 10.0] {
+    ///     file.begin_tick();
+    ///     file.set_transform("ball", Affine3A::from_translation(Vec3::new(x, 0.0, 0.0)))?;
+    /// }
+    /// // A quarter of a step after the second tick: a quarter of the way.
+    /// let drawn = file.visible_at(0.25).next().unwrap().transform;
+    /// assert_eq!(drawn.translation.x, 2.5);
+    /// # Ok::<(), zoetrope::SegmentError>(())
+    /// ```
+    pub fn begin_tick(&mut self) {
+        for seg in self.slots.iter_mut().filter_map(|s| s.segment.as_mut()) {
+            if seg.attributes.interpolated {
+                seg.previous = Some(seg.attributes.transform);
+            }
+        }
+    }
+
+    /// Draws a segment where it is until the next tick, not on its way
+    /// there: call it after a teleport, so frames do not show the jump.
+    pub fn snap(&mut self, name: &str) -> Result<()> {
+        let slot = self.lookup(name)?;
+        self.seg_mut(slot).previous = None;
+        Ok(())
+    }
+
     /// Sets a segment's priority (higher is drawn on top).
     pub fn set_priority(&mut self, name: &str, priority: i32) -> Result<()> {
         let slot = self.lookup(name)?;
@@ -523,7 +579,16 @@ impl DisplayFile {
     /// The visible segments in drawing order — priority, then creation —
     /// with their composed transforms: what the renderer draws.
     pub fn visible(&self) -> impl Iterator<Item = SegmentView<'_>> + '_ {
-        self.order.values().filter_map(move |&slot| self.view(slot))
+        self.visible_at(1.0)
+    }
+
+    /// [`visible`](Self::visible), with interpolated segments `alpha` of
+    /// the way from their transform at the start of the tick to their
+    /// current one (0: where the tick found them; 1: where they are).
+    pub fn visible_at(&self, alpha: f32) -> impl Iterator<Item = SegmentView<'_>> + '_ {
+        self.order
+            .values()
+            .filter_map(move |&slot| self.view(slot, alpha))
     }
 
     /// The topmost visible, detectable segment with a primitive under the
@@ -535,7 +600,7 @@ impl DisplayFile {
                 return None;
             }
             let bounds = seg.bounds?;
-            let (transform, _, _) = self.world(slot)?;
+            let (transform, _, _) = self.world(slot, 1.0)?;
             let to_local = to_affine2(&transform).inverse();
             let local = to_local.transform_point2(p);
             if !local.is_finite() || !bounds.contains(local) {
@@ -621,6 +686,7 @@ impl DisplayFile {
             attributes,
             parent: None,
             revision,
+            previous: None,
             replaces,
             replaced_by: None,
         };
@@ -756,14 +822,15 @@ impl DisplayFile {
         }
     }
 
-    /// Composed transform, tint and the newest revision along the parent
+    /// Composed transform (interpolated segments `alpha` of the way from
+    /// the tick's start), tint and the newest revision along the parent
     /// chain, or `None` when the segment or an ancestor is hidden.
-    fn world(&self, slot: u32) -> Option<(Affine3A, Color, u64)> {
+    fn world(&self, slot: u32, alpha: f32) -> Option<(Affine3A, Color, u64)> {
         let seg = self.seg(slot);
         if !seg.attributes.visible {
             return None;
         }
-        let mut transform = seg.attributes.transform;
+        let mut transform = seg.drawn_transform(alpha);
         let mut tint = seg.attributes.tint;
         let mut revision = seg.revision;
         let mut cursor = self.parent_of(slot);
@@ -772,7 +839,7 @@ impl DisplayFile {
             if !parent.attributes.visible {
                 return None;
             }
-            transform = parent.attributes.transform * transform;
+            transform = parent.drawn_transform(alpha) * transform;
             tint = tint.modulate(parent.attributes.tint);
             revision = revision.max(parent.revision);
             cursor = self.parent_of(p);
@@ -780,8 +847,8 @@ impl DisplayFile {
         Some((transform, tint, revision))
     }
 
-    fn view(&self, slot: u32) -> Option<SegmentView<'_>> {
-        let (transform, tint, revision) = self.world(slot)?;
+    fn view(&self, slot: u32, alpha: f32) -> Option<SegmentView<'_>> {
+        let (transform, tint, revision) = self.world(slot, alpha)?;
         let seg = self.seg(slot);
         Some(SegmentView {
             name: &seg.name,
@@ -792,6 +859,18 @@ impl DisplayFile {
             tint,
             revision,
         })
+    }
+}
+
+impl Segment {
+    /// Its own transform as drawn `alpha` of the way through a tick.
+    fn drawn_transform(&self, alpha: f32) -> Affine3A {
+        match self.previous {
+            Some(from) if self.attributes.interpolated => {
+                lerp_transform(&from, &self.attributes.transform, alpha)
+            }
+            _ => self.attributes.transform,
+        }
     }
 }
 

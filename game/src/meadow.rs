@@ -87,6 +87,9 @@ pub struct Meadow {
     /// The sound and what it was asked to play.
     pub audio: Audio,
     tick: u64,
+    /// Where each actor was when the tick began, to place speech between
+    /// ticks as the renderer places their interpolated sprites.
+    was_at: Vec<Vec2>,
     story: Story,
     events: Vec<Event>,
     replay: Replay,
@@ -205,6 +208,7 @@ impl Meadow {
             art: Art::default(),
             audio,
             tick: 0,
+            was_at: Vec::new(),
             story: Story::Playing,
             events: Vec::new(),
             replay,
@@ -396,9 +400,13 @@ impl Meadow {
                 Vec2::splat(8.0),
             ))],
         )?;
-        // Rebuilt every frame by draw_dynamic; empty until then.
+        // Rebuilt every tick (actors) or frame (the rest); empty until then.
         for name in ["hero", "farmer", "bird", "inventory", "speech", "ending"] {
             f.replace_with(name, []).map_err(err)?;
+        }
+        // Moved once a tick, drawn smoothly between ticks.
+        for name in ["hero", "farmer", "hills"] {
+            f.set_interpolated(name, true).map_err(err)?;
         }
         for (name, p) in [
             ("inventory", 1000),
@@ -575,8 +583,10 @@ impl Meadow {
         }
     }
 
-    /// Actors, the bird, the inventory, speech and the ending, rebuilt.
-    fn draw_dynamic(&mut self) {
+    /// The actors, once a tick: their cels about their own origin, and
+    /// the segment moved to where they stand (interpolated segments, so
+    /// frames between ticks show them on their way).
+    fn draw_actors(&mut self) {
         let f = &mut self.file;
         for (id, name, image) in [
             (HERO, "hero", self.art.hero),
@@ -585,14 +595,27 @@ impl Meadow {
             let a = &self.stage.actors[id];
             let scale = self.stage.floor.scale_at(a.pos, None) * 1.6;
             let sprites = a.costume.as_ref().map_or(Vec::new(), |c| {
-                c.sprites(image, Vec2::new(16.0, 24.0), a.pos, scale, Color::WHITE)
+                c.sprites(
+                    image,
+                    Vec2::new(16.0, 24.0),
+                    Vec2::ZERO,
+                    scale,
+                    Color::WHITE,
+                )
             });
             replace(f, name, sprites);
+            let _ = f.set_transform(name, Affine3A::from_translation(a.pos.extend(0.0)));
+            // Nearer actors (lower on screen) draw over farther ones.
+            let _ = f.set_priority(name, 100 + a.pos.y as i32);
         }
-        // Nearer actors (lower on screen) draw over farther ones.
-        let _ = f.set_priority("hero", 100 + self.stage.actors[HERO].pos.y as i32);
-        let _ = f.set_priority("farmer", 100 + self.stage.actors[FARMER].pos.y as i32);
-        let u = (self.tick as f32 * 1.2 / self.bird_path.length()).fract();
+    }
+
+    /// The bird, the inventory, speech and the ending, once a frame,
+    /// `alpha` of the way from the last tick to the next.
+    fn draw_dynamic(&mut self, alpha: f32) {
+        let f = &mut self.file;
+        let flown = (self.tick as f32 - 1.0 + alpha).max(0.0);
+        let u = (flown * 1.2 / self.bird_path.length()).fract();
         let at = self.bird_path.at(u);
         let mut bird = Sprite::new(
             self.art.bird,
@@ -641,13 +664,14 @@ impl Meadow {
         }
         replace(f, "inventory", bar);
         let mut speech = Vec::new();
-        for a in &self.stage.actors {
+        for (i, a) in self.stage.actors.iter().enumerate() {
             if let Some((text, _)) = &a.speech {
+                let at = self.was_at.get(i).map_or(a.pos, |w| w.lerp(a.pos, alpha));
                 let w = text.chars().count() as f32 * 8.0;
-                let x = (a.pos.x - w / 2.0).clamp(2.0, 638.0 - w);
+                let x = (at.x - w / 2.0).clamp(2.0, 638.0 - w);
                 speech.push(Primitive::Text(Text::new(
                     text,
-                    Vec2::new(x, a.pos.y - 60.0),
+                    Vec2::new(x, at.y - 60.0),
                     8.0,
                     Color::rgb(255, 255, 210),
                 )));
@@ -731,6 +755,8 @@ impl Game for Meadow {
     }
 
     fn update_profiled(&mut self, tick: Tick, p: &mut Profiler) {
+        self.file.begin_tick();
+        self.was_at = self.stage.actors.iter().map(|a| a.pos).collect();
         self.tick = tick.index;
         let inputs: Vec<Input> = self.replay.due(self.tick).cloned().collect();
         for i in &inputs {
@@ -765,6 +791,7 @@ impl Game for Meadow {
         self.stage.tick(&mut self.events);
         self.story_events();
         self.stage.sync(&mut self.file);
+        self.draw_actors();
         p.end();
         if let Story::Ending(start) = self.story
             && self.tick >= start + ENDING_TICKS
@@ -784,7 +811,8 @@ impl Game for Meadow {
         renderer.set_palette(self.art.sky_palette, &self.sky.palette(self.tick).0);
         renderer.set_palette(self.art.river_palette, &self.river.palette(self.tick).0);
         p.end();
-        p.scope("display list", |_| self.draw_dynamic());
+        let alpha = renderer.alpha;
+        p.scope("display list", |_| self.draw_dynamic(alpha));
         p.begin("pick");
         let hovered = self
             .file

@@ -152,11 +152,18 @@ pub struct Frame {
 impl Frame {
     /// Rebuilds the frame from the visible segments of `file`.
     pub fn encode(&mut self, file: &DisplayFile, images: &Images) {
+        self.encode_at(file, images, 1.0);
+    }
+
+    /// Rebuilds the frame from the visible segments of `file`, with
+    /// interpolated segments `alpha` of the way through the tick (see
+    /// [`DisplayFile::visible_at`]).
+    pub fn encode_at(&mut self, file: &DisplayFile, images: &Images, alpha: f32) {
         self.sprites.clear();
         self.shapes.clear();
         self.batches.clear();
         self.stats = FrameStats::default();
-        for seg in file.visible() {
+        for seg in file.visible_at(alpha) {
             self.stats.segments += 1;
             let t = to_affine2(&seg.transform);
             for prim in seg.primitives {
