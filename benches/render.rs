@@ -41,5 +41,87 @@ fn encode(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, encode);
+/// The retained display list: 100,000 static sprites under 1,000 moving
+/// ones, against the 1,000 moving ones alone. Occlusion culling is off: it
+/// rewrites the instance list every frame (see benches/README.md).
+///
+/// - `display list`: what the engine's CPU does for a frame's picture —
+///   the moving segment replaced, the frame encoded and its changed bytes
+///   picked out (`Renderer::encode`) — with nothing else running.
+/// - `frame`: the moving segment replaced and `Renderer::render` (encode,
+///   upload, record, submit) timed; the GPU's work is waited for outside
+///   the timing. Here the GPU is the CPU: lavapipe drawing 101,000
+///   sprites between two timed frames leaves both cores' caches cold,
+///   which a real GPU would not, so this one measures the machine as
+///   much as the engine.
+fn retained(c: &mut Criterion) {
+    let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+    let mut renderer = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+    renderer.occlusion_culling = false;
+    let image = renderer
+        .add_image(&[255; 4 * 4 * 4], UVec2::splat(4))
+        .unwrap();
+    let camera = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
+    let target = zoetrope::Offscreen::new(&gpu, SIZE);
+    let moving = |frame: u32| {
+        (0..1_000u32).map(move |k| {
+            let x = ((k * 37 + frame * 3) % 1270) as f32;
+            let y = ((k * 53 + frame) % 710) as f32;
+            Primitive::Sprite(Sprite::new(image, Vec2::new(x, y), Vec2::splat(4.0)))
+        })
+    };
+    let mut group = c.benchmark_group("retained");
+    group.sample_size(20);
+    for (name, statics, per_segment) in [
+        ("1k moving", 0usize, 1usize),
+        ("100k static in 100 segments + 1k moving", 100_000, 1_000),
+        ("100k static in 1000 segments + 1k moving", 100_000, 100),
+    ] {
+        let mut file = DisplayFile::new();
+        for s in 0..statics / per_segment {
+            file.create(&format!("static{s}")).unwrap();
+            file.extend((0..per_segment).map(|i| {
+                let k = s * per_segment + i;
+                let pos = Vec2::new((k % 1276) as f32, (k / 1276 % 716) as f32);
+                Primitive::Sprite(Sprite::new(image, pos, Vec2::splat(4.0)))
+            }))
+            .unwrap();
+            file.close().unwrap();
+        }
+        file.replace_with("moving", moving(0)).unwrap();
+        let mut frame = 0;
+        group.bench_function(format!("display list, {name}"), |b| {
+            b.iter(|| {
+                frame += 1;
+                file.replace_with("moving", moving(frame)).unwrap();
+                renderer.encode(&file).sprites.len()
+            })
+        });
+        group.bench_function(format!("frame, {name}"), |b| {
+            b.iter_custom(|iters| {
+                let mut cpu = std::time::Duration::ZERO;
+                for _ in 0..iters {
+                    frame += 1;
+                    let start = std::time::Instant::now();
+                    file.replace_with("moving", moving(frame)).unwrap();
+                    renderer.render(&file, &camera, target.view(), SIZE);
+                    cpu += start.elapsed();
+                    gpu.device
+                        .poll(wgpu::PollType::wait_indefinitely())
+                        .expect("the GPU finishes the frame");
+                }
+                cpu
+            })
+        });
+        file.replace_with("moving", moving(frame + 1)).unwrap();
+        let stats = renderer.render(&file, &camera, target.view(), SIZE);
+        eprintln!(
+            "{name}: {} instances, {} bytes uploaded a frame",
+            stats.instances, stats.bytes_uploaded
+        );
+    }
+    group.finish();
+}
+
+criterion_group!(benches, encode, retained);
 criterion_main!(benches);

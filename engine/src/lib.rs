@@ -44,6 +44,7 @@ pub mod anim;
 pub mod app;
 pub mod audio;
 pub mod behaviour;
+mod identity;
 pub mod motion;
 mod primitive;
 pub mod profile;

@@ -19,6 +19,7 @@ mod gpu;
 mod images;
 mod occlusion;
 mod offscreen;
+mod retain;
 mod tessellate;
 mod timer;
 
@@ -426,16 +427,20 @@ impl Renderer {
         self.encode_for(file, camera, target_size);
         let frame = &self.frame;
         let mut uploaded = 0;
-        uploaded += self.sprite_buffer.write(
+        uploaded += self.sprite_buffer.write_changed(
             &self.device,
             &self.queue,
-            bytemuck::cast_slice(&frame.sprites),
+            &frame.sprites,
+            frame.changed_sprites.clone(),
         );
-        uploaded += self.shape_buffer.write(
+        uploaded += self.shape_buffer.write_changed(
             &self.device,
             &self.queue,
-            bytemuck::cast_slice(&frame.shapes),
+            &frame.shapes,
+            frame.changed_shapes.clone(),
         );
+        self.frame.changed_sprites = None;
+        self.frame.changed_shapes = None;
         let clip = camera.clip_from_world();
         self.queue
             .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&clip));
@@ -580,19 +585,50 @@ impl GrowingBuffer {
         if data.is_empty() {
             return 0;
         }
-        let needed = data.len() as u64;
-        if self.buffer.as_ref().is_none_or(|b| b.size() < needed) {
-            self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(self.label),
-                size: needed.next_power_of_two().max(4096),
-                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }));
-        }
+        self.reserve(device, data.len() as u64);
         if let Some(b) = &self.buffer {
             queue.write_buffer(b, 0, data);
         }
-        needed
+        data.len() as u64
+    }
+
+    /// Makes the buffer hold at least `needed` bytes; true when it had to
+    /// be made anew (and so holds nothing).
+    fn reserve(&mut self, device: &wgpu::Device, needed: u64) -> bool {
+        if self.buffer.as_ref().is_some_and(|b| b.size() >= needed) {
+            return false;
+        }
+        self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(self.label),
+            size: needed.next_power_of_two().max(4096),
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        }));
+        true
+    }
+
+    /// Brings the buffer up to `items`, of which only `changed` differ
+    /// from the last upload; returns the bytes written.
+    fn write_changed<T: bytemuck::Pod>(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        items: &[T],
+        changed: Option<std::ops::Range<u32>>,
+    ) -> u64 {
+        let size = std::mem::size_of::<T>() as u64;
+        if self.reserve(device, items.len() as u64 * size) {
+            return self.write(device, queue, bytemuck::cast_slice(items));
+        }
+        let Some(r) = changed else {
+            return 0;
+        };
+        let r = r.start.min(items.len() as u32)..r.end.min(items.len() as u32);
+        let bytes: &[u8] = bytemuck::cast_slice(&items[r.start as usize..r.end as usize]);
+        if let Some(b) = &self.buffer {
+            queue.write_buffer(b, u64::from(r.start) * size, bytes);
+        }
+        bytes.len() as u64
     }
 }
 

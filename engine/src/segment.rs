@@ -223,6 +223,7 @@ pub struct DisplayFile {
     open: Option<u32>,
     next_born: u64,
     revision: u64,
+    identity: crate::identity::Identity,
 }
 
 impl DisplayFile {
@@ -574,6 +575,12 @@ impl DisplayFile {
     /// Changes whenever anything in the file changes.
     pub fn revision(&self) -> u64 {
         self.revision
+    }
+
+    /// Unique among live display files (a clone gets its own), so a
+    /// renderer keeping per-segment work knows it sees the same file.
+    pub(crate) fn identity(&self) -> u64 {
+        self.identity.get()
     }
 
     /// The visible segments in drawing order — priority, then creation —

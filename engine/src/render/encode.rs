@@ -16,8 +16,9 @@ use crate::render::Viewport;
 use crate::render::font;
 use crate::render::images::{Coverage, Images};
 use crate::render::occlusion::{OcclusionMask, PixelRect};
+use crate::render::retain::{Encoded, Retained, widen};
 use crate::render::tessellate::Tessellator;
-use crate::segment::DisplayFile;
+use crate::segment::{DisplayFile, SegmentView};
 
 /// Outline colour of highlighted segments.
 pub const HIGHLIGHT: Color = Color::rgb(255, 220, 0);
@@ -130,7 +131,10 @@ pub struct FrameStats {
 }
 
 /// The GPU-ready contents of one frame. Reused from frame to frame, so a
-/// steady scene allocates nothing.
+/// steady scene allocates nothing, and retained: a segment unchanged
+/// since the last frame is not encoded again, and what it encoded to is
+/// not uploaded again (see `render/retain.rs`; occlusion culling, which
+/// rewrites the whole instance list, turns this off for the frame after).
 #[derive(Clone, Debug, Default)]
 pub struct Frame {
     /// Sprite instances in drawing order.
@@ -141,6 +145,13 @@ pub struct Frame {
     pub batches: Vec<Batch>,
     /// Counts for this frame.
     pub stats: FrameStats,
+    /// The instances written since the renderer last uploaded them (the
+    /// rest are as they were): what it uploads next. `None` when none
+    /// were. May reach past the end when the frame has since shrunk.
+    pub changed_sprites: Option<Range<u32>>,
+    /// The vertices written since the last upload, likewise.
+    pub changed_shapes: Option<Range<u32>>,
+    retained: Retained,
     scratch: Vec<Vec2>,
     holes: Vec<Vec<Vec2>>,
     tessellator: Tessellator,
@@ -159,21 +170,129 @@ impl Frame {
     /// interpolated segments `alpha` of the way through the tick (see
     /// [`DisplayFile::visible_at`]).
     pub fn encode_at(&mut self, file: &DisplayFile, images: &Images, alpha: f32) {
-        self.sprites.clear();
-        self.shapes.clear();
-        self.batches.clear();
+        let source = Some((file.identity(), images.identity(), images.len()));
+        let mut segments = std::mem::take(&mut self.retained.segments);
+        // While nothing before has changed size, segments keep their
+        // places; after the first that does, the rest are encoded anew.
+        let mut aligned = self.retained.source == source;
+        if !aligned {
+            self.sprites.clear();
+            self.shapes.clear();
+            segments.clear();
+        }
+        self.retained.source = source;
         self.stats = FrameStats::default();
+        let (mut s_at, mut v_at) = (0u32, 0u32);
+        let mut i = 0;
         for seg in file.visible_at(alpha) {
-            self.stats.segments += 1;
-            let t = to_affine2(&seg.transform);
-            for prim in seg.primitives {
-                self.primitive(prim, &t, seg.tint, images);
+            let before = segments.get(i).filter(|_| aligned);
+            if !before.is_some_and(|e| e.matches(&seg)) {
+                let sizes = before.map(|e| (e.sprites.len(), e.shapes.len()));
+                let entry = self.encode_segment(&seg, images, s_at, v_at, sizes);
+                if sizes != Some((entry.sprites.len(), entry.shapes.len())) {
+                    // Everything after moved: it is encoded anew.
+                    aligned = false;
+                    segments.truncate(i);
+                }
+                match segments.get_mut(i) {
+                    Some(e) => *e = entry,
+                    None => segments.push(entry),
+                }
             }
-            if seg.highlighted {
-                self.highlight(seg.primitives, &t);
+            let e = &segments[i];
+            s_at = e.sprites.end;
+            v_at = e.shapes.end;
+            self.stats.primitives += e.primitives;
+            self.stats.skipped += e.skipped;
+            i += 1;
+        }
+        self.stats.segments = i as u32;
+        // Segments gone from the end leave nothing to draw.
+        segments.truncate(i);
+        self.sprites.truncate(s_at as usize);
+        self.shapes.truncate(v_at as usize);
+        self.batches.clear();
+        for e in &segments {
+            for b in &e.batches {
+                self.extend_batch(b.kind, b.range.clone());
             }
         }
+        self.retained.segments = segments;
         self.count();
+    }
+
+    /// Encodes `seg` to start at instance `s_at` and vertex `v_at`: in
+    /// place of the segment that was there, of `before` instances and
+    /// vertices, when it encodes to as many; else in place of everything
+    /// from there on.
+    fn encode_segment(
+        &mut self,
+        seg: &SegmentView<'_>,
+        images: &Images,
+        s_at: u32,
+        v_at: u32,
+        before: Option<(usize, usize)>,
+    ) -> Encoded {
+        // Encoded past the end first, then moved into place.
+        let (s_end, v_end) = (self.sprites.len() as u32, self.shapes.len() as u32);
+        let counts = (self.stats.primitives, self.stats.skipped);
+        self.batches.clear();
+        let t = to_affine2(&seg.transform);
+        for prim in seg.primitives {
+            self.primitive(prim, &t, seg.tint, images);
+        }
+        if seg.highlighted {
+            self.highlight(seg.primitives, &t);
+        }
+        let (primitives, skipped) = (
+            self.stats.primitives - counts.0,
+            self.stats.skipped - counts.1,
+        );
+        self.stats.primitives = counts.0;
+        self.stats.skipped = counts.1;
+        let (sn, vn) = (
+            self.sprites.len() as u32 - s_end,
+            self.shapes.len() as u32 - v_end,
+        );
+        if before == Some((sn as usize, vn as usize)) {
+            self.sprites.copy_within(s_end as usize.., s_at as usize);
+            self.shapes.copy_within(v_end as usize.., v_at as usize);
+            self.sprites.truncate(s_end as usize);
+            self.shapes.truncate(v_end as usize);
+        } else {
+            // Whatever was from here on is replaced (nothing, when it was
+            // replaced already: then the end is where this starts).
+            self.sprites.drain(s_at as usize..s_end as usize);
+            self.shapes.drain(v_at as usize..v_end as usize);
+        }
+        widen(&mut self.changed_sprites, s_at..s_at + sn);
+        widen(&mut self.changed_shapes, v_at..v_at + vn);
+        let batches = self
+            .batches
+            .iter()
+            .map(|b| {
+                let (from, to) = if b.kind.is_sprites() {
+                    (s_end, s_at)
+                } else {
+                    (v_end, v_at)
+                };
+                Batch {
+                    kind: b.kind,
+                    range: b.range.start - from + to..b.range.end - from + to,
+                }
+            })
+            .collect();
+        Encoded {
+            name: seg.name.into(),
+            revision: seg.revision,
+            transform: seg.transform,
+            tint: seg.tint,
+            sprites: s_at..s_at + sn,
+            shapes: v_at..v_at + vn,
+            batches,
+            primitives,
+            skipped,
+        }
     }
 
     /// The draw-call, instance and vertex counts of what is now in the
@@ -240,6 +359,10 @@ impl Frame {
             self.sprites.truncate(write as usize);
             self.spare_batches = old;
             self.spare_batches.clear();
+            // The instances moved: all of them go up, and the next frame
+            // starts from scratch.
+            self.retained.source = None;
+            self.changed_sprites = (write > 0).then_some(0..write);
         }
         self.occlusion = mask;
         self.keep = keep;

@@ -114,11 +114,18 @@ pub struct Images {
     rgba: Shelves,
     indexed: Shelves,
     font: ImageId,
+    identity: crate::identity::Identity,
 }
 
 impl Images {
     pub(crate) fn entry(&self, id: ImageId) -> Option<&Entry> {
         self.entries.get(id.0 as usize)
+    }
+
+    /// Unique among live registries, so a frame built with one is not
+    /// taken for one built with another.
+    pub(crate) fn identity(&self) -> u64 {
+        self.identity.get()
     }
 
     /// Number of registered images (the font included).
