@@ -315,7 +315,8 @@ proptest! {
     #[test]
     fn parsers_never_panic(pieces in prop::collection::vec(token(), 0..40), raw in ".{0,80}") {
         let text = pieces.join(" ") + &raw;
-        let lines = text.lines().count().max(1);
+        // Lines end at \n, \r\n or a lone \r.
+        let lines = text.replace("\r\n", "\n").split(['\n', '\r']).count().max(1);
         let errors = [
             Script::parse("fuzz.script", &text).err(),
             AnimSet::parse("fuzz.anim", &text, std::path::Path::new("")).err(),

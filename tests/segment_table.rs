@@ -221,19 +221,21 @@ fn misuse_is_an_error() {
     );
 }
 
-/// A zero-size segment needs no deletion: it stays as it was.
+/// A zero-size segment moves nothing when deleted, but it is deleted: its
+/// name is free for a new segment, as the docs say of any delete.
 #[test]
-fn deleting_an_empty_segment_does_nothing() {
+fn deleting_an_empty_segment_frees_its_name() {
     let mut f = DisplayFile::new();
     build(&mut f, "empty", 0);
     build(&mut f, "full", 2);
     f.delete("empty").unwrap();
+    assert_eq!(f.row("empty"), None);
+    assert_eq!(f.row("full").unwrap().start, 1, "nothing moved");
+    build(&mut f, "empty", 1);
     assert_eq!(
-        table(&f),
-        vec![
-            row("empty", 1, 0, true, Closed),
-            row("full", 1, 2, true, Closed)
-        ]
+        f.row("empty").unwrap().start,
+        3,
+        "the new one goes at the end"
     );
 }
 

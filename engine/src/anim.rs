@@ -35,7 +35,9 @@ pub use clip::{CelEvent, Clip, ClipFrame, ClipPlayer, PlayMode};
 pub use costume::{Costume, CostumePlayer, Direction, Limb};
 pub use ease::{Ease, ticks_for};
 pub use morph::{Morph, Rule, edge_rule, vertex_rule};
-pub use palette::{Cycle, CycleMode, IndexedImage, Palette, PaletteAnimator, PaletteError};
+pub use palette::{
+    Cycle, CycleMode, IndexedImage, MAX_INDEXED_SIDE, Palette, PaletteAnimator, PaletteError,
+};
 pub use path::Path;
 pub use player::{CameraPose, Pose, ScriptEvent, ScriptPlayer, ScriptWatcher};
 pub use script::{Action, Axis, MAX_FRAME, Script, Spacing, Statement};

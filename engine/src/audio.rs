@@ -14,6 +14,8 @@ use kira::sound::static_sound::{StaticSoundData, StaticSoundHandle};
 use kira::{AudioManager, AudioManagerSettings, Decibels, Tween};
 use thiserror::Error;
 
+pub mod header;
+
 /// Why a sound could not be loaded.
 #[derive(Debug, Error)]
 pub enum AudioError {
@@ -96,31 +98,44 @@ impl<B: Backend> Audio<B> {
         self.manager.is_some()
     }
 
-    /// Loads a WAV or OGG file as sound `name`.
+    /// Loads a WAV or OGG file as sound `name`. Its header is checked
+    /// first ([`header`]): at most [`header::MAX_SOUND_BYTES`], 1 to 8
+    /// channels, 8 to 384 kHz.
     pub fn load(&mut self, name: &str, path: impl AsRef<Path>) -> Result<(), AudioError> {
         let path = path.as_ref();
-        let data = StaticSoundData::from_file(path).map_err(|e| AudioError::File {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        self.sounds.insert(name.to_owned(), data);
-        Ok(())
+        let label = path.display().to_string();
+        let fail = |message: String| AudioError::File {
+            path: label.clone(),
+            message,
+        };
+        let size = std::fs::metadata(path)
+            .map_err(|e| fail(e.to_string()))?
+            .len();
+        if size > header::MAX_SOUND_BYTES {
+            return Err(fail(format!(
+                "the file has {size} bytes; sounds are at most {}",
+                header::MAX_SOUND_BYTES
+            )));
+        }
+        let bytes = std::fs::read(path).map_err(|e| fail(e.to_string()))?;
+        self.load_bytes(name, &label, bytes)
     }
 
     /// Decodes a WAV or OGG file held in memory as sound `name`; `label`
-    /// names it in errors.
+    /// names it in errors. The header is checked as by [`load`](Self::load).
     pub fn load_bytes(
         &mut self,
         name: &str,
         label: &str,
         bytes: Vec<u8>,
     ) -> Result<(), AudioError> {
-        let data = StaticSoundData::from_cursor(std::io::Cursor::new(bytes)).map_err(|e| {
-            AudioError::File {
-                path: label.to_owned(),
-                message: e.to_string(),
-            }
-        })?;
+        let fail = |message: String| AudioError::File {
+            path: label.to_owned(),
+            message,
+        };
+        header::check(&bytes).map_err(fail)?;
+        let data = StaticSoundData::from_cursor(std::io::Cursor::new(bytes))
+            .map_err(|e| fail(e.to_string()))?;
         self.sounds.insert(name.to_owned(), data);
         Ok(())
     }

@@ -337,6 +337,10 @@ impl Renderer {
             .to_rgba8();
         let size = UVec2::new(img.width(), img.height());
         self.add_sheet(img.as_raw(), size, cel_size.unwrap_or(size))
+            .map_err(|reason| RenderError::Image {
+                path: path.display().to_string(),
+                reason: Box::new(reason),
+            })
     }
 
     /// Adds a palette-indexed image: one byte a texel, each an index into

@@ -348,7 +348,7 @@ impl DisplayFile {
 
     /// Deletes a segment: its commands go, its row stays with size 0, every
     /// later segment starts `size` locations earlier, and its name is free.
-    /// Deleting a segment with no commands changes nothing.
+    /// Deleting a segment with no commands moves nothing else.
     pub fn delete(&mut self, name: &str) -> Result<()> {
         let slot = self.lookup(name)?;
         if self.open == Some(slot) {
@@ -358,9 +358,9 @@ impl DisplayFile {
         if seg.replaced_by.is_some() {
             return Err(SegmentError::BeingReplaced(name.to_owned()));
         }
-        if seg.primitives.is_empty() {
-            return Ok(());
-        }
+        // An empty segment moves no later one (the seed's "no need to
+        // delete a zero-size segment"), but it goes all the same: its name
+        // is free, as after any delete.
         self.remove_segment(slot);
         self.purge_deleted_rows();
         Ok(())

@@ -185,9 +185,10 @@ impl FixedClock {
     }
 
     /// How far the simulation is between its last step and the next, in
-    /// `[0, 1)`: the factor to interpolate the rendered state by.
+    /// `[0, 1)`: the factor to interpolate the rendered state by (1 only
+    /// while more than `u32::MAX` steps asked for at once are still owed).
     pub fn alpha(&self) -> f32 {
-        (self.accumulator as f64 / self.step_nanos as f64) as f32
+        ((self.accumulator as f64 / self.step_nanos as f64) as f32).min(1.0)
     }
 
     /// Scales simulated time against wall time: 0.5 is slow motion, 2.0
@@ -240,9 +241,12 @@ impl FixedClock {
             let clamped = frame.min(self.max_frame);
             let scaled = (duration_nanos(clamped) as f64 * self.scale).round() as u64;
             self.accumulator = self.accumulator.saturating_add(scaled);
-            let whole = self.accumulator / self.step_nanos;
+            // More than u32::MAX steps at once (a 1 ns step and a raised
+            // clamp) stay owed in the accumulator for the next frames, so
+            // none is lost.
+            let whole = (self.accumulator / self.step_nanos).min(u64::from(u32::MAX));
             self.accumulator -= whole * self.step_nanos;
-            u32::try_from(whole).unwrap_or(u32::MAX)
+            whole as u32
         };
         let steps = Steps {
             first: self.tick,
@@ -396,5 +400,20 @@ mod tests {
         let ran = drive(&mut c, [15 * MS, 15 * MS, 50 * MS], |t| seen.push(t.index));
         assert_eq!(ran, 4);
         assert_eq!(seen, vec![0, 1, 2, 3]);
+    }
+
+    /// More steps than one `Steps` holds (a 1 ns step, a 10 s frame) are
+    /// owed, not dropped: 5e9 steps arrive as u32::MAX and then the rest.
+    #[test]
+    fn a_huge_frame_owes_steps_instead_of_dropping_them() {
+        let mut c = FixedClock::with_step(Duration::from_nanos(1));
+        c.set_max_frame(Duration::from_secs(10));
+        let first = c.advance(Duration::from_secs(5)).len();
+        assert_eq!(first, u32::MAX);
+        assert_eq!(c.alpha(), 1.0, "steps are still owed");
+        let rest = c.advance(Duration::ZERO).len();
+        assert_eq!(u64::from(first) + u64::from(rest), 5_000_000_000);
+        assert_eq!(c.tick(), 5_000_000_000);
+        assert_eq!(c.alpha(), 0.0);
     }
 }

@@ -200,6 +200,11 @@ pub enum PaletteError {
     Ilbm(String),
 }
 
+/// The largest width or height [`IndexedImage`] reads: 64 MiB of indices
+/// at most, four times the side of the largest texture most GPUs take.
+/// A larger header is an error before anything is allocated.
+pub const MAX_INDEXED_SIDE: u32 = 8192;
+
 /// A palette-indexed image: one index a pixel and the colour table it
 /// came with.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -255,6 +260,15 @@ impl IndexedImage {
             for (i, &a) in t.iter().take(256).enumerate() {
                 palette.0[i].a = a;
             }
+        }
+        // The header picks the size: refuse a hostile one before any
+        // buffer is made for it.
+        let (w, h) = (info.width, info.height);
+        if w > MAX_INDEXED_SIDE || h > MAX_INDEXED_SIDE {
+            return Err(format!(
+                "the image is {w}x{h}; indexed images are at most \
+                 {MAX_INDEXED_SIDE}x{MAX_INDEXED_SIDE}"
+            ));
         }
         let size = reader
             .output_buffer_size()

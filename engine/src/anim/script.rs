@@ -251,7 +251,7 @@ impl Script {
         // Statements whose table is named, resolved once all tables are known.
         let mut named: Vec<(usize, Token)> = Vec::new();
         let mut script = Script::default();
-        for (i, line) in text.lines().enumerate() {
+        for (i, line) in crate::anim::source::lines(text) {
             let tokens = lex(i + 1, line, &mut errors);
             if tokens.is_empty() {
                 continue;

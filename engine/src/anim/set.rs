@@ -73,7 +73,7 @@ impl AnimSet {
             costume: None,
             pending: Vec::new(),
         };
-        for (i, line) in text.lines().enumerate() {
+        for (i, line) in crate::anim::source::lines(text) {
             let tokens = lex(i + 1, line, &mut errors);
             if tokens.is_empty() {
                 continue;

@@ -100,7 +100,7 @@ impl SourceError {
 /// `file:line:column: message`, the line, and a caret under the token —
 /// for every diagnostic.
 fn render(file: &str, text: &str, diagnostics: &[Diagnostic]) -> String {
-    let lines: Vec<&str> = text.lines().collect();
+    let lines: Vec<&str> = lines(text).map(|(_, l)| l).collect();
     let mut out = String::new();
     for (i, d) in diagnostics.iter().enumerate() {
         if i > 0 {
@@ -121,6 +121,16 @@ fn render(file: &str, text: &str, diagnostics: &[Diagnostic]) -> String {
         }
     }
     out
+}
+
+/// The lines of a source text, numbered from 0: a leading UTF-8
+/// byte-order mark dropped (editors on Windows write one), and lines ended
+/// by `\n`, `\r\n` or a lone `\r` (classic Mac OS) alike.
+pub(crate) fn lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    text.split('\n')
+        .flat_map(|l| l.strip_suffix('\r').unwrap_or(l).split('\r'))
+        .enumerate()
 }
 
 /// Reads a source file: its name as messages give it, and its text.
@@ -222,14 +232,23 @@ pub(crate) fn lex(line: usize, text: &str, errors: &mut Diagnostics) -> Vec<Toke
                     i += 1;
                 }
                 let s: String = chars[start..i].iter().collect();
-                match s.parse::<f64>() {
-                    Ok(n) if n.is_finite() => Tok::Num(n),
-                    _ => {
+                // Every number of these files is kept as an f32: one
+                // that overflows it would be infinity, and poses NaN.
+                match s.parse::<f64>().ok().filter(|n| n.is_finite()) {
+                    Some(n) if (n as f32).is_finite() => Tok::Num(n),
+                    parsed => {
+                        let message = match parsed {
+                            Some(_) => format!(
+                                "`{s}` is too large: numbers here are at most {:e}",
+                                f32::MAX
+                            ),
+                            None => format!("`{s}` is not a number"),
+                        };
                         errors.0.push(Diagnostic {
                             line,
                             column: start + 1,
                             width: i - start,
-                            message: format!("`{s}` is not a number"),
+                            message,
                         });
                         continue;
                     }
@@ -411,7 +430,7 @@ impl<'a> Cursor<'a> {
         if let Some(t) = self.peek() {
             errors.at(
                 t,
-                format!("unexpected {} at the end of the statement", t.describe()),
+                format!("{} is left over at the end of the statement", t.describe()),
             );
         }
     }

@@ -51,7 +51,7 @@ impl Commands {
     pub fn parse(file: &str, text: &str) -> Result<Commands, SourceError> {
         let mut errors = Diagnostics::default();
         let mut list = Vec::new();
-        for (i, line) in text.lines().enumerate() {
+        for (i, line) in crate::anim::source::lines(text) {
             let tokens = lex(i + 1, line, &mut errors);
             if tokens.is_empty() {
                 continue;

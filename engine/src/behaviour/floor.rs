@@ -217,7 +217,7 @@ impl Floor {
         let mut errors = Diagnostics::default();
         let mut boxes = Vec::new();
         let mut lines = Vec::new();
-        for (i, line) in text.lines().enumerate() {
+        for (i, line) in crate::anim::source::lines(text) {
             let tokens = lex(i + 1, line, &mut errors);
             if tokens.is_empty() {
                 continue;
@@ -247,7 +247,7 @@ impl Floor {
                         errors.at(
                             t,
                             format!(
-                                "unexpected {}; expected a corner's x or `locked`/`invisible`",
+                                "expected a corner's x or `locked`/`invisible`, found {}",
                                 t.describe()
                             ),
                         );

@@ -45,6 +45,15 @@ pub enum RenderError {
         /// Bytes given.
         got: usize,
     },
+    /// An image file decoded but could not be registered (it does not
+    /// fit the atlas, its cels do not divide it).
+    #[error("{path}: {reason}")]
+    Image {
+        /// The file.
+        path: String,
+        /// Why.
+        reason: Box<RenderError>,
+    },
     /// An image file could not be read or decoded.
     #[error("{path}: {source}")]
     ImageFile {
