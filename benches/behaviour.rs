@@ -1,5 +1,6 @@
 //! Behaviour costs: a tick of 10,000 actors walking on a 50-box floor,
-//! a route query, and the Floyd–Warshall rebuild at 50 and 500 boxes.
+//! a route query, and floors of up to `Floor::MAX_BOXES`: loading one, and
+//! a door locking followed by the first route after it.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use zoetrope::behaviour::{Actor, Event, Floor, Goal, Stage, WalkBox};
@@ -76,22 +77,51 @@ fn walking(c: &mut Criterion) {
     });
 }
 
-fn rebuild(c: &mut Criterion) {
-    let mut group = c.benchmark_group("behaviour/floyd_warshall");
+/// A strip of `n` 40-unit boxes in a row: the longest routes a floor of
+/// `n` boxes can have.
+fn strip(n: usize) -> Vec<WalkBox> {
+    (0..n)
+        .map(|i| {
+            let x = i as f32 * 40.0;
+            WalkBox::new(
+                &format!("s{i}"),
+                vec![
+                    Vec2::new(x, 0.0),
+                    Vec2::new(x + 40.0, 0.0),
+                    Vec2::new(x + 40.0, 40.0),
+                    Vec2::new(x, 40.0),
+                ],
+            )
+        })
+        .collect()
+}
+
+fn floors(c: &mut Criterion) {
+    let mut group = c.benchmark_group("behaviour/floor");
     group.sample_size(10);
-    for (cols, rows) in [(10u32, 5u32), (25, 20)] {
-        let mut floor = grid(cols, rows);
-        let n = floor.boxes().len();
+    for n in [492usize, Floor::MAX_BOXES] {
+        let boxes = strip(n);
+        group.bench_function(BenchmarkId::new("load", n), |b| {
+            b.iter(|| Floor::new(boxes.clone()).unwrap().boxes().len())
+        });
+        // A door in the middle locks or unlocks, then a route from one
+        // end to the other (the first after the change finds its hops).
+        let mut floor = Floor::new(boxes.clone()).unwrap();
+        let (from, to) = (
+            Vec2::new(20.0, 20.0),
+            Vec2::new(n as f32 * 40.0 - 20.0, 20.0),
+        );
         let mut locked = false;
-        group.bench_function(BenchmarkId::from_parameter(n), |b| {
+        group.bench_function(BenchmarkId::new("lock_then_route", n), |b| {
             b.iter(|| {
                 locked = !locked;
-                floor.set_locked(0, locked); // each change rebuilds the matrix
+                floor.set_locked(n / 2, locked);
+                floor.route(from, to).is_ok()
             })
         });
     }
     group.finish();
 }
 
-criterion_group!(benches, walking, rebuild);
+criterion_group!(benches, walking, floors);
 criterion_main!(benches);

@@ -200,3 +200,32 @@ fn an_image_too_large_for_the_atlas_names_its_file() {
     assert!(e.starts_with(&path.display().to_string()), "{e}");
     assert!(e.contains("no room for a 2049x1 image"), "{e}");
 }
+
+/// A floor of the documented maximum, a strip of 4,096 boxes, loads and
+/// routes end to end; a door locked in the middle cuts the way, unlocked
+/// it opens again. (Its next-hop table was cubic: a minute to load, and
+/// again at every lock.)
+#[test]
+fn the_largest_floor_loads_and_locks() {
+    use zoetrope::behaviour::Floor;
+    use zoetrope::glam::Vec2;
+    let n = Floor::MAX_BOXES;
+    let text: String = (0..n)
+        .map(|i| {
+            let (x0, x1) = (i * 40, i * 40 + 40);
+            format!("box s{i} 1.0  {x0} 0  {x1} 0  {x1} 40  {x0} 40\n")
+        })
+        .collect();
+    let mut floor = Floor::parse("strip.floor", &text).unwrap();
+    let (from, to) = (
+        Vec2::new(20.0, 20.0),
+        Vec2::new(n as f32 * 40.0 - 20.0, 20.0),
+    );
+    let route = floor.route(from, to).unwrap();
+    assert_eq!(route.boxes.len(), n);
+    assert_eq!(*route.waypoints.last().unwrap(), to);
+    floor.set_locked(n / 2, true);
+    assert!(floor.route(from, to).is_err());
+    floor.set_locked(n / 2, false);
+    assert_eq!(floor.route(from, to).unwrap().boxes.len(), n);
+}

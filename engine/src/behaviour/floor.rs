@@ -1,10 +1,14 @@
 //! Walkable floors: SCUMM-style walk boxes.
 //!
 //! A floor is a set of convex boxes. Boxes that share part of an edge are
-//! neighbours, and the shared part is their gate. A next-hop matrix over
-//! all pairs of boxes (Floyd–Warshall on gate-to-gate distances) says which
-//! box to enter next on the way to any other; it is rebuilt when a box is
-//! locked or unlocked. A route crosses each gate at the point nearest the
+//! neighbours, and the shared part is their gate. Next hops say which box
+//! to enter next on the way to another: ScummVM keeps a box matrix rebuilt
+//! by Floyd–Warshall, cubic in the boxes (a minute for 4,096 of them, and
+//! again at every door that locks). Here each destination's column of
+//! that matrix is found when a route first asks for it, by Dijkstra from
+//! the destination over the gates (distance centre to gate middle to
+//! centre), and kept until a box is locked or unlocked: loading costs
+//! finding the gates, a lock costs forgetting the columns. A route crosses each gate at the point nearest the
 //! target that the gate allows, and is then smoothed by dropping every
 //! waypoint the walker can see past. Targets off the floor are clamped to
 //! the nearest point of an unlocked box. The file format is on
@@ -150,19 +154,21 @@ pub struct Route {
     pub boxes: Vec<BoxId>,
 }
 
-/// Walk boxes, their gates and the next-hop matrix.
+/// Walk boxes, their gates and the next hops found so far.
 #[derive(Clone, Debug)]
 pub struct Floor {
     boxes: Vec<WalkBox>,
     gates: Vec<Vec<Gate>>,
-    next: Vec<u16>,
+    /// For each destination, once asked for: every box's next hop towards
+    /// it (`NONE`: no way).
+    towards: Vec<std::sync::OnceLock<Box<[u16]>>>,
     /// Each box's winding (+1 or −1), for containment tests.
     sign: Vec<f32>,
     revision: u64,
 }
 
 impl Floor {
-    /// The most boxes a floor holds (the matrix stores 16-bit hops).
+    /// The most boxes a floor holds (hops are stored in 16 bits).
     pub const MAX_BOXES: usize = 4096;
 
     /// Builds a floor: finds the gates and the next hops.
@@ -190,7 +196,7 @@ impl Floor {
         let mut floor = Floor {
             boxes,
             gates,
-            next: Vec::new(),
+            towards: Vec::new(),
             sign,
             revision: 0,
         };
@@ -303,7 +309,7 @@ impl Floor {
         Floor {
             boxes: Vec::new(),
             gates: Vec::new(),
-            next: Vec::new(),
+            towards: Vec::new(),
             sign: Vec::new(),
             revision: 0,
         }
@@ -329,8 +335,8 @@ impl Floor {
         self.revision
     }
 
-    /// Locks or unlocks box `id` and rebuilds the next hops. Unknown ids
-    /// are ignored.
+    /// Locks or unlocks box `id`; next hops are found afresh from then on.
+    /// Unknown ids are ignored.
     pub fn set_locked(&mut self, id: BoxId, locked: bool) {
         if let Some(b) = self.boxes.get_mut(id)
             && b.locked != locked
@@ -347,7 +353,7 @@ impl Floor {
         if from >= n || to >= n {
             return None;
         }
-        let h = self.next[from * n + to];
+        let h = self.towards[to].get_or_init(|| self.hops_towards(to))[from];
         (h != NONE).then_some(h as BoxId)
     }
 
@@ -419,11 +425,21 @@ impl Floor {
     /// forward while the next point is still in a straight line of sight,
     /// and keep the last one that was.
     fn smooth(&self, points: &[Vec2], boxes: &[BoxId]) -> Vec<Vec2> {
+        let mut on_route = vec![false; self.boxes.len()];
+        for &b in boxes {
+            on_route[b] = true;
+        }
         let mut out = Vec::new();
-        let mut anchor = 0;
+        let mut anchor = 0usize;
         let mut j = 1;
         while j < points.len() {
-            if j + 1 < points.len() && self.clear_line(points[anchor], points[j + 1], boxes) {
+            // Point k is on the gate from boxes[k - 1] into boxes[k] (the
+            // first in boxes[0], the last in the last box): try those first.
+            let hint = &boxes[anchor.saturating_sub(1).min(boxes.len() - 1)..];
+            let hint = &hint[..hint.len().min(2)];
+            if j + 1 < points.len()
+                && self.clear_line(points[anchor], points[j + 1], hint, boxes, &on_route)
+            {
                 j += 1;
                 continue;
             }
@@ -437,10 +453,20 @@ impl Floor {
         out
     }
 
-    /// True when the segment stays inside the given boxes: it is followed
-    /// box by box, clipped against each convex box, and must leave each
-    /// one into another of them.
-    fn clear_line(&self, a: Vec2, b: Vec2, boxes: &[BoxId]) -> bool {
+    /// True when the segment stays inside the route's `boxes` (`on_route`
+    /// marks them): it is followed box by box, clipped against each convex
+    /// box, and must leave each one into another of them. The boxes in
+    /// `hint` are tried first for `a`, and a box's neighbours first for
+    /// where the segment leaves it, so a long corridor costs a step a box
+    /// instead of a search of the route.
+    fn clear_line(
+        &self,
+        a: Vec2,
+        b: Vec2,
+        hint: &[BoxId],
+        boxes: &[BoxId],
+        on_route: &[bool],
+    ) -> bool {
         let d = b - a;
         let len = d.length();
         if len <= EPS {
@@ -448,7 +474,12 @@ impl Floor {
         }
         // A hair past each exit point, to land in the next box.
         let nudge = 0.01 / len;
-        let Some(mut current) = boxes.iter().copied().find(|&i| self.inside(i, a)) else {
+        let Some(mut current) = hint
+            .iter()
+            .chain(boxes)
+            .copied()
+            .find(|&i| self.inside(i, a))
+        else {
             return false;
         };
         let mut t = 0.0;
@@ -458,11 +489,15 @@ impl Floor {
                 return true;
             }
             let q = a + d * (t + nudge).min(1.0);
-            match boxes
+            let into = |i: BoxId| i != current && on_route[i] && self.inside(i, q);
+            // Through a gate as a rule; across a corner into a box that
+            // only touches this one, rarely.
+            let next = self.gates[current]
                 .iter()
-                .copied()
-                .find(|&i| i != current && self.inside(i, q))
-            {
+                .map(|g| g.to)
+                .find(|&i| into(i))
+                .or_else(|| boxes.iter().copied().find(|&i| into(i)));
+            match next {
                 Some(next) => current = next,
                 None => return false,
             }
@@ -501,44 +536,51 @@ impl Floor {
         })
     }
 
-    /// Floyd–Warshall over gate-to-gate distances between unlocked boxes.
+    /// Forgets every next hop found (a box was locked or unlocked).
     fn rebuild(&mut self) {
         self.revision += 1;
+        self.towards = (0..self.boxes.len())
+            .map(|_| std::sync::OnceLock::new())
+            .collect();
+    }
+
+    /// Every box's next hop towards `to`: Dijkstra from `to` over the
+    /// gates between unlocked boxes; ties go to the lower box index, so
+    /// routes are the same on every run.
+    fn hops_towards(&self, to: BoxId) -> Box<[u16]> {
+        use std::cmp::Reverse;
+        use std::collections::BinaryHeap;
         let n = self.boxes.len();
-        let centre: Vec<Vec2> = self.boxes.iter().map(WalkBox::centroid).collect();
-        let mut dist = vec![f32::INFINITY; n * n];
-        self.next = vec![NONE; n * n];
-        for i in 0..n {
-            if self.boxes[i].locked {
+        let mut hop = vec![NONE; n].into_boxed_slice();
+        if self.boxes[to].locked {
+            return hop;
+        }
+        let centre = |i: BoxId| self.boxes[i].centroid();
+        let mut dist = vec![f32::INFINITY; n];
+        dist[to] = 0.0;
+        hop[to] = to as u16;
+        // f32 distances are finite and non-negative, so their bits order
+        // like the numbers.
+        let mut queue = BinaryHeap::from([Reverse((0u32, to))]);
+        while let Some(Reverse((bits, v))) = queue.pop() {
+            if f32::from_bits(bits) > dist[v] {
                 continue;
             }
-            dist[i * n + i] = 0.0;
-            self.next[i * n + i] = i as u16;
-            for g in &self.gates[i] {
-                if self.boxes[g.to].locked {
+            for g in &self.gates[v] {
+                let u = g.to;
+                if self.boxes[u].locked {
                     continue;
                 }
                 let mid = (g.a + g.b) * 0.5;
-                dist[i * n + g.to] = centre[i].distance(mid) + mid.distance(centre[g.to]);
-                self.next[i * n + g.to] = g.to as u16;
-            }
-        }
-        for k in 0..n {
-            for i in 0..n {
-                let ik = dist[i * n + k];
-                if !ik.is_finite() {
-                    continue;
-                }
-                let hop = self.next[i * n + k];
-                for j in 0..n {
-                    let d = ik + dist[k * n + j];
-                    if d < dist[i * n + j] {
-                        dist[i * n + j] = d;
-                        self.next[i * n + j] = hop;
-                    }
+                let d = dist[v] + centre(u).distance(mid) + mid.distance(centre(v));
+                if d < dist[u] {
+                    dist[u] = d;
+                    hop[u] = v as u16;
+                    queue.push(Reverse((d.to_bits(), u)));
                 }
             }
         }
+        hop
     }
 }
 
