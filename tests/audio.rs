@@ -178,3 +178,22 @@ fn no_device_is_not_an_error() {
     assert!(silent.play_music("beep"));
     silent.set_muted(true);
 }
+
+/// A long game plays many sounds; the history of them stays bounded and
+/// keeps the latest.
+#[test]
+fn started_sounds_are_a_bounded_history() {
+    let mut audio = mock();
+    audio.load_bytes("low", "low.wav", beep(200.0)).unwrap();
+    audio.load_bytes("high", "high.wav", beep(2000.0)).unwrap();
+    for _ in 0..10_000 {
+        audio.play("low");
+    }
+    audio.play("high");
+    assert_eq!(audio.started().last().map(String::as_str), Some("high"));
+    let n = audio.started().len();
+    assert!(
+        (zoetrope::audio::STARTED_KEPT..=2 * zoetrope::audio::STARTED_KEPT).contains(&n),
+        "{n}"
+    );
+}

@@ -29,6 +29,18 @@ pub enum AudioError {
     },
 }
 
+/// Adds `name` to a history of sounds started, dropping the older half
+/// when it is full.
+fn note_started(started: &mut Vec<String>, name: &str) {
+    if started.len() == 2 * STARTED_KEPT {
+        started.drain(..STARTED_KEPT);
+    }
+    started.push(name.to_owned());
+}
+
+/// How many of the latest sounds started [`Audio::started`] keeps at least.
+pub const STARTED_KEPT: usize = 256;
+
 /// Sounds, music and the mapping from game events to sounds.
 pub struct Audio<B: Backend = DefaultBackend> {
     manager: Option<AudioManager<B>>,
@@ -157,7 +169,7 @@ impl<B: Backend> Audio<B> {
             log::warn!("zoetrope: no sound named {name}");
             return false;
         };
-        self.started.push(name.to_owned());
+        note_started(&mut self.started, name);
         match &mut self.manager {
             Some(m) => m.play(data.clone()).is_ok(),
             None => true,
@@ -188,7 +200,7 @@ impl<B: Backend> Audio<B> {
         let data = data
             .loop_region(..)
             .volume(amplitude_to_db(self.music_volume));
-        self.started.push(name.to_owned());
+        note_started(&mut self.started, name);
         if let Some((_, mut old)) = self.music.take() {
             old.stop(Tween::default());
         }
@@ -237,10 +249,13 @@ impl<B: Backend> Audio<B> {
         self.muted
     }
 
-    /// Names of every sound started so far, in order (music included).
+    /// Names of the sounds started most recently, oldest first (music
+    /// included): at least the last [`STARTED_KEPT`], never more than
+    /// twice that, so a long game's history stays small.
     pub fn started(&self) -> &[String] {
         &self.started
     }
+
 
     /// The backend, to drive a mock one by hand.
     pub fn backend_mut(&mut self) -> Option<&mut B> {
