@@ -256,7 +256,6 @@ impl<B: Backend> Audio<B> {
         &self.started
     }
 
-
     /// The backend, to drive a mock one by hand.
     pub fn backend_mut(&mut self) -> Option<&mut B> {
         self.manager.as_mut().map(AudioManager::backend_mut)
