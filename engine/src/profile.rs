@@ -13,13 +13,19 @@ use std::time::{Duration, Instant};
 ///
 /// Call [`frame`](Self::frame) once per frame; the first call only starts
 /// the clock, and the first `warmup` intervals (shader compilation, buffer
-/// growth, caches) are not kept.
+/// growth, caches) are not kept. The latest [`FRAMES_KEPT`] to twice that
+/// are kept for the statistics, so a game left running for days does not
+/// grow.
 #[derive(Clone, Debug)]
 pub struct FrameTimes {
     warmup: u32,
     last: Option<Instant>,
     samples: Vec<Duration>,
+    recorded: usize,
 }
+
+/// Frame times [`FrameTimes`] keeps at least: 32,768, nine minutes at 60 Hz.
+pub const FRAMES_KEPT: usize = 1 << 15;
 
 impl FrameTimes {
     /// A recorder that drops the first `warmup` frames.
@@ -28,6 +34,7 @@ impl FrameTimes {
             warmup,
             last: None,
             samples: Vec::new(),
+            recorded: 0,
         }
     }
 
@@ -45,13 +52,17 @@ impl FrameTimes {
         if self.warmup > 0 {
             self.warmup -= 1;
         } else {
+            if self.samples.len() == 2 * FRAMES_KEPT {
+                self.samples.drain(..FRAMES_KEPT);
+            }
             self.samples.push(frame);
+            self.recorded += 1;
         }
     }
 
-    /// Frames kept so far.
+    /// Frames recorded so far after the warm-up, kept or since dropped.
     pub fn len(&self) -> usize {
-        self.samples.len()
+        self.recorded
     }
 
     /// True before any frame is kept.
@@ -59,12 +70,13 @@ impl FrameTimes {
         self.samples.is_empty()
     }
 
-    /// The kept frame times, in order.
+    /// The kept frame times (the latest), in order.
     pub fn samples(&self) -> &[Duration] {
         &self.samples
     }
 
-    /// Mean, percentiles and worst frames; `None` before any frame is kept.
+    /// Mean, percentiles and worst frames of the kept frames; `None`
+    /// before any frame is kept.
     pub fn summary(&self) -> Option<Summary> {
         if self.samples.is_empty() {
             return None;
@@ -162,5 +174,20 @@ mod tests {
             (s.mean, s.p50, s.p99, s.low_1pct),
             (ms(7), ms(7), ms(7), ms(7))
         );
+    }
+
+    /// A long run keeps a bounded window of the latest frames while
+    /// counting them all.
+    #[test]
+    fn kept_frames_are_bounded() {
+        let mut t = FrameTimes::new(0);
+        for i in 0..5 * FRAMES_KEPT as u64 {
+            t.record(Duration::from_micros(i));
+        }
+        assert_eq!(t.len(), 5 * FRAMES_KEPT);
+        assert!((FRAMES_KEPT..=2 * FRAMES_KEPT).contains(&t.samples().len()));
+        let last = *t.samples().last().unwrap();
+        assert_eq!(last, Duration::from_micros(5 * FRAMES_KEPT as u64 - 1));
+        assert_eq!(t.summary().unwrap().max, last);
     }
 }

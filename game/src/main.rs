@@ -8,6 +8,7 @@
 //!        --screenshot TICK:PATH   save the frame at TICK (repeatable)
 //!        --profile PATH.json      write a Chrome trace (opens in Perfetto)
 //!        --profile-csv PATH       write one row of phase times per frame
+//!        --soak                   with --frames: keep drawing after the end, print memory every 1,000 frames
 //!        --fixed-frames           advance 1/60 s every frame, whatever the clock says, so a
 //!                                 window shows exactly the headless frames, tick for tick
 //! meadow --check-script FILE...   validate scripts and .anim files
@@ -38,6 +39,7 @@ struct Options {
     profile: Option<PathBuf>,
     profile_csv: Option<PathBuf>,
     fixed_frames: bool,
+    soak: bool,
 }
 
 fn parse(args: &[String]) -> Result<Options, String> {
@@ -66,6 +68,7 @@ fn parse(args: &[String]) -> Result<Options, String> {
             "--profile" => o.profile = Some(value("--profile")?.into()),
             "--profile-csv" => o.profile_csv = Some(value("--profile-csv")?.into()),
             "--fixed-frames" => o.fixed_frames = true,
+            "--soak" => o.soak = true,
             other => return Err(format!("unknown option {other}; see `meadow --help`")),
         }
     }
@@ -105,6 +108,10 @@ fn headless(mut o: Options) -> Result<ExitCode, String> {
     let replay = Replay::load(&replay_path).map_err(|e| e.to_string())?;
     let mut game = Meadow::load(&root.join("meadow"), replay).map_err(|e| e.to_string())?;
     game.screenshots = std::mem::take(&mut o.screenshots);
+    game.soak = o.soak;
+    if o.soak && o.frames.is_none() {
+        return Err("--soak needs --frames N".into());
+    }
     let frames = o.frames.unwrap_or(u32::MAX);
     let config = config(&o);
     run_headless(&config, &mut game, frames, FRAME_TIME).map_err(|e| e.to_string())?;

@@ -103,6 +103,10 @@ pub struct Meadow {
     pub screenshots: Vec<(u64, PathBuf)>,
     /// Keep running this many ticks past the replay's last input at most.
     pub patience: u64,
+    /// Keep drawing after the story ends (until the frame count runs out)
+    /// and print the resident memory every 1,000 frames: a soak test.
+    pub soak: bool,
+    frames: u64,
     adapter: String,
     last_profile: Option<(String, String)>,
     /// Text log of what happened, for the replay test and `--verbose`.
@@ -219,6 +223,8 @@ impl Meadow {
             times: FrameTimes::new(0),
             screenshots: Vec::new(),
             patience,
+            soak: false,
+            frames: 0,
             adapter: String::new(),
             last_profile: None,
             log: Vec::new(),
@@ -869,7 +875,7 @@ impl Game for Meadow {
     fn finished(&self) -> bool {
         let ended = self.story == Story::Ended;
         let out_of_patience = !self.replay.inputs.is_empty() && self.tick > self.patience;
-        ended || out_of_patience
+        !self.soak && (ended || out_of_patience)
     }
 
     fn wants_capture(&self) -> bool {
@@ -892,6 +898,13 @@ impl Game for Meadow {
     }
 
     fn frame_done(&mut self, profiler: &Profiler) {
+        self.frames += 1;
+        if self.soak && self.frames.is_multiple_of(1000) {
+            match resident_kib() {
+                Some(kib) => println!("meadow: frame {} rss {kib} KiB", self.frames),
+                None => println!("meadow: frame {} rss unknown", self.frames),
+            }
+        }
         if self.overlay {
             let _ = profiler.overlay(
                 &mut self.file,
@@ -910,4 +923,13 @@ impl Game for Meadow {
             self.last_profile = Some((profiler.chrome_trace(), profiler.csv()));
         }
     }
+}
+
+/// This process's resident memory in KiB, from `/proc/self/statm` (Linux;
+/// `None` elsewhere).
+fn resident_kib() -> Option<u64> {
+    let statm = std::fs::read_to_string("/proc/self/statm").ok()?;
+    let pages: u64 = statm.split_whitespace().nth(1)?.parse().ok()?;
+    // Pages are 4 KiB on the x86_64 and aarch64 Linux machines games run on.
+    Some(pages * 4)
 }

@@ -297,3 +297,34 @@ fn short_run_writes_its_profile() {
     assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 31);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A short soak: the walkthrough played and its last scene drawn on, 4,000
+/// frames, resident memory flat after the story (at most 2% growth from
+/// frame 2,000 to 4,000). The long run, 100,000 frames, is in
+/// benches/README.md.
+#[test]
+fn memory_stays_flat_in_a_long_run() {
+    let (code, out, err) = meadow(&repo(), &["--headless", "--frames", "4000", "--soak"]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let rss: Vec<(u64, u64)> = out
+        .lines()
+        .filter_map(|l| l.strip_prefix("meadow: frame "))
+        .filter_map(|l| {
+            let (frame, rest) = l.split_once(" rss ")?;
+            Some((
+                frame.parse().ok()?,
+                rest.strip_suffix(" KiB")?.parse().ok()?,
+            ))
+        })
+        .collect();
+    assert_eq!(
+        rss.iter().map(|r| r.0).collect::<Vec<_>>(),
+        [1000, 2000, 3000, 4000],
+        "{out}"
+    );
+    let (at_2000, at_4000) = (rss[1].1, rss[3].1);
+    assert!(
+        at_4000 * 100 <= at_2000 * 102,
+        "resident memory grew from {at_2000} KiB to {at_4000} KiB"
+    );
+}
