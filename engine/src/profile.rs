@@ -22,6 +22,9 @@ pub struct FrameTimes {
     last: Option<Instant>,
     samples: Vec<Duration>,
     recorded: usize,
+    /// Sum and maximum over every frame recorded, kept or not.
+    total: Duration,
+    max: Duration,
 }
 
 /// Frame times [`FrameTimes`] keeps at least: 32,768, nine minutes at 60 Hz.
@@ -35,6 +38,8 @@ impl FrameTimes {
             last: None,
             samples: Vec::new(),
             recorded: 0,
+            total: Duration::ZERO,
+            max: Duration::ZERO,
         }
     }
 
@@ -57,6 +62,8 @@ impl FrameTimes {
             }
             self.samples.push(frame);
             self.recorded += 1;
+            self.total += frame;
+            self.max = self.max.max(frame);
         }
     }
 
@@ -75,7 +82,8 @@ impl FrameTimes {
         &self.samples
     }
 
-    /// Mean, percentiles and worst frames of the kept frames; `None`
+    /// Frame count, mean and slowest frame of every frame recorded;
+    /// percentiles and the 1% low of the kept (latest) frames. `None`
     /// before any frame is kept.
     pub fn summary(&self) -> Option<Summary> {
         if self.samples.is_empty() {
@@ -89,11 +97,11 @@ impl FrameTimes {
         let mean = |s: &[Duration]| s.iter().sum::<Duration>() / s.len() as u32;
         let worst = n.div_ceil(100);
         Some(Summary {
-            frames: n,
-            mean: mean(&sorted),
+            frames: self.recorded,
+            mean: Duration::from_nanos((self.total.as_nanos() / self.recorded as u128) as u64),
             p50: rank(0.50),
             p99: rank(0.99),
-            max: sorted[n - 1],
+            max: self.max,
             low_1pct: mean(&sorted[n - worst..]),
         })
     }
@@ -104,15 +112,16 @@ impl FrameTimes {
 pub struct Summary {
     /// Frames measured.
     pub frames: usize,
-    /// Mean frame time.
+    /// Mean frame time, of every frame measured.
     pub mean: Duration,
-    /// Median (nearest rank).
+    /// Median (nearest rank), of the latest frames ([`FRAMES_KEPT`] or more).
     pub p50: Duration,
-    /// 99th percentile (nearest rank).
+    /// 99th percentile (nearest rank), of the latest frames.
     pub p99: Duration,
-    /// Slowest frame.
+    /// Slowest frame of all.
     pub max: Duration,
-    /// "1% low": the mean of the slowest 1% of frames (at least one).
+    /// "1% low": the mean of the slowest 1% of the latest frames (at
+    /// least one).
     pub low_1pct: Duration,
 }
 
@@ -188,6 +197,11 @@ mod tests {
         assert!((FRAMES_KEPT..=2 * FRAMES_KEPT).contains(&t.samples().len()));
         let last = *t.samples().last().unwrap();
         assert_eq!(last, Duration::from_micros(5 * FRAMES_KEPT as u64 - 1));
-        assert_eq!(t.summary().unwrap().max, last);
+        let summary = t.summary().unwrap();
+        assert_eq!(summary.max, last);
+        assert_eq!(summary.frames, 5 * FRAMES_KEPT);
+        // The mean is of every frame: 0, 1, ... n-1 microseconds.
+        let n = 5 * FRAMES_KEPT as u64;
+        assert_eq!(summary.mean, Duration::from_nanos((n - 1) * 1000 / 2));
     }
 }

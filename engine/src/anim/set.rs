@@ -357,10 +357,25 @@ impl Parser {
                 errors.at(&p.token, format!("there is no clip named {name}"));
                 continue;
             };
-            if let Some(costume) = self.set.costumes.get_mut(&p.costume)
-                && let Some(slots) = Arc::make_mut(costume).animations.get_mut(&p.key)
-            {
-                slots[p.limb] = Some(clip);
+            let slot = self
+                .set
+                .costumes
+                .get_mut(&p.costume)
+                .and_then(|c| Arc::make_mut(c).animations.get_mut(&p.key))
+                .and_then(|slots| slots.get_mut(p.limb));
+            match slot {
+                Some(slot) => *slot = Some(clip),
+                // A later costume of the same name, with fewer limbs,
+                // replaced the one this line was written for (found by
+                // fuzzing: it indexed past the limbs).
+                None => errors.at(
+                    &p.token,
+                    format!(
+                        "costume {} has no limb {} for clip {name} (is the costume defined twice?)",
+                        p.costume,
+                        p.limb + 1
+                    ),
+                ),
             }
         }
     }
