@@ -23,22 +23,9 @@ fn a_click_walks_the_hero() {
         return;
     }
     let (display, _xvfb) = xvfb(80, "1280x720x24");
-    // Screenshots land in the working directory; the assets are found
-    // through the build's own path.
     let work = std::env::temp_dir().join(format!("meadow-window-{}", std::process::id()));
     std::fs::create_dir_all(&work).unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_meadow"))
-        .current_dir(&work)
-        .args(["--profile-csv", "frames.csv"])
-        .env("DISPLAY", &display)
-        .env("MEADOW_LOG", "1")
-        .env_remove("WAYLAND_DISPLAY")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("start meadow");
-    let stdout = child.stdout.take().unwrap();
-    let _app = Killed(child);
+    let (_app, stdout) = meadow(&display, &work, &["--profile-csv", "frames.csv"]);
     let (tx, rx) = mpsc::channel();
     std::thread::spawn(move || {
         for line in BufReader::new(stdout).lines().map_while(Result::ok) {
@@ -148,18 +135,7 @@ fn window_frames_are_the_headless_frames() {
     for t in ticks {
         args.extend(["--screenshot".into(), format!("{t}:window{t}.png")]);
     }
-    let mut child = Command::new(env!("CARGO_BIN_EXE_meadow"))
-        .current_dir(&work)
-        .args(&args)
-        .env("DISPLAY", &display)
-        .env("MEADOW_LOG", "1")
-        .env_remove("WAYLAND_DISPLAY")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("start meadow");
-    let stdout = child.stdout.take().unwrap();
-    let _app = Killed(child);
+    let (_app, stdout) = meadow(&display, &work, &args);
     let mut saved = Vec::new();
     let mut said = Vec::new();
     for line in BufReader::new(stdout).lines().map_while(Result::ok) {
@@ -185,6 +161,28 @@ fn window_frames_are_the_headless_frames() {
         support::check(&format!("meadow_{t}"), &shot);
     }
     std::fs::remove_dir_all(&work).ok();
+}
+
+/// Meadow in a window on `display`, in `work` (where screenshots land;
+/// the assets are found through the build's own path), logging its story
+/// to the stdout handed back; killed when the first value is dropped.
+fn meadow(
+    display: &str,
+    work: &std::path::Path,
+    args: &[impl AsRef<std::ffi::OsStr>],
+) -> (Killed, std::process::ChildStdout) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_meadow"))
+        .current_dir(work)
+        .args(args)
+        .env("DISPLAY", display)
+        .env("MEADOW_LOG", "1")
+        .env_remove("WAYLAND_DISPLAY")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start meadow");
+    let stdout = child.stdout.take().unwrap();
+    (Killed(child), stdout)
 }
 
 /// Presses `key` in Meadow's window. There is no window manager, so the
