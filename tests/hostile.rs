@@ -229,3 +229,20 @@ fn the_largest_floor_loads_and_locks() {
     floor.set_locked(n / 2, false);
     assert_eq!(floor.route(from, to).unwrap().boxes.len(), n);
 }
+
+/// A file of garbage reports its first errors one by one and counts the
+/// rest, instead of an error a line (20,000 of them here).
+#[test]
+fn errors_are_capped() {
+    use zoetrope::anim::{MAX_DIAGNOSTICS, Script};
+    let text = "@\n".repeat(20_000);
+    let e = Script::parse("garbage.script", &text).unwrap_err();
+    let d = e.diagnostics();
+    assert_eq!(d.len(), MAX_DIAGNOSTICS + 1);
+    assert_eq!(d[0].line, 1);
+    assert_eq!(
+        d[MAX_DIAGNOSTICS].message,
+        format!("and {} more errors from here on", 20_000 - MAX_DIAGNOSTICS)
+    );
+    assert_eq!(d[MAX_DIAGNOSTICS].line, MAX_DIAGNOSTICS + 1);
+}

@@ -142,6 +142,9 @@ pub(crate) fn read(path: &std::path::Path) -> Result<(String, String), SourceErr
     }
 }
 
+/// The most errors a file reports one by one (the rest are counted).
+pub const MAX_DIAGNOSTICS: usize = 50;
+
 /// Collects diagnostics while a file is parsed.
 #[derive(Debug, Default)]
 pub(crate) struct Diagnostics(pub Vec<Diagnostic>);
@@ -175,6 +178,14 @@ impl Diagnostics {
             return Ok(value);
         }
         self.0.sort_by_key(|d| (d.line, d.column));
+        // A file of garbage would list an error a line; after the first
+        // MAX_DIAGNOSTICS, one more says how many are left unsaid.
+        if self.0.len() > MAX_DIAGNOSTICS {
+            let more = self.0.len() - MAX_DIAGNOSTICS;
+            self.0.truncate(MAX_DIAGNOSTICS + 1);
+            let last = &mut self.0[MAX_DIAGNOSTICS];
+            last.message = format!("and {more} more errors from here on");
+        }
         Err(SourceError::Invalid {
             file: file.to_owned(),
             text: text.to_owned(),
