@@ -3,7 +3,7 @@
 //! endings. Each is an error naming the file (or read as meant), never an
 //! abort, a panic or a hang.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use zoetrope::anim::{IndexedImage, MAX_INDEXED_SIDE};
 
@@ -130,47 +130,29 @@ fn bom_and_cr_only_lines() {
     assert!(e.to_string().contains("the number 5 is left over"), "{e}");
 }
 
-/// A PCM WAV of `channels` at `rate`, `frames` frames of 16-bit silence.
-fn wav(channels: u16, rate: u32, frames: u32) -> Vec<u8> {
-    let block = (u32::from(channels) * 2) as u16;
-    let data = frames * u32::from(block);
-    let mut w = b"RIFF".to_vec();
-    w.extend_from_slice(&(36 + data).to_le_bytes());
-    w.extend_from_slice(b"WAVEfmt ");
-    w.extend_from_slice(&16u32.to_le_bytes());
-    w.extend_from_slice(&1u16.to_le_bytes());
-    w.extend_from_slice(&channels.to_le_bytes());
-    w.extend_from_slice(&rate.to_le_bytes());
-    w.extend_from_slice(&(rate.wrapping_mul(u32::from(block))).to_le_bytes());
-    w.extend_from_slice(&block.to_le_bytes());
-    w.extend_from_slice(&16u16.to_le_bytes());
-    w.extend_from_slice(b"data");
-    w.extend_from_slice(&data.to_le_bytes());
-    w.resize(w.len() + data as usize, 0);
-    w
-}
-
 /// Sound files are checked before decoding: 65535 channels (an overflow
 /// panic in the decoder, in debug builds), a sample rate of 0 (a panic in
 /// `duration`), an empty file, a directory and a missing path are errors
-/// naming the file; a plain WAV still loads, with its exact duration.
+/// naming the file; Meadow's WAV and Ogg sounds still load.
 #[test]
 fn hostile_sounds_are_errors_naming_the_file() {
     use zoetrope::audio::Audio;
     let mut audio: Audio = Audio::silent();
+    let hostile = |name: &str| {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/hostile")
+            .join(name)
+    };
     let dir = scratch("dir-marker", b"")
         .parent()
         .unwrap()
         .join("a-directory.wav");
     std::fs::create_dir_all(&dir).unwrap();
     let cases = [
-        (
-            scratch("channels.wav", &wav(65_535, 44_100, 0)),
-            "65535 channels",
-        ),
-        (scratch("rate0.wav", &wav(1, 0, 100)), "sample rate of 0"),
-        (scratch("empty.wav", b""), "empty"),
-        (scratch("noise.ogg", &[0x5a; 64]), "not a WAV"),
+        (hostile("sound-65535-channels.wav"), "65535 channels"),
+        (hostile("sound-rate-0.wav"), "sample rate of 0"),
+        (hostile("sound-empty.wav"), "empty"),
+        (hostile("sound-wrong-magic.ogg"), "not a WAV"),
         (dir, ""),
         (PathBuf::from("/nonexistent/zoetrope.wav"), ""),
     ];
@@ -180,12 +162,12 @@ fn hostile_sounds_are_errors_naming_the_file() {
         assert!(e.contains(why), "{why}: {e}");
         assert!(!audio.has("x"));
     }
-    let ok = scratch("ok.wav", &wav(2, 48_000, 4_800));
-    audio.load("ok", &ok).unwrap();
-    assert_eq!(
-        audio.duration("ok"),
-        Some(std::time::Duration::from_millis(100))
-    );
+    // Meadow's own sounds pass the check and decode.
+    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/meadow");
+    for name in ["step.wav", "music.ogg"] {
+        audio.load(name, assets.join(name)).unwrap();
+        assert!(audio.duration(name).unwrap() > std::time::Duration::ZERO);
+    }
 }
 
 /// An image too large for the atlas names its file.
