@@ -209,7 +209,7 @@ fn uploads_follow_changes() {
             .bytes_uploaded
     };
     let instance = std::mem::size_of::<zoetrope::render::SpriteInstance>() as u64;
-    let view = 64; // the camera's matrix, every frame
+    let view = 128; // the camera's and the screen layer's matrices, every frame
     assert_eq!(frame(&mut rig, &file), 50 * instance + view);
     assert_eq!(frame(&mut rig, &file), view, "nothing changed");
     file.set_transform("c", Affine3A::from_translation(Vec3::X))

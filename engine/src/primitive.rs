@@ -9,6 +9,8 @@
 
 use glam::{Affine2, Affine3A, Mat2, Vec2};
 
+mod shapes;
+
 /// An 8-bit-per-channel RGBA colour, sRGB-encoded as artists pick colours.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub struct Color {

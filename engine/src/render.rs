@@ -35,11 +35,16 @@ pub use offscreen::{OFFSCREEN_FORMAT, Offscreen};
 use std::path::Path;
 
 use glam::{UVec2, Vec2};
-use wgpu::util::DeviceExt;
 
 use crate::primitive::{Color, ImageId};
 use crate::segment::DisplayFile;
 use images::{AtlasKind, Coverage};
+
+/// Bytes of one view matrix.
+const MATRIX_BYTES: u64 = std::mem::size_of::<glam::Mat4>() as u64;
+/// Where the screen layer's matrix starts in the uniform buffer: 256 is
+/// the largest `min_uniform_buffer_offset_alignment` wgpu allows.
+const UNIFORM_STRIDE: u64 = 256;
 
 /// Number of palette rows (each 256 colours) a renderer holds.
 pub const MAX_PALETTES: u32 = 64;
@@ -118,10 +123,13 @@ impl Renderer {
             UVec2::new(256, MAX_PALETTES),
             wgpu::TextureFormat::Rgba8Unorm,
         );
-        let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        // Two matrices, the camera's and the screen layer's, each at an
+        // offset uniform buffers may be bound at (a dynamic offset picks).
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("view uniforms"),
-            contents: bytemuck::bytes_of(&glam::Mat4::IDENTITY),
+            size: 2 * UNIFORM_STRIDE,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
         });
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("nearest"),
@@ -134,8 +142,8 @@ impl Renderer {
                     0,
                     wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
+                        has_dynamic_offset: true,
+                        min_binding_size: wgpu::BufferSize::new(MATRIX_BYTES),
                     },
                 ),
                 layout_entry(1, texture_binding()),
@@ -154,7 +162,11 @@ impl Renderer {
             entries: &[
                 wgpu::BindGroupEntry {
                     binding: 0,
-                    resource: uniforms.as_entire_binding(),
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer: &uniforms,
+                        offset: 0,
+                        size: wgpu::BufferSize::new(MATRIX_BYTES),
+                    }),
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
@@ -448,7 +460,10 @@ impl Renderer {
         let clip = camera.clip_from_world();
         self.queue
             .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&clip));
-        uploaded += std::mem::size_of_val(&clip) as u64;
+        let layer = camera.clip_from_layer(target_size);
+        self.queue
+            .write_buffer(&self.uniforms, UNIFORM_STRIDE, bytemuck::bytes_of(&layer));
+        uploaded += 2 * MATRIX_BYTES;
 
         let vp = camera.viewport(target_size);
         let full = vp.origin == Vec2::ZERO && vp.size == target_size.as_vec2();
@@ -495,8 +510,9 @@ impl Renderer {
             });
             if vp.size.min_element() >= 1.0 {
                 pass.set_viewport(vp.origin.x, vp.origin.y, vp.size.x, vp.size.y, 0.0, 1.0);
-                pass.set_bind_group(0, &self.bind_group, &[]);
+                pass.set_bind_group(0, &self.bind_group, &[0]);
                 let mut draw_calls = 0;
+                let mut screen = false;
                 if !full && let Some(b) = self.background_buffer.buffer() {
                     // The clear colour fills only the virtual screen; the
                     // pass cleared the whole target to the letterbox colour.
@@ -505,6 +521,11 @@ impl Renderer {
                     pass.draw(0..6, 0..1);
                 }
                 for batch in &frame.batches {
+                    if batch.screen != screen {
+                        screen = batch.screen;
+                        let offset = if screen { UNIFORM_STRIDE as u32 } else { 0 };
+                        pass.set_bind_group(0, &self.bind_group, &[offset]);
+                    }
                     let pipeline = &self.pipelines[batch.kind as usize];
                     pass.set_pipeline(pipeline);
                     if batch.kind.is_sprites() {

@@ -106,6 +106,16 @@ pub struct Attributes {
     /// faster than the tick rate (see [`DisplayFile::begin_tick`]). Its
     /// descendants follow.
     pub interpolated: bool,
+    /// In the screen layer: drawn after every world segment, in
+    /// virtual-screen pixels that ignore the camera's pan, zoom and tilt,
+    /// scaled by whole numbers so text and pixel art stay crisp at any
+    /// window size ([`Camera2d::screen_layer`](crate::Camera2d::screen_layer)
+    /// says where it lands). For HUDs, menus and speech. Priorities order
+    /// the layer's segments among themselves. Picked by
+    /// [`DisplayFile::pick_screen`], not [`DisplayFile::pick`]. Not
+    /// inherited: a child follows its parent's transform but lives in its
+    /// own layer.
+    pub screen: bool,
 }
 
 impl Default for Attributes {
@@ -118,6 +128,7 @@ impl Default for Attributes {
             transform: Affine3A::IDENTITY,
             tint: Color::WHITE,
             interpolated: false,
+            screen: false,
         }
     }
 }
@@ -166,10 +177,19 @@ pub struct SegmentView<'a> {
     pub priority: i32,
     /// Its tint composed with its ancestors'.
     pub tint: Color,
+    /// In the screen layer (see [`Attributes::screen`]).
+    pub screen: bool,
     /// Changes whenever the segment's primitives or attributes change (or
     /// an ancestor's transform or visibility), so a renderer may cache
     /// what it builds from a segment.
     pub revision: u64,
+}
+
+/// Where a segment comes in drawing order (see [`DisplayFile::visible`]).
+type OrderKey = (bool, i32, u64);
+
+fn order_key(a: &Attributes, born: u64) -> OrderKey {
+    (a.screen, a.priority, born)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -219,7 +239,9 @@ pub struct DisplayFile {
     sizes: Fenwick,
     total: usize,
     deleted_rows: usize,
-    order: BTreeMap<(i32, u64), u32>,
+    /// Drawing order: world before screen layer, then priority, then
+    /// creation.
+    order: BTreeMap<OrderKey, u32>,
     open: Option<u32>,
     next_born: u64,
     revision: u64,
@@ -479,17 +501,29 @@ impl DisplayFile {
 
     /// Sets a segment's priority (higher is drawn on top).
     pub fn set_priority(&mut self, name: &str, priority: i32) -> Result<()> {
-        let slot = self.lookup(name)?;
-        let seg = self.seg(slot);
-        let old_key = (seg.attributes.priority, seg.born);
-        self.order.remove(&old_key);
-        self.order.insert((priority, old_key.1), slot);
-        self.update_attributes(name, |a| a.priority = priority)
+        self.reorder(name, |a| a.priority = priority)
+    }
+
+    /// Moves a segment into the screen layer or back into the world (see
+    /// [`Attributes::screen`]).
+    pub fn set_screen(&mut self, name: &str, screen: bool) -> Result<()> {
+        self.reorder(name, |a| a.screen = screen)
     }
 
     /// Sets all of a segment's attributes at once.
     pub fn set_attributes(&mut self, name: &str, attributes: Attributes) -> Result<()> {
-        self.set_priority(name, attributes.priority)?;
+        self.reorder(name, |a| *a = attributes)
+    }
+
+    /// Changes attributes that decide drawing order, and the order with them.
+    fn reorder(&mut self, name: &str, change: impl FnOnce(&mut Attributes)) -> Result<()> {
+        let slot = self.lookup(name)?;
+        let seg = self.seg(slot);
+        let (old, born) = (seg.attributes, seg.born);
+        let mut attributes = old;
+        change(&mut attributes);
+        self.order.remove(&order_key(&old, born));
+        self.order.insert(order_key(&attributes, born), slot);
         self.update_attributes(name, |a| *a = attributes)
     }
 
@@ -598,12 +632,25 @@ impl DisplayFile {
             .filter_map(move |&slot| self.view(slot, alpha))
     }
 
-    /// The topmost visible, detectable segment with a primitive under the
-    /// world point `p`.
+    /// The topmost visible, detectable world segment with a primitive
+    /// under the world point `p` (screen-layer segments are not in the
+    /// world: see [`pick_screen`](Self::pick_screen)).
     pub fn pick(&self, p: Vec2) -> Option<&str> {
+        self.pick_in(false, p)
+    }
+
+    /// The topmost visible, detectable [screen-layer](Attributes::screen)
+    /// segment with a primitive under the layer point `p` (from
+    /// [`Camera2d::screen_to_layer`](crate::Camera2d::screen_to_layer)):
+    /// a click on the HUD.
+    pub fn pick_screen(&self, p: Vec2) -> Option<&str> {
+        self.pick_in(true, p)
+    }
+
+    fn pick_in(&self, screen: bool, p: Vec2) -> Option<&str> {
         self.order.values().rev().find_map(|&slot| {
             let seg = self.seg(slot);
-            if !seg.attributes.detectable {
+            if !seg.attributes.detectable || seg.attributes.screen != screen {
                 return None;
             }
             let bounds = seg.bounds?;
@@ -713,7 +760,7 @@ impl DisplayFile {
         self.rows.push(Row::Live(slot));
         self.sizes.push_zero();
         self.names.insert(name.into(), slot);
-        self.order.insert((attributes.priority, born), slot);
+        self.order.insert(order_key(&attributes, born), slot);
         self.open = Some(slot);
         slot
     }
@@ -725,7 +772,7 @@ impl DisplayFile {
         let t = self.free_slot(temp);
         debug_assert_eq!(t.row + 1, self.rows.len());
         self.names.remove(&t.name);
-        self.order.remove(&(t.attributes.priority, t.born));
+        self.order.remove(&order_key(&t.attributes, t.born));
         self.rows.pop();
         self.sizes.pop_zero();
         let new_size = t.primitives.len();
@@ -746,7 +793,7 @@ impl DisplayFile {
         self.bump();
         let seg = self.free_slot(slot);
         self.names.remove(&seg.name);
-        self.order.remove(&(seg.attributes.priority, seg.born));
+        self.order.remove(&order_key(&seg.attributes, seg.born));
         let size = seg.primitives.len();
         self.sizes.add(seg.row, -(size as isize));
         self.total -= size;
@@ -864,6 +911,7 @@ impl DisplayFile {
             highlighted: seg.attributes.highlighted,
             priority: seg.attributes.priority,
             tint,
+            screen: seg.attributes.screen,
             revision,
         })
     }

@@ -93,6 +93,55 @@ impl Camera2d {
             * self.view()
     }
 
+    /// Where the [screen layer](crate::Attributes::screen) lands on a
+    /// `target`-sized surface: a box of the virtual screen's size, scaled
+    /// by the largest whole number that fits the viewport (or by the
+    /// viewport's own scale when the target is smaller than the virtual
+    /// screen), centred in the viewport on whole pixels. At a whole-number
+    /// window scale it is the viewport itself.
+    pub fn screen_layer(&self, target: UVec2) -> Viewport {
+        let vp = self.viewport(target);
+        let scale = if vp.scale >= 1.0 {
+            vp.scale.floor()
+        } else {
+            vp.scale
+        };
+        let size = (self.virtual_size * scale).min(vp.size);
+        let origin = vp.origin + ((vp.size - size) * 0.5).floor();
+        Viewport {
+            origin,
+            size,
+            scale,
+        }
+    }
+
+    /// Screen-layer units to clip space, with the viewport set to
+    /// [`viewport`](Self::viewport) (what the renderer draws the layer with).
+    pub fn clip_from_layer(&self, target: UVec2) -> Mat4 {
+        let vp = self.viewport(target);
+        let layer = self.screen_layer(target);
+        let size = vp.size.max(Vec2::ONE);
+        let at = layer.origin - vp.origin;
+        Mat4::from_translation(Vec3::new(-1.0, 1.0, 0.0))
+            * Mat4::from_scale(Vec3::new(2.0 / size.x, -2.0 / size.y, 1.0))
+            * Mat4::from_translation(at.extend(0.0))
+            * Mat4::from_scale(Vec3::new(layer.scale, layer.scale, 1.0))
+    }
+
+    /// The screen-layer point under screen pixel `p` of a `target`-sized
+    /// surface (for [`DisplayFile::pick_screen`](crate::DisplayFile::pick_screen)).
+    pub fn screen_to_layer(&self, p: Vec2, target: UVec2) -> Vec2 {
+        let layer = self.screen_layer(target);
+        (p - layer.origin) / layer.scale.max(f32::MIN_POSITIVE)
+    }
+
+    /// Where world point `p` appears in the screen layer of a
+    /// `target`-sized surface: to hang a label or a speech line on
+    /// something in the world.
+    pub fn world_to_layer(&self, p: Vec2, target: UVec2) -> Vec2 {
+        self.screen_to_layer(self.world_to_screen(p, target), target)
+    }
+
     /// Where world point `p` appears on a `target`-sized surface, in
     /// physical pixels from its top-left corner.
     pub fn world_to_screen(&self, p: Vec2, target: UVec2) -> Vec2 {
@@ -175,6 +224,48 @@ mod tests {
         let a = cam.world_to_screen(cam.center, target);
         let b = cam.world_to_screen(cam.center + Vec2::X, target);
         assert!(close(b - a, Vec2::new(4.0, 0.0)));
+    }
+
+    /// The layer is the viewport at whole scales, a whole-number scale
+    /// centred on whole pixels otherwise; its conversions agree with the
+    /// matrix the renderer draws it with.
+    #[test]
+    fn screen_layer_scales_by_whole_numbers() {
+        let cam = Camera2d::new(320.0, 180.0);
+        let whole = cam.screen_layer(UVec2::new(640, 360));
+        assert_eq!(whole, cam.viewport(UVec2::new(640, 360)));
+        let target = UVec2::new(800, 450); // 2.5x
+        let l = cam.screen_layer(target);
+        assert_eq!(
+            (l.scale, l.size, l.origin),
+            (2.0, Vec2::new(640.0, 360.0), Vec2::new(80.0, 45.0))
+        );
+        assert!(close(
+            cam.screen_to_layer(Vec2::new(82.0, 47.0), target),
+            Vec2::ONE
+        ));
+        // The drawing matrix puts layer (1, 1) at that pixel: NDC of pixel
+        // (82, 47) in an 800x450 viewport at the origin.
+        let ndc = cam
+            .clip_from_layer(target)
+            .project_point3(Vec3::new(1.0, 1.0, 0.0));
+        assert!(close(
+            ndc.truncate(),
+            Vec2::new(82.0 / 400.0 - 1.0, 1.0 - 47.0 / 225.0)
+        ));
+        // Smaller than the virtual screen: the viewport's own scale.
+        let small = cam.screen_layer(UVec2::new(160, 90));
+        assert_eq!((small.scale, small.origin), (0.5, Vec2::ZERO));
+        // A zoomed, panned camera does not move the layer; world points
+        // land where the camera puts them.
+        let mut zoomed = cam;
+        zoomed.zoom = 3.0;
+        zoomed.center = Vec2::new(10.0, 10.0);
+        assert_eq!(zoomed.screen_layer(target), l);
+        assert!(close(
+            zoomed.world_to_layer(Vec2::new(10.0, 10.0), target),
+            Vec2::new(160.0, 90.0) // (400, 225) on screen, less (80, 45), halved
+        ));
     }
 
     /// clip_from_world sends the virtual corners to the NDC corners.

@@ -105,6 +105,9 @@ pub struct Batch {
     pub kind: BatchKind,
     /// Index range into [`Frame::sprites`] or [`Frame::shapes`].
     pub range: Range<u32>,
+    /// Drawn in the [screen layer](crate::Attributes::screen), through
+    /// the layer's matrix instead of the camera's.
+    pub screen: bool,
 }
 
 /// What one frame drew, for overlays and tests.
@@ -158,6 +161,8 @@ pub struct Frame {
     occlusion: OcclusionMask,
     keep: Vec<bool>,
     spare_batches: Vec<Batch>,
+    /// Whether the segment being encoded is in the screen layer.
+    screen: bool,
 }
 
 impl Frame {
@@ -214,7 +219,7 @@ impl Frame {
         self.batches.clear();
         for e in &segments {
             for b in &e.batches {
-                self.extend_batch(b.kind, b.range.clone());
+                self.extend_batch(b.kind, b.screen, b.range.clone());
             }
         }
         self.retained.segments = segments;
@@ -237,6 +242,7 @@ impl Frame {
         let (s_end, v_end) = (self.sprites.len() as u32, self.shapes.len() as u32);
         let counts = (self.stats.primitives, self.stats.skipped);
         self.batches.clear();
+        self.screen = seg.screen;
         let t = to_affine2(&seg.transform);
         for prim in seg.primitives {
             self.primitive(prim, &t, seg.tint, images);
@@ -279,6 +285,7 @@ impl Frame {
                 Batch {
                     kind: b.kind,
                     range: b.range.start - from + to..b.range.end - from + to,
+                    screen: b.screen,
                 }
             })
             .collect();
@@ -323,7 +330,14 @@ impl Frame {
         keep.resize(self.sprites.len(), true);
         let m = to_pixels.matrix2;
         let mut culled = 0;
-        for b in self.batches.iter().rev().filter(|b| b.kind.is_sprites()) {
+        // The screen layer is drawn through another matrix and over
+        // everything: its sprites are neither hidden nor hiding here.
+        for b in self
+            .batches
+            .iter()
+            .rev()
+            .filter(|b| b.kind.is_sprites() && !b.screen)
+        {
             let occludes = b.kind == BatchKind::SpritesOpaque;
             for i in b.range.clone().rev() {
                 let s = &self.sprites[i as usize];
@@ -344,7 +358,7 @@ impl Frame {
             let mut write = 0;
             for b in &old {
                 if !b.kind.is_sprites() {
-                    self.extend_batch(b.kind, b.range.clone());
+                    self.extend_batch(b.kind, b.screen, b.range.clone());
                     continue;
                 }
                 let start = write;
@@ -354,7 +368,7 @@ impl Frame {
                         write += 1;
                     }
                 }
-                self.extend_batch(b.kind, start..write);
+                self.extend_batch(b.kind, b.screen, start..write);
             }
             self.sprites.truncate(write as usize);
             self.spare_batches = old;
@@ -452,7 +466,7 @@ impl Frame {
             tint: s.tint.to_array(),
             mode: img.mode,
         });
-        self.extend_batch(kind, start..start + 1);
+        self.extend_batch(kind, self.screen, start..start + 1);
         true
     }
 
@@ -497,7 +511,11 @@ impl Frame {
             pos: p.to_array(),
             color: c,
         }));
-        self.extend_batch(shape_kind(color), start..self.shapes.len() as u32);
+        self.extend_batch(
+            shape_kind(color),
+            self.screen,
+            start..self.shapes.len() as u32,
+        );
     }
 
     /// An outline around a highlighted segment's world bounds.
@@ -528,13 +546,19 @@ impl Frame {
 
     /// Appends `range` to the last batch when it continues it with the same
     /// pipeline, else starts a new batch.
-    fn extend_batch(&mut self, kind: BatchKind, range: Range<u32>) {
+    fn extend_batch(&mut self, kind: BatchKind, screen: bool, range: Range<u32>) {
         if range.is_empty() {
             return;
         }
         match self.batches.last_mut() {
-            Some(b) if b.kind == kind && b.range.end == range.start => b.range.end = range.end,
-            _ => self.batches.push(Batch { kind, range }),
+            Some(b) if b.kind == kind && b.screen == screen && b.range.end == range.start => {
+                b.range.end = range.end
+            }
+            _ => self.batches.push(Batch {
+                kind,
+                range,
+                screen,
+            }),
         }
     }
 }
@@ -626,7 +650,8 @@ mod tests {
             f.batches,
             [Batch {
                 kind: BatchKind::SpritesOpaque,
-                range: 0..3
+                range: 0..3,
+                screen: false,
             }]
         );
         assert_eq!((f.stats.draw_calls, f.stats.instances), (1, 3));
