@@ -25,7 +25,7 @@ seed() { # seed TARGET FILES...
 seed script assets/meadow/*.script tests/hostile/script-*
 seed anim assets/meadow/*.anim tests/hostile/anim-*
 seed floor assets/meadow/*.floor tests/hostile/floor-*
-seed commands tests/hostile/commands-*
+seed commands assets/walkthrough.replay tests/hostile/commands-*
 seed indexed_png assets/meadow/sky.png assets/meadow/river.png tests/hostile/indexed-*
 seed ilbm tests/hostile/ilbm-*
 seed sound assets/meadow/*.wav assets/meadow/*.ogg tests/hostile/sound-*

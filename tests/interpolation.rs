@@ -6,6 +6,7 @@
 
 use std::time::Duration;
 
+use zoetrope::Input;
 use zoetrope::app::{AppConfig, Game, run_headless};
 use zoetrope::glam::{Affine3A, UVec2, Vec2, Vec3};
 use zoetrope::{Camera2d, Color, DisplayFile, Primitive, RenderError, Renderer, Sprite, Tick};
@@ -63,7 +64,7 @@ impl Game for Ball {
         Ok(())
     }
 
-    fn update(&mut self, tick: Tick) {
+    fn update(&mut self, tick: Tick, _input: &Input) {
         self.file.begin_tick();
         self.x += SPEED * tick.dt_secs();
         self.place();

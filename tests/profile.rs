@@ -4,6 +4,7 @@
 
 use std::time::Duration;
 
+use zoetrope::Input;
 use zoetrope::app::{AppConfig, Game, run_headless};
 use zoetrope::glam::{UVec2, Vec2};
 use zoetrope::profile::Profiler;
@@ -21,7 +22,7 @@ struct Probe {
 }
 
 impl Game for Probe {
-    fn update(&mut self, _tick: Tick) {
+    fn update(&mut self, _tick: Tick, _input: &Input) {
         self.ticks += 1;
     }
     fn scene(&self) -> (&DisplayFile, &Camera2d) {

@@ -1,4 +1,5 @@
 //! A sprite in a window. `--headless` renders one frame to hello_sprite.png.
+use zoetrope::Input;
 use zoetrope::app::{AppConfig, Game, run_headless, run_window};
 use zoetrope::glam::{UVec2, Vec2};
 use zoetrope::{Camera2d, DisplayFile, Primitive, RenderError, Renderer, Sprite, Tick};
@@ -25,7 +26,7 @@ impl Game for Hello {
         self.file.close().ok();
         Ok(())
     }
-    fn update(&mut self, _tick: Tick) {}
+    fn update(&mut self, _tick: Tick, _input: &Input) {}
     fn scene(&self) -> (&DisplayFile, &Camera2d) {
         (&self.file, &self.camera)
     }

@@ -9,6 +9,7 @@
 //! other engines draw them.
 use std::time::Duration;
 
+use zoetrope::Input;
 use zoetrope::app::{AppConfig, Game, run_headless, run_window};
 use zoetrope::glam::{UVec2, Vec2};
 use zoetrope::{
@@ -97,7 +98,7 @@ impl Game for Stress {
         Ok(())
     }
 
-    fn update(&mut self, tick: Tick) {
+    fn update(&mut self, tick: Tick, _input: &Input) {
         let dt = tick.dt_secs();
         let max = SIZE - SIDE;
         self.was_at.clone_from(&self.at);

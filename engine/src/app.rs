@@ -6,6 +6,7 @@
 //! scale-factor changes, lost or outdated surfaces (reconfigured), and a
 //! close in the middle of a frame.
 
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -17,6 +18,8 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Fullscreen, Window, WindowId};
 
+use crate::behaviour::Commands;
+use crate::input::{Input, InputEvent};
 use crate::profile::{GpuTiming, Profiler};
 use crate::render::{Camera2d, Gpu, OFFSCREEN_FORMAT, Offscreen, RenderError, Renderer};
 use crate::segment::DisplayFile;
@@ -30,10 +33,12 @@ pub trait Game {
         Ok(())
     }
 
-    /// Advances the simulation by one fixed step. A game with
+    /// Advances the simulation by one fixed step, with the input as it
+    /// stood at the start of the step (the same whether live, recorded or
+    /// replayed: see [`AppConfig::record`]). A game with
     /// [interpolated](crate::Attributes::interpolated) segments calls
     /// [`DisplayFile::begin_tick`] first.
-    fn update(&mut self, tick: Tick);
+    fn update(&mut self, tick: Tick, input: &Input);
 
     /// Called before each frame is drawn, to change palettes and the like.
     /// [`Renderer::alpha`] says how far the clock is between the last
@@ -46,9 +51,9 @@ pub trait Game {
     /// [`update`](Self::update) with the app's profiler, for a game that
     /// times its own phases (behaviours, animation) as nested spans. The
     /// app calls this; the default just updates.
-    fn update_profiled(&mut self, tick: Tick, profiler: &mut Profiler) {
+    fn update_profiled(&mut self, tick: Tick, input: &Input, profiler: &mut Profiler) {
         let _ = profiler;
-        self.update(tick);
+        self.update(tick, input);
     }
 
     /// [`prepare`](Self::prepare) with the app's profiler (see
@@ -61,7 +66,10 @@ pub trait Game {
     /// What to draw: the display file and the camera.
     fn scene(&self) -> (&DisplayFile, &Camera2d);
 
-    /// A window event, for input. Called before the app's own handling.
+    /// A window event, raw, before the app's own handling: for what
+    /// [`Input`] does not sample (text entry, focus, dropped files). Not
+    /// recorded, so a game that steers its simulation by these is not
+    /// replayable.
     fn window_event(&mut self, event: &WindowEvent) {
         let _ = event;
     }
@@ -119,6 +127,13 @@ pub struct AppConfig {
     /// video, comparing a window with headless frames). `None`, the
     /// default, plays in real time.
     pub frame_time: Option<Duration>,
+    /// Write every tick's input to this file when the run ends, in the
+    /// [`Commands`] format: what [`replay`](Self::replay) plays back.
+    pub record: Option<PathBuf>,
+    /// Feed the game this recorded input instead of the window's (or,
+    /// headless, instead of none): the run then repeats the recorded one
+    /// tick for tick. The window still answers Esc, F10 and F11.
+    pub replay: Option<Commands>,
 }
 
 impl Default for AppConfig {
@@ -131,6 +146,8 @@ impl Default for AppConfig {
             step_hz: crate::time::DEFAULT_STEP_HZ,
             profile: false,
             frame_time: None,
+            record: None,
+            replay: None,
         }
     }
 }
@@ -144,6 +161,83 @@ pub enum AppError {
     /// No window system (no display, or no permission to use it).
     #[error("cannot open a window: {0}")]
     Window(String),
+    /// The input recording could not be written.
+    #[error("{path}: cannot write the input recording: {source}")]
+    Record {
+        /// The file.
+        path: String,
+        /// Why.
+        source: std::io::Error,
+    },
+}
+
+/// The input side of a run: live events waiting for the next tick, or a
+/// replay; the state the game sees; what is recorded.
+struct Feed {
+    input: Input,
+    pending: Vec<InputEvent>,
+    replay: Option<Commands>,
+    record: Option<(PathBuf, Commands)>,
+}
+
+/// Live events kept for the next tick at most: a frame that takes long
+/// while the mouse moves does not queue without bound.
+const MAX_PENDING: usize = 4096;
+
+impl Feed {
+    /// The feed for `config`, starting with the target's size.
+    fn new(config: &AppConfig, size: UVec2, scale: f32) -> Feed {
+        let mut feed = Feed {
+            input: Input::default(),
+            pending: Vec::new(),
+            replay: config.replay.clone(),
+            record: config.record.clone().map(|p| (p, Commands::default())),
+        };
+        feed.push(InputEvent::Window { size, scale });
+        feed
+    }
+
+    /// A live event, for the next tick (ignored while replaying).
+    fn push(&mut self, event: InputEvent) {
+        if self.pending.len() < MAX_PENDING {
+            self.pending.push(event);
+        }
+    }
+
+    /// The input for `tick`: the live events since the last tick, then
+    /// the replay's for this tick.
+    fn sample(&mut self, tick: u64) -> &Input {
+        self.input.begin_tick();
+        for e in self.pending.drain(..) {
+            self.input.apply(e);
+        }
+        if let Some(r) = &self.replay {
+            for e in r.input_at(tick) {
+                self.input.apply(e);
+            }
+        }
+        if let Some((_, rec)) = &mut self.record {
+            rec.input
+                .extend(self.input.events().iter().map(|e| (tick, *e)));
+        }
+        &self.input
+    }
+
+    /// Writes the recording, if one was asked for.
+    fn finish(&self) -> Result<(), AppError> {
+        let Some((path, rec)) = &self.record else {
+            return Ok(());
+        };
+        let text = format!(
+            "# Input recorded by zoetrope {}: replay with AppConfig::replay.\n{}",
+            env!("CARGO_PKG_VERSION"),
+            rec.input_text()
+        );
+        std::fs::write(path, text).map_err(|source| AppError::Record {
+            path: path.display().to_string(),
+            source,
+        })
+    }
 }
 
 /// Runs `game` headless for `frames` frames of `frame_time` each (fewer
@@ -163,9 +257,10 @@ pub fn run_headless<G: Game>(
     let mut clock = FixedClock::new(config.step_hz);
     let mut profiler = app_profiler(config);
     profiler.set_gpu_timing(gpu_timing(config, &mut renderer));
+    let mut feed = Feed::new(config, config.size, 1.0);
     for _ in 0..frames {
         profiler.begin_frame();
-        update(&mut profiler, &mut clock, frame_time, game);
+        update(&mut profiler, &mut clock, frame_time, &mut feed, game);
         renderer.alpha = clock.alpha();
         profiler.scope("prepare", |p| game.prepare_profiled(&mut renderer, p));
         let (file, camera) = game.scene();
@@ -192,6 +287,7 @@ pub fn run_headless<G: Game>(
         }
     }
     game.stopped(&profiler);
+    feed.finish()?;
     Ok(target.read(&gpu)?)
 }
 
@@ -215,12 +311,14 @@ fn update<G: Game>(
     profiler: &mut Profiler,
     clock: &mut FixedClock,
     elapsed: Duration,
+    feed: &mut Feed,
     game: &mut G,
 ) {
     profiler.begin("update");
     let mut steps = 0;
     for tick in clock.advance(elapsed) {
-        game.update_profiled(tick, profiler);
+        let input = feed.sample(tick.index);
+        game.update_profiled(tick, input, profiler);
         steps += 1;
     }
     profiler.end_with_count(steps);
@@ -230,9 +328,10 @@ fn update<G: Game>(
 /// pressed or [`Game::finished`] says so, then hands the game back (for
 /// its report). F11 toggles full screen, F10 toggles vsync.
 pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<G, AppError> {
-    let event_loop = EventLoop::new().map_err(|e| AppError::Window(e.to_string()))?;
+    let event_loop = EventLoop::new().map_err(|e| AppError::Window(plain(&e.to_string())))?;
     let mut app = WindowApp {
         clock: FixedClock::new(config.step_hz),
+        feed: Feed::new(&config, config.size, 1.0),
         profiler: app_profiler(&config),
         events_time: Duration::ZERO,
         config,
@@ -248,7 +347,22 @@ pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<G, AppError> {
         return Err(e);
     }
     app.game.stopped(&app.profiler);
+    app.feed.finish()?;
     Ok(app.game)
+}
+
+/// A winit error without the source path its OS errors carry ("os error
+/// at /home/…/winit-0.30/src/…/mod.rs:765: neither WAYLAND_DISPLAY nor
+/// DISPLAY is set"): what a player needs is the reason.
+fn plain(message: &str) -> String {
+    match message.find(".rs:") {
+        Some(at) => {
+            let rest = &message[at + 4..];
+            let rest = rest.trim_start_matches(|c: char| c.is_ascii_digit());
+            rest.trim_start_matches(':').trim().to_owned()
+        }
+        None => message.to_owned(),
+    }
 }
 
 struct WindowState {
@@ -263,6 +377,7 @@ struct WindowApp<G> {
     config: AppConfig,
     game: G,
     clock: FixedClock,
+    feed: Feed,
     profiler: Profiler,
     /// Time the game spent on window events since the last frame.
     events_time: Duration,
@@ -331,6 +446,12 @@ impl<G: Game> WindowApp<G> {
         self.game.init(&mut renderer)?;
         self.profiler
             .set_gpu_timing(gpu_timing(&self.config, &mut renderer));
+        // The first tick sees the real size, not the configured one.
+        self.feed.pending.clear();
+        self.feed.push(InputEvent::Window {
+            size: UVec2::new(size.width.max(1), size.height.max(1)),
+            scale: window.scale_factor() as f32,
+        });
         log::info!(
             "zoetrope: window {}x{} (scale {}), {:?}",
             size.width,
@@ -355,7 +476,13 @@ impl<G: Game> WindowApp<G> {
         self.profiler.begin_frame();
         self.profiler
             .add_span("events", std::mem::take(&mut self.events_time));
-        update(&mut self.profiler, &mut self.clock, elapsed, &mut self.game);
+        update(
+            &mut self.profiler,
+            &mut self.clock,
+            elapsed,
+            &mut self.feed,
+            &mut self.game,
+        );
         self.draw();
         self.profiler.end_frame();
         self.game.frame_done(&self.profiler);
@@ -468,6 +595,24 @@ impl<G: Game> ApplicationHandler for WindowApp<G> {
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         let started = Instant::now();
         self.game.window_event(&event);
+        if self.feed.replay.is_none() {
+            let scale = self
+                .state
+                .as_ref()
+                .map_or(1.0, |s| s.window.scale_factor() as f32);
+            if let Some(e) = crate::input::from_window_event(&event, scale) {
+                self.feed.push(e);
+            }
+            if let WindowEvent::ScaleFactorChanged { scale_factor, .. } = event
+                && let Some(state) = &self.state
+            {
+                let size = state.window.inner_size();
+                self.feed.push(InputEvent::Window {
+                    size: UVec2::new(size.width.max(1), size.height.max(1)),
+                    scale: scale_factor as f32,
+                });
+            }
+        }
         self.events_time += started.elapsed();
         match event {
             WindowEvent::CloseRequested => {
@@ -526,5 +671,20 @@ impl<G: Game> ApplicationHandler for WindowApp<G> {
         if let Some(state) = &self.state {
             state.window.request_redraw();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The reason stays, the source path goes.
+    #[test]
+    fn window_errors_read_plainly() {
+        assert_eq!(
+            super::plain(
+                "os error at /root/.cargo/registry/src/x/winit-0.30.13/src/platform_impl/linux/mod.rs:765: neither WAYLAND_DISPLAY nor WAYLAND_SOCKET nor DISPLAY is set."
+            ),
+            "neither WAYLAND_DISPLAY nor WAYLAND_SOCKET nor DISPLAY is set."
+        );
+        assert_eq!(super::plain("no display"), "no display");
     }
 }

@@ -56,14 +56,47 @@ impl Audio<DefaultBackend> {
     /// Audio on the default output device, or silent (one warning logged)
     /// when there is none.
     pub fn new() -> Self {
+        // Said once a process: a game that starts over (a window that
+        // could not open, then headless) has nothing new to say.
+        static WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+        let silent = |why: &dyn std::fmt::Display| {
+            if !WARNED.swap(true, std::sync::atomic::Ordering::Relaxed) {
+                log::warn!("zoetrope: no audio device ({why}); the game goes on silent");
+            }
+            Audio::from_manager(None)
+        };
+        if let Some(why) = nothing_to_play_on() {
+            return silent(&why);
+        }
         match AudioManager::<DefaultBackend>::new(AudioManagerSettings::default()) {
             Ok(m) => Audio::from_manager(Some(m)),
-            Err(e) => {
-                log::warn!("zoetrope: no audio device ({e}); the game goes on silent");
-                Audio::from_manager(None)
-            }
+            Err(e) => silent(&e),
         }
     }
+}
+
+/// Why there is surely no sound output, where that can be told without
+/// asking ALSA: asked on a machine with neither, its library prints a
+/// dozen lines of configuration errors to stderr before failing. Linux
+/// only, and only when there is no sound card, no PulseAudio or PipeWire
+/// socket and no ALSA configuration of the user's own (which may route
+/// sound anywhere).
+fn nothing_to_play_on() -> Option<&'static str> {
+    if !cfg!(target_os = "linux") {
+        return None;
+    }
+    let cards = std::fs::read_dir("/dev/snd").is_ok_and(|d| {
+        d.flatten()
+            .any(|e| e.file_name().to_string_lossy().starts_with("pcm"))
+    });
+    let runtime = std::env::var_os("XDG_RUNTIME_DIR").map(std::path::PathBuf::from);
+    let server = std::env::var_os("PULSE_SERVER").is_some()
+        || runtime
+            .is_some_and(|r| r.join("pulse/native").exists() || r.join("pipewire-0").exists());
+    let home = std::env::var_os("HOME").map(std::path::PathBuf::from);
+    let configured = std::path::Path::new("/etc/asound.conf").exists()
+        || home.is_some_and(|h| h.join(".asoundrc").exists());
+    (!cards && !server && !configured).then_some("no sound card and no sound server")
 }
 
 impl Default for Audio<DefaultBackend> {

@@ -45,6 +45,7 @@ pub mod app;
 pub mod audio;
 pub mod behaviour;
 mod identity;
+pub mod input;
 pub mod motion;
 mod primitive;
 pub mod profile;
@@ -52,6 +53,7 @@ pub mod render;
 pub mod segment;
 pub mod time;
 
+pub use input::Input;
 pub use primitive::{
     Color, ImageId, LineCap, LineJoin, LineStyle, MeshId, Primitive, Rect, Sprite, SpriteParams,
     Text,

@@ -1,78 +1,72 @@
-//! Meadow, the demo game of the Zoetrope framework.
+//! Meadow, the demo game of the Zoetrope framework: play it in a window,
+//! or run its walkthrough headless (`meadow --help` lists the options).
 //!
-//! ```text
-//! meadow                          play in a window (headless walkthrough if there is no display);
-//!                                 --profile, --profile-csv and --replay work here too
-//! meadow --headless [--frames N]  render offscreen; without --frames, until the replay ends
-//!        --replay FILE            feed recorded input (default in headless: assets/walkthrough.replay)
-//!        --screenshot TICK:PATH   save the frame at TICK (repeatable)
-//!        --profile PATH.json      write a Chrome trace (opens in Perfetto)
-//!        --profile-csv PATH       write one row of phase times per frame
-//!        --soak                   with --frames: keep drawing after the end, print memory every 1,000 frames
-//!        --fixed-frames           advance 1/60 s every frame, whatever the clock says, so a
-//!                                 window shows exactly the headless frames, tick for tick
-//! meadow --check-script FILE...   validate scripts and .anim files
-//! ```
-//!
-//! Keys: Esc quits, F3 frame-time overlay, F10 vsync, F11 full screen, F12 screenshot, M mute.
+//! Keys: Esc quits, F3 frame-time overlay, F10 vsync, F11 full screen,
+//! F12 screenshot, M mute.
 
 mod meadow;
-mod replay;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
 
+use clap::Parser;
 use zoetrope::anim::{AnimSet, Script};
 use zoetrope::app::{AppConfig, AppError, run_headless, run_window};
+use zoetrope::behaviour::Commands;
 
 use meadow::{Meadow, SCREEN};
-use replay::Replay;
 
-/// Options from the command line.
-#[derive(Debug, Default)]
+/// Meadow, the demo game of the Zoetrope framework. Without options it
+/// plays in a window (or, with no display, runs the walkthrough headless).
+#[derive(Debug, Parser)]
+#[command(
+    version,
+    after_help = "Keys: Esc quits, F3 frame-time overlay, F10 vsync, F11 full screen, \
+                  F12 screenshot, M mute.\nSet RUST_LOG=info to see what the engine says."
+)]
 struct Options {
+    /// Render offscreen instead of in a window; without --frames, until
+    /// the replay ends
+    #[arg(long)]
     headless: bool,
+    /// Stop after this many frames
+    #[arg(long, value_name = "N")]
     frames: Option<u32>,
+    /// Feed recorded input (default headless: assets/walkthrough.replay)
+    #[arg(long, value_name = "FILE")]
     replay: Option<PathBuf>,
-    screenshots: Vec<(u64, PathBuf)>,
+    /// Record this run's input to FILE when it ends (replay it with --replay)
+    #[arg(long, value_name = "FILE")]
+    record: Option<PathBuf>,
+    /// Save the frame at TICK to PATH (repeatable)
+    #[arg(long, value_name = "TICK:PATH", value_parser = screenshot)]
+    screenshot: Vec<(u64, PathBuf)>,
+    /// Write a Chrome trace of every frame (opens in Perfetto)
+    #[arg(long, value_name = "PATH.json")]
     profile: Option<PathBuf>,
+    /// Write one row of phase times per frame
+    #[arg(long, value_name = "PATH")]
     profile_csv: Option<PathBuf>,
-    fixed_frames: bool,
+    /// With --frames: keep drawing after the end and print the resident
+    /// memory every 1,000 frames
+    #[arg(long, requires = "frames")]
     soak: bool,
+    /// Advance 1/60 s every frame whatever the clock says, so a window
+    /// shows exactly the headless frames, tick for tick
+    #[arg(long)]
+    fixed_frames: bool,
+    /// Validate scripts and .anim files, print every error, and exit
+    #[arg(long, value_name = "FILE", num_args = 1.., exclusive = true)]
+    check_script: Vec<PathBuf>,
 }
 
-fn parse(args: &[String]) -> Result<Options, String> {
-    let mut o = Options::default();
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut value = |name: &str| it.next().cloned().ok_or(format!("{name} needs a value"));
-        match a.as_str() {
-            "--headless" => o.headless = true,
-            "--frames" => {
-                o.frames = Some(
-                    value("--frames")?
-                        .parse()
-                        .map_err(|_| "--frames needs a whole number")?,
-                )
-            }
-            "--replay" => o.replay = Some(value("--replay")?.into()),
-            "--screenshot" => {
-                let v = value("--screenshot")?;
-                let (tick, path) = v.split_once(':').ok_or("--screenshot needs TICK:PATH")?;
-                let tick = tick
-                    .parse()
-                    .map_err(|_| format!("--screenshot: `{tick}` is not a tick"))?;
-                o.screenshots.push((tick, path.into()));
-            }
-            "--profile" => o.profile = Some(value("--profile")?.into()),
-            "--profile-csv" => o.profile_csv = Some(value("--profile-csv")?.into()),
-            "--fixed-frames" => o.fixed_frames = true,
-            "--soak" => o.soak = true,
-            other => return Err(format!("unknown option {other}; see `meadow --help`")),
-        }
-    }
-    Ok(o)
+fn screenshot(v: &str) -> Result<(u64, PathBuf), String> {
+    let (tick, path) = v.split_once(':').ok_or("expected TICK:PATH")?;
+    let tick = tick
+        .parse()
+        .map_err(|_| format!("`{tick}` is not a tick"))?;
+    Ok((tick, path.into()))
 }
 
 /// Meadow's files: `assets/` under the working directory, else the
@@ -89,33 +83,39 @@ fn assets() -> PathBuf {
 /// The headless frame time, and the window's with `--fixed-frames`.
 const FRAME_TIME: Duration = Duration::from_nanos(16_666_667);
 
-fn config(o: &Options) -> AppConfig {
+fn config(o: &Options, replay: &Commands) -> AppConfig {
+    let replaying = !replay.input.is_empty();
     AppConfig {
         title: "Meadow".into(),
         size: SCREEN.as_uvec2() * 2,
         profile: o.profile.is_some() || o.profile_csv.is_some(),
         frame_time: o.fixed_frames.then_some(FRAME_TIME),
+        record: o.record.clone(),
+        replay: replaying.then(|| replay.clone()),
         ..Default::default()
     }
 }
 
-fn headless(mut o: Options) -> Result<ExitCode, String> {
+fn load_replay(path: Option<&Path>) -> Result<Commands, String> {
+    path.map_or(Ok(Commands::default()), |p| {
+        Commands::load(p).map_err(|e| e.to_string())
+    })
+}
+
+fn headless(o: &Options) -> Result<ExitCode, String> {
     let root = assets();
     let replay_path = o
         .replay
         .clone()
         .unwrap_or_else(|| root.join("walkthrough.replay"));
-    let replay = Replay::load(&replay_path).map_err(|e| e.to_string())?;
+    let replay = load_replay(Some(&replay_path))?;
+    let config = config(o, &replay);
     let mut game = Meadow::load(&root.join("meadow"), replay).map_err(|e| e.to_string())?;
-    game.screenshots = std::mem::take(&mut o.screenshots);
+    game.screenshots = o.screenshot.clone();
     game.soak = o.soak;
-    if o.soak && o.frames.is_none() {
-        return Err("--soak needs --frames N".into());
-    }
     let frames = o.frames.unwrap_or(u32::MAX);
-    let config = config(&o);
     run_headless(&config, &mut game, frames, FRAME_TIME).map_err(|e| e.to_string())?;
-    report(&game, &o)?;
+    report(&game, o)?;
     match game.check_expectations() {
         Ok(()) => Ok(ExitCode::SUCCESS),
         Err(failures) if o.frames.is_none() => {
@@ -149,14 +149,10 @@ fn report(game: &Meadow, o: &Options) -> Result<(), String> {
 
 fn windowed(o: Options) -> Result<ExitCode, String> {
     let root = assets();
-    let replay = match &o.replay {
-        Some(p) => Replay::load(p).map_err(|e| e.to_string())?,
-        None => Replay::default(),
-    };
+    let replay = load_replay(o.replay.as_deref())?;
+    let config = config(&o, &replay);
     let mut game = Meadow::load(&root.join("meadow"), replay).map_err(|e| e.to_string())?;
-    game.screenshots = o.screenshots.clone();
-    let config = config(&o);
-    game.set_window(config.size);
+    game.screenshots = o.screenshot.clone();
     match run_window(config, game) {
         Ok(game) => {
             report(&game, &o)?;
@@ -164,10 +160,7 @@ fn windowed(o: Options) -> Result<ExitCode, String> {
         }
         Err(AppError::Window(why)) => {
             println!("meadow: no display ({why}); running the headless walkthrough instead");
-            headless(Options {
-                headless: true,
-                ..o
-            })
+            headless(&o)
         }
         Err(e) => Err(e.to_string()),
     }
@@ -175,23 +168,21 @@ fn windowed(o: Options) -> Result<ExitCode, String> {
 
 /// `meadow --check-script FILE...`: parses each script (or `.anim` file),
 /// prints every error, and says whether all were valid.
-fn check_scripts(files: &[String]) -> ExitCode {
-    if files.is_empty() {
-        eprintln!("meadow: --check-script needs one or more files");
-        return ExitCode::from(2);
-    }
+fn check_scripts(files: &[PathBuf]) -> ExitCode {
     let mut ok = true;
     for file in files {
-        let result = if file.ends_with(".anim") {
+        let result = if file.extension().is_some_and(|e| e == "anim") {
             AnimSet::load(file)
                 .map(|set| format!("{} clips, {} costumes", set.clips.len(), set.costumes.len()))
         } else {
             Script::load(file).map(|s| format!("{} statements", s.statements.len()))
         };
         match result {
-            Ok(summary) => println!("{file}: ok ({summary})"),
+            Ok(summary) => println!("{}: ok ({summary})", file.display()),
             Err(e) => {
-                eprintln!("{e}");
+                // Each report ends its own last line, so two never run together.
+                let report = e.to_string();
+                eprintln!("{}", report.trim_end());
                 ok = false;
             }
         }
@@ -206,27 +197,16 @@ fn check_scripts(files: &[String]) -> ExitCode {
 fn main() -> ExitCode {
     // Before the audio threads start (see its docs).
     zoetrope::render::avoid_driver_faults();
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.first().map(String::as_str) {
-        Some("--check-script") => return check_scripts(&args[1..]),
-        Some("--help" | "-h") => {
-            println!(
-                "{}",
-                // The usage block and the keys from this file's own docs.
-                include_str!("main.rs")
-                    .lines()
-                    .map_while(|l| l.strip_prefix("//!"))
-                    .skip(3)
-                    .filter(|l| !l.contains("```") && !l.is_empty())
-                    .map(|l| l.strip_prefix(" ").unwrap_or(l))
-                    .collect::<Vec<_>>()
-                    .join("\n")
-            );
-            return ExitCode::SUCCESS;
-        }
-        _ => {}
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    let o = Options::parse();
+    if !o.check_script.is_empty() {
+        return check_scripts(&o.check_script);
     }
-    let result = parse(&args).and_then(|o| if o.headless { headless(o) } else { windowed(o) });
+    let result = if o.headless {
+        headless(&o)
+    } else {
+        windowed(o)
+    };
     match result {
         Ok(code) => code,
         Err(e) => {

@@ -11,17 +11,14 @@ use zoetrope::anim::{
 };
 use zoetrope::app::Game;
 use zoetrope::audio::Audio;
-use zoetrope::behaviour::{Actor, Event, Floor, Goal, Item, Stage, Status};
+use zoetrope::behaviour::{Actor, Commands, Event, Floor, Goal, Item, Stage, Status};
 use zoetrope::glam::{Affine3A, UVec2, Vec2, Vec3};
+use zoetrope::input::{Input, KeyCode, MouseButton};
 use zoetrope::profile::{FrameTimes, Profiler};
-use zoetrope::winit::event::{ElementState, MouseButton, WindowEvent};
-use zoetrope::winit::keyboard::{Key, NamedKey};
 use zoetrope::{
     Camera2d, Color, DisplayFile, ImageId, PaletteId, Primitive, RenderError, Renderer, Sprite,
     Text, Tick,
 };
-
-use crate::replay::{Expect, Input, Replay};
 
 /// The virtual screen.
 pub const SCREEN: Vec2 = Vec2::new(640.0, 360.0);
@@ -92,9 +89,11 @@ pub struct Meadow {
     was_at: Vec<Vec2>,
     story: Story,
     events: Vec<Event>,
-    replay: Replay,
+    /// The replay's goals and expectations (its input reaches the game
+    /// through the app).
+    replay: Commands,
+    /// The world point under the cursor at the last tick.
     cursor: Vec2,
-    window: UVec2,
     hovered: Option<String>,
     overlay: bool,
     /// Frame times since the start, for the summary line.
@@ -116,7 +115,7 @@ pub struct Meadow {
 impl Meadow {
     /// Loads Meadow's files from `dir` (`assets/meadow`): everything but
     /// the images, which need the renderer.
-    pub fn load(dir: &Path, replay: Replay) -> Result<Meadow, MeadowError> {
+    pub fn load(dir: &Path, replay: Commands) -> Result<Meadow, MeadowError> {
         let anim = |name: &str| AnimSet::load(dir.join(name)).map_err(err);
         let hero_set = anim("hero.anim")?;
         let farmer_set = anim("farmer.anim")?;
@@ -176,10 +175,8 @@ impl Meadow {
         river.cycles = river_cycles;
         let mut camera = Camera2d::new(SCREEN.x, SCREEN.y);
         camera.integer_scale = false;
+        // Silent, with one warning, where there is no sound device.
         let mut audio = Audio::new();
-        if !audio.is_audible() {
-            eprintln!("meadow: no audio device; the game plays silent");
-        }
         for file in [
             "step.wav",
             "pickup.wav",
@@ -192,7 +189,7 @@ impl Meadow {
         }
         audio.on("footstep", "step");
         audio.set_music_volume(0.4);
-        let patience = replay.last_tick() + 1800;
+        let patience = replay.end() + 1800;
         Ok(Meadow {
             dir: dir.to_owned(),
             file: DisplayFile::new(),
@@ -217,7 +214,6 @@ impl Meadow {
             events: Vec::new(),
             replay,
             cursor: Vec2::ZERO,
-            window: SCREEN.as_uvec2(),
             hovered: None,
             overlay: false,
             times: FrameTimes::new(0),
@@ -231,11 +227,6 @@ impl Meadow {
         })
     }
 
-    /// The window's size in physical pixels, until the window says.
-    pub fn set_window(&mut self, size: UVec2) {
-        self.window = size;
-    }
-
     /// The adapter's one-line name (after init).
     pub fn adapter(&self) -> &str {
         &self.adapter
@@ -246,22 +237,39 @@ impl Meadow {
         self.last_profile.as_ref()
     }
 
-    /// Whether the replay's expectations hold; the failures, if not.
+    /// Whether the replay's `expect` lines hold (`expect ended`,
+    /// `expect carrying nothing`, `expect carrying apple key`); the
+    /// failures, if not.
     pub fn check_expectations(&self) -> Result<(), Vec<String>> {
         let hero = &self.stage.actors[HERO];
         let failures: Vec<String> = self
             .replay
             .expect
             .iter()
-            .filter_map(|e| match e {
-                Expect::Ended if self.story != Story::Ended => {
-                    Some(format!("the game did not end (it is at {:?})", self.story))
-                }
-                Expect::Carrying(items) if &hero.inventory != items => Some(format!(
-                    "the hero carries {:?}, not {:?}",
-                    hero.inventory, items
-                )),
-                _ => None,
+            .filter_map(|e| {
+                let words: Vec<&str> = e.words.iter().map(String::as_str).collect();
+                let failure = match words.as_slice() {
+                    ["ended"] if self.story != Story::Ended => {
+                        format!("the game did not end (it is at {:?})", self.story)
+                    }
+                    ["ended"] => return None,
+                    ["carrying", items @ ..] if !items.is_empty() => {
+                        let want: Vec<&str> = match items {
+                            ["nothing"] => Vec::new(),
+                            _ => items.to_vec(),
+                        };
+                        if hero.inventory == want {
+                            return None;
+                        }
+                        format!("the hero carries {:?}, not {:?}", hero.inventory, want)
+                    }
+                    _ => format!(
+                        "cannot check `expect {}`; Meadow knows `expect ended` and \
+                         `expect carrying ITEM... | nothing`",
+                        e.words.join(" ")
+                    ),
+                };
+                Some(format!("line {}: {failure}", e.line))
             })
             .collect();
         if failures.is_empty() {
@@ -430,19 +438,28 @@ impl Meadow {
         Ok(())
     }
 
-    /// Turns a click or a look at a world point into a goal.
+    /// The tick's input: keys, and clicks (left) and looks (right) at
+    /// the world point under the cursor.
     fn input(&mut self, input: &Input) {
+        self.cursor = input.cursor_world(&self.camera);
+        for key in [KeyCode::F3, KeyCode::F12, KeyCode::KeyM] {
+            if input.pressed(key) {
+                self.key(key);
+            }
+        }
+        if input.pressed(MouseButton::Left) {
+            self.click(self.cursor, false);
+        }
+        if input.pressed(MouseButton::Right) {
+            self.click(self.cursor, true);
+        }
+    }
+
+    /// Turns a click or a look at a world point into a goal.
+    fn click(&mut self, point: Vec2, look: bool) {
         if self.story != Story::Playing && self.story != Story::GateOpen {
             return;
         }
-        let (point, look) = match input {
-            Input::Click(p) => (*p, false),
-            Input::Look(p) => (*p, true),
-            Input::Key(k) => {
-                self.key(k);
-                return;
-            }
-        };
         let target = self.file.pick(point).map(str::to_owned);
         self.note(format!(
             "{} {} at {point} on {target:?}",
@@ -501,15 +518,15 @@ impl Meadow {
         self.stage.command(HERO, goal);
     }
 
-    fn key(&mut self, key: &str) {
+    fn key(&mut self, key: KeyCode) {
         match key {
-            "F3" => self.overlay = !self.overlay,
-            "F12" => {
+            KeyCode::F3 => self.overlay = !self.overlay,
+            KeyCode::F12 => {
                 let path = PathBuf::from(format!("meadow-{}.png", self.tick));
                 self.note(format!("{} screenshot {}", self.tick, path.display()));
                 self.screenshots.push((self.tick, path));
             }
-            "M" | "m" => {
+            KeyCode::KeyM => {
                 self.audio.toggle_mute();
             }
             _ => {}
@@ -756,18 +773,16 @@ impl Game for Meadow {
         Ok(())
     }
 
-    fn update(&mut self, tick: Tick) {
-        self.update_profiled(tick, &mut Profiler::default());
+    fn update(&mut self, tick: Tick, input: &Input) {
+        self.update_profiled(tick, input, &mut Profiler::default());
     }
 
-    fn update_profiled(&mut self, tick: Tick, p: &mut Profiler) {
+    fn update_profiled(&mut self, tick: Tick, input: &Input, p: &mut Profiler) {
         self.file.begin_tick();
         self.was_at = self.stage.actors.iter().map(|a| a.pos).collect();
         self.tick = tick.index;
-        let inputs: Vec<Input> = self.replay.due(self.tick).cloned().collect();
-        for i in &inputs {
-            self.input(i);
-        }
+        self.input(input);
+        self.replay.issue(self.tick, &mut self.stage);
         p.begin("animation");
         for e in self
             .script
@@ -841,40 +856,10 @@ impl Game for Meadow {
         (&self.file, &self.camera)
     }
 
-    fn window_event(&mut self, event: &WindowEvent) {
-        match event {
-            WindowEvent::Resized(size) => self.window = UVec2::new(size.width, size.height),
-            WindowEvent::CursorMoved { position, .. } => {
-                self.cursor = self
-                    .camera
-                    .screen_to_world(Vec2::new(position.x as f32, position.y as f32), self.window);
-            }
-            WindowEvent::MouseInput {
-                state: ElementState::Pressed,
-                button,
-                ..
-            } => match button {
-                MouseButton::Left => self.input(&Input::Click(self.cursor)),
-                MouseButton::Right => self.input(&Input::Look(self.cursor)),
-                _ => {}
-            },
-            WindowEvent::KeyboardInput { event, .. }
-                if event.state == ElementState::Pressed && !event.repeat =>
-            {
-                match &event.logical_key {
-                    Key::Named(NamedKey::F3) => self.key("F3"),
-                    Key::Named(NamedKey::F12) => self.key("F12"),
-                    Key::Character(c) => self.key(c.as_str()),
-                    _ => {}
-                }
-            }
-            _ => {}
-        }
-    }
-
     fn finished(&self) -> bool {
         let ended = self.story == Story::Ended;
-        let out_of_patience = !self.replay.inputs.is_empty() && self.tick > self.patience;
+        let replaying = !self.replay.input.is_empty() || !self.replay.list.is_empty();
+        let out_of_patience = replaying && self.tick > self.patience;
         !self.soak && (ended || out_of_patience)
     }
 

@@ -129,6 +129,57 @@ fn walkthrough_wins_with_screenshots_and_trace() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Replay lines for clicks at world points, after the intro's zoom (from
+/// tick 240 the camera shows the 640x360 world at 2x in the 1280x720
+/// window): `(tick, button, x, y)`.
+fn clicks(list: &[(u64, &str, f32, f32)]) -> String {
+    let mut out = String::from("0 window 1280 720 1\n");
+    for (tick, button, x, y) in list {
+        assert!(*tick >= 240, "the intro zooms before tick 240");
+        out += &format!(
+            "{tick} cursor {} {}\n{tick} press {button}\n{} release {button}\n",
+            x * 2.0,
+            y * 2.0,
+            tick + 1
+        );
+    }
+    out
+}
+
+/// `--record` writes the run's input; replaying the recording tells the
+/// same story, step for step.
+#[test]
+fn a_recording_replays_the_same_story() {
+    let dir = scratch("record");
+    let recorded = dir.join("walk.replay");
+    let story = |out: &str| -> Vec<String> {
+        out.lines()
+            .filter(|l| l.starts_with("meadow: ") && !l.contains(" mean "))
+            .map(str::to_owned)
+            .collect()
+    };
+    let (code, first, err) = meadow(
+        &repo(),
+        &["--headless", "--record", recorded.to_str().unwrap()],
+    );
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&recorded).unwrap();
+    assert!(text.contains("\n30 press MouseLeft\n"), "{text}");
+    let (code, again, err) = meadow(
+        &repo(),
+        &["--headless", "--replay", recorded.to_str().unwrap()],
+    );
+    // The recording has no `expect` lines, so it runs out of patience
+    // after the end; the story until then is the same.
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        story(&first).iter().any(|l| l.contains("the end")),
+        "{first}"
+    );
+    assert_eq!(story(&again)[..story(&first).len()], story(&first)[..]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// A replay whose expected end is not reached fails the run.
 #[test]
 fn unmet_expectations_fail() {
@@ -136,7 +187,7 @@ fn unmet_expectations_fail() {
     let replay = dir.join("short.replay");
     std::fs::write(
         &replay,
-        "30 click 160 246\nexpect carrying apple\nexpect ended\n",
+        clicks(&[(240, "MouseLeft", 162.0, 246.0)]) + "expect carrying apple\nexpect ended\n",
     )
     .unwrap();
     let (code, _, err) = meadow(
@@ -158,20 +209,24 @@ fn unmet_expectations_fail() {
 fn the_farmer_names_his_price() {
     let dir = scratch("price");
     let replay = dir.join("price.replay");
-    std::fs::write(&replay, "30 click 430 250\nexpect ended\n").unwrap();
+    std::fs::write(
+        &replay,
+        clicks(&[(240, "MouseLeft", 430.0, 250.0)]) + "expect ended\n",
+    )
+    .unwrap();
     let (code, out, err) = meadow(
         &repo(),
         &[
             "--headless",
             "--frames",
-            "400",
+            "640",
             "--replay",
             replay.to_str().unwrap(),
         ],
     );
     assert_eq!(code, 0, "a run cut short by --frames passes: {err}");
     assert!(
-        out.contains("30 farmer: \"I'd trade my gate key for an apple.\""),
+        out.contains("240 farmer: \"I'd trade my gate key for an apple.\""),
         "{out}"
     );
     assert!(out.contains("arrived at [400, 270]"), "{out}");

@@ -1,12 +1,15 @@
-//! Recorded commands read from a file (the format is on [`Commands`]).
+//! Recorded commands and input read from a file (the format is on
+//! [`Commands`]).
 
+use std::fmt::Write as _;
 use std::path::Path;
 
-use glam::Vec2;
+use glam::{UVec2, Vec2};
 
 use super::stage::{Goal, Stage};
 use crate::anim::source::{Cursor, Diagnostics, Tok, lex};
 use crate::anim::{Direction, SourceError};
+use crate::input::{Control, InputEvent};
 
 /// A goal for an actor at a tick.
 #[derive(Clone, Debug, PartialEq)]
@@ -19,10 +22,23 @@ pub struct Command {
     pub goal: Goal,
 }
 
-/// Commands in tick order.
+/// A line a game checks when a replay ends (`expect carrying apple`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Expectation {
+    /// Its line in the file.
+    pub line: usize,
+    /// The words after `expect`, as written.
+    pub words: Vec<String>,
+}
+
+/// Recorded goals and input, in tick order: one file format for
+/// walkthroughs, replays and regression tests.
 ///
-/// Recorded commands: goals given to actors at chosen ticks, read from a
-/// file, so a walkthrough replays exactly.
+/// A line is a tick and either an actor's goal or an input event (the
+/// words `window`, `cursor`, `press`, `release` and `wheel` are input,
+/// so no actor may have those names); `expect` lines say what the game
+/// must show when the run ends, in words the game defines. `#` starts a
+/// comment.
 ///
 /// ```text
 /// # tick  actor  goal
@@ -33,11 +49,34 @@ pub struct Command {
 /// 300  hero  give apple farmer
 /// 320  hero  face north
 /// 330  hero  say "Hello!" 90
+/// # tick  input (what the app records: physical pixels of the window)
+/// 0    window 1280 720 1     # inner size and scale factor
+/// 30   cursor 320 492
+/// 30   press MouseLeft       # MouseLeft, MouseRight, MouseMiddle, or a
+/// 31   release MouseLeft     #   key: KeyM, F3, Space, ArrowLeft...
+/// 40   wheel 0 -1            # lines, x and y
+/// expect ended
+/// ```
+///
+/// ```
+/// use zoetrope::behaviour::Commands;
+/// use zoetrope::input::{Control, InputEvent, KeyCode};
+///
+/// let c = Commands::parse("walk.replay", "5 press KeyM\n0 hero walk 10 20\nexpect ended\n")?;
+/// assert_eq!(c.input, [(5, InputEvent::Press(Control::Key(KeyCode::KeyM)))]);
+/// assert_eq!((c.list.len(), c.end(), c.expect[0].words.join(" ")), (1, 5, "ended".into()));
+/// // What a recording writes reads back the same.
+/// assert_eq!(Commands::parse("again", &c.input_text())?.input, c.input);
+/// # Ok::<(), zoetrope::anim::SourceError>(())
 /// ```
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Commands {
-    /// The commands, sorted by tick (file order within a tick).
+    /// The goals, sorted by tick (file order within a tick).
     pub list: Vec<Command>,
+    /// The input events, sorted by tick (file order within a tick).
+    pub input: Vec<(u64, InputEvent)>,
+    /// The `expect` lines, in file order.
+    pub expect: Vec<Expectation>,
 }
 
 impl Commands {
@@ -50,20 +89,91 @@ impl Commands {
     /// Parses command text; `file` names it in messages.
     pub fn parse(file: &str, text: &str) -> Result<Commands, SourceError> {
         let mut errors = Diagnostics::default();
-        let mut list = Vec::new();
+        let (mut list, mut input, mut expect) = (Vec::new(), Vec::new(), Vec::new());
         for (i, line) in crate::anim::source::lines(text) {
             let tokens = lex(i + 1, line, &mut errors);
             if tokens.is_empty() {
                 continue;
             }
             let mut c = Cursor::new(&tokens, i + 1, line);
-            if let Some(cmd) = command(&mut c, &mut errors) {
-                c.end(&mut errors);
-                list.push(cmd);
+            if tokens[0].keyword().as_deref() == Some("EXPECT") {
+                c.next();
+                let mut words = Vec::new();
+                while let Some(t) = c.next() {
+                    words.push(match &t.tok {
+                        Tok::Word(w) | Tok::Str(w) => w.clone(),
+                        Tok::Num(n) => n.to_string(),
+                        _ => continue,
+                    });
+                }
+                if words.is_empty() {
+                    errors.at(
+                        &tokens[0],
+                        "expect needs what to expect, e.g. `expect ended`",
+                    );
+                }
+                expect.push(Expectation { line: i + 1, words });
+                continue;
+            }
+            match line_item(&mut c, &mut errors) {
+                Some(Item::Goal(cmd)) => {
+                    c.end(&mut errors);
+                    list.push(cmd);
+                }
+                Some(Item::Input(tick, event)) => {
+                    c.end(&mut errors);
+                    input.push((tick, event));
+                }
+                None => {}
             }
         }
         list.sort_by_key(|c: &Command| c.tick);
-        errors.finish(file, text, Commands { list })
+        input.sort_by_key(|(tick, _)| *tick);
+        errors.finish(
+            file,
+            text,
+            Commands {
+                list,
+                input,
+                expect,
+            },
+        )
+    }
+
+    /// The input events due at `tick`, in order.
+    pub fn input_at(&self, tick: u64) -> impl Iterator<Item = InputEvent> + '_ {
+        let from = self.input.partition_point(|(t, _)| *t < tick);
+        self.input[from..]
+            .iter()
+            .take_while(move |(t, _)| *t == tick)
+            .map(|(_, e)| *e)
+    }
+
+    /// The input events as lines of this format (what a recording
+    /// writes): numbers in the shortest form that reads back exactly.
+    pub fn input_text(&self) -> String {
+        let mut out = String::new();
+        for (tick, e) in &self.input {
+            let _ = match e {
+                InputEvent::Window { size, scale } => {
+                    writeln!(out, "{tick} window {} {} {scale}", size.x, size.y)
+                }
+                InputEvent::Cursor(p) => writeln!(out, "{tick} cursor {} {}", p.x, p.y),
+                InputEvent::Press(c) | InputEvent::Release(c) => match c.name() {
+                    Some(name) => {
+                        let verb = if matches!(e, InputEvent::Press(_)) {
+                            "press"
+                        } else {
+                            "release"
+                        };
+                        writeln!(out, "{tick} {verb} {name}")
+                    }
+                    None => Ok(()),
+                },
+                InputEvent::Wheel(d) => writeln!(out, "{tick} wheel {} {}", d.x, d.y),
+            };
+        }
+        out
     }
 
     /// Gives `stage` the commands due at `tick`; unknown actors are
@@ -77,15 +187,90 @@ impl Commands {
         }
     }
 
-    /// The last tick with a command.
+    /// The last tick with a goal or an input event.
     pub fn end(&self) -> u64 {
-        self.list.last().map_or(0, |c| c.tick)
+        let goals = self.list.last().map_or(0, |c| c.tick);
+        goals.max(self.input.last().map_or(0, |(t, _)| *t))
     }
 }
 
-fn command(c: &mut Cursor<'_>, errors: &mut Diagnostics) -> Option<Command> {
+/// What one line holds.
+enum Item {
+    Goal(Command),
+    Input(u64, InputEvent),
+}
+
+/// The largest window side an input file may give, in pixels: far past
+/// any display, small enough that nothing sized by it overflows.
+const MAX_WINDOW_SIDE: i64 = 1 << 16;
+
+fn line_item(c: &mut Cursor<'_>, errors: &mut Diagnostics) -> Option<Item> {
     let tick = c.integer("the tick", 0..=i64::from(u32::MAX), errors)? as u64;
-    let actor = name(c.word("the actor's name", errors)?);
+    let who = c.word(
+        "an actor's name, or input (window, cursor, press, release, wheel)",
+        errors,
+    )?;
+    let pair = |c: &mut Cursor<'_>, errors: &mut Diagnostics, a: &str, b: &str| {
+        let x = c.number(a, errors)?;
+        let y = c.number(b, errors)?;
+        Some(Vec2::new(x as f32, y as f32))
+    };
+    let event = match who.keyword()?.as_str() {
+        "WINDOW" => {
+            let w = c.integer("the width in pixels", 1..=MAX_WINDOW_SIDE, errors)?;
+            let h = c.integer("the height in pixels", 1..=MAX_WINDOW_SIDE, errors)?;
+            let at = c.peek();
+            let scale = c.number("the scale factor", errors)?;
+            if !(scale > 0.0 && scale <= 16.0) {
+                if let Some(t) = at {
+                    errors.at(
+                        t,
+                        format!("the scale factor {scale} is not above 0 and at most 16"),
+                    );
+                }
+                return None;
+            }
+            InputEvent::Window {
+                size: UVec2::new(w as u32, h as u32),
+                scale: scale as f32,
+            }
+        }
+        "CURSOR" => InputEvent::Cursor(pair(c, errors, "x", "y")?),
+        "WHEEL" => InputEvent::Wheel(pair(c, errors, "x lines", "y lines")?),
+        kw @ ("PRESS" | "RELEASE") => {
+            let t = c.word("a button or key (MouseLeft, KeyM, F3...)", errors)?;
+            let control = match &t.tok {
+                Tok::Word(w) => Control::parse(w),
+                _ => None,
+            };
+            let Some(control) = control else {
+                errors.at(
+                    t,
+                    format!(
+                        "{} is not a button or key; use MouseLeft, MouseRight, MouseMiddle, \
+                         or a key such as KeyM, Digit1, F3, Space, Enter, ArrowLeft",
+                        t.describe()
+                    ),
+                );
+                return None;
+            };
+            if kw == "PRESS" {
+                InputEvent::Press(control)
+            } else {
+                InputEvent::Release(control)
+            }
+        }
+        _ => return command(tick, name(who), c, errors).map(Item::Goal),
+    };
+    Some(Item::Input(tick, event))
+}
+
+fn command(
+    tick: u64,
+    actor: String,
+    c: &mut Cursor<'_>,
+    errors: &mut Diagnostics,
+) -> Option<Command> {
     let verb = c.word("a goal (walk, run, face, pickup, use, give, say)", errors)?;
     let point = |c: &mut Cursor<'_>, errors: &mut Diagnostics| -> Option<Vec2> {
         let x = c.number("x", errors)?;
