@@ -18,6 +18,7 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Fullscreen, Window, WindowId};
 
+use crate::anim::SourceError;
 use crate::behaviour::Commands;
 use crate::input::{Input, InputEvent};
 use crate::profile::{GpuTiming, Profiler};
@@ -153,7 +154,7 @@ impl Default for AppConfig {
 }
 
 /// Why a game could not run.
-#[derive(Debug, Error)]
+#[derive(Error)]
 pub enum AppError {
     /// The renderer failed.
     #[error(transparent)]
@@ -161,6 +162,9 @@ pub enum AppError {
     /// No window system (no display, or no permission to use it).
     #[error("cannot open a window: {0}")]
     Window(String),
+    /// The input to replay could not be read.
+    #[error(transparent)]
+    Replay(#[from] SourceError),
     /// The input recording could not be written.
     #[error("{path}: cannot write the input recording: {source}")]
     Record {
@@ -171,6 +175,72 @@ pub enum AppError {
     },
 }
 
+/// The command line every game gets, for [`RunOptions::run`]: play in a
+/// window, or headless; replay recorded input; record this run's.
+///
+/// ```text
+/// mygame                                   play in a window
+/// mygame --record walk.replay              ... and record the input
+/// mygame --headless --replay walk.replay   replay it offscreen, tick for tick
+///        --frames N                        stop after N frames
+///        --screenshot last.png             headless: save the last frame
+/// ```
+///
+/// It is a `clap` parser: `RunOptions::parse()` reads the process's
+/// arguments (printing usage and exiting on a bad one, as command lines
+/// do); a game with options of its own flattens it into its parser with
+/// `#[command(flatten)]`.
+#[derive(Clone, Debug, Default, clap::Parser)]
+#[command(version)]
+pub struct RunOptions {
+    /// Render offscreen instead of opening a window
+    #[arg(long)]
+    pub headless: bool,
+    /// Stop after N frames (headless default: as long as the recorded run
+    /// went on, or 300 frames without a replay)
+    #[arg(long, value_name = "N")]
+    pub frames: Option<u32>,
+    /// Feed this recorded input to the game instead of the window's
+    #[arg(long, value_name = "FILE")]
+    pub replay: Option<PathBuf>,
+    /// Record this run's input to FILE when it ends
+    #[arg(long, value_name = "FILE")]
+    pub record: Option<PathBuf>,
+    /// Headless: save the last frame to this PNG
+    #[arg(long, value_name = "PNG")]
+    pub screenshot: Option<PathBuf>,
+}
+
+impl RunOptions {
+    /// Runs `game` as the options say, with `config` for the rest; hands
+    /// the game back when the run ends (for its score or report).
+    pub fn run<G: Game>(&self, mut config: AppConfig, mut game: G) -> Result<G, AppError> {
+        if let Some(path) = &self.replay {
+            config.replay = Some(Commands::load(path)?);
+        }
+        config.record = self.record.clone().or(config.record);
+        if !self.headless {
+            return run_window(config, game);
+        }
+        let frames = self.frames.unwrap_or_else(|| match &config.replay {
+            Some(r) => u32::try_from(r.end())
+                .unwrap_or(u32::MAX)
+                .saturating_add(config.step_hz),
+            None => 300,
+        });
+        // One step a frame: rounded up, so no frame falls short of a step.
+        let step =
+            Duration::from_nanos(1_000_000_000u64.div_ceil(u64::from(config.step_hz.max(1))));
+        let last = run_headless(&config, &mut game, frames, step)?;
+        if let Some(path) = &self.screenshot {
+            last.save(path).map_err(|e| {
+                AppError::Render(RenderError::Readback(format!("{}: {e}", path.display())))
+            })?;
+        }
+        Ok(game)
+    }
+}
+
 /// The input side of a run: live events waiting for the next tick, or a
 /// replay; the state the game sees; what is recorded.
 struct Feed {
@@ -178,6 +248,8 @@ struct Feed {
     pending: Vec<InputEvent>,
     replay: Option<Commands>,
     record: Option<(PathBuf, Commands)>,
+    /// The last tick sampled.
+    tick: u64,
 }
 
 /// Live events kept for the next tick at most: a frame that takes long
@@ -192,6 +264,7 @@ impl Feed {
             pending: Vec::new(),
             replay: config.replay.clone(),
             record: config.record.clone().map(|p| (p, Commands::default())),
+            tick: 0,
         };
         feed.push(InputEvent::Window { size, scale });
         feed
@@ -207,6 +280,7 @@ impl Feed {
     /// The input for `tick`: the live events since the last tick, then
     /// the replay's for this tick.
     fn sample(&mut self, tick: u64) -> &Input {
+        self.tick = tick;
         self.input.begin_tick();
         for e in self.pending.drain(..) {
             self.input.apply(e);
@@ -227,6 +301,11 @@ impl Feed {
     fn finish(&self) -> Result<(), AppError> {
         let Some((path, rec)) = &self.record else {
             return Ok(());
+        };
+        // A replay runs as long as the recorded run did.
+        let rec = &Commands {
+            stop: Some(self.tick),
+            ..rec.clone()
         };
         let text = format!(
             "# Input recorded by zoetrope {}: replay with AppConfig::replay.\n{}",
@@ -671,6 +750,14 @@ impl<G: Game> ApplicationHandler for WindowApp<G> {
         if let Some(state) = &self.state {
             state.window.request_redraw();
         }
+    }
+}
+
+/// The message itself, so `fn main() -> Result<(), Box<dyn Error>>`
+/// (which prints errors with `Debug`) shows file, line and reason.
+impl std::fmt::Debug for AppError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Display::fmt(self, f)
     }
 }
 

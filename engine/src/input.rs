@@ -5,6 +5,7 @@ pub use winit::event::MouseButton;
 pub use winit::keyboard::KeyCode;
 
 use crate::render::Camera2d;
+use crate::segment::DisplayFile;
 
 /// A button or key a game asks about.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -301,6 +302,18 @@ impl Input {
     /// cursor, for [`DisplayFile::pick_screen`](crate::DisplayFile::pick_screen).
     pub fn cursor_layer(&self, camera: &Camera2d) -> Vec2 {
         camera.screen_to_layer(self.cursor, self.window)
+    }
+
+    /// What a left click this tick landed on: the topmost detectable
+    /// segment under the cursor, the [screen layer](crate::Attributes::screen)
+    /// first (a HUD button covers the world), then the world through
+    /// `camera`. `None` when there was no click or it hit nothing.
+    pub fn clicked_on<'f>(&self, file: &'f DisplayFile, camera: &Camera2d) -> Option<&'f str> {
+        if !self.pressed(MouseButton::Left) {
+            return None;
+        }
+        file.pick_screen(self.cursor_layer(camera))
+            .or_else(|| file.pick(self.cursor_world(camera)))
     }
 
     /// The window's inner size in physical pixels (the headless frame

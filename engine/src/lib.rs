@@ -47,6 +47,7 @@ pub mod behaviour;
 mod identity;
 pub mod input;
 pub mod motion;
+pub mod prelude;
 mod primitive;
 pub mod profile;
 pub mod render;
@@ -63,9 +64,15 @@ pub use render::{Camera2d, FrameStats, Gpu, Offscreen, PaletteId, RenderError, R
 pub use segment::{Attributes, DisplayFile, RowState, SegmentError, SegmentRow, SegmentView};
 pub use time::{FixedClock, Steps, Tick};
 
+/// The command-line parser [`app::RunOptions`] is built on, re-exported
+/// for its `Parser` trait.
+pub use clap;
 /// The math types the API uses, re-exported so a game needs no direct
 /// dependency on `glam`.
 pub use glam;
+/// The image types screenshots come as ([`app::Game::captured`]),
+/// re-exported so a game needs no direct dependency on `image`.
+pub use image;
 /// The GPU API the renderer draws with, re-exported for its texture formats
 /// and for games that add passes of their own.
 pub use wgpu;

@@ -310,6 +310,12 @@ impl Primitive {
         }
     }
 
+    /// A line of text with its top-left corner at `pos`, `height` units
+    /// tall (see [`Text`]).
+    pub fn text(string: impl Into<String>, pos: Vec2, height: f32, color: Color) -> Primitive {
+        Primitive::Text(Text::new(string, pos, height, color))
+    }
+
     /// A filled axis-aligned rectangle: top-left corner `pos`, `size`.
     pub fn rect(pos: Vec2, size: Vec2, color: Color) -> Primitive {
         Primitive::polygon(

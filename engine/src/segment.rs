@@ -118,6 +118,17 @@ pub struct Attributes {
     pub screen: bool,
 }
 
+impl Attributes {
+    /// The default attributes, in the [screen layer](Self::screen): for a
+    /// HUD segment made with [`DisplayFile::put`].
+    pub fn screen_layer() -> Attributes {
+        Attributes {
+            screen: true,
+            ..Attributes::default()
+        }
+    }
+}
+
 impl Default for Attributes {
     fn default() -> Self {
         Attributes {
@@ -345,6 +356,45 @@ impl DisplayFile {
         }
         self.extend(primitives)?;
         self.close()
+    }
+
+    /// Makes segment `name` hold exactly `primitives`, whether it existed
+    /// or not (its attributes kept, or the defaults for a new one):
+    /// [`replace_with`](Self::replace_with) in a call that cannot fail in a
+    /// correct program, so it returns nothing. Its only failures are
+    /// programming errors — an empty name, or another segment left open —
+    /// and those are logged and the call does nothing.
+    ///
+    /// ```
+    /// use zoetrope::glam::Vec2;
+    /// use zoetrope::{Attributes, Color, DisplayFile, Primitive};
+    ///
+    /// let mut file = DisplayFile::new();
+    /// file.put("sun", [Primitive::circle(Vec2::new(50.0, 40.0), 20.0, Color::WHITE)]);
+    /// assert_eq!(file.pick(Vec2::new(50.0, 40.0)), Some("sun"));
+    /// let score = Primitive::text("score: 1", Vec2::splat(4.0), 8.0, Color::WHITE);
+    /// file.put_with("hud", Attributes::screen_layer(), [score]);
+    /// assert!(file.row("hud").unwrap().attributes.screen);
+    /// ```
+    pub fn put(&mut self, name: &str, primitives: impl IntoIterator<Item = Primitive>) {
+        if let Err(e) = self.replace_with(name, primitives) {
+            log::error!("zoetrope: put segment {name:?}: {e}");
+        }
+    }
+
+    /// [`put`](Self::put), and the segment's attributes set to `attributes`.
+    pub fn put_with(
+        &mut self,
+        name: &str,
+        attributes: Attributes,
+        primitives: impl IntoIterator<Item = Primitive>,
+    ) {
+        let done = self
+            .replace_with(name, primitives)
+            .and_then(|()| self.set_attributes(name, attributes));
+        if let Err(e) = done {
+            log::error!("zoetrope: put segment {name:?}: {e}");
+        }
     }
 
     /// Copies the primitives of `source` into the open segment, transformed

@@ -408,9 +408,10 @@ impl Meadow {
             f,
             "apple",
             7,
+            // About the item's place: the stage puts it where it lies.
             vec![Primitive::Sprite(Sprite::new(
                 a.apple,
-                Vec2::new(160.0, 242.0),
+                Vec2::splat(-4.0),
                 Vec2::splat(8.0),
             ))],
         )?;

@@ -65,7 +65,7 @@ pub struct Diagnostic {
 }
 
 /// Why an animation file or script could not be used.
-#[derive(Debug, Error)]
+#[derive(Error)]
 pub enum SourceError {
     /// The file could not be read.
     #[error("{path}: {source}")]
@@ -450,6 +450,14 @@ impl<'a> Cursor<'a> {
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}:{}: {}", self.line, self.column, self.message)
+    }
+}
+
+/// The message itself, so `fn main() -> Result<(), Box<dyn Error>>`
+/// (which prints errors with `Debug`) shows file, line and reason.
+impl std::fmt::Debug for SourceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Display::fmt(self, f)
     }
 }
 

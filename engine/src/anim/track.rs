@@ -59,11 +59,15 @@ pub struct Key<T> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Track<T> {
     keys: Vec<Key<T>>,
+    looping: bool,
 }
 
 impl<T> Default for Track<T> {
     fn default() -> Self {
-        Track { keys: Vec::new() }
+        Track {
+            keys: Vec::new(),
+            looping: false,
+        }
     }
 }
 
@@ -76,6 +80,54 @@ impl<T: Animatable> Track<T> {
     /// Adds (or replaces) the key at `tick`; returns the track for chaining.
     pub fn key(mut self, tick: u64, value: T, ease: Ease) -> Self {
         self.insert(Key { tick, value, ease });
+        self
+    }
+
+    /// A looping track through `values`, `ticks` apart and back to the
+    /// first, in-betweened linearly (for other spacing, build the keys
+    /// with [`key`](Self::key) and call [`looping`](Self::looping)):
+    /// colour cycling, a bob.
+    ///
+    /// ```
+    /// use zoetrope::anim::Track;
+    /// use zoetrope::Color;
+    ///
+    /// let (gold, red) = (Color::rgb(250, 220, 80), Color::rgb(250, 120, 40));
+    /// let sun = Track::cycle(&[gold, red], 60);
+    /// assert_eq!(sun.sample(60.0), Some(red));
+    /// assert_eq!(sun.sample(240.0), Some(gold));
+    /// ```
+    pub fn cycle(values: &[T], ticks: u64) -> Self {
+        let mut track = Track::new();
+        let ticks = ticks.max(1);
+        for (i, v) in values.iter().chain(values.first()).enumerate() {
+            track.insert(Key {
+                tick: i as u64 * ticks,
+                value: v.clone(),
+                ease: Ease::Linear,
+            });
+        }
+        track.looping()
+    }
+
+    /// Makes the track repeat: past its last key it starts again from its
+    /// first, so the last key should hold the first key's value for a
+    /// seamless loop (a day–night cycle, a bobbing buoy).
+    ///
+    /// ```
+    /// use zoetrope::anim::{Ease, Track};
+    ///
+    /// let bob = Track::new()
+    ///     .key(0, 0.0, Ease::Linear)
+    ///     .key(10, 4.0, Ease::Linear)
+    ///     .key(20, 0.0, Ease::Linear)
+    ///     .looping();
+    /// assert_eq!(bob.sample(5.0), Some(2.0));
+    /// assert_eq!(bob.sample(25.0), Some(2.0)); // once round, and again
+    /// assert_eq!(bob.sample(2005.0), Some(2.0));
+    /// ```
+    pub fn looping(mut self) -> Self {
+        self.looping = true;
         self
     }
 
@@ -98,9 +150,17 @@ impl<T: Animatable> Track<T> {
     }
 
     /// The value at `tick`: the first key's before it, the last key's
-    /// after, in-betweened between. `None` for an empty track.
+    /// after (or, [looping](Self::looping), the value as many whole loops
+    /// back), in-betweened between. `None` for an empty track.
     pub fn sample(&self, tick: f64) -> Option<T> {
         let first = self.keys.first()?;
+        let start = first.tick as f64;
+        let period = self.end() as f64 - start;
+        let tick = if self.looping && period > 0.0 && tick > start {
+            start + (tick - start).rem_euclid(period)
+        } else {
+            tick
+        };
         if tick <= first.tick as f64 {
             return Some(first.value.clone());
         }

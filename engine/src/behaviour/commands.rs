@@ -35,8 +35,8 @@ pub struct Expectation {
 /// walkthroughs, replays and regression tests.
 ///
 /// A line is a tick and either an actor's goal or an input event (the
-/// words `window`, `cursor`, `press`, `release` and `wheel` are input,
-/// so no actor may have those names); `expect` lines say what the game
+/// words `window`, `cursor`, `press`, `release`, `wheel` and `end` are
+/// input, so no actor may have those names); `expect` lines say what the game
 /// must show when the run ends, in words the game defines. `#` starts a
 /// comment.
 ///
@@ -55,6 +55,7 @@ pub struct Expectation {
 /// 30   press MouseLeft       # MouseLeft, MouseRight, MouseMiddle, or a
 /// 31   release MouseLeft     #   key: KeyM, F3, Space, ArrowLeft...
 /// 40   wheel 0 -1            # lines, x and y
+/// 600  end                   # the recorded run stopped here
 /// expect ended
 /// ```
 ///
@@ -77,6 +78,8 @@ pub struct Commands {
     pub input: Vec<(u64, InputEvent)>,
     /// The `expect` lines, in file order.
     pub expect: Vec<Expectation>,
+    /// The tick of the last `end` line: where the recorded run stopped.
+    pub stop: Option<u64>,
 }
 
 impl Commands {
@@ -90,6 +93,7 @@ impl Commands {
     pub fn parse(file: &str, text: &str) -> Result<Commands, SourceError> {
         let mut errors = Diagnostics::default();
         let (mut list, mut input, mut expect) = (Vec::new(), Vec::new(), Vec::new());
+        let mut stop = None;
         for (i, line) in crate::anim::source::lines(text) {
             let tokens = lex(i + 1, line, &mut errors);
             if tokens.is_empty() {
@@ -124,6 +128,10 @@ impl Commands {
                     c.end(&mut errors);
                     input.push((tick, event));
                 }
+                Some(Item::Stop(tick)) => {
+                    c.end(&mut errors);
+                    stop = stop.max(Some(tick));
+                }
                 None => {}
             }
         }
@@ -136,6 +144,7 @@ impl Commands {
                 list,
                 input,
                 expect,
+                stop,
             },
         )
     }
@@ -173,6 +182,9 @@ impl Commands {
                 InputEvent::Wheel(d) => writeln!(out, "{tick} wheel {} {}", d.x, d.y),
             };
         }
+        if let Some(t) = self.stop {
+            let _ = writeln!(out, "{t} end");
+        }
         out
     }
 
@@ -187,10 +199,20 @@ impl Commands {
         }
     }
 
-    /// The last tick with a goal or an input event.
+    /// The last tick with a goal, an input event or an `end` line.
     pub fn end(&self) -> u64 {
         let goals = self.list.last().map_or(0, |c| c.tick);
-        goals.max(self.input.last().map_or(0, |(t, _)| *t))
+        let input = self.input.last().map_or(0, |(t, _)| *t);
+        goals.max(input).max(self.stop.unwrap_or(0))
+    }
+}
+
+/// Command text without a file (named `<commands>` in messages).
+impl std::str::FromStr for Commands {
+    type Err = SourceError;
+
+    fn from_str(text: &str) -> Result<Commands, SourceError> {
+        Commands::parse("<commands>", text)
     }
 }
 
@@ -198,6 +220,7 @@ impl Commands {
 enum Item {
     Goal(Command),
     Input(u64, InputEvent),
+    Stop(u64),
 }
 
 /// The largest window side an input file may give, in pixels: far past
@@ -216,6 +239,7 @@ fn line_item(c: &mut Cursor<'_>, errors: &mut Diagnostics) -> Option<Item> {
         Some(Vec2::new(x as f32, y as f32))
     };
     let event = match who.keyword()?.as_str() {
+        "END" => return Some(Item::Stop(tick)),
         "WINDOW" => {
             let w = c.integer("the width in pixels", 1..=MAX_WINDOW_SIDE, errors)?;
             let h = c.integer("the height in pixels", 1..=MAX_WINDOW_SIDE, errors)?;

@@ -17,6 +17,8 @@
 use std::path::Path;
 
 use glam::Vec2;
+
+use crate::Color;
 use thiserror::Error;
 
 use crate::anim::SourceError;
@@ -167,6 +169,23 @@ pub struct Floor {
     revision: u64,
 }
 
+/// Floor text without a file (named `<floor>` in messages).
+///
+/// ```
+/// use zoetrope::behaviour::Floor;
+///
+/// let floor: Floor = "box lawn 1  0 0  100 0  100 50  0 50".parse()?;
+/// assert_eq!(floor.boxes().len(), 1);
+/// # Ok::<(), zoetrope::anim::SourceError>(())
+/// ```
+impl std::str::FromStr for Floor {
+    type Err = SourceError;
+
+    fn from_str(text: &str) -> Result<Floor, SourceError> {
+        Floor::parse("<floor>", text)
+    }
+}
+
 impl Floor {
     /// The most boxes a floor holds (hops are stored in 16 bits).
     pub const MAX_BOXES: usize = 4096;
@@ -210,7 +229,8 @@ impl Floor {
         Floor::parse(&name, &text)
     }
 
-    /// Parses the text of a floor file named `file`: one box a line, in
+    /// Parses the text of a floor file named `file` (`"floor".parse()`
+    /// parses text that has no file, naming it `<floor>`): one box a line, in
     /// the animation files' lexer (`#` comments, errors by line and
     /// column).
     ///
@@ -318,6 +338,22 @@ impl Floor {
     /// The boxes.
     pub fn boxes(&self) -> &[WalkBox] {
         &self.boxes
+    }
+
+    /// The boxes as filled polygons of `color`, locked ones at half its
+    /// alpha: the ground of a quick game, or the floor shown over a
+    /// finished one while tuning it.
+    pub fn draw(&self, color: Color) -> Vec<crate::Primitive> {
+        let locked = Color {
+            a: color.a / 2,
+            ..color
+        };
+        self.boxes
+            .iter()
+            .map(|b| {
+                crate::Primitive::polygon(b.points.clone(), if b.locked { locked } else { color })
+            })
+            .collect()
     }
 
     /// The gates of box `id`.

@@ -127,7 +127,9 @@ pub struct Item {
     pub pos: Vec2,
     /// Where an actor stands to take or use it.
     pub approach: Vec2,
-    /// The segment that draws it, hidden once it is carried.
+    /// The segment that draws it, about the item's own origin:
+    /// [`Stage::sync`] places it at [`pos`](Self::pos) and hides it while
+    /// it is carried.
     pub segment: Option<String>,
     /// Who carries it.
     pub holder: Option<ActorId>,
@@ -146,6 +148,13 @@ impl Item {
             holder: None,
             portable: true,
         }
+    }
+
+    /// The item, drawn by segment `name` (hidden while it is carried:
+    /// see [`Stage::sync`]).
+    pub fn drawn_by(mut self, segment: &str) -> Self {
+        self.segment = Some(segment.to_owned());
+        self
     }
 }
 
@@ -170,6 +179,9 @@ pub struct Actor {
     pub speech: Option<(String, u32)>,
     /// How its current command is doing (`Succeeded` when idle).
     pub status: Status,
+    /// The segment that draws it, about its feet: [`Stage::sync`] moves
+    /// it to where the actor stands.
+    pub segment: Option<String>,
     box_hint: Option<BoxId>,
     task: Option<Task>,
 }
@@ -187,9 +199,16 @@ impl Actor {
             inventory: Vec::new(),
             speech: None,
             status: Status::Succeeded,
+            segment: None,
             box_hint: None,
             task: None,
         }
+    }
+
+    /// The actor, drawn by segment `name` (see [`Actor::segment`]).
+    pub fn drawn_by(mut self, segment: &str) -> Self {
+        self.segment = Some(segment.to_owned());
+        self
     }
 
     /// True while a command runs.
@@ -233,6 +252,12 @@ impl Stage {
     pub fn add_actor(&mut self, actor: Actor) -> ActorId {
         self.actors.push(actor);
         self.actors.len() - 1
+    }
+
+    /// Adds an item; returns its index in [`items`](Self::items).
+    pub fn add_item(&mut self, item: Item) -> usize {
+        self.items.push(item);
+        self.items.len() - 1
     }
 
     /// The actor named `name`.
@@ -287,12 +312,22 @@ impl Stage {
         }
     }
 
-    /// Writes what the display needs to know: carried items' segments are
-    /// hidden, lying ones shown.
+    /// Writes what the display needs to know: items' segments are placed
+    /// where they lie, and hidden while carried; actors' segments are
+    /// moved to where they stand. Segments that do not exist are skipped.
     pub fn sync(&self, file: &mut DisplayFile) {
+        let place = |file: &mut DisplayFile, seg: &str, at: Vec2| {
+            let _ = file.set_transform(seg, glam::Affine3A::from_translation(at.extend(0.0)));
+        };
         for item in &self.items {
             if let Some(seg) = &item.segment {
                 let _ = file.set_visibility(seg, item.holder.is_none());
+                place(file, seg, item.pos);
+            }
+        }
+        for actor in &self.actors {
+            if let Some(seg) = &actor.segment {
+                place(file, seg, actor.pos);
             }
         }
     }
