@@ -154,13 +154,21 @@ fn locked_door() {
     let rev = f.revision();
     f.set_locked(door, true);
     assert!(f.revision() > rev);
+    // No way through: the route goes as near as the west side allows,
+    // to the door's own edge, and says why it stops short.
+    let short = f.route(west, east).unwrap();
     assert_eq!(
-        f.route(west, east),
-        Err(FloorError::Unreachable {
+        short.short,
+        Some(FloorError::Unreachable {
             from: "c1_0".into(),
             to: "c8_0".into()
         })
     );
+    assert!(!short.boxes.contains(&door));
+    assert!(on_floor(&f, west, &short.waypoints));
+    let end = *short.waypoints.last().unwrap();
+    assert!(end.x < east.x && f.box_at(end, None).is_some(), "{end}");
+    assert_eq!(f.route(west, west + Vec2::X).unwrap().short, None);
     assert_eq!(
         f.next_hop(f.find("c4_3").unwrap(), f.find("c6_3").unwrap()),
         None
@@ -333,8 +341,10 @@ fn hero_walks_round_and_picks_up_the_apple() {
     );
 }
 
-/// An unreachable target fails at once; a door locked mid-walk fails the
-/// walk and stops the walking cels; a second command re-targets cleanly.
+/// An unreachable target is walked to as near as the floor allows, and
+/// the walk then fails saying why (SCUMM walks to the closest spot); a
+/// door locked mid-walk does the same from where the walker is; a second
+/// command re-targets cleanly.
 #[test]
 fn failures_and_interruptions() {
     let mut s = stage();
@@ -342,21 +352,23 @@ fn failures_and_interruptions() {
     s.floor.set_locked(door, true);
     let mut events = Vec::new();
     s.command(0, Goal::WalkTo(centre(8, 0)));
-    let status = run(&mut s, 1, &mut events).unwrap();
+    let status = run(&mut s, 600, &mut events).unwrap();
     assert_eq!(
         status,
-        Status::Failed("no way from walk box c1_1 to walk box c8_0".into())
+        Status::Failed("stopped short: no way from walk box c1_1 to walk box c8_0".into())
     );
-    assert_eq!(s.actors[0].pos, centre(1, 1));
+    // The reachable point nearest the target: the east edge of column 4,
+    // level with it (column 5 is wall above the door).
+    assert_eq!(s.actors[0].pos, Vec2::new(5.0 * CELL, centre(8, 0).y));
 
     s.floor.set_locked(door, false);
     s.command(0, Goal::WalkTo(centre(8, 0)));
-    assert_eq!(run(&mut s, 60, &mut events), None);
+    assert_eq!(run(&mut s, 20, &mut events), None);
     assert_eq!(s.actors[0].costume.as_ref().unwrap().animation(), "walk");
     s.floor.set_locked(door, true);
-    let status = run(&mut s, 1, &mut events).unwrap();
+    let status = run(&mut s, 600, &mut events).unwrap();
     assert!(
-        matches!(&status, Status::Failed(r) if r.starts_with("the way is blocked")),
+        matches!(&status, Status::Failed(r) if r.starts_with("stopped short: no way")),
         "{status:?}"
     );
     assert_eq!(s.actors[0].costume.as_ref().unwrap().animation(), "idle");

@@ -207,7 +207,14 @@ fn the_largest_floor_loads_and_locks() {
     assert_eq!(route.boxes.len(), n);
     assert_eq!(*route.waypoints.last().unwrap(), to);
     floor.set_locked(n / 2, true);
-    assert!(floor.route(from, to).is_err());
+    // As near as the open half allows: its far edge.
+    let short = floor.route(from, to).unwrap();
+    assert!(short.short.is_some());
+    assert_eq!(short.boxes.len(), n / 2);
+    assert_eq!(
+        *short.waypoints.last().unwrap(),
+        Vec2::new((n / 2) as f32 * 40.0, 20.0)
+    );
     floor.set_locked(n / 2, false);
     assert_eq!(floor.route(from, to).unwrap().boxes.len(), n);
 }

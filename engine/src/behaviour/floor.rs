@@ -121,7 +121,7 @@ pub struct Gate {
 }
 
 /// Why a floor could not be built or a route found.
-#[derive(Debug, Error, PartialEq)]
+#[derive(Clone, Debug, Error, PartialEq)]
 pub enum FloorError {
     /// A box is not a convex polygon of at least 3 corners.
     #[error("walk box {0} is not a convex polygon of 3 or more corners")]
@@ -154,6 +154,10 @@ pub struct Route {
     pub waypoints: Vec<Vec2>,
     /// The boxes the route passes through, start to target.
     pub boxes: Vec<BoxId>,
+    /// Why the route stops short, when it does: the target lies where no
+    /// way leads (beyond a locked door), so the route ends at the nearest
+    /// point that can be reached, as SCUMM walks to the closest spot.
+    pub short: Option<FloorError>,
 }
 
 /// Walk boxes, their gates and the next hops found so far.
@@ -426,10 +430,29 @@ impl Floor {
         self.box_at(p, hint).map_or(1.0, |b| self.boxes[b].scale)
     }
 
-    /// A route from `from` to `to` (clamped onto the floor).
+    /// A route from `from` to as near `to` as can be reached: to `to`
+    /// clamped onto the floor, or, when no way leads there, to the nearest
+    /// point of the boxes that can be reached (with [`Route::short`] saying
+    /// why). Fails only on a floor with no unlocked box.
     pub fn route(&self, from: Vec2, to: Vec2) -> Result<Route, FloorError> {
         let (start_box, start) = self.clamp(from).ok_or(FloorError::NoFloor)?;
-        let (end_box, target) = self.clamp(to).ok_or(FloorError::NoFloor)?;
+        let (mut end_box, mut target) = self.clamp(to).ok_or(FloorError::NoFloor)?;
+        let mut short = None;
+        if end_box != start_box && self.next_hop(start_box, end_box).is_none() {
+            short = Some(FloorError::Unreachable {
+                from: self.boxes[start_box].name.clone(),
+                to: self.boxes[end_box].name.clone(),
+            });
+            let reachable = self.reachable_from(start_box);
+            (end_box, target) = reachable
+                .iter()
+                .map(|&b| (b, self.boxes[b].nearest(to)))
+                .min_by(|a, b| {
+                    a.1.distance_squared(to)
+                        .total_cmp(&b.1.distance_squared(to))
+                })
+                .unwrap_or((start_box, start));
+        }
         let mut boxes = vec![start_box];
         let mut points = vec![start];
         let mut at = start_box;
@@ -454,7 +477,31 @@ impl Floor {
         }
         points.push(target);
         let waypoints = self.smooth(&points, &boxes);
-        Ok(Route { waypoints, boxes })
+        Ok(Route {
+            waypoints,
+            boxes,
+            short,
+        })
+    }
+
+    /// The boxes a walker in `start` can reach, `start` first: a
+    /// breadth-first search over the gates of unlocked boxes, linear in
+    /// boxes and gates.
+    fn reachable_from(&self, start: BoxId) -> Vec<BoxId> {
+        let mut seen = vec![false; self.boxes.len()];
+        let mut order = vec![start];
+        seen[start] = true;
+        let mut i = 0;
+        while let Some(&b) = order.get(i) {
+            i += 1;
+            for g in &self.gates[b] {
+                if !seen[g.to] && !self.boxes[g.to].locked {
+                    seen[g.to] = true;
+                    order.push(g.to);
+                }
+            }
+        }
+        order
     }
 
     /// Drops waypoints the walker can see past: from each kept point, walk

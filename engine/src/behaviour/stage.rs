@@ -356,6 +356,8 @@ struct Walk {
     waypoints: Vec<Vec2>,
     next: usize,
     revision: u64,
+    /// Why the walk ends short of its target, when it does.
+    short: Option<String>,
 }
 
 /// The part of pick up / use / give after the walk.
@@ -538,6 +540,7 @@ impl Walk {
             waypoints: route.waypoints,
             next: 0,
             revision: stage.floor.revision(),
+            short: route.short.map(|e| e.to_string()),
         })
     }
 
@@ -561,7 +564,7 @@ impl Walk {
                     actor: id,
                     at: a.pos,
                 });
-                return Status::Succeeded;
+                return self.outcome();
             };
             let to = goal - a.pos;
             let d = to.length();
@@ -583,9 +586,18 @@ impl Walk {
                 actor: id,
                 at: a.pos,
             });
-            return Status::Succeeded;
+            return self.outcome();
         }
         Status::Running
+    }
+
+    /// How a walk that has stopped went: to its target, or as near as the
+    /// floor allowed.
+    fn outcome(&self) -> Status {
+        match &self.short {
+            None => Status::Succeeded,
+            Some(why) => Status::Failed(format!("stopped short: {why}")),
+        }
     }
 }
 
