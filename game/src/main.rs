@@ -2,7 +2,7 @@
 //! or run its walkthrough headless (`meadow --help` lists the options).
 //!
 //! Keys: Esc quits, F3 frame-time overlay, F10 vsync, F11 full screen,
-//! F12 screenshot, M mute.
+//! F12 screenshot (into `screenshots/` under the working directory), M mute.
 
 mod meadow;
 
@@ -23,7 +23,8 @@ use meadow::{Meadow, SCREEN};
 #[command(
     version,
     after_help = "Keys: Esc quits, F3 frame-time overlay, F10 vsync, F11 full screen, \
-                  F12 screenshot, M mute.\nSet RUST_LOG=info to see what the engine says."
+                  F12 screenshot (into screenshots/ under the working directory), M mute.\n\
+                  Set RUST_LOG=info to see what the engine says."
 )]
 struct Options {
     /// Render offscreen instead of in a window; without --frames, until

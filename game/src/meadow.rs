@@ -2,8 +2,15 @@
 //! sun, tree and a bird, each a segment. Pick up the apple, give it to the
 //! farmer, who hands over his key; use the key on the gate, and walk home.
 
+mod hud;
+mod scene;
+mod story;
+mod verbs;
+
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+pub use verbs::SCREENSHOTS;
 
 use zoetrope::anim::{
     AnimSet, ClipPlayer, CostumePlayer, Ease, IndexedImage, PaletteAnimator, Path as Spline,
@@ -11,14 +18,11 @@ use zoetrope::anim::{
 };
 use zoetrope::app::Game;
 use zoetrope::audio::Audio;
-use zoetrope::behaviour::{Actor, Commands, Event, Floor, Goal, Item, Stage, Status};
+use zoetrope::behaviour::{Actor, Commands, Event, Floor, Item, Stage};
 use zoetrope::glam::{Affine3A, UVec2, Vec2, Vec3};
-use zoetrope::input::{Input, KeyCode, MouseButton};
+use zoetrope::input::Input;
 use zoetrope::profile::{FrameTimes, Profiler};
-use zoetrope::{
-    Camera2d, Color, DisplayFile, ImageId, PaletteId, Primitive, RenderError, Renderer, Sprite,
-    Text, Tick,
-};
+use zoetrope::{Camera2d, Color, DisplayFile, ImageId, PaletteId, RenderError, Renderer, Tick};
 
 /// The virtual screen.
 pub const SCREEN: Vec2 = Vec2::new(640.0, 360.0);
@@ -94,6 +98,14 @@ pub struct Meadow {
     replay: Commands,
     /// The world point under the cursor at the last tick.
     cursor: Vec2,
+    /// The window's size at the last tick (to place speech in the HUD).
+    window: UVec2,
+    /// The stage as loaded, to start again from.
+    start: Stage,
+    /// A line saying what a key did, and the tick it goes.
+    toast: Option<(String, u64)>,
+    /// Whether vsync is on, as far as F10 presses tell.
+    vsync: bool,
     hovered: Option<String>,
     overlay: bool,
     /// Frame times since the start, for the summary line.
@@ -190,6 +202,7 @@ impl Meadow {
         audio.on("footstep", "step");
         audio.set_music_volume(0.4);
         let patience = replay.end() + 1800;
+        let start = stage.clone();
         Ok(Meadow {
             dir: dir.to_owned(),
             file: DisplayFile::new(),
@@ -214,6 +227,10 @@ impl Meadow {
             events: Vec::new(),
             replay,
             cursor: Vec2::ZERO,
+            window: SCREEN.as_uvec2(),
+            start,
+            toast: None,
+            vsync: true,
             hovered: None,
             overlay: false,
             times: FrameTimes::new(0),
@@ -236,502 +253,6 @@ impl Meadow {
     pub fn profile(&self) -> Option<&(String, String)> {
         self.last_profile.as_ref()
     }
-
-    /// Whether the replay's `expect` lines hold (`expect ended`,
-    /// `expect carrying nothing`, `expect carrying apple key`); the
-    /// failures, if not.
-    pub fn check_expectations(&self) -> Result<(), Vec<String>> {
-        let hero = &self.stage.actors[HERO];
-        let failures: Vec<String> = self
-            .replay
-            .expect
-            .iter()
-            .filter_map(|e| {
-                let words: Vec<&str> = e.words.iter().map(String::as_str).collect();
-                let failure = match words.as_slice() {
-                    ["ended"] if self.story != Story::Ended => {
-                        format!("the game did not end (it is at {:?})", self.story)
-                    }
-                    ["ended"] => return None,
-                    ["carrying", items @ ..] if !items.is_empty() => {
-                        let want: Vec<&str> = match items {
-                            ["nothing"] => Vec::new(),
-                            _ => items.to_vec(),
-                        };
-                        if hero.inventory == want {
-                            return None;
-                        }
-                        format!("the hero carries {:?}, not {:?}", hero.inventory, want)
-                    }
-                    _ => format!(
-                        "cannot check `expect {}`; Meadow knows `expect ended` and \
-                         `expect carrying ITEM... | nothing`",
-                        e.words.join(" ")
-                    ),
-                };
-                Some(format!("line {}: {failure}", e.line))
-            })
-            .collect();
-        if failures.is_empty() {
-            Ok(())
-        } else {
-            Err(failures)
-        }
-    }
-
-    fn build_scene(&mut self) -> Result<(), MeadowError> {
-        let f = &mut self.file;
-        let seg = |f: &mut DisplayFile,
-                   name: &str,
-                   prio: i32,
-                   prims: Vec<Primitive>|
-         -> Result<(), MeadowError> {
-            f.replace_with(name, prims).map_err(err)?;
-            f.set_priority(name, prio).map_err(err)
-        };
-        let a = &self.art;
-        seg(
-            f,
-            "sky",
-            0,
-            vec![Primitive::Sprite(Sprite::new(
-                a.sky,
-                Vec2::ZERO,
-                Vec2::new(640.0, 240.0),
-            ))],
-        )?;
-        let sun: Vec<Vec2> = (0..20)
-            .map(|i| {
-                Vec2::new(520.0, 150.0)
-                    + 26.0 * Vec2::from_angle(i as f32 / 20.0 * std::f32::consts::TAU)
-            })
-            .collect();
-        seg(
-            f,
-            "sun",
-            1,
-            vec![Primitive::polygon(sun, Color::rgb(250, 214, 80))],
-        )?;
-        seg(
-            f,
-            "hills",
-            2,
-            vec![Primitive::polygon(
-                vec![
-                    Vec2::new(-20.0, 230.0),
-                    Vec2::new(90.0, 150.0),
-                    Vec2::new(230.0, 205.0),
-                    Vec2::new(380.0, 135.0),
-                    Vec2::new(520.0, 190.0),
-                    Vec2::new(660.0, 160.0),
-                    Vec2::new(660.0, 240.0),
-                    Vec2::new(-20.0, 240.0),
-                ],
-                Color::rgb(80, 140, 70),
-            )],
-        )?;
-        seg(
-            f,
-            "meadow",
-            3,
-            vec![Primitive::rect(
-                Vec2::new(0.0, 220.0),
-                Vec2::new(640.0, 140.0),
-                Color::rgb(110, 180, 80),
-            )],
-        )?;
-        seg(
-            f,
-            "river",
-            4,
-            vec![Primitive::Sprite(Sprite::new(
-                a.river,
-                Vec2::new(0.0, 320.0),
-                Vec2::new(640.0, 40.0),
-            ))],
-        )?;
-        seg(
-            f,
-            "tree",
-            5,
-            vec![
-                Primitive::rect(
-                    Vec2::new(146.0, 180.0),
-                    Vec2::new(12.0, 60.0),
-                    Color::rgb(110, 70, 30),
-                ),
-                Primitive::polygon(
-                    vec![
-                        Vec2::new(112.0, 190.0),
-                        Vec2::new(192.0, 190.0),
-                        Vec2::new(152.0, 110.0),
-                    ],
-                    Color::rgb(40, 120, 50),
-                ),
-            ],
-        )?;
-        let post = |x: f32| {
-            Primitive::rect(
-                Vec2::new(x, 236.0),
-                Vec2::new(5.0, 76.0),
-                Color::rgb(120, 90, 60),
-            )
-        };
-        seg(
-            f,
-            "fence",
-            5,
-            vec![
-                post(540.0),
-                post(578.0),
-                Primitive::rect(
-                    Vec2::new(540.0, 236.0),
-                    Vec2::new(43.0, 4.0),
-                    Color::rgb(120, 90, 60),
-                ),
-            ],
-        )?;
-        let plank = |y: f32| {
-            Primitive::rect(
-                Vec2::new(545.0, y),
-                Vec2::new(33.0, 5.0),
-                Color::rgb(160, 120, 70),
-            )
-        };
-        seg(
-            f,
-            "gate",
-            6,
-            vec![plank(252.0), plank(268.0), plank(284.0), plank(300.0)],
-        )?;
-        seg(
-            f,
-            "apple",
-            7,
-            // About the item's place: the stage puts it where it lies.
-            vec![Primitive::Sprite(Sprite::new(
-                a.apple,
-                Vec2::splat(-4.0),
-                Vec2::splat(8.0),
-            ))],
-        )?;
-        // Rebuilt every tick (actors) or frame (the rest); empty until then.
-        for name in ["hero", "farmer", "bird", "inventory", "speech", "ending"] {
-            f.replace_with(name, []).map_err(err)?;
-        }
-        // Moved once a tick, drawn smoothly between ticks.
-        for name in ["hero", "farmer", "hills"] {
-            f.set_interpolated(name, true).map_err(err)?;
-        }
-        for (name, p) in [
-            ("inventory", 1000),
-            ("speech", 1001),
-            ("ending", 1002),
-            ("bird", 2),
-        ] {
-            f.set_priority(name, p).map_err(err)?;
-        }
-        f.set_detectability("sky", false).map_err(err)?;
-        f.set_detectability("meadow", false).map_err(err)?;
-        f.set_detectability("river", false).map_err(err)?;
-        f.set_detectability("hills", false).map_err(err)?;
-        f.set_detectability("hero", false).map_err(err)?;
-        Ok(())
-    }
-
-    /// The tick's input: keys, and clicks (left) and looks (right) at
-    /// the world point under the cursor.
-    fn input(&mut self, input: &Input) {
-        self.cursor = input.cursor_world(&self.camera);
-        for key in [KeyCode::F3, KeyCode::F12, KeyCode::KeyM] {
-            if input.pressed(key) {
-                self.key(key);
-            }
-        }
-        if input.pressed(MouseButton::Left) {
-            self.click(self.cursor, false);
-        }
-        if input.pressed(MouseButton::Right) {
-            self.click(self.cursor, true);
-        }
-    }
-
-    /// Turns a click or a look at a world point into a goal.
-    fn click(&mut self, point: Vec2, look: bool) {
-        if self.story != Story::Playing && self.story != Story::GateOpen {
-            return;
-        }
-        let target = self.file.pick(point).map(str::to_owned);
-        self.note(format!(
-            "{} {} at {point} on {target:?}",
-            self.tick,
-            if look { "look" } else { "click" }
-        ));
-        let hero = &mut self.stage.actors[HERO];
-        if look {
-            // Looking is a line of speech; it does not stop a walk.
-            let text = match target.as_deref() {
-                Some("apple") => "A ripe apple.",
-                Some("farmer") => "The farmer. He looks hungry.",
-                Some("gate" | "fence") if self.story == Story::Playing => "The gate home. Locked.",
-                Some("gate" | "fence") => "The gate home, open.",
-                Some("tree") => "An apple tree.",
-                Some("sun") => "It is a fine day.",
-                _ => "Grass, as far as the eye can see.",
-            };
-            hero.speech = Some((text.to_owned(), 120));
-            return;
-        }
-        let has = |item: &str| hero.inventory.iter().any(|i| i == item);
-        let (has_apple, has_key) = (has("apple"), has("key"));
-        let say = |text: &str| Goal::Say {
-            text: text.into(),
-            ticks: 120,
-        };
-        let goal = match target.as_deref() {
-            Some("apple") => Goal::PickUp("apple".into()),
-            Some("farmer") if has_apple => Goal::Give {
-                item: "apple".into(),
-                to: "farmer".into(),
-            },
-            Some("farmer") => {
-                // The farmer answers, unless he is busy (bringing the key).
-                let farmer = &self.stage.actors[FARMER];
-                if !farmer.busy() {
-                    let fed = farmer.inventory.iter().any(|i| i == "apple");
-                    let line = if fed {
-                        "\"Safe home! The key opens the gate.\""
-                    } else {
-                        "\"I'd trade my gate key for an apple.\""
-                    };
-                    self.stage.command(FARMER, say(line));
-                    self.note(format!("{} farmer: {line}", self.tick));
-                }
-                Goal::WalkTo(Vec2::new(400.0, 270.0))
-            }
-            Some("gate" | "fence") if self.story == Story::Playing && has_key => Goal::Use {
-                item: "key".into(),
-                target: "gate".into(),
-            },
-            Some("gate" | "fence") if self.story == Story::Playing => say("The gate is locked."),
-            _ => Goal::WalkTo(point),
-        };
-        self.stage.command(HERO, goal);
-    }
-
-    fn key(&mut self, key: KeyCode) {
-        match key {
-            KeyCode::F3 => self.overlay = !self.overlay,
-            KeyCode::F12 => {
-                let path = PathBuf::from(format!("meadow-{}.png", self.tick));
-                self.note(format!("{} screenshot {}", self.tick, path.display()));
-                self.screenshots.push((self.tick, path));
-            }
-            KeyCode::KeyM => {
-                self.audio.toggle_mute();
-            }
-            _ => {}
-        }
-    }
-
-    /// Reacts to what the stage reported this tick.
-    fn note(&mut self, line: String) {
-        if std::env::var_os("MEADOW_LOG").is_some() {
-            println!("meadow: {line}");
-        }
-        self.log.push(line);
-    }
-
-    fn story_events(&mut self) {
-        for e in std::mem::take(&mut self.events) {
-            match &e {
-                Event::Cel { actor: HERO, event } => {
-                    self.audio.react(&event.event);
-                }
-                Event::PickedUp { item, .. } => {
-                    self.audio.play("pickup");
-                    self.note(format!("{} picked up {item}", self.tick));
-                }
-                Event::Gave {
-                    item, to: FARMER, ..
-                } if item == "apple" => {
-                    self.note(format!("{} gave the apple", self.tick));
-                    // The farmer thanks the hero, then walks up with his key.
-                    self.stage.command(
-                        FARMER,
-                        Goal::Sequence(vec![
-                            Goal::Say {
-                                text: "\"Thank you! Take my key to the gate.\"".into(),
-                                ticks: 90,
-                            },
-                            Goal::Give {
-                                item: "key".into(),
-                                to: "hero".into(),
-                            },
-                        ]),
-                    );
-                }
-                Event::Gave { item, to: HERO, .. } => {
-                    self.note(format!("{} got the {item}", self.tick));
-                }
-                Event::Used {
-                    actor: HERO,
-                    item,
-                    target,
-                } if item == "key" && target == "gate" => {
-                    self.note(format!("{} unlocked the gate", self.tick));
-                    // The key stays in the lock.
-                    self.stage.actors[HERO].inventory.retain(|i| i != "key");
-                    if let Some(gate) = self.stage.floor.find("gate") {
-                        self.stage.floor.set_locked(gate, false);
-                    }
-                    let _ = self.file.set_visibility("gate", false);
-                    self.audio.play("gate");
-                    self.story = Story::GateOpen;
-                }
-                Event::Done {
-                    actor: HERO,
-                    status: Status::Failed(why),
-                } => self.note(format!("{} failed: {why}", self.tick)),
-                Event::Arrived { actor: HERO, at }
-                    if self.story == Story::GateOpen && at.x > 585.0 =>
-                {
-                    self.note(format!("{} home", self.tick));
-                    self.story = Story::Ending(self.tick);
-                }
-                Event::Arrived { actor: HERO, at } => {
-                    self.note(format!("{} arrived at {at}", self.tick));
-                }
-                _ => {}
-            }
-        }
-    }
-
-    /// The actors, once a tick: their cels about their own origin, and
-    /// the segment moved to where they stand (interpolated segments, so
-    /// frames between ticks show them on their way).
-    fn draw_actors(&mut self) {
-        let f = &mut self.file;
-        for (id, name, image) in [
-            (HERO, "hero", self.art.hero),
-            (FARMER, "farmer", self.art.farmer),
-        ] {
-            let a = &self.stage.actors[id];
-            let scale = self.stage.floor.scale_at(a.pos, None) * 1.6;
-            let sprites = a.costume.as_ref().map_or(Vec::new(), |c| {
-                c.sprites(
-                    image,
-                    Vec2::new(16.0, 24.0),
-                    Vec2::ZERO,
-                    scale,
-                    Color::WHITE,
-                )
-            });
-            replace(f, name, sprites);
-            let _ = f.set_transform(name, Affine3A::from_translation(a.pos.extend(0.0)));
-            // Nearer actors (lower on screen) draw over farther ones.
-            let _ = f.set_priority(name, 100 + a.pos.y as i32);
-        }
-    }
-
-    /// The bird, the inventory, speech and the ending, once a frame,
-    /// `alpha` of the way from the last tick to the next.
-    fn draw_dynamic(&mut self, alpha: f32) {
-        let f = &mut self.file;
-        let flown = (self.tick as f32 - 1.0 + alpha).max(0.0);
-        let u = (flown * 1.2 / self.bird_path.length()).fract();
-        let at = self.bird_path.at(u);
-        let mut bird = Sprite::new(
-            self.art.bird,
-            at - Vec2::new(8.0, 4.0),
-            Vec2::new(16.0, 8.0),
-        );
-        bird.cel = self.bird_clip.as_ref().map_or(0, ClipPlayer::cel);
-        if self.bird_path.direction(u).x < 0.0 {
-            bird = Sprite::ex(
-                self.art.bird,
-                zoetrope::SpriteParams {
-                    pos: at - Vec2::new(8.0, 4.0),
-                    size: Vec2::new(16.0, 8.0),
-                    cel: bird.cel,
-                    flip_x: true,
-                    ..Default::default()
-                },
-            );
-        }
-        replace(f, "bird", vec![Primitive::Sprite(bird)]);
-        let hero = &self.stage.actors[HERO];
-        let mut bar = vec![
-            Primitive::rect(
-                Vec2::ZERO,
-                Vec2::new(640.0, 18.0),
-                Color::rgba(20, 20, 30, 180),
-            ),
-            Primitive::Text(Text::new(
-                "Inventory:",
-                Vec2::new(6.0, 5.0),
-                8.0,
-                Color::WHITE,
-            )),
-        ];
-        for (i, item) in hero.inventory.iter().enumerate() {
-            let (image, size) = match item.as_str() {
-                "apple" => (self.art.apple, Vec2::splat(10.0)),
-                "key" => (self.art.key, Vec2::new(15.0, 10.0)),
-                _ => continue,
-            };
-            bar.push(Primitive::Sprite(Sprite::new(
-                image,
-                Vec2::new(96.0 + i as f32 * 18.0, 4.0),
-                size,
-            )));
-        }
-        replace(f, "inventory", bar);
-        let mut speech = Vec::new();
-        for (i, a) in self.stage.actors.iter().enumerate() {
-            if let Some((text, _)) = &a.speech {
-                let at = self.was_at.get(i).map_or(a.pos, |w| w.lerp(a.pos, alpha));
-                let w = text.chars().count() as f32 * 8.0;
-                let x = (at.x - w / 2.0).clamp(2.0, 638.0 - w);
-                speech.push(Primitive::Text(Text::new(
-                    text,
-                    Vec2::new(x, at.y - 60.0),
-                    8.0,
-                    Color::rgb(255, 255, 210),
-                )));
-            }
-        }
-        replace(f, "speech", speech);
-        let ending = match self.story {
-            Story::Ending(start) => ending(self.tick - start),
-            Story::Ended => ending(ENDING_TICKS),
-            _ => Vec::new(),
-        };
-        replace(f, "ending", ending);
-    }
-}
-
-/// Rebuilds segment `name` with `prims` (double-buffered); the segments
-/// drawn this way are made in `build_scene`, so this cannot fail.
-fn replace(f: &mut DisplayFile, name: &str, prims: Vec<Primitive>) {
-    let _ = f.replace_with(name, prims);
-}
-
-/// The closing animation `elapsed` ticks in: the scene darkens, then the
-/// words appear.
-fn ending(elapsed: u64) -> Vec<Primitive> {
-    let t = (elapsed as f32 / ENDING_TICKS as f32).min(1.0);
-    let dark = Color::rgba(10, 10, 30, (Ease::SineInOut.apply(t) * 230.0) as u8);
-    let mut p = vec![Primitive::rect(Vec2::ZERO, SCREEN, dark)];
-    if t > 0.5 {
-        p.push(Primitive::Text(Text::new(
-            "THE END",
-            Vec2::new(264.0, 170.0),
-            16.0,
-            Color::WHITE,
-        )));
-    }
-    p
 }
 
 impl Game for Meadow {
@@ -834,7 +355,11 @@ impl Game for Meadow {
         renderer.set_palette(self.art.river_palette, &self.river.palette(self.tick).0);
         p.end();
         let alpha = renderer.alpha;
-        p.scope("display list", |_| self.draw_dynamic(alpha));
+        p.scope("display list", |_| {
+            self.draw_bird(alpha);
+            self.draw_ending();
+            self.draw_hud(alpha);
+        });
         p.begin("pick");
         let hovered = self
             .file
@@ -857,11 +382,14 @@ impl Game for Meadow {
         (&self.file, &self.camera)
     }
 
+    /// A player ends the game from the end screen (Esc or closing the
+    /// window); a replay ends at the end screen once its input is spent,
+    /// or when it has waited its patience out.
     fn finished(&self) -> bool {
-        let ended = self.story == Story::Ended;
         let replaying = !self.replay.input.is_empty() || !self.replay.list.is_empty();
-        let out_of_patience = replaying && self.tick > self.patience;
-        !self.soak && (ended || out_of_patience)
+        let ended = self.story == Story::Ended && self.tick > self.replay.end();
+        let out_of_patience = self.tick > self.patience;
+        !self.soak && replaying && (ended || out_of_patience)
     }
 
     fn wants_capture(&self) -> bool {
@@ -871,7 +399,16 @@ impl Game for Meadow {
     fn captured(&mut self, image: image::RgbaImage) {
         let tick = self.tick;
         for (_, path) in self.screenshots.iter().filter(|(t, _)| *t <= tick) {
-            match image.save(path) {
+            let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
+            let saved = folder
+                .map_or(Ok(()), std::fs::create_dir_all)
+                .map_err(image::ImageError::IoError)
+                .and_then(|()| image.save(path));
+            match saved {
+                // F12's toast said where; the log and stdout say it too.
+                Ok(()) if folder == Some(Path::new(SCREENSHOTS)) => {
+                    println!("meadow: saved {}", path.display())
+                }
                 Ok(()) => {
                     if std::env::var_os("MEADOW_LOG").is_some() {
                         println!("meadow: {tick} saved {}", path.display());

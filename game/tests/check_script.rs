@@ -45,6 +45,13 @@ fn valid_and_invalid_scripts() {
         )),
         "{err}"
     );
+    // Each report ends its caret line: the next starts on a line of its own.
+    assert!(err.contains(&format!("^^^^\n{b}:2:4: ")), "{err}");
+    assert!(
+        err.lines()
+            .all(|l| l.starts_with(&*b.to_string()) || l.starts_with("    ")),
+        "{err}"
+    );
 
     let (code, _, err) = meadow(&[
         "--check-script",

@@ -180,6 +180,69 @@ fn a_recording_replays_the_same_story() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A first-time player's game: a click beyond the locked gate walks as
+/// near as the floor allows and says why; the fed farmer is looked at as
+/// fed; the end screen waits, and a click plays again from the start.
+#[test]
+fn beyond_the_gate_fed_farmer_end_screen_and_again() {
+    let dir = scratch("again");
+    let replay = dir.join("again.replay");
+    let text = clicks(&[
+        (250, "MouseLeft", 610.0, 280.0),   // beyond the gate
+        (700, "MouseLeft", 162.0, 246.0),   // the apple
+        (1050, "MouseLeft", 430.0, 250.0),  // the farmer: apple for key
+        (1450, "MouseRight", 430.0, 250.0), // look at him, fed
+        (1500, "MouseLeft", 560.0, 270.0),  // the gate, with the key
+        (1700, "MouseLeft", 610.0, 280.0),  // home
+        (2100, "MouseLeft", 320.0, 180.0),  // the end screen: again
+    ]) + "expect carrying nothing\n";
+    std::fs::write(&replay, text).unwrap();
+    let (code, out, err) = meadow(
+        &repo(),
+        &["--headless", "--replay", replay.to_str().unwrap()],
+    );
+    assert_eq!(code, 0, "{err}\n{out}");
+    let has = |s: &str| out.lines().any(|l| l.contains(s));
+    assert!(has("failed: stopped short: no way from walk box"), "{out}");
+    assert!(has("hero: I can't get past the locked gate."), "{out}");
+    assert!(has("hero: The farmer, fed and smiling."), "{out}");
+    assert!(!has("He looks hungry"), "{out}");
+    assert!(has("the end"), "{out}");
+    assert!(has("2100 restart"), "{out}");
+    // After the end the game waited for the click, not closing.
+    let end: u64 = out
+        .lines()
+        .find(|l| l.ends_with(" the end"))
+        .and_then(|l| l.split_whitespace().nth(1)?.parse().ok())
+        .unwrap();
+    assert!(end < 2100, "{out}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A first run on a machine with no display and no sound card says so in
+/// at most three lines before the summary: no ALSA noise, no source paths.
+#[test]
+fn a_quiet_first_run() {
+    let out = Command::new(env!("CARGO_BIN_EXE_meadow"))
+        .current_dir(repo())
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("MEADOW_LOG")
+        .output()
+        .expect("meadow runs");
+    assert!(out.status.success());
+    let text =
+        String::from_utf8_lossy(&out.stderr).into_owned() + &String::from_utf8_lossy(&out.stdout);
+    let before: Vec<&str> = text.lines().filter(|l| !l.contains(" mean ")).collect();
+    assert!(before.len() <= 3, "{text}");
+    assert!(
+        text.lines().any(|l| l.starts_with("meadow: frames ")),
+        "{text}"
+    );
+    assert!(!text.contains(".rs:"), "a source path: {text}");
+    assert!(!text.contains("ALSA lib"), "{text}");
+}
+
 /// A replay whose expected end is not reached fails the run.
 #[test]
 fn unmet_expectations_fail() {

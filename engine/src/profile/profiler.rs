@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use glam::Vec2;
 
-use crate::primitive::{Color, Primitive, Text};
+use crate::primitive::{Color, Primitive};
 use crate::segment::{DisplayFile, SegmentError};
 
 /// Frames the ring keeps for the overlay: four seconds at 60 Hz.
@@ -367,9 +367,11 @@ impl Profiler {
     }
 
     /// Draws the recent frame times as a graph into segment `name` (made or
-    /// replaced): bars' tops joined by a line, guides at 16.7 and 33.3 ms,
-    /// the last frame's time as text. `origin` is the graph's top-left,
-    /// `size` its extent; 50 ms is the full height.
+    /// replaced) in the [screen layer](crate::Attributes::screen): frame
+    /// times joined by a line, labelled guides at 16.7 ms (60 Hz) and
+    /// 33.3 ms (30 Hz), the scale's top (50 ms), and the last frame's
+    /// time with the graph's mean and max. `origin` is the graph's
+    /// top-left in layer units, `size` its extent.
     pub fn overlay(
         &self,
         file: &mut DisplayFile,
@@ -380,19 +382,28 @@ impl Profiler {
         let full_ms = 50.0;
         let y_of = |ms: f32| origin.y + size.y * (1.0 - (ms / full_ms).min(1.0));
         let mut prims = vec![Primitive::rect(origin, size, Color::rgba(0, 0, 0, 160))];
-        for (ms, color) in [
-            (1000.0 / 60.0, Color::rgb(80, 200, 80)),
-            (1000.0 / 30.0, Color::rgb(220, 80, 60)),
+        // The axis: the frame budgets at 60 and 30 Hz, labelled, and the
+        // top of the scale.
+        for (ms, label, color) in [
+            (1000.0 / 60.0, "16.7 ms 60 Hz", Color::rgb(80, 200, 80)),
+            (1000.0 / 30.0, "33.3 ms 30 Hz", Color::rgb(220, 80, 60)),
         ] {
+            let y = y_of(ms);
             prims.push(Primitive::polyline(
-                vec![
-                    Vec2::new(origin.x, y_of(ms)),
-                    Vec2::new(origin.x + size.x, y_of(ms)),
-                ],
+                vec![Vec2::new(origin.x, y), Vec2::new(origin.x + size.x, y)],
                 1.0,
                 color,
             ));
+            let at = Vec2::new(origin.x + size.x - 6.0 * label.len() as f32 - 2.0, y - 7.0);
+            prims.push(Primitive::text(label, at, 6.0, color));
         }
+        let top = Vec2::new(origin.x + size.x - 32.0, origin.y + 2.0);
+        prims.push(Primitive::text(
+            "50 ms",
+            top,
+            6.0,
+            Color::rgb(160, 160, 160),
+        ));
         let n = self.ring.len().max(2);
         let step = size.x / (RING_FRAMES - 1) as f32;
         let skip = RING_FRAMES.saturating_sub(n);
@@ -411,16 +422,22 @@ impl Profiler {
             prims.push(Primitive::polyline(line, 1.5, Color::rgb(250, 230, 120)));
         }
         if let Some(last) = self.last() {
-            let label = format!("{:.1} ms", last.total.as_secs_f64() * 1000.0);
-            prims.push(Primitive::Text(Text::new(
-                &label,
+            // The numbers: this frame, and the mean and worst of the graph.
+            let ms = |d: std::time::Duration| d.as_secs_f64() * 1000.0;
+            let frames = self.ring.len().max(1) as f64;
+            let mean = self.ring.iter().map(|f| ms(f.total)).sum::<f64>() / frames;
+            let max = self.ring.iter().map(|f| ms(f.total)).fold(0.0, f64::max);
+            let label = format!("{:.1} ms  mean {mean:.1}  max {max:.1}", ms(last.total));
+            prims.push(Primitive::text(
+                label,
                 origin + Vec2::new(4.0, 4.0),
-                8.0,
+                6.0,
                 Color::WHITE,
-            )));
+            ));
         }
         file.replace_with(name, prims)?;
-        file.set_priority(name, i32::MAX)
+        file.set_priority(name, i32::MAX)?;
+        file.set_screen(name, true)
     }
 }
 
