@@ -33,6 +33,8 @@ impl Game for Hello {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    // The engine's messages (F10's vsync, the window it opened): RUST_LOG=info.
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let config = AppConfig {
         title: "Hello, sprite".into(),
         size: UVec2::new(640, 360),

@@ -141,6 +141,8 @@ impl Game for Stress {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    // The engine's messages (F10's vsync, the window it opened): RUST_LOG=info.
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let mut sprites = 10_000;
     let mut frames = 600;
     let mut headless = false;

@@ -42,6 +42,20 @@ fn note_started(started: &mut Vec<String>, name: &str) {
 pub const STARTED_KEPT: usize = 256;
 
 /// Sounds, music and the mapping from game events to sounds.
+///
+/// ```
+/// use zoetrope::audio::{Audio, wav_bytes};
+///
+/// // Silent audio plays nothing but keeps what it was asked (tests, servers).
+/// let mut audio: Audio = Audio::silent();
+/// let beep: Vec<f32> = (0..4410).map(|i| (i as f32 * 0.06).sin() * 0.5).collect();
+/// audio.load_bytes("beep", "beep.wav", wav_bytes(&beep, 44_100))?;
+/// audio.on("footstep", "beep"); // a costume's cel event plays it
+/// assert!(audio.react("footstep"));
+/// assert_eq!(audio.started(), ["beep"]);
+/// assert_eq!(audio.duration("beep").unwrap().as_millis(), 100);
+/// # Ok::<(), zoetrope::audio::AudioError>(())
+/// ```
 pub struct Audio<B: Backend = DefaultBackend> {
     manager: Option<AudioManager<B>>,
     sounds: HashMap<String, StaticSoundData>,

@@ -16,6 +16,18 @@ use std::time::{Duration, Instant};
 /// growth, caches) are not kept. The latest [`FRAMES_KEPT`] to twice that
 /// are kept for the statistics, so a game left running for days does not
 /// grow.
+///
+/// ```
+/// use zoetrope::FrameTimes;
+///
+/// let mut times = FrameTimes::new(0);
+/// for _ in 0..3 {
+///     times.frame(); // once a frame, first thing
+/// }
+/// let summary = times.summary().unwrap();
+/// assert_eq!(summary.frames, 2); // two whole frames between three marks
+/// println!("{summary}"); // frames 2 mean … p50 … p99 … max … 1% low …
+/// ```
 #[derive(Clone, Debug)]
 pub struct FrameTimes {
     warmup: u32,

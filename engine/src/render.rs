@@ -54,6 +54,23 @@ pub const MAX_PALETTES: u32 = 64;
 pub struct PaletteId(pub u32);
 
 /// Draws display files. See the [module docs](self).
+///
+/// ```
+/// use zoetrope::glam::{UVec2, Vec2};
+/// use zoetrope::{Camera2d, Color, DisplayFile, Gpu, Offscreen, Primitive, Renderer};
+///
+/// let gpu = Gpu::headless()?; // lavapipe where there is no GPU
+/// let mut renderer = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+/// renderer.clear_color = Color::BLACK;
+/// let mut file = DisplayFile::new();
+/// file.put("sun", [Primitive::circle(Vec2::new(16.0, 8.0), 6.0, Color::rgb(250, 214, 80))]);
+/// let target = Offscreen::new(&gpu, UVec2::new(64, 32)); // the 32x16 screen at 2x
+/// renderer.render(&file, &Camera2d::new(32.0, 16.0), target.view(), target.size());
+/// let image = target.read(&gpu)?;
+/// assert_eq!(image.get_pixel(32, 16).0, [250, 214, 80, 255]);
+/// assert_eq!(image.get_pixel(2, 2).0, [0, 0, 0, 255]);
+/// # Ok::<(), zoetrope::RenderError>(())
+/// ```
 pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,

@@ -75,6 +75,17 @@ pub struct CelEvent {
 /// Plays a clip tick by tick. Shows the first frame from the start; the
 /// first [`advance`](Self::advance) fires the first frame's event, and
 /// each later advance that enters a frame fires that frame's.
+///
+/// ```
+/// use std::sync::Arc;
+/// use zoetrope::anim::{Clip, ClipPlayer, PlayMode};
+///
+/// // Cels 0, 1, 2, four ticks each, round and round.
+/// let flap = Arc::new(Clip::uniform("flap", &[0, 1, 2], 4, PlayMode::Loop));
+/// let mut player = ClipPlayer::new(flap);
+/// let cels: Vec<u32> = (0..14).map(|_| { player.advance(); player.cel() }).collect();
+/// assert_eq!(cels, [0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 0, 0]);
+/// ```
 #[derive(Clone, Debug)]
 pub struct ClipPlayer {
     clip: Arc<Clip>,

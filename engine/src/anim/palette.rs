@@ -308,6 +308,20 @@ impl IndexedImage {
 /// range), and an optional blend between neighbouring colours so a slow
 /// cycle moves smoothly between whole steps.
 ///
+/// ```
+/// use zoetrope::anim::{Cycle, Palette, PaletteAnimator};
+/// use zoetrope::Color;
+///
+/// let mut base = Palette([Color::BLACK; 256]);
+/// base.0[1] = Color::rgb(0, 0, 255); // water: entries 1..=3 cycle
+/// base.0[2] = Color::rgb(0, 128, 255);
+/// base.0[3] = Color::rgb(128, 192, 255);
+/// let mut water = PaletteAnimator::new(base, 60);
+/// water.cycles.push(Cycle::new(1, 3, 1.0)); // one step a second
+/// assert_eq!(water.palette(0).0[2], Color::rgb(0, 128, 255));
+/// assert_eq!(water.palette(60).0[2], Color::rgb(0, 0, 255)); // a second on, moved one up
+/// ```
+///
 /// [`Renderer::set_palette`]: crate::Renderer::set_palette
 #[derive(Clone, Debug, PartialEq)]
 pub struct PaletteAnimator {

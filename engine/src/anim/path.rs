@@ -11,6 +11,18 @@ use glam::Vec2;
 const SAMPLES: usize = 64;
 
 /// A curve made of cubic segments, walked at constant speed.
+///
+/// ```
+/// use zoetrope::anim::Path;
+/// use zoetrope::glam::Vec2;
+///
+/// // Through three points: a Catmull-Rom spline, open.
+/// let flight = Path::catmull_rom(&[Vec2::ZERO, Vec2::new(50.0, 0.0), Vec2::new(100.0, 0.0)], false)
+///     .unwrap();
+/// assert!((flight.length() - 100.0).abs() < 0.01);
+/// let halfway = flight.at(0.5); // by distance along the curve, not by parameter
+/// assert!((halfway - Vec2::new(50.0, 0.0)).length() < 0.01);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Path {
     /// Bézier control points, 4 per segment.

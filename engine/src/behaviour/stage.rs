@@ -171,7 +171,9 @@ pub struct Actor {
     pub walk_speed: f32,
     /// Running speed at scale 1, world units per tick.
     pub run_speed: f32,
-    /// Its costume, if drawn with one.
+    /// Its costume, if drawn with one. Without one the actor acts the
+    /// moment it arrives (picks up, uses, gives); with one, those wait for
+    /// the costume's `grab` cel, so the hand reaches before the item goes.
     pub costume: Option<CostumePlayer>,
     /// Items carried, in the order taken.
     pub inventory: Vec<String>,
@@ -228,6 +230,29 @@ impl Actor {
 }
 
 /// The floor, the actors and the items.
+///
+/// Goals are given with [`command`](Self::command) and carried out one
+/// fixed step at a time by [`tick`](Self::tick), which reports what
+/// happened as [`Event`]s. An actor without a costume acts at once when it
+/// arrives; with one, a pick-up waits for the costume's `grab` cel.
+///
+/// ```
+/// use zoetrope::behaviour::{Actor, Event, Goal, Item, Stage, Status};
+/// use zoetrope::glam::Vec2;
+///
+/// let mut stage = Stage::new("box lawn 1  0 0  200 0  200 100  0 100".parse()?);
+/// let hero = stage.add_actor(Actor::new("hero", Vec2::new(10.0, 50.0)));
+/// stage.add_item(Item::new("coin", Vec2::new(150.0, 50.0), Vec2::new(140.0, 50.0)));
+/// stage.command(hero, Goal::PickUp("coin".into()));
+/// let mut events = Vec::new();
+/// while stage.actors[hero].busy() {
+///     stage.tick(&mut events); // 1.5 units a tick: 87 ticks to walk 130
+/// }
+/// assert_eq!(stage.actors[hero].inventory, ["coin"]);
+/// assert_eq!(stage.actors[hero].status, Status::Succeeded);
+/// assert!(events.iter().any(|e| matches!(e, Event::PickedUp { .. })));
+/// # Ok::<(), zoetrope::anim::SourceError>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct Stage {
     /// Where actors can walk.

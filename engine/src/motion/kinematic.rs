@@ -9,6 +9,19 @@ use glam::Vec2;
 /// `p0 + v0 t + a t²/2` (t = n dt) up to float rounding (tested to 5e-3
 /// after 600 steps). When the acceleration changes every step, the error is
 /// that of the acceleration's own sampling.
+///
+/// ```
+/// use zoetrope::glam::Vec2;
+/// use zoetrope::motion::Kinematic;
+///
+/// // Thrown up at 20 units/s under gravity (y down): back where it
+/// // started after 4 s of sixtieths.
+/// let mut ball = Kinematic { vel: Vec2::new(0.0, -20.0), acc: Vec2::new(0.0, 10.0), ..Default::default() };
+/// for _ in 0..240 {
+///     ball.step(1.0 / 60.0);
+/// }
+/// assert!(ball.pos.length() < 1e-3 && (ball.vel.y - 20.0).abs() < 1e-3);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Kinematic {
     /// Position.

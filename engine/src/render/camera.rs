@@ -11,6 +11,17 @@ use glam::{Affine2, Mat4, UVec2, Vec2, Vec3};
 /// centre, zoom, tilt (roll about the view axis) — and the virtual screen
 /// is scaled to fit the real target with its aspect ratio kept, the rest
 /// letterboxed. World coordinates have y down, like the screen.
+///
+/// ```
+/// use zoetrope::glam::{UVec2, Vec2};
+/// use zoetrope::Camera2d;
+///
+/// let mut camera = Camera2d::new(320.0, 180.0);
+/// let window = UVec2::new(1280, 720); // 4x, no letterbox
+/// assert_eq!(camera.screen_to_world(Vec2::new(640.0, 360.0), window), Vec2::new(160.0, 90.0));
+/// camera.zoom = 2.0; // twice as close, about the same centre
+/// assert_eq!(camera.world_to_screen(Vec2::new(170.0, 90.0), window), Vec2::new(720.0, 360.0));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera2d {
     /// World point at the centre of the view.
