@@ -47,7 +47,12 @@ fn walking(c: &mut Criterion) {
     let boxes = floor.boxes().len();
     let mut stage = Stage::new(floor);
     for i in 0..10_000 {
-        let id = stage.add_actor(Actor::new(&format!("a{i}"), target(i, 440.0, 200.0)));
+        // Ten thousand on 88,000 square units cannot keep apart: a crowd
+        // this dense walks through itself (radius 0), as before walkers
+        // kept their distance.
+        let mut actor = Actor::new(&format!("a{i}"), target(i, 440.0, 200.0));
+        actor.radius = 0.0;
+        let id = stage.add_actor(actor);
         stage.command(id, Goal::WalkTo(target(i + 7, 440.0, 200.0)));
     }
     let mut events = Vec::new();
@@ -57,6 +62,25 @@ fn walking(c: &mut Criterion) {
             events.clear();
             stage.tick(&mut events);
             // Whoever arrived sets off again, so every tick has walkers.
+            for e in &events {
+                if let Event::Done { actor, .. } = e {
+                    round += 1;
+                    stage.command(*actor, Goal::WalkTo(target(*actor + round, 440.0, 200.0)));
+                }
+            }
+        })
+    });
+    // Two hundred who keep their distance (radius 6), sliding round each
+    // other: the neighbour grid keeps this linear in the crowd.
+    let mut stage = Stage::new(grid(11, 5));
+    for i in 0..200 {
+        let id = stage.add_actor(Actor::new(&format!("a{i}"), target(i, 440.0, 200.0)));
+        stage.command(id, Goal::WalkTo(target(i + 7, 440.0, 200.0)));
+    }
+    c.bench_function("behaviour/tick_200_actors_apart", |b| {
+        b.iter(|| {
+            events.clear();
+            stage.tick(&mut events);
             for e in &events {
                 if let Event::Done { actor, .. } = e {
                     round += 1;

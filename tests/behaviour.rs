@@ -496,3 +496,46 @@ fn deterministic_replays() {
     std::fs::remove_file(&path).ok();
     assert_eq!(replay(&from_file, 10_000), a);
 }
+
+/// Walkers do not pass through each other: one crossing the lawn slides
+/// round another standing in its way and still arrives, never nearer than
+/// their radii; a walk to where someone stands ends beside them; in a
+/// corridor too narrow to pass, the walker waits, then gives up saying who
+/// is in the way.
+#[test]
+fn actors_keep_their_distance() {
+    let lawn: Floor = "box lawn 1  0 0  300 0  300 100  0 100".parse().unwrap();
+    let mut s = Stage::new(lawn);
+    let walker = s.add_actor(Actor::new("walker", Vec2::new(20.0, 50.0)));
+    let post = s.add_actor(Actor::new("post", Vec2::new(150.0, 50.0)));
+    s.command(walker, Goal::WalkTo(Vec2::new(280.0, 50.0)));
+    let mut events = Vec::new();
+    let mut nearest = f32::MAX;
+    for _ in 0..400 {
+        s.tick(&mut events);
+        nearest = nearest.min(s.actors[walker].pos.distance(s.actors[post].pos));
+    }
+    assert_eq!(s.actors[walker].status, Status::Succeeded);
+    assert_eq!(s.actors[walker].pos, Vec2::new(280.0, 50.0));
+    let room = s.actors[walker].radius + s.actors[post].radius;
+    assert!(nearest >= room - 0.01 && nearest < room + 2.0, "{nearest}");
+
+    // To where the post stands: stops beside it.
+    s.command(walker, Goal::WalkTo(s.actors[post].pos));
+    for _ in 0..400 {
+        s.tick(&mut events);
+    }
+    let gap = s.actors[walker].pos.distance(s.actors[post].pos);
+    assert_eq!(s.actors[walker].status, Status::Succeeded);
+    assert!((room - 0.01..room + 2.0).contains(&gap), "{gap}");
+
+    // A corridor 8 wide: no way round.
+    let corridor: Floor = "box c 1  0 0  300 0  300 8  0 8".parse().unwrap();
+    let mut s = Stage::new(corridor);
+    let walker = s.add_actor(Actor::new("walker", Vec2::new(20.0, 4.0)));
+    s.add_actor(Actor::new("post", Vec2::new(150.0, 4.0)));
+    s.command(walker, Goal::WalkTo(Vec2::new(280.0, 4.0)));
+    let status = run(&mut s, 400, &mut events).unwrap();
+    assert_eq!(status, Status::Failed("blocked by post".into()));
+    assert!(s.actors[walker].pos.x < 150.0 - room + 0.01);
+}

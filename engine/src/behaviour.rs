@@ -7,12 +7,14 @@
 //! playing a clip, moving an item — ticked on the fixed step. Each goal
 //! reports a [`Status`]; what happens is reported as [`Event`]s for sound
 //! and interface code. The stage is plain data: a replay of the same
-//! commands gives the same state tick for tick.
+//! commands gives the same state tick for tick. Walkers keep
+//! [`Actor::radius`] apart, sliding round whoever stands in the way.
 
 mod commands;
+mod crowd;
 mod floor;
 mod stage;
 
-pub use commands::{Command, Commands};
+pub use commands::{Command, Commands, Expectation};
 pub use floor::{BoxId, Floor, FloorError, Gate, Route, WalkBox};
 pub use stage::{Actor, ActorId, Event, Goal, Item, Stage, Status};

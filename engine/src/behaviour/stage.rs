@@ -2,6 +2,7 @@
 
 use glam::Vec2;
 
+use super::crowd::Crowd;
 use super::floor::{BoxId, Floor};
 use crate::anim::{CelEvent, CostumePlayer, Direction};
 use crate::segment::DisplayFile;
@@ -175,6 +176,9 @@ pub struct Actor {
     /// moment it arrives (picks up, uses, gives); with one, those wait for
     /// the costume's `grab` cel, so the hand reaches before the item goes.
     pub costume: Option<CostumePlayer>,
+    /// How far, in world units, others keep from its feet: walkers slide
+    /// round it rather than through it.
+    pub radius: f32,
     /// Items carried, in the order taken.
     pub inventory: Vec<String>,
     /// What it is saying and for how many more ticks.
@@ -198,6 +202,7 @@ impl Actor {
             walk_speed: 1.5,
             run_speed: 3.0,
             costume: None,
+            radius: 6.0,
             inventory: Vec::new(),
             speech: None,
             status: Status::Succeeded,
@@ -261,6 +266,7 @@ pub struct Stage {
     pub actors: Vec<Actor>,
     /// Everything.
     pub items: Vec<Item>,
+    crowd: Crowd,
 }
 
 impl Stage {
@@ -270,6 +276,7 @@ impl Stage {
             floor,
             actors: Vec::new(),
             items: Vec::new(),
+            crowd: Crowd::default(),
         }
     }
 
@@ -306,6 +313,7 @@ impl Stage {
 
     /// One fixed step for every actor; what happened goes into `events`.
     pub fn tick(&mut self, events: &mut Vec<Event>) {
+        self.crowd.rebuild(&self.actors);
         for id in 0..self.actors.len() {
             let cels = match &mut self.actors[id].costume {
                 Some(c) => c.advance(),
@@ -383,7 +391,14 @@ struct Walk {
     revision: u64,
     /// Why the walk ends short of its target, when it does.
     short: Option<String>,
+    /// Stepped round someone last tick: find the way again from here.
+    slid: bool,
+    /// Ticks in a row it has barely moved.
+    stuck: u32,
 }
+
+/// Ticks a walker may stand blocked by others before it gives up.
+const STUCK_TICKS: u32 = 60;
 
 /// The part of pick up / use / give after the walk.
 #[derive(Clone, Debug)]
@@ -555,6 +570,86 @@ fn start(
     })
 }
 
+/// What stands in a walker's way this tick.
+enum Way {
+    /// No one.
+    Clear,
+    /// Someone: this step slides round them instead.
+    Around(Vec2),
+    /// Someone, and there is no sliding past.
+    Blocked,
+    /// Someone standing on the target: as near as it gets.
+    Reached,
+}
+
+impl Stage {
+    /// Whether actor `id` stepping `step` from `from` would walk into
+    /// another, and what to do instead: slide along them (the step's part
+    /// that does not close in, kept at full length, so walkers round each
+    /// other without slowing), stop, or, when the other stands where the
+    /// walk ends, call it arrived.
+    fn make_way(&self, id: ActorId, from: Vec2, step: Vec2, target: Option<Vec2>) -> Way {
+        let me = &self.actors[id];
+        if self.crowd.max_radius <= 0.0 {
+            return Way::Clear;
+        }
+        let mut step = step;
+        let mut changed = false;
+        for other in self.crowd.near(from) {
+            let Some(o) = self.actors.get(other) else {
+                continue;
+            };
+            let room = me.radius + o.radius;
+            if other == id || room <= 0.0 || from.distance(o.pos) >= room + step.length() {
+                continue;
+            }
+            let away = (from - o.pos).normalize_or(Vec2::X);
+            let closing = step.dot(away) < 0.0;
+            if !closing || (from + step).distance(o.pos) >= room {
+                continue;
+            }
+            if target.is_some_and(|t| t.distance(o.pos) < room + 1.0) {
+                return Way::Reached;
+            }
+            let length = step.length();
+            let along = step - away * step.dot(away);
+            let slide = if along.length() > 1e-4 * length {
+                along.normalize() * length
+            } else {
+                away.perp() * length // head-on: step to the left
+            };
+            if (from + slide).distance(o.pos) < from.distance(o.pos) - 1e-3 {
+                return Way::Blocked;
+            }
+            step = slide;
+            changed = true;
+        }
+        if changed {
+            Way::Around(step)
+        } else {
+            Way::Clear
+        }
+    }
+
+    /// The actor nearest `id` within a step or so of touching, if any.
+    fn blocker(&self, id: ActorId) -> Option<ActorId> {
+        let reach = self.actors[id].run_speed.max(self.actors[id].walk_speed) + 1.0;
+        let me = &self.actors[id];
+        self.crowd
+            .near(me.pos)
+            .filter(|&o| o != id && o < self.actors.len())
+            .map(|o| {
+                (
+                    o,
+                    me.pos.distance(self.actors[o].pos) - me.radius - self.actors[o].radius,
+                )
+            })
+            .filter(|(_, gap)| *gap < reach)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(o, _)| o)
+    }
+}
+
 impl Walk {
     fn new(stage: &Stage, id: ActorId, target: Vec2, run: bool) -> Result<Walk, String> {
         let from = stage.actors[id].pos;
@@ -566,54 +661,114 @@ impl Walk {
             next: 0,
             revision: stage.floor.revision(),
             short: route.short.map(|e| e.to_string()),
+            slid: false,
+            stuck: 0,
         })
     }
 
     fn tick(&mut self, stage: &mut Stage, id: ActorId, events: &mut Vec<Event>) -> Status {
         if stage.floor.revision() != self.revision {
-            // A door opened or closed: find the way again from here, and
-            // stop if there is none (no walking on the spot).
-            match Walk::new(stage, id, self.target, self.run) {
-                Ok(w) => *self = w,
-                Err(reason) => return Status::Failed(format!("the way is blocked: {reason}")),
+            // A door opened or closed: find the way again from here.
+            if let Err(reason) = self.reroute(stage, id) {
+                return Status::Failed(format!("the way is blocked: {reason}"));
             }
         }
-        let a = &mut stage.actors[id];
-        let hint = stage.floor.box_at(a.pos, a.box_hint);
-        a.box_hint = hint;
+        let a = &stage.actors[id];
+        let from = a.pos;
+        let hint = stage.floor.box_at(from, a.box_hint);
         let scale = hint.map_or(1.0, |b| stage.floor.boxes()[b].scale);
-        let mut budget = if self.run { a.run_speed } else { a.walk_speed } * scale;
+        let speed = if self.run { a.run_speed } else { a.walk_speed } * scale;
+        let mut budget = speed;
+        let (mut at, mut next) = (from, self.next);
+        let mut heading = None;
         while budget > 0.0 {
-            let Some(&goal) = self.waypoints.get(self.next) else {
-                events.push(Event::Arrived {
-                    actor: id,
-                    at: a.pos,
-                });
-                return self.outcome();
+            let Some(&goal) = self.waypoints.get(next) else {
+                break;
             };
-            let to = goal - a.pos;
+            let to = goal - at;
             let d = to.length();
-            if let Some(dir) = Direction::of(to) {
-                a.facing = dir;
-            }
+            heading = Direction::of(to).or(heading);
             if d <= budget {
-                a.pos = goal;
+                at = goal;
                 budget -= d;
-                self.next += 1;
+                next += 1;
             } else {
-                a.pos += to * (budget / d);
+                at += to * (budget / d);
                 budget = 0.0;
             }
         }
+        match stage.make_way(id, from, at - from, self.waypoints.last().copied()) {
+            Way::Clear if self.slid => {
+                // Past whoever it stepped round, off its line: the way on
+                // from here, found once the way is clear.
+                self.slid = false;
+                if let Err(reason) = self.reroute(stage, id) {
+                    return Status::Failed(format!("the way is blocked: {reason}"));
+                }
+                // And on along it this tick (slid is false now: once).
+                return self.tick(stage, id, events);
+            }
+            Way::Clear => self.next = next,
+            Way::Around(step) if stage.floor.box_at(from + step, hint).is_some() => {
+                at = from + step;
+                self.slid = true;
+            }
+            Way::Around(_) | Way::Blocked => at = from,
+            Way::Reached => {
+                events.push(Event::Arrived {
+                    actor: id,
+                    at: from,
+                });
+                return self.outcome();
+            }
+        }
+        let a = &mut stage.actors[id];
+        // Facing the way of the leg walked last (or of the slide).
+        let heading = if self.slid {
+            Direction::of(at - from)
+        } else {
+            heading
+        };
+        if let Some(dir) = heading {
+            a.facing = dir;
+        }
+        a.pos = at;
+        // Where the tick found it: next tick's search starts there.
+        a.box_hint = hint;
+        self.stuck = if at.distance(from) < 0.05 * speed {
+            self.stuck + 1
+        } else {
+            0
+        };
+        if self.next >= self.waypoints.len() && budget > 0.0 {
+            // There with steps to spare: arrived, not walking.
+            events.push(Event::Arrived { actor: id, at });
+            return self.outcome();
+        }
+        if self.stuck >= STUCK_TICKS {
+            a.animate("idle");
+            let by = stage
+                .blocker(id)
+                .map_or("someone".into(), |b| stage.actors[b].name.clone());
+            return Status::Failed(format!("blocked by {by}"));
+        }
         a.animate(if self.run { "run" } else { "walk" });
         if self.next >= self.waypoints.len() {
-            events.push(Event::Arrived {
-                actor: id,
-                at: a.pos,
-            });
+            events.push(Event::Arrived { actor: id, at });
             return self.outcome();
         }
         Status::Running
+    }
+
+    /// Finds the way to the target again from where the walker stands,
+    /// keeping count of the ticks it has been stuck.
+    fn reroute(&mut self, stage: &Stage, id: ActorId) -> Result<(), String> {
+        let stuck = self.stuck;
+        *self = Walk {
+            stuck,
+            ..Walk::new(stage, id, self.target, self.run)?
+        };
+        Ok(())
     }
 
     /// How a walk that has stopped went: to its target, or as near as the
