@@ -78,6 +78,25 @@ fn headless_trace_and_csv() {
     run_headless(&config, &mut game, 12, Duration::from_millis(20)).unwrap();
     assert!(game.overlay_ok);
     assert_eq!((game.frames_done, game.stopped), (12, 1));
+    // The graph is in the screen layer, with labelled guides, its scale
+    // and the numbers.
+    let overlay = game.file.row("overlay").unwrap();
+    assert!(overlay.attributes.screen);
+    let texts: Vec<&str> = game
+        .file
+        .primitives("overlay")
+        .unwrap()
+        .iter()
+        .filter_map(|p| match p {
+            Primitive::Text(t) => Some(t.string.as_str()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(texts[..3], ["16.7 ms 60 Hz", "33.3 ms 30 Hz", "50 ms"]);
+    assert!(
+        texts[3].contains(" ms  mean ") && texts[3].contains("  max "),
+        "{texts:?}"
+    );
 
     let json: serde_json::Value = serde_json::from_str(&game.trace).expect("the trace is JSON");
     let events = json["traceEvents"].as_array().unwrap();

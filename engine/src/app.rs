@@ -119,8 +119,9 @@ pub struct AppConfig {
     pub fullscreen: bool,
     /// Fixed steps per second.
     pub step_hz: u32,
-    /// Time the phases of every frame (see [`Game::frame_done`]); keeps
-    /// every frame for export when on.
+    /// Keep every frame's phase times for export, and time the GPU pass
+    /// (see [`Game::frame_done`]). Off, the profiler still times the last
+    /// few hundred frames, for an on-screen graph.
     pub profile: bool,
     /// Advance the clock by this much every window frame instead of by the
     /// wall-clock time between frames: the window then steps exactly as a
@@ -380,8 +381,11 @@ fn gpu_timing(config: &AppConfig, renderer: &mut Renderer) -> GpuTiming {
     }
 }
 
+/// The recent frames are always timed (0.8 µs a frame), so a frame-time
+/// overlay a player turns on has something to show; every frame is kept,
+/// and GPU passes timed, only when profiling.
 fn app_profiler(config: &AppConfig) -> Profiler {
-    let p = Profiler::new(config.profile);
+    let p = Profiler::new(true);
     if config.profile { p.record_all() } else { p }
 }
 

@@ -243,6 +243,68 @@ fn a_quiet_first_run() {
     assert!(!text.contains("ALSA lib"), "{text}");
 }
 
+/// Keys say on screen (and in the log) what they did; F12 writes into
+/// `screenshots/` under the working directory and says where.
+#[test]
+fn keys_say_what_they_did() {
+    let dir = scratch("keys");
+    let replay = dir.join("keys.replay");
+    let press = |tick: u64, key: &str| format!("{tick} press {key}\n{} release {key}\n", tick + 1);
+    let text = String::from("0 window 1280 720 1\n")
+        + &press(10, "KeyM")
+        + &press(20, "F10")
+        + &press(30, "F12")
+        + "90 end\n";
+    std::fs::write(&replay, text).unwrap();
+    let (code, out, err) = meadow(
+        &dir,
+        &[
+            "--headless",
+            "--frames",
+            "60",
+            "--replay",
+            replay.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let has = |s: &str| out.lines().any(|l| l.contains(s));
+    // No sound card here: M says so instead of muting nothing.
+    assert!(has("10 no sound device") || has("10 sound off"), "{out}");
+    assert!(has("20 vsync off"), "{out}");
+    assert!(has("30 screenshot: screenshots/meadow-30.png"), "{out}");
+    assert!(has("saved screenshots/meadow-30.png"), "{out}");
+    let shot = image::open(dir.join("screenshots/meadow-30.png")).unwrap();
+    assert_eq!((shot.width(), shot.height()), (1280, 720));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The command line is clap's: --help and --version work, a bad option
+/// or an argument that is not UTF-8 is an error with a status, not a panic.
+#[test]
+fn the_command_line_answers() {
+    let (code, out, _) = meadow(&repo(), &["--help"]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("--replay <FILE>") && out.contains("screenshots/"),
+        "{out}"
+    );
+    let (code, out, _) = meadow(&repo(), &["--version"]);
+    assert_eq!((code, out.trim()), (0, "meadow 0.1.0"));
+    let (code, _, err) = meadow(&repo(), &["--fly"]);
+    assert_eq!(code, 2, "{err}");
+    #[cfg(unix)]
+    {
+        use std::os::unix::ffi::OsStrExt;
+        let bad = std::ffi::OsStr::from_bytes(b"--frames=\xff");
+        let out = Command::new(env!("CARGO_BIN_EXE_meadow"))
+            .arg(bad)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{out:?}");
+        assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+    }
+}
+
 /// A replay whose expected end is not reached fails the run.
 #[test]
 fn unmet_expectations_fail() {
