@@ -235,3 +235,45 @@ fn errors_are_capped() {
     );
     assert_eq!(d[MAX_DIAGNOSTICS].line, MAX_DIAGNOSTICS + 1);
 }
+
+/// Text files are read up to a bound: a device that never ends and a file
+/// past the bound are errors naming the file, quickly, in every text
+/// loader.
+#[test]
+fn endless_and_oversized_text_files_are_errors() {
+    use zoetrope::anim::{AnimSet, MAX_SOURCE_BYTES, Script};
+    use zoetrope::behaviour::{Commands, Floor};
+    let big = scratch("big.script", b"");
+    std::fs::File::options()
+        .write(true)
+        .open(&big)
+        .unwrap()
+        .set_len(MAX_SOURCE_BYTES + 1) // sparse: no time, no disk
+        .unwrap();
+    let mut paths = vec![big.clone()];
+    if Path::new("/dev/zero").exists() {
+        paths.push(PathBuf::from("/dev/zero"));
+    }
+    for path in &paths {
+        let started = std::time::Instant::now();
+        let name = path.display().to_string();
+        let errors = [
+            Script::load(path).map(|_| ()).unwrap_err().to_string(),
+            AnimSet::load(path).map(|_| ()).unwrap_err().to_string(),
+            Floor::load(path).map(|_| ()).unwrap_err().to_string(),
+            Commands::load(path).map(|_| ()).unwrap_err().to_string(),
+        ];
+        for e in errors {
+            assert!(
+                e.starts_with(&name) && e.contains("larger than the 16 MiB"),
+                "{e}"
+            );
+        }
+        assert!(
+            started.elapsed().as_secs() < 2,
+            "{name}: {:?}",
+            started.elapsed()
+        );
+    }
+    std::fs::remove_file(&big).ok();
+}

@@ -42,6 +42,6 @@ pub use path::Path;
 pub use player::{CameraPose, Pose, ScriptEvent, ScriptPlayer, ScriptWatcher};
 pub use script::{Action, Axis, MAX_FRAME, Script, Spacing, Statement};
 pub use set::{AnimSet, Sheet};
-pub use source::{Diagnostic, MAX_DIAGNOSTICS, SourceError};
+pub use source::{Diagnostic, MAX_DIAGNOSTICS, MAX_SOURCE_BYTES, SourceError};
 pub use track::{Animatable, CameraTracks, Key, SegmentTracks, Track};
 pub use transition::{MAX_SECONDS as TRANSITION_MAX_SECONDS, Transition};

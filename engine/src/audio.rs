@@ -167,16 +167,8 @@ impl<B: Backend> Audio<B> {
             path: label.clone(),
             message,
         };
-        let size = std::fs::metadata(path)
-            .map_err(|e| fail(e.to_string()))?
-            .len();
-        if size > header::MAX_SOUND_BYTES {
-            return Err(fail(format!(
-                "the file has {size} bytes; sounds are at most {}",
-                header::MAX_SOUND_BYTES
-            )));
-        }
-        let bytes = std::fs::read(path).map_err(|e| fail(e.to_string()))?;
+        let bytes = crate::file::read_bounded(path, header::MAX_SOUND_BYTES)
+            .map_err(|e| fail(e.to_string()))?;
         self.load_bytes(name, &label, bytes)
     }
 

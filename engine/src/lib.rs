@@ -44,6 +44,7 @@ pub mod anim;
 pub mod app;
 pub mod audio;
 pub mod behaviour;
+mod file;
 mod identity;
 pub mod input;
 pub mod motion;

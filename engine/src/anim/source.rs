@@ -136,11 +136,24 @@ pub(crate) fn lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
 /// Reads a source file: its name as messages give it, and its text.
 pub(crate) fn read(path: &std::path::Path) -> Result<(String, String), SourceError> {
     let name = path.display().to_string();
-    match std::fs::read_to_string(path) {
-        Ok(text) => Ok((name, text)),
-        Err(source) => Err(SourceError::Io { path: name, source }),
-    }
+    let fail = |source: std::io::Error| SourceError::Io {
+        path: name.clone(),
+        source,
+    };
+    let bytes = crate::file::read_bounded(path, MAX_SOURCE_BYTES).map_err(fail)?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        fail(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        ))
+    })?;
+    Ok((name, text))
 }
+
+/// The largest script, animation, floor or command file read: 16 MiB,
+/// hundreds of times any hand-written one, and a bound on what a hostile
+/// file can make the parser hold.
+pub const MAX_SOURCE_BYTES: u64 = 16 << 20;
 
 /// The most errors a file reports one by one (the rest are counted).
 pub const MAX_DIAGNOSTICS: usize = 50;
