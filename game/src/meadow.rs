@@ -104,6 +104,8 @@ pub struct Meadow {
     start: Stage,
     /// A line saying what a key did, and the tick it goes.
     toast: Option<(String, u64)>,
+    /// What each actor was last seen saying, to log each line once.
+    said: Vec<Option<String>>,
     /// Whether vsync is on, as far as F10 presses tell.
     vsync: bool,
     hovered: Option<String>,
@@ -230,6 +232,7 @@ impl Meadow {
             window: SCREEN.as_uvec2(),
             start,
             toast: None,
+            said: Vec::new(),
             vsync: true,
             hovered: None,
             overlay: false,
@@ -333,6 +336,7 @@ impl Game for Meadow {
         p.begin("behaviour");
         self.stage.tick(&mut self.events);
         self.story_events();
+        self.note_speech();
         self.stage.sync(&mut self.file);
         self.draw_actors();
         p.end();

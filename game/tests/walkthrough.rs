@@ -243,6 +243,40 @@ fn a_quiet_first_run() {
     assert!(!text.contains("ALSA lib"), "{text}");
 }
 
+/// "The gate is locked." is said at the gate, after walking there, not
+/// across the meadow.
+#[test]
+fn the_gate_is_found_locked_at_the_gate() {
+    let dir = scratch("locked");
+    let replay = dir.join("locked.replay");
+    std::fs::write(&replay, clicks(&[(240, "MouseLeft", 560.0, 270.0)])).unwrap();
+    let (code, out, err) = meadow(
+        &repo(),
+        &[
+            "--headless",
+            "--frames",
+            "900",
+            "--replay",
+            replay.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let tick_of = |s: &str| -> u64 {
+        let line = out
+            .lines()
+            .find(|l| l.contains(s))
+            .unwrap_or_else(|| panic!("{s}: {out}"));
+        line.split_whitespace().nth(1).unwrap().parse().unwrap()
+    };
+    let arrived = tick_of("arrived at [530, 280]");
+    let said = tick_of("hero says: The gate is locked.");
+    assert!(
+        arrived > 400 && said >= arrived && said <= arrived + 2,
+        "{out}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// Keys say on screen (and in the log) what they did; F12 writes into
 /// `screenshots/` under the working directory and says where.
 #[test]

@@ -129,6 +129,22 @@ impl Meadow {
         }
     }
 
+    /// Logs each line an actor starts saying, when it starts (whoever
+    /// made them say it: a look, the farmer's thanks, a goal's `say`).
+    pub(super) fn note_speech(&mut self) {
+        self.said.resize(self.stage.actors.len(), None);
+        for i in 0..self.stage.actors.len() {
+            let now = self.stage.actors[i].speech.as_ref().map(|(t, _)| t.clone());
+            if now != self.said[i] {
+                if let Some(text) = &now {
+                    let who = &self.stage.actors[i].name;
+                    self.note(format!("{} {who} says: {text}", self.tick));
+                }
+                self.said[i] = now;
+            }
+        }
+    }
+
     /// Back to the start: the stage as it was loaded, the gate shut, the
     /// apple under the tree. The intro does not play again.
     pub(super) fn restart(&mut self) {
