@@ -2,12 +2,18 @@
 //! one texture, moved on the fixed step, drawn at 1280x720 with vsync off.
 //!
 //! cargo run --release --example stress -- --sprites 10000 --frames 600 [--headless] [--no-cull]
+//!     [--sprite disc|square]
 //!
-//! After 60 warm-up frames it times `--frames` frames and prints mean, p50
-//! and p99 frame time and the adapter. `--no-cull` turns occlusion culling
-//! off (it is on for software rasterizers), so every sprite is drawn as
-//! other engines draw them.
+//! The sprite is a soft-edged disc by default — alpha = clamp(15.5 − d, 0, 1)
+//! with d the distance of the texel centre from the middle: transparent
+//! corners, a one-texel translucent rim, an opaque interior, as real art
+//! is — or an opaque square. After 60 warm-up frames it times `--frames`
+//! frames and prints mean, p50 and p99 frame time and the adapter.
+//! `--no-cull` turns occlusion culling off (it is on for software
+//! rasterizers), so every sprite is drawn as other engines draw them.
 use std::time::Duration;
+
+use clap::{Parser, ValueEnum};
 
 use zoetrope::Input;
 use zoetrope::app::{AppConfig, Game, run_headless, run_window};
@@ -33,10 +39,40 @@ struct Stress {
     frames: usize,
     adapter: String,
     cull: bool,
+    sprite: Art,
+}
+
+/// The sprite's texture.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Art {
+    /// A soft-edged disc: translucent rim, transparent corners.
+    Disc,
+    /// An opaque square.
+    Square,
+}
+
+/// The sprite stress test other engines run.
+#[derive(Debug, Parser)]
+struct Options {
+    /// Sprites bouncing
+    #[arg(long, default_value_t = 10_000)]
+    sprites: usize,
+    /// Frames timed, after 60 of warm-up
+    #[arg(long, default_value_t = 600)]
+    frames: usize,
+    /// Draw offscreen instead of in a window
+    #[arg(long)]
+    headless: bool,
+    /// Turn occlusion culling off
+    #[arg(long)]
+    no_cull: bool,
+    /// The texture
+    #[arg(long, value_enum, default_value_t = Art::Disc)]
+    sprite: Art,
 }
 
 impl Stress {
-    fn new(sprites: usize, frames: usize, cull: bool) -> Stress {
+    fn new(sprites: usize, frames: usize, cull: bool, sprite: Art) -> Stress {
         // A fixed xorshift, so every run starts from the same sprites.
         let mut state = 0x2545_f491_u32;
         let mut unit = move || {
@@ -63,19 +99,21 @@ impl Stress {
             frames,
             adapter: String::new(),
             cull,
+            sprite,
         }
     }
 
     fn report(&self) {
         match self.times.summary() {
             Some(s) => println!(
-                "stress: {} sprites, mean {:.2} ms p50 {:.2} ms p99 {:.2} ms ({} frames) on {}, culling {}",
+                "stress: {} sprites, mean {:.2} ms p50 {:.2} ms p99 {:.2} ms ({} frames) on {}, {:?}, culling {}",
                 self.at.len(),
                 s.mean.as_secs_f64() * 1e3,
                 s.p50.as_secs_f64() * 1e3,
                 s.p99.as_secs_f64() * 1e3,
                 s.frames,
                 self.adapter,
+                self.sprite,
                 if self.cull { "on" } else { "off" }
             ),
             None => println!("stress: no frames measured"),
@@ -87,7 +125,18 @@ impl Game for Stress {
     fn init(&mut self, renderer: &mut Renderer) -> Result<(), RenderError> {
         let side = SIDE as u32;
         let pixels: Vec<u8> = (0..side * side)
-            .flat_map(|i| [(i % side * 8) as u8, (i / side * 8) as u8, 200, 255])
+            .flat_map(|i| {
+                let (x, y) = (i % side, i / side);
+                let alpha = match self.sprite {
+                    Art::Square => 255,
+                    Art::Disc => {
+                        let d =
+                            (Vec2::new(x as f32, y as f32) + 0.5).distance(Vec2::splat(SIDE / 2.0));
+                        ((15.5 - d).clamp(0.0, 1.0) * 255.0).round() as u8
+                    }
+                };
+                [(x * 8) as u8, (y * 8) as u8, 200, alpha]
+            })
             .collect();
         self.image = renderer.add_image(&pixels, UVec2::splat(side))?;
         // The renderer's own choice (on for software rasterizers) unless
@@ -143,38 +192,16 @@ impl Game for Stress {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The engine's messages (F10's vsync, the window it opened): RUST_LOG=info.
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
-    let mut sprites = 10_000;
-    let mut frames = 600;
-    let mut headless = false;
-    let mut cull = true;
-    let mut args = std::env::args().skip(1);
-    while let Some(arg) = args.next() {
-        let mut number = |name: &str| -> Result<usize, String> {
-            args.next()
-                .and_then(|v| v.parse().ok())
-                .ok_or(format!("{name} needs a whole number"))
-        };
-        match arg.as_str() {
-            "--sprites" => sprites = number("--sprites")?,
-            "--frames" => frames = number("--frames")?,
-            "--headless" => headless = true,
-            "--no-cull" => cull = false,
-            other => {
-                return Err(format!(
-                    "unknown argument {other}; use --sprites N --frames F [--headless] [--no-cull]"
-                )
-                .into());
-            }
-        }
-    }
+    let o = Options::parse();
+    let (sprites, frames) = (o.sprites, o.frames);
     let config = AppConfig {
         title: format!("Zoetrope stress: {sprites} sprites"),
         size: SIZE.as_uvec2(),
         vsync: false,
         ..Default::default()
     };
-    let mut game = Stress::new(sprites, frames, cull);
-    if headless {
+    let mut game = Stress::new(sprites, frames, !o.no_cull, o.sprite);
+    if o.headless {
         // One frame more than measured: the first only starts the clock.
         let total = WARMUP + frames as u32 + 1;
         run_headless(

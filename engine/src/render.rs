@@ -40,6 +40,11 @@ use crate::primitive::{Color, ImageId};
 use crate::segment::DisplayFile;
 use images::{AtlasKind, Coverage};
 
+/// Frames in a row culling may find nothing before it rests.
+const FRUITLESS: u32 = 8;
+/// While it rests, culling is tried one frame in this many.
+const RETRY: u64 = 16;
+
 /// Bytes of one view matrix.
 const MATRIX_BYTES: u64 = std::mem::size_of::<glam::Mat4>() as u64;
 /// Where the screen layer's matrix starts in the uniform buffer: 256 is
@@ -90,6 +95,10 @@ pub struct Renderer {
     adapter: String,
     timer: Option<timer::GpuTimer>,
     time_gpu: bool,
+    /// Frames in a row whose culling found nothing to drop.
+    fruitless: u32,
+    /// Frames encoded, to retry culling now and then after fruitless ones.
+    frames: u64,
     /// Colour of the virtual screen where nothing is drawn.
     pub clear_color: Color,
     /// Colour of the letterbox bars.
@@ -282,6 +291,8 @@ impl Renderer {
             adapter: gpu.adapter_summary(),
             timer: timer::GpuTimer::new(&gpu.device, &gpu.queue),
             time_gpu: false,
+            fruitless: 0,
+            frames: 0,
             clear_color: Color::BLACK,
             occlusion_culling: gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu,
             letterbox_color: Color::BLACK,
@@ -438,12 +449,22 @@ impl Renderer {
         target_size: UVec2,
     ) -> &Frame {
         self.frame.encode_at(file, &self.images, self.alpha);
-        if self.occlusion_culling {
-            self.frame.cull_hidden(
+        self.frames += 1;
+        // Culling pays only where opaque sprites can hide something, and
+        // only while it finds something: a frame with no opaque sprite
+        // skips it, and after FRUITLESS frames that dropped nothing it is
+        // tried one frame in RETRY (the picture is the same either way).
+        let worth_it = self.frame.has_opaque_sprites()
+            && (self.fruitless < FRUITLESS || self.frames.is_multiple_of(RETRY));
+        if self.occlusion_culling && worth_it {
+            let started = std::time::Instant::now();
+            let culled = self.frame.cull_hidden(
                 &camera.pixels_from_world(target_size),
                 target_size,
                 camera.viewport(target_size),
             );
+            self.frame.stats.cull_time = started.elapsed();
+            self.fruitless = if culled == 0 { self.fruitless + 1 } else { 0 };
         }
         &self.frame
     }

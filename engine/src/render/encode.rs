@@ -127,6 +127,10 @@ pub struct FrameStats {
     /// Sprites not drawn because nearer opaque sprites hide them entirely
     /// (see [`Frame::cull_hidden`]).
     pub culled: u32,
+    /// What looking for them cost the CPU this frame: zero when the
+    /// renderer skipped it (no opaque sprite, or culling has found nothing
+    /// for a while).
+    pub cull_time: std::time::Duration,
     /// Shape vertices drawn.
     pub vertices: u32,
     /// Bytes written to GPU buffers and textures this frame.
@@ -300,6 +304,13 @@ impl Frame {
             primitives,
             skipped,
         }
+    }
+
+    /// Whether any world sprite is drawn opaque: only those hide others.
+    pub fn has_opaque_sprites(&self) -> bool {
+        self.batches
+            .iter()
+            .any(|b| b.kind == BatchKind::SpritesOpaque && !b.screen)
     }
 
     /// The draw-call, instance and vertex counts of what is now in the

@@ -1,0 +1,52 @@
+//! Occlusion culling never costs where it cannot pay: a frame with no
+//! opaque sprite skips it, and after frames that drop nothing it rests,
+//! trying one frame in sixteen; the picture is the same either way.
+
+mod support;
+
+use support::{H, Scene, W};
+use zoetrope::glam::{UVec2, Vec2};
+use zoetrope::{Color, Offscreen, Primitive, Sprite};
+
+fn stats(s: &mut Scene) -> zoetrope::FrameStats {
+    let size = UVec2::new(W, H);
+    let target = Offscreen::new(&s.gpu, size);
+    s.renderer.render(&s.file, &s.camera, target.view(), size)
+}
+
+#[test]
+fn culling_runs_only_where_it_can_pay() {
+    let mut s = Scene::new(Color::BLACK);
+    s.renderer.occlusion_culling = true;
+    let glass = s
+        .renderer
+        .add_image(&[255, 255, 255, 128].repeat(4), UVec2::splat(2))
+        .unwrap();
+    let wall = s
+        .renderer
+        .add_image(&[90, 90, 90, 255].repeat(4), UVec2::splat(2))
+        .unwrap();
+    let sprite =
+        |image, x: f32| Primitive::Sprite(Sprite::new(image, Vec2::new(x, 8.0), Vec2::splat(16.0)));
+
+    // Translucent only: nothing can hide anything, so no walk.
+    s.segment("glass", vec![sprite(glass, 4.0), sprite(glass, 8.0)]);
+    let st = stats(&mut s);
+    assert_eq!((st.culled, st.cull_time), (0, std::time::Duration::ZERO));
+
+    // An opaque sprite over the glass: it is looked for, and found.
+    s.segment("wall", vec![sprite(wall, 4.0)]);
+    let st = stats(&mut s);
+    assert_eq!(st.culled, 1);
+    assert!(st.cull_time > std::time::Duration::ZERO);
+
+    // Opaque sprites hiding nothing: eight fruitless frames, then culling
+    // rests but for one frame in sixteen.
+    s.file.delete("glass").unwrap();
+    let ran: Vec<bool> = (0..40)
+        .map(|_| stats(&mut s).cull_time > std::time::Duration::ZERO)
+        .collect();
+    assert!(ran[..8].iter().all(|r| *r), "{ran:?}");
+    let resting = ran[8..].iter().filter(|r| **r).count();
+    assert!((1..=3).contains(&resting), "{ran:?}");
+}
