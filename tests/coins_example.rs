@@ -58,3 +58,59 @@ fn the_command_line_is_documented() {
         assert!(help.contains(option), "{help}");
     }
 }
+
+/// As a player would: in a real window (Xvfb), a click on the coin, Esc;
+/// the game says it got the coin, and the input it recorded replays
+/// headless to the same end. Skipped where Xvfb or xdotool is missing.
+#[test]
+fn played_in_a_window_recorded_and_replayed() {
+    if !support::have("Xvfb") || !support::have("xdotool") {
+        eprintln!("skipped: Xvfb or xdotool missing (run .ci/setup.sh)");
+        return;
+    }
+    let (display, _xvfb) = support::xvfb(60, "1280x720x24");
+    let recording =
+        std::env::temp_dir().join(format!("coins-window-{}.replay", std::process::id()));
+    let child = Command::new(example())
+        .env("DISPLAY", &display)
+        .args(["--record", recording.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let app = support::Killed(child);
+    let xdotool = |args: &[&str]| {
+        let _ = Command::new("xdotool")
+            .env("DISPLAY", &display)
+            .args(args)
+            .status();
+    };
+    // The window fills the screen's top-left (no window manager): the
+    // coin at world (290, 150) of the 320x180 screen is pixel (1160, 600).
+    // Click it a few times while the window comes up, give the hero time
+    // to walk there, then Esc.
+    for _ in 0..4 {
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        xdotool(&["mousemove", "1160", "600", "click", "1"]);
+    }
+    std::thread::sleep(std::time::Duration::from_secs(6));
+    xdotool(&[
+        "search",
+        "--name",
+        "Zoetrope",
+        "windowfocus",
+        "--sync",
+        "key",
+        "Escape",
+    ]);
+    let mut app = app;
+    let out = std::io::read_to_string(app.0.stdout.take().unwrap()).unwrap();
+    assert_eq!(out.trim(), "coins: 1");
+    let text = std::fs::read_to_string(&recording).unwrap();
+    assert!(
+        text.contains(" press MouseLeft\n") && text.contains(" end\n"),
+        "{text}"
+    );
+    let replayed = coins(&["--headless", "--replay", recording.to_str().unwrap()]);
+    assert_eq!(replayed.trim(), "coins: 1", "{text}");
+    std::fs::remove_file(&recording).ok();
+}
