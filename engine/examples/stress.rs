@@ -69,6 +69,9 @@ struct Options {
     /// The texture
     #[arg(long, value_enum, default_value_t = Art::Disc)]
     sprite: Art,
+    /// Blend in linear light (an sRGB target) instead of display space
+    #[arg(long)]
+    linear_blending: bool,
 }
 
 impl Stress {
@@ -198,6 +201,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         title: format!("Zoetrope stress: {sprites} sprites"),
         size: SIZE.as_uvec2(),
         vsync: false,
+        linear_blending: o.linear_blending,
         ..Default::default()
     };
     let mut game = Stress::new(sprites, frames, !o.no_cull, o.sprite);

@@ -132,6 +132,10 @@ pub struct AppConfig {
     /// Write every tick's input to this file when the run ends, in the
     /// [`Commands`] format: what [`replay`](Self::replay) plays back.
     pub record: Option<PathBuf>,
+    /// Blend in linear light (an sRGB target) instead of in display space
+    /// (a linear target holding colours as authored, the default): see
+    /// the [render module](crate::render) for what each means and costs.
+    pub linear_blending: bool,
     /// Feed the game this recorded input instead of the window's (or,
     /// headless, instead of none): the run then repeats the recorded one
     /// tick for tick. The window still answers Esc, F10 and F11.
@@ -150,6 +154,7 @@ impl Default for AppConfig {
             frame_time: None,
             record: None,
             replay: None,
+            linear_blending: false,
         }
     }
 }
@@ -331,9 +336,14 @@ pub fn run_headless<G: Game>(
     frame_time: Duration,
 ) -> Result<image::RgbaImage, AppError> {
     let gpu = Gpu::headless()?;
-    let mut renderer = Renderer::new(&gpu, OFFSCREEN_FORMAT);
+    let format = if config.linear_blending {
+        wgpu::TextureFormat::Rgba8UnormSrgb
+    } else {
+        OFFSCREEN_FORMAT
+    };
+    let mut renderer = Renderer::new(&gpu, format);
     game.init(&mut renderer)?;
-    let target = Offscreen::new(&gpu, config.size);
+    let target = Offscreen::with_format(&gpu, config.size, format);
     let mut clock = FixedClock::new(config.step_hz);
     let mut profiler = app_profiler(config);
     profiler.set_gpu_timing(gpu_timing(config, &mut renderer));
@@ -495,8 +505,10 @@ impl<G: Game> WindowApp<G> {
             .map_err(RenderError::from)?;
         let gpu = pollster::block_on(Gpu::with_instance(instance, Some(&surface)))?;
         let caps = surface.get_capabilities(&gpu.adapter);
-        // A linear 8-bit format: colours are stored as authored, and
-        // blending is half the cost of an sRGB target on software rasterizers.
+        // An 8-bit format, linear unless linear-light blending is asked
+        // for: colours are then stored as authored, and blending is half
+        // the cost of an sRGB target on software rasterizers.
+        let want_srgb = self.config.linear_blending;
         let format = caps
             .formats
             .iter()
@@ -504,8 +516,11 @@ impl<G: Game> WindowApp<G> {
             .find(|f| {
                 matches!(
                     f,
-                    wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm
-                )
+                    wgpu::TextureFormat::Bgra8Unorm
+                        | wgpu::TextureFormat::Rgba8Unorm
+                        | wgpu::TextureFormat::Bgra8UnormSrgb
+                        | wgpu::TextureFormat::Rgba8UnormSrgb
+                ) && f.is_srgb() == want_srgb
             })
             .or(caps.formats.first().copied())
             .ok_or_else(|| AppError::Window("the window surface offers no format".into()))?;

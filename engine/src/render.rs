@@ -7,10 +7,19 @@
 //! what players see.
 //!
 //! Fill rate decides speed on software rasterizers (and on small GPUs):
-//! opaque and cut-out sprites are drawn without blending, and targets are
-//! linear `Rgba8Unorm`/`Bgra8Unorm` holding sRGB-encoded colours as
-//! authored — the usual choice of 2D engines, and half the cost of an sRGB
-//! target on lavapipe.
+//! opaque and cut-out sprites are drawn without blending.
+//!
+//! **Where colours blend.** A renderer made for a linear-format target
+//! (`Rgba8Unorm`, `Bgra8Unorm`: the default) keeps colours as authored,
+//! sRGB-encoded, and blends them as they are — in display space, as most
+//! 2D engines and paint programs do, so a sprite's soft edge looks as it
+//! did in the paint program; on lavapipe it costs half what the other
+//! does. Made for an sRGB-format target (`Rgba8UnormSrgb`,
+//! `Bgra8UnormSrgb`; `AppConfig::linear_blending`), it decodes texels,
+//! vertex colours and tints to linear light and the target encodes the
+//! result: physically right blending (a 50% white over black is 188, not
+//! 128) at about twice the fill cost there. Opaque pixels are the same
+//! either way.
 
 mod camera;
 mod encode;
@@ -125,6 +134,14 @@ impl Renderer {
     pub fn new(gpu: &Gpu, format: wgpu::TextureFormat) -> Renderer {
         let device = gpu.device.clone();
         let shader = device.create_shader_module(wgpu::include_wgsl!("render/shader.wgsl"));
+        // An sRGB target blends in linear light: the colour tables then
+        // decode as they are sampled (see the module docs).
+        let linear_light = format.is_srgb();
+        let colours = if linear_light {
+            wgpu::TextureFormat::Rgba8UnormSrgb
+        } else {
+            wgpu::TextureFormat::Rgba8Unorm
+        };
         let texture = |label, size: UVec2, format| {
             texture_2d(
                 &device,
@@ -134,21 +151,13 @@ impl Renderer {
                 wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
             )
         };
-        let atlas = texture(
-            "rgba atlas",
-            UVec2::splat(ATLAS_SIZE),
-            wgpu::TextureFormat::Rgba8Unorm,
-        );
+        let atlas = texture("rgba atlas", UVec2::splat(ATLAS_SIZE), colours);
         let index_atlas = texture(
             "index atlas",
             UVec2::splat(ATLAS_SIZE),
             wgpu::TextureFormat::R8Unorm,
         );
-        let palettes = texture(
-            "palettes",
-            UVec2::new(256, MAX_PALETTES),
-            wgpu::TextureFormat::Rgba8Unorm,
-        );
+        let palettes = texture("palettes", UVec2::new(256, MAX_PALETTES), colours);
         // Two matrices, the camera's and the screen layer's, each at an
         // offset uniform buffers may be bound at (a dynamic offset picks).
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
@@ -246,7 +255,10 @@ impl Renderer {
                 vertex: wgpu::VertexState {
                     module: &shader,
                     entry_point: Some(vs),
-                    compilation_options: Default::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &[("linear_light", if linear_light { 1.0 } else { 0.0 })],
+                        ..Default::default()
+                    },
                     buffers: &[Some(layout)],
                 },
                 primitive: wgpu::PrimitiveState {
@@ -533,7 +545,7 @@ impl Renderer {
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(to_wgpu(clear)),
+                        load: wgpu::LoadOp::Clear(to_wgpu(clear, self.format.is_srgb())),
                         store: wgpu::StoreOp::Store,
                     },
                 })],
@@ -792,12 +804,24 @@ fn background_quad(camera: &Camera2d, color: Color) -> [ShapeVertex; 6] {
     [a, b, c, a, c, d]
 }
 
-fn to_wgpu(c: Color) -> wgpu::Color {
+/// A clear colour as the target takes it: linear light for an sRGB
+/// target (which encodes it), as authored otherwise.
+fn to_wgpu(c: Color, srgb_target: bool) -> wgpu::Color {
     let f = |v: u8| f64::from(v) / 255.0;
+    let decode = |v: u8| {
+        let e = f(v);
+        if !srgb_target {
+            e
+        } else if e <= 0.04045 {
+            e / 12.92
+        } else {
+            ((e + 0.055) / 1.055).powf(2.4)
+        }
+    };
     wgpu::Color {
-        r: f(c.r),
-        g: f(c.g),
-        b: f(c.b),
+        r: decode(c.r),
+        g: decode(c.g),
+        b: decode(c.b),
         a: f(c.a),
     }
 }

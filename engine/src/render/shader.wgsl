@@ -7,6 +7,20 @@ struct View {
 };
 
 @group(0) @binding(0) var<uniform> view: View;
+
+// 1 when the target is sRGB and blending is in linear light: colours given
+// as authored (vertex colours, tints) are decoded to linear. Texels are
+// decoded by their textures' sRGB formats.
+override linear_light: f32 = 0.0;
+
+fn srgb_to_linear(c: vec4<f32>) -> vec4<f32> {
+    if linear_light == 0.0 {
+        return c;
+    }
+    let low = c.rgb / 12.92;
+    let high = pow((c.rgb + 0.055) / 1.055, vec3<f32>(2.4));
+    return vec4<f32>(select(high, low, c.rgb <= vec3<f32>(0.04045)), c.a);
+}
 @group(0) @binding(1) var atlas: texture_2d<f32>;
 @group(0) @binding(2) var index_atlas: texture_2d<f32>;
 @group(0) @binding(3) var palettes: texture_2d<f32>;
@@ -39,7 +53,7 @@ fn sprite_vs(in: SpriteIn) -> SpriteOut {
     var out: SpriteOut;
     out.position = view.clip_from_world * vec4<f32>(world, 0.0, 1.0);
     out.uv = in.uv_min + in.uv_size * unit;
-    out.tint = in.tint;
+    out.tint = srgb_to_linear(in.tint);
     out.mode = in.mode;
     return out;
 }
@@ -106,7 +120,7 @@ struct ShapeOut {
 fn shape_vs(@location(0) pos: vec2<f32>, @location(1) color: vec4<f32>) -> ShapeOut {
     var out: ShapeOut;
     out.position = view.clip_from_world * vec4<f32>(pos, 0.0, 1.0);
-    out.color = color;
+    out.color = srgb_to_linear(color);
     return out;
 }
 
