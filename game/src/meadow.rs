@@ -75,6 +75,11 @@ pub struct Meadow {
     dir: PathBuf,
     file: DisplayFile,
     camera: Camera2d,
+    /// The camera as the tick found it, and as the frame draws it: the
+    /// script moves the camera once a tick; frames between ticks show it
+    /// on its way, as they show the interpolated segments.
+    camera_was: Camera2d,
+    drawn_camera: Camera2d,
     stage: Stage,
     sets: [AnimSet; 3],
     sky: PaletteAnimator,
@@ -208,6 +213,8 @@ impl Meadow {
         Ok(Meadow {
             dir: dir.to_owned(),
             file: DisplayFile::new(),
+            camera_was: camera,
+            drawn_camera: camera,
             camera,
             stage,
             sets: [hero_set, farmer_set, bird_set],
@@ -304,6 +311,7 @@ impl Game for Meadow {
 
     fn update_profiled(&mut self, tick: Tick, input: &Input, p: &mut Profiler) {
         self.file.begin_tick();
+        self.camera_was = self.camera;
         self.was_at = self.stage.actors.iter().map(|a| a.pos).collect();
         self.tick = tick.index;
         self.input(input);
@@ -359,6 +367,7 @@ impl Game for Meadow {
         renderer.set_palette(self.art.river_palette, &self.river.palette(self.tick).0);
         p.end();
         let alpha = renderer.alpha;
+        self.drawn_camera = self.camera_was.lerp(&self.camera, alpha);
         p.scope("display list", |_| {
             self.draw_bird(alpha);
             self.draw_ending();
@@ -383,7 +392,7 @@ impl Game for Meadow {
     }
 
     fn scene(&self) -> (&DisplayFile, &Camera2d) {
-        (&self.file, &self.camera)
+        (&self.file, &self.drawn_camera)
     }
 
     /// A player ends the game from the end screen (Esc or closing the

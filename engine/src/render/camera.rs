@@ -51,6 +51,34 @@ impl Camera2d {
         }
     }
 
+    /// The camera `t` of the way from `self` to `to` (0: `self`, 1: `to`):
+    /// centre and zoom straight, tilt the short way round, virtual size
+    /// and scaling `to`'s. A game moving its camera once a tick draws
+    /// `was.lerp(&camera, renderer.alpha)` so it pans and zooms smoothly
+    /// between ticks, as interpolated segments move.
+    ///
+    /// ```
+    /// use zoetrope::glam::Vec2;
+    /// use zoetrope::Camera2d;
+    ///
+    /// let was = Camera2d::new(320.0, 180.0);
+    /// let mut now = was;
+    /// now.center += Vec2::new(10.0, 0.0);
+    /// now.zoom = 2.0;
+    /// let drawn = was.lerp(&now, 0.25);
+    /// assert_eq!((drawn.center.x, drawn.zoom), (162.5, 1.25));
+    /// ```
+    pub fn lerp(&self, to: &Camera2d, t: f32) -> Camera2d {
+        let turn = (to.tilt - self.tilt + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU)
+            - std::f32::consts::PI;
+        Camera2d {
+            center: self.center.lerp(to.center, t),
+            zoom: self.zoom + (to.zoom - self.zoom) * t,
+            tilt: self.tilt + turn * t,
+            ..*to
+        }
+    }
+
     /// World to virtual pixels.
     pub fn view(&self) -> Affine2 {
         Affine2::from_translation(self.virtual_size * 0.5)

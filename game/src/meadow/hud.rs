@@ -52,7 +52,7 @@ impl Meadow {
             if let Some((text, _)) = &a.speech {
                 let feet = self.was_at.get(i).map_or(a.pos, |w| w.lerp(a.pos, alpha));
                 let head = feet - Vec2::new(0.0, 60.0);
-                let at = self.camera.world_to_layer(head, self.window);
+                let at = self.drawn_camera.world_to_layer(head, self.window);
                 speech.extend(line_with_backing(
                     text,
                     at.x,
