@@ -232,6 +232,7 @@ impl Renderer {
                     BatchKind::SpritesOpaque => "sprite_opaque_fs",
                     BatchKind::SpritesCutout => "sprite_cutout_fs",
                     BatchKind::SpritesIndexed => "sprite_indexed_fs",
+                    BatchKind::SpritesIndexedBlended => "sprite_indexed_blend_fs",
                     _ => "sprite_blend_fs",
                 };
                 (

@@ -68,8 +68,10 @@ pub enum BatchKind {
     SpritesCutout,
     /// Palette-indexed sprites, drawn as cut-outs.
     SpritesIndexed,
-    /// Translucent sprites, blended.
+    /// Translucent RGBA sprites, blended.
     SpritesBlended,
+    /// Palette-indexed sprites faded by their tint, blended.
+    SpritesIndexedBlended,
     /// Opaque triangles.
     ShapesOpaque,
     /// Translucent triangles, blended.
@@ -78,11 +80,12 @@ pub enum BatchKind {
 
 impl BatchKind {
     /// Every kind, in the order of their `as usize` values.
-    pub const ALL: [BatchKind; 6] = [
+    pub const ALL: [BatchKind; 7] = [
         BatchKind::SpritesOpaque,
         BatchKind::SpritesCutout,
         BatchKind::SpritesIndexed,
         BatchKind::SpritesBlended,
+        BatchKind::SpritesIndexedBlended,
         BatchKind::ShapesOpaque,
         BatchKind::ShapesBlended,
     ];
@@ -94,7 +97,10 @@ impl BatchKind {
 
     /// True when the pipeline blends with what is under it.
     pub fn blends(self) -> bool {
-        matches!(self, BatchKind::SpritesBlended | BatchKind::ShapesBlended)
+        matches!(
+            self,
+            BatchKind::SpritesBlended | BatchKind::SpritesIndexedBlended | BatchKind::ShapesBlended
+        )
     }
 }
 
@@ -459,7 +465,12 @@ impl Frame {
         let w = *t * s.transform;
         let (uv_min, uv_size) = img.cel_uv(s.cel);
         let kind = if img.coverage == Coverage::Translucent || s.tint.a < 255 {
-            BatchKind::SpritesBlended
+            // Apart, so the RGBA blend pays no palette branch per fragment.
+            if img.mode != 0 {
+                BatchKind::SpritesIndexedBlended
+            } else {
+                BatchKind::SpritesBlended
+            }
         } else if img.mode != 0 {
             BatchKind::SpritesIndexed
         } else if img.coverage == Coverage::Opaque {

@@ -66,13 +66,6 @@ fn palette_texel(in: SpriteOut) -> vec4<f32> {
     return textureLoad(palettes, vec2<i32>(column, row), 0);
 }
 
-fn texel(in: SpriteOut) -> vec4<f32> {
-    if (in.mode & 0xffu) == 1u {
-        return palette_texel(in);
-    }
-    return textureSampleLevel(atlas, nearest, in.uv, 0.0);
-}
-
 // One entry point per coverage, each doing only what it needs: on a
 // software rasterizer a palette branch or a discard costs a fifth of a
 // frame's fill.
@@ -107,7 +100,14 @@ fn sprite_indexed_fs(in: SpriteOut) -> @location(0) vec4<f32> {
 // Translucent sprites, blended (premultiplied output).
 @fragment
 fn sprite_blend_fs(in: SpriteOut) -> @location(0) vec4<f32> {
-    let c = texel(in) * in.tint;
+    let c = textureSampleLevel(atlas, nearest, in.uv, 0.0) * in.tint;
+    return vec4<f32>(c.rgb * c.a, c.a);
+}
+
+// Palette-indexed sprites faded by their tint, blended.
+@fragment
+fn sprite_indexed_blend_fs(in: SpriteOut) -> @location(0) vec4<f32> {
+    let c = palette_texel(in) * in.tint;
     return vec4<f32>(c.rgb * c.a, c.a);
 }
 
