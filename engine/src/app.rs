@@ -202,8 +202,9 @@ pub struct RunOptions {
     /// Render offscreen instead of opening a window
     #[arg(long)]
     pub headless: bool,
-    /// Stop after N frames (headless default: as long as the recorded run
-    /// went on, or 300 frames without a replay)
+    /// Stop after N frames (headless default: a second past the end of
+    /// the replay, so what its last input set going can finish; 300
+    /// frames without a replay)
     #[arg(long, value_name = "N")]
     pub frames: Option<u32>,
     /// Feed this recorded input to the game instead of the window's
@@ -304,21 +305,18 @@ impl Feed {
     }
 
     /// Writes the recording, if one was asked for.
-    fn finish(&self) -> Result<(), AppError> {
-        let Some((path, rec)) = &self.record else {
+    fn finish(&mut self) -> Result<(), AppError> {
+        let Some((path, rec)) = &mut self.record else {
             return Ok(());
         };
         // A replay runs as long as the recorded run did.
-        let rec = &Commands {
-            stop: Some(self.tick),
-            ..rec.clone()
-        };
+        rec.stop = Some(self.tick);
         let text = format!(
             "# Input recorded by zoetrope {}: replay with AppConfig::replay.\n{}",
             env!("CARGO_PKG_VERSION"),
             rec.input_text()
         );
-        std::fs::write(path, text).map_err(|source| AppError::Record {
+        std::fs::write(&*path, text).map_err(|source| AppError::Record {
             path: path.display().to_string(),
             source,
         })
@@ -546,10 +544,8 @@ impl<G: Game> WindowApp<G> {
             .set_gpu_timing(gpu_timing(&self.config, &mut renderer));
         // The first tick sees the real size, not the configured one.
         self.feed.pending.clear();
-        self.feed.push(InputEvent::Window {
-            size: UVec2::new(size.width.max(1), size.height.max(1)),
-            scale: window.scale_factor() as f32,
-        });
+        self.feed
+            .push(InputEvent::window(size, window.scale_factor()));
         log::info!(
             "zoetrope: window {}x{} (scale {}), {:?}",
             size.width,
@@ -704,11 +700,8 @@ impl<G: Game> ApplicationHandler for WindowApp<G> {
             if let WindowEvent::ScaleFactorChanged { scale_factor, .. } = event
                 && let Some(state) = &self.state
             {
-                let size = state.window.inner_size();
-                self.feed.push(InputEvent::Window {
-                    size: UVec2::new(size.width.max(1), size.height.max(1)),
-                    scale: scale_factor as f32,
-                });
+                self.feed
+                    .push(InputEvent::window(state.window.inner_size(), scale_factor));
             }
         }
         self.events_time += started.elapsed();

@@ -363,6 +363,16 @@ impl Input {
 /// changes the state but is not kept.
 const MAX_EVENTS_PER_TICK: usize = 256;
 
+impl InputEvent {
+    /// The window's inner size and scale factor, as winit gives them.
+    pub fn window(size: winit::dpi::PhysicalSize<u32>, scale: f64) -> InputEvent {
+        InputEvent::Window {
+            size: UVec2::new(size.width, size.height),
+            scale: scale as f32,
+        }
+    }
+}
+
 /// The input event a window event makes, if any.
 pub fn from_window_event(event: &winit::event::WindowEvent, scale: f32) -> Option<InputEvent> {
     use winit::event::{ElementState, MouseScrollDelta, WindowEvent};
@@ -372,10 +382,7 @@ pub fn from_window_event(event: &winit::event::WindowEvent, scale: f32) -> Optio
         ElementState::Released => InputEvent::Release(c),
     };
     match event {
-        WindowEvent::Resized(size) => Some(InputEvent::Window {
-            size: UVec2::new(size.width, size.height),
-            scale,
-        }),
+        WindowEvent::Resized(size) => Some(InputEvent::window(*size, f64::from(scale))),
         WindowEvent::CursorMoved { position, .. } => Some(InputEvent::Cursor(Vec2::new(
             position.x as f32,
             position.y as f32,

@@ -52,19 +52,14 @@ impl Crowd {
         (c.x as i32, c.y as i32)
     }
 
-    /// The actors filed in `p`'s cell and the eight around it.
+    /// The actors filed in `p`'s cell and the eight around it (none when
+    /// no one keeps a distance: then every list is empty).
     pub fn near(&self, p: Vec2) -> impl Iterator<Item = ActorId> + '_ {
-        let (cx, cy) = if self.max_radius > 0.0 {
-            self.key(p)
-        } else {
-            (0, 0)
-        };
-        let empty = self.max_radius <= 0.0;
+        let (cx, cy) = self.key(p);
         (-1..=1)
             .flat_map(move |dy| {
                 (-1..=1).map(move |dx| (cx.saturating_add(dx), cy.saturating_add(dy)))
             })
-            .filter(move |_| !empty)
             .filter_map(|k| self.cells.get(&k))
             .flatten()
             .copied()

@@ -71,11 +71,7 @@ impl Meadow {
         };
         self.file.put("toast", toast);
 
-        let shown = match self.story {
-            Story::Ending(start) => self.tick - start,
-            Story::Ended => ENDING_TICKS,
-            _ => 0,
-        };
+        let shown = self.ending_elapsed().unwrap_or(0);
         let mut words = Vec::new();
         if shown > ENDING_TICKS / 2 {
             words.push(Primitive::text(

@@ -152,21 +152,27 @@ impl Meadow {
         self.story = Story::Playing;
         self.events.clear();
         let _ = self.file.set_visibility("gate", true);
-        for (name, _) in [("hero", 0), ("farmer", 0)] {
+        for name in ["hero", "farmer"] {
             let _ = self.file.snap(name);
         }
         self.note(format!("{} restart", self.tick));
     }
 
+    /// Ticks into the closing animation (all of it once ended); `None`
+    /// while the story is still being played.
+    pub(super) fn ending_elapsed(&self) -> Option<u64> {
+        match self.story {
+            Story::Ending(start) => Some(self.tick - start),
+            Story::Ended => Some(ENDING_TICKS),
+            _ => None,
+        }
+    }
+
     /// The darkening over the world while the story ends.
     pub(super) fn draw_ending(&mut self) {
-        let elapsed = match self.story {
-            Story::Ending(start) => self.tick - start,
-            Story::Ended => ENDING_TICKS,
-            _ => {
-                self.file.put("ending", []);
-                return;
-            }
+        let Some(elapsed) = self.ending_elapsed() else {
+            self.file.put("ending", []);
+            return;
         };
         let t = (elapsed as f32 / ENDING_TICKS as f32).min(1.0);
         let dark = Color::rgba(10, 10, 30, (Ease::SineInOut.apply(t) * 230.0) as u8);
