@@ -28,9 +28,10 @@ seed floor assets/meadow/*.floor tests/hostile/floor-*
 seed commands assets/walkthrough.replay tests/hostile/commands-*
 seed indexed_png assets/meadow/sky.png assets/meadow/river.png tests/hostile/indexed-*
 seed ilbm tests/hostile/ilbm-*
+seed model tests/hostile/model-*
 seed sound assets/meadow/*.wav assets/meadow/*.ogg tests/hostile/sound-*
 
-for target in script anim floor commands indexed_png ilbm sound; do
+for target in script anim floor commands indexed_png ilbm sound model; do
   echo "== fuzz $target for ${seconds}s"
   (cd fuzz && cargo +nightly fuzz run "$target" "corpus/$target" -- \
     -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=5 -print_final_stats=1 2>&1) \

@@ -8,19 +8,8 @@ mod support;
 use std::path::PathBuf;
 use std::process::Command;
 
-/// `cargo test` builds the examples beside the test binaries.
 fn example() -> PathBuf {
-    let deps = std::env::current_exe().unwrap();
-    let dir = deps.parent().unwrap().parent().unwrap();
-    let exe = dir
-        .join("examples")
-        .join(format!("coins{}", std::env::consts::EXE_SUFFIX));
-    assert!(
-        exe.exists(),
-        "{} is not built; run `cargo test`",
-        exe.display()
-    );
-    exe
+    support::example("coins")
 }
 
 fn coins(args: &[&str]) -> String {

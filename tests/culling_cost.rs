@@ -34,6 +34,26 @@ fn culling_runs_only_where_it_can_pay() {
     let st = stats(&mut s);
     assert_eq!((st.culled, st.cull_time), (0, std::time::Duration::ZERO));
 
+    // A soft-edged sprite hides what lies under its opaque middle: a
+    // 4x4 image opaque but for a translucent rim, drawn 32 wide, hides a
+    // 16-wide pane of glass inside its middle 16 but not one a pixel off.
+    let mut soft = [255u8, 255, 255, 100].repeat(16);
+    for t in [5, 6, 9, 10] {
+        soft[t * 4 + 3] = 255;
+    }
+    let soft = s.renderer.add_image(&soft, UVec2::splat(4)).unwrap();
+    let over = Primitive::Sprite(Sprite::new(soft, Vec2::new(4.0, 0.0), Vec2::splat(32.0)));
+    for (x, culled) in [(12.0, 1), (11.0, 0), (13.0, 0)] {
+        s.file.delete("glass").unwrap();
+        let _ = s.file.delete("soft");
+        s.segment("glass", vec![sprite(glass, x)]);
+        s.segment("soft", vec![over.clone()]);
+        assert_eq!(stats(&mut s).culled, culled, "glass at {x}");
+    }
+    s.file.delete("soft").unwrap();
+    s.file.delete("glass").unwrap();
+    s.segment("glass", vec![sprite(glass, 4.0), sprite(glass, 8.0)]);
+
     // An opaque sprite over the glass: it is looked for, and found.
     s.segment("wall", vec![sprite(wall, 4.0)]);
     let st = stats(&mut s);

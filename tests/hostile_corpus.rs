@@ -12,7 +12,11 @@
 //! wrong-magic, huge-header and bad-checksum files, and sound headers with
 //! 65535 channels, rate 0 or 4 GHz, 12-bit samples, a data chunk claiming
 //! 4 GB, Ogg streams that are not Vorbis; ILBM files with short or
-//! overlong CRNG chunks.
+//! overlong CRNG chunks; glTF files empty, random, truncated, with a
+//! buffer shorter than its accessor, an index out of range, a data URI
+//! that is not base64, NaN positions, a node cycle, a 50,000x50,000 image
+//! header, a missing .bin or image, a count of 2^40, a reference to
+//! nothing, JSON nested 100,000 deep, GLB lengths past the file.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -51,6 +55,13 @@ fn load(kind: &str, path: &Path) -> Result<(), String> {
             r.load_image(path, None).map(|_| ()).map_err(|e| s(&e))
         }
         // The CRNG reader takes bytes: the caller names the file.
+        // Loaded and uploaded: an upload must refuse what loading let by.
+        "model" => {
+            let model = zoetrope::model::Model::load(path).map_err(|e| s(&e))?;
+            let gpu = zoetrope::Gpu::headless().map_err(|e| s(&e))?;
+            let mut r = zoetrope::Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+            r.add_model(&model).map(|_| ()).map_err(|e| s(&e))
+        }
         "ilbm" => {
             let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
             Cycle::from_ilbm(&bytes)
@@ -91,7 +102,7 @@ fn corpus() -> Vec<(String, PathBuf)> {
     files.sort();
     let scratch = std::env::temp_dir().join(format!("zoetrope-corpus-{}", std::process::id()));
     for kind in [
-        "script", "anim", "floor", "commands", "indexed", "image", "sound", "ilbm",
+        "script", "anim", "floor", "commands", "indexed", "image", "sound", "ilbm", "model",
     ] {
         let as_dir = scratch.join(format!("{kind}-a-directory"));
         std::fs::create_dir_all(&as_dir).unwrap();

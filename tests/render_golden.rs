@@ -459,8 +459,9 @@ fn sprites_batch_into_one_draw() {
         ))],
     );
     let target = Offscreen::new(&s.gpu, UVec2::new(W, H));
-    // The card has a transparent texel, so it hides nothing: every
-    // sprite is drawn, though sprites 5,400 on repeat earlier places.
+    // Every sprite drawn (sprites 5,400 on repeat earlier places, which
+    // the cards' opaque middles would let culling drop): one draw.
+    s.renderer.occlusion_culling = false;
     let stats = s
         .renderer
         .render(&s.file, &s.camera, target.view(), UVec2::new(W, H));
@@ -480,7 +481,9 @@ fn sprites_batch_into_one_draw() {
 }
 
 /// Occlusion culling changes no pixel. A crowd of overlapping opaque,
-/// cut-out and translucent sprites between shapes and text renders the
+/// cut-out, translucent and soft-edged sprites (translucent rims round
+/// opaque middles, which hide what is under them) between shapes and
+/// text renders the
 /// same with it on and off under four cameras — plain, zoomed and panned
 /// off the pixel grid, tilted, letterboxed into a wider target — and
 /// drops sprites wherever nothing tilts.
@@ -497,6 +500,9 @@ fn occlusion_culling_changes_no_pixel() {
         solid(&mut s, [40, 160, 90, 255]),
         s.renderer.add_image(&card(), UVec2::new(8, 8)).unwrap(),
         solid(&mut s, [255, 255, 255, 110]),
+        s.renderer
+            .add_image(&soft_disc(), UVec2::splat(16))
+            .unwrap(),
     ];
     // A fixed linear congruential sequence: the same crowd every run.
     let mut seed = 12_345u32;
@@ -507,7 +513,7 @@ fn occlusion_culling_changes_no_pixel() {
     for seg in 0..6 {
         let mut prims: Vec<Primitive> = (0..60)
             .map(|_| {
-                let image = images[next(4) as usize];
+                let image = images[next(5) as usize];
                 let at = Vec2::new(next(W) as f32, next(H) as f32) - 8.0;
                 let size = Vec2::new(4.0 + next(40) as f32, 4.0 + next(30) as f32) * 0.75;
                 Primitive::Sprite(Sprite::new(image, at, size))
@@ -560,6 +566,19 @@ fn occlusion_culling_changes_no_pixel() {
             assert!(stats.culled >= 20, "{name}: {stats:?}");
         }
     }
+}
+
+/// A 16x16 disc, opaque within 6.5 texels of its centre and fading to
+/// nothing over the next texel.
+fn soft_disc() -> Vec<u8> {
+    let mut rgba = Vec::new();
+    for y in 0..16 {
+        for x in 0..16 {
+            let d = Vec2::new(x as f32 + 0.5, y as f32 + 0.5).distance(Vec2::splat(8.0));
+            rgba.extend([230, 200, 40, ((7.5 - d).clamp(0.0, 1.0) * 255.0) as u8]);
+        }
+    }
+    rgba
 }
 
 /// Painter's order survives the depth buffer: opaque primitives drawn

@@ -6,21 +6,10 @@
 
 mod support;
 
-use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
 use std::time::{Duration, Instant};
-use support::{Killed, have, xvfb};
-
-fn example(name: &str) -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    exe.parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join("examples")
-        .join(name)
-}
+use support::{Killed, example, have, xvfb};
 
 #[test]
 fn hello_sprite_draws_in_a_window() {

@@ -47,6 +47,7 @@ pub mod behaviour;
 mod file;
 mod identity;
 pub mod input;
+pub mod model;
 pub mod motion;
 pub mod prelude;
 mod primitive;

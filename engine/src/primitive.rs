@@ -268,6 +268,10 @@ pub enum Primitive {
         /// Colour multiplied into the mesh's own.
         tint: Color,
     },
+    /// A light for 3D meshes, at the segment's origin shining down its
+    /// −Z: a segment like any other, so it moves, hides and follows its
+    /// parent.
+    Light(crate::model::Light),
 }
 
 impl Primitive {
@@ -375,6 +379,7 @@ impl Primitive {
                 transform: *t * *transform,
                 tint: *tint,
             },
+            Primitive::Light(l) => Primitive::Light(*l),
         }
     }
 
@@ -390,7 +395,7 @@ impl Primitive {
             }
             Primitive::Sprite(s) => Rect::enclosing(s.corners()),
             Primitive::Text(t) => Rect::enclosing(t.corners()),
-            Primitive::Mesh { .. } => None,
+            Primitive::Mesh { .. } | Primitive::Light(_) => None,
         }
     }
 
@@ -415,7 +420,7 @@ impl Primitive {
             }
             Primitive::Sprite(s) => point_in_polygon(p, &s.corners()),
             Primitive::Text(t) => point_in_polygon(p, &t.corners()),
-            Primitive::Mesh { .. } => false,
+            Primitive::Mesh { .. } | Primitive::Light(_) => false,
         }
     }
 }

@@ -21,33 +21,40 @@
 //! 128) at about twice the fill cost there. Opaque pixels are the same
 //! either way.
 
+mod buffer;
 mod camera;
+mod camera3d;
 mod encode;
 mod font;
 mod gpu;
 mod images;
+mod interior;
+mod mesh_pass;
 mod occlusion;
 mod offscreen;
+mod register;
 mod retain;
+mod scene3d;
 mod tessellate;
 mod timer;
 
+use buffer::GrowingBuffer;
 pub use camera::{Camera2d, Viewport};
+pub use camera3d::Camera3d;
 pub use encode::{
-    Batch, BatchKind, Frame, FrameStats, HIGHLIGHT, HIGHLIGHT_WIDTH, ShapeVertex, SpriteInstance,
+    Batch, BatchKind, Frame, FrameStats, HIGHLIGHT, HIGHLIGHT_WIDTH, LightDraw, MeshDraw,
+    ShapeVertex, SpriteInstance,
 };
 pub use gpu::{Gpu, RenderError, avoid_driver_faults};
 pub use images::{ATLAS_SIZE, Images};
+pub use mesh_pass::{Lighting, MAX_LIGHTS};
 pub(crate) use offscreen::read_texture;
 pub use offscreen::{OFFSCREEN_FORMAT, Offscreen};
 
-use std::path::Path;
-
 use glam::{UVec2, Vec2};
 
-use crate::primitive::{Color, ImageId};
+use crate::primitive::Color;
 use crate::segment::DisplayFile;
-use images::{AtlasKind, Coverage};
 
 /// Frames in a row culling may find nothing before it rests.
 const FRUITLESS: u32 = 8;
@@ -108,6 +115,15 @@ pub struct Renderer {
     fruitless: u32,
     /// Frames encoded, to retry culling now and then after fruitless ones.
     frames: u64,
+    /// The 3D pass, made when the first model is added.
+    mesh_pass: Option<mesh_pass::MeshPass>,
+    mesh_store: crate::model::MeshStore,
+    /// The camera meshes are drawn through; `None` draws no meshes (they
+    /// count as skipped). The 3D pass fills the whole target, under the
+    /// 2D batches.
+    pub camera_3d: Option<Camera3d>,
+    /// Ambient light and exposure of the 3D pass.
+    pub lighting: Lighting,
     /// Colour of the virtual screen where nothing is drawn.
     pub clear_color: Color,
     /// Colour of the letterbox bars.
@@ -306,6 +322,13 @@ impl Renderer {
             time_gpu: false,
             fruitless: 0,
             frames: 0,
+            mesh_pass: None,
+            mesh_store: crate::model::MeshStore::default(),
+            camera_3d: None,
+            lighting: Lighting {
+                encode_srgb: !format.is_srgb(),
+                ..Lighting::default()
+            },
             clear_color: Color::BLACK,
             occlusion_culling: gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu,
             letterbox_color: Color::BLACK,
@@ -352,99 +375,6 @@ impl Renderer {
         &self.images
     }
 
-    /// Adds an RGBA image (8 bits a channel, rows top to bottom) as one cel.
-    pub fn add_image(&mut self, rgba: &[u8], size: UVec2) -> Result<ImageId, RenderError> {
-        self.add_sheet(rgba, size, size)
-    }
-
-    /// Adds an RGBA sprite sheet cut into cels of `cel_size`, numbered
-    /// left to right, top to bottom.
-    pub fn add_sheet(
-        &mut self,
-        rgba: &[u8],
-        size: UVec2,
-        cel_size: UVec2,
-    ) -> Result<ImageId, RenderError> {
-        check_len(rgba.len(), size, 4)?;
-        let (id, at) = self
-            .images
-            .reserve(AtlasKind::Rgba, size, cel_size, Coverage::of_rgba(rgba), 0)
-            .ok_or(atlas_full(size))?;
-        self.upload(&self.atlas, at, size, rgba, 4);
-        Ok(id)
-    }
-
-    /// Loads a PNG (or any format the `image` crate reads) as a sheet of
-    /// `cel_size` cels (`None`: one cel).
-    pub fn load_image(
-        &mut self,
-        path: impl AsRef<Path>,
-        cel_size: Option<UVec2>,
-    ) -> Result<ImageId, RenderError> {
-        let path = path.as_ref();
-        let img = image::open(path)
-            .map_err(|source| RenderError::ImageFile {
-                path: path.display().to_string(),
-                source,
-            })?
-            .to_rgba8();
-        let size = UVec2::new(img.width(), img.height());
-        self.add_sheet(img.as_raw(), size, cel_size.unwrap_or(size))
-            .map_err(|reason| RenderError::Image {
-                path: path.display().to_string(),
-                reason: Box::new(reason),
-            })
-    }
-
-    /// Adds a palette-indexed image: one byte a texel, each an index into
-    /// `palette`. Palette alpha should be 0 or 255: indexed sprites are
-    /// drawn as cut-outs (entries below half alpha are holes).
-    pub fn add_indexed(
-        &mut self,
-        indices: &[u8],
-        size: UVec2,
-        cel_size: UVec2,
-        palette: PaletteId,
-    ) -> Result<ImageId, RenderError> {
-        check_len(indices.len(), size, 1)?;
-        let mode = 1 | (palette.0 << 8);
-        let (id, at) = self
-            .images
-            .reserve(AtlasKind::Indexed, size, cel_size, Coverage::Cutout, mode)
-            .ok_or(atlas_full(size))?;
-        self.upload(&self.index_atlas, at, size, indices, 1);
-        Ok(id)
-    }
-
-    /// Adds a palette of 256 colours.
-    pub fn add_palette(&mut self, colors: &[Color; 256]) -> Result<PaletteId, RenderError> {
-        if self.palette_count == MAX_PALETTES {
-            return Err(RenderError::PalettesFull(MAX_PALETTES));
-        }
-        let id = PaletteId(self.palette_count);
-        self.palette_count += 1;
-        self.set_palette(id, colors);
-        Ok(id)
-    }
-
-    /// Rewrites a palette: every indexed image using it changes colour on
-    /// the next frame, and only these 1 KiB are uploaded. Unknown ids are
-    /// ignored.
-    pub fn set_palette(&mut self, id: PaletteId, colors: &[Color; 256]) {
-        if id.0 >= self.palette_count {
-            return;
-        }
-        let bytes: Vec<u8> = colors.iter().flat_map(|c| c.to_array()).collect();
-        self.upload(
-            &self.palettes,
-            UVec2::new(0, id.0),
-            UVec2::new(256, 1),
-            &bytes,
-            4,
-        );
-        self.frame.stats.bytes_uploaded += bytes.len() as u64;
-    }
-
     /// Builds the frame's instance data from `file` without drawing it
     /// (what [`render`](Self::render) does first; benches time it alone).
     pub fn encode(&mut self, file: &DisplayFile) -> &Frame {
@@ -467,7 +397,7 @@ impl Renderer {
         // only while it finds something: a frame with no opaque sprite
         // skips it, and after FRUITLESS frames that dropped nothing it is
         // tried one frame in RETRY (the picture is the same either way).
-        let worth_it = self.frame.has_opaque_sprites()
+        let worth_it = self.frame.has_occluders()
             && (self.fruitless < FRUITLESS || self.frames.is_multiple_of(RETRY));
         if self.occlusion_culling && worth_it {
             let started = std::time::Instant::now();
@@ -532,12 +462,22 @@ impl Renderer {
                 label: Some("zoetrope frame"),
             });
         let timed = self.time_gpu && self.timer.as_mut().is_some_and(timer::GpuTimer::ready);
+        let drew_3d = self.draw_3d(&mut encoder, target, target_size);
         let frame = &self.frame;
-        {
+        // Over a 3D pass with nothing 2D to add, a 2D pass would only load
+        // and store the whole target again: a full-screen copy on a
+        // software rasterizer. A timed frame keeps it: it carries the
+        // timestamps resolved below.
+        if drew_3d.is_none() || !frame.batches.is_empty() || timed {
             let clear = if full {
                 self.clear_color
             } else {
                 self.letterbox_color
+            };
+            // Over the 3D pass, the 2D batches keep what it drew.
+            let load = match drew_3d {
+                Some(_) => wgpu::LoadOp::Load,
+                None => wgpu::LoadOp::Clear(to_wgpu(clear, self.format.is_srgb())),
             };
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("2d"),
@@ -546,7 +486,7 @@ impl Renderer {
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(to_wgpu(clear, self.format.is_srgb())),
+                        load,
                         store: wgpu::StoreOp::Store,
                     },
                 })],
@@ -564,7 +504,10 @@ impl Renderer {
                 pass.set_bind_group(0, &self.bind_group, &[0]);
                 let mut draw_calls = 0;
                 let mut screen = false;
-                if !full && let Some(b) = self.background_buffer.buffer() {
+                if !full
+                    && drew_3d.is_none()
+                    && let Some(b) = self.background_buffer.buffer()
+                {
                     // The clear colour fills only the virtual screen; the
                     // pass cleared the whole target to the letterbox colour.
                     pass.set_pipeline(&self.pipelines[BatchKind::ShapesOpaque as usize]);
@@ -604,107 +547,22 @@ impl Renderer {
         let frame = &self.frame;
         let mut stats = frame.stats;
         stats.bytes_uploaded += uploaded;
+        let meshes = frame.meshes.len() as u32;
+        match drew_3d {
+            Some(d) => {
+                stats.draw_calls += d.draw_calls;
+                stats.instances += d.instances;
+                stats.bytes_uploaded += d.bytes;
+                stats.skipped += meshes - d.instances;
+                stats.primitives -= meshes - d.instances;
+            }
+            None => {
+                stats.skipped += meshes;
+                stats.primitives -= meshes;
+            }
+        }
         self.frame.stats.bytes_uploaded = 0;
         stats
-    }
-
-    fn upload(&self, texture: &wgpu::Texture, at: UVec2, size: UVec2, data: &[u8], bpp: u32) {
-        if size.x == 0 || size.y == 0 {
-            return;
-        }
-        self.queue.write_texture(
-            wgpu::TexelCopyTextureInfo {
-                texture,
-                mip_level: 0,
-                origin: wgpu::Origin3d {
-                    x: at.x,
-                    y: at.y,
-                    z: 0,
-                },
-                aspect: wgpu::TextureAspect::All,
-            },
-            data,
-            wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(size.x * bpp),
-                rows_per_image: Some(size.y),
-            },
-            wgpu::Extent3d {
-                width: size.x,
-                height: size.y,
-                depth_or_array_layers: 1,
-            },
-        );
-    }
-}
-
-/// A vertex buffer that grows to the largest frame seen, by doubling.
-struct GrowingBuffer {
-    label: &'static str,
-    buffer: Option<wgpu::Buffer>,
-}
-
-impl GrowingBuffer {
-    fn new(label: &'static str) -> Self {
-        GrowingBuffer {
-            label,
-            buffer: None,
-        }
-    }
-
-    fn buffer(&self) -> Option<&wgpu::Buffer> {
-        self.buffer.as_ref()
-    }
-
-    /// Uploads `data`; returns the bytes written.
-    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, data: &[u8]) -> u64 {
-        if data.is_empty() {
-            return 0;
-        }
-        self.reserve(device, data.len() as u64);
-        if let Some(b) = &self.buffer {
-            queue.write_buffer(b, 0, data);
-        }
-        data.len() as u64
-    }
-
-    /// Makes the buffer hold at least `needed` bytes; true when it had to
-    /// be made anew (and so holds nothing).
-    fn reserve(&mut self, device: &wgpu::Device, needed: u64) -> bool {
-        if self.buffer.as_ref().is_some_and(|b| b.size() >= needed) {
-            return false;
-        }
-        self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(self.label),
-            size: needed.next_power_of_two().max(4096),
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        }));
-        true
-    }
-
-    /// Brings the buffer up to `items`, of which only `changed` differ
-    /// from the last upload; returns the bytes written.
-    fn write_changed<T: bytemuck::Pod>(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        items: &[T],
-        changed: Option<std::ops::Range<u32>>,
-    ) -> u64 {
-        let size = std::mem::size_of::<T>() as u64;
-        if self.reserve(device, items.len() as u64 * size) {
-            return self.write(device, queue, bytemuck::cast_slice(items));
-        }
-        let Some(r) = changed else {
-            return 0;
-        };
-        let r = r.start.min(items.len() as u32)..r.end.min(items.len() as u32);
-        let bytes: &[u8] = bytemuck::cast_slice(&items[r.start as usize..r.end as usize]);
-        if let Some(b) = &self.buffer {
-            queue.write_buffer(b, u64::from(r.start) * size, bytes);
-        }
-        bytes.len() as u64
     }
 }
 
@@ -763,28 +621,6 @@ fn texture_binding() -> wgpu::BindingType {
         sample_type: wgpu::TextureSampleType::Float { filterable: true },
         view_dimension: wgpu::TextureViewDimension::D2,
         multisampled: false,
-    }
-}
-
-fn check_len(len: usize, size: UVec2, bpp: usize) -> Result<(), RenderError> {
-    let expected = size.x as usize * size.y as usize * bpp;
-    if len == expected {
-        Ok(())
-    } else {
-        Err(RenderError::BadImageData {
-            width: size.x,
-            height: size.y,
-            expected,
-            got: len,
-        })
-    }
-}
-
-fn atlas_full(size: UVec2) -> RenderError {
-    RenderError::AtlasFull {
-        width: size.x,
-        height: size.y,
-        atlas_size: ATLAS_SIZE,
     }
 }
 

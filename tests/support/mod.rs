@@ -188,6 +188,22 @@ impl Scene {
     }
 }
 
+/// The example `name`, which `cargo test` builds beside the test
+/// binaries.
+pub fn example(name: &str) -> PathBuf {
+    let deps = std::env::current_exe().unwrap();
+    let dir = deps.parent().unwrap().parent().unwrap();
+    let exe = dir
+        .join("examples")
+        .join(format!("{name}{}", std::env::consts::EXE_SUFFIX));
+    assert!(
+        exe.exists(),
+        "{} is not built; run `cargo test`",
+        exe.display()
+    );
+    exe
+}
+
 /// A child process killed (and reaped) when the test ends, passed or not.
 pub struct Killed(pub Child);
 

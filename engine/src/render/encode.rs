@@ -15,6 +15,7 @@ use crate::primitive::{Color, LineStyle, Primitive, Rect, Sprite, to_affine2};
 use crate::render::Viewport;
 use crate::render::font;
 use crate::render::images::{Coverage, Images};
+use crate::render::interior;
 use crate::render::occlusion::{OcclusionMask, PixelRect};
 use crate::render::retain::{Encoded, Retained, widen};
 use crate::render::tessellate::Tessellator;
@@ -44,6 +45,11 @@ pub struct SpriteInstance {
     pub tint: [u8; 4],
     /// 0: RGBA atlas; 1 | palette row << 8: palette-indexed atlas.
     pub mode: u32,
+    /// The part of the unit square whose texels are all opaque, in
+    /// 1/255ths `[x0, y0, x1, y1]` (empty when none is, or the tint fades
+    /// it): what this sprite hides of those behind it. Read by culling,
+    /// not by the shaders.
+    pub interior: [u8; 4],
 }
 
 /// A vertex of a filled triangle (polygons, polylines, outlines).
@@ -104,6 +110,30 @@ impl BatchKind {
     }
 }
 
+/// A mesh to draw this frame: the 3D pass groups these by mesh into
+/// instanced draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshDraw {
+    /// The mesh.
+    pub mesh: crate::primitive::MeshId,
+    /// Mesh space to world space.
+    pub world: glam::Affine3A,
+    /// Its primitive's tint times its segment's.
+    pub tint: Color,
+    /// Its segment is highlighted.
+    pub highlighted: bool,
+}
+
+/// A light shining this frame, where its segment puts it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightDraw {
+    /// The light.
+    pub light: crate::model::Light,
+    /// Its segment's world transform (the light at its origin, shining
+    /// down its −Z).
+    pub world: glam::Affine3A,
+}
+
 /// A run of instances (sprites) or vertices (shapes) drawn by one call.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Batch {
@@ -123,12 +153,12 @@ pub struct FrameStats {
     pub segments: u32,
     /// Primitives drawn.
     pub primitives: u32,
-    /// Primitives skipped: meshes (no 3D pipeline yet) and sprites whose
-    /// image is not registered.
+    /// Primitives skipped: sprites whose image is not registered, and
+    /// meshes drawn without a 3D camera (see `Renderer::camera_3d`).
     pub skipped: u32,
     /// Draw calls issued.
     pub draw_calls: u32,
-    /// Sprite instances drawn.
+    /// Instances drawn: sprites, and meshes of the 3D pass.
     pub instances: u32,
     /// Sprites not drawn because nearer opaque sprites hide them entirely
     /// (see [`Frame::cull_hidden`]).
@@ -156,6 +186,10 @@ pub struct Frame {
     pub shapes: Vec<ShapeVertex>,
     /// Draw calls in order.
     pub batches: Vec<Batch>,
+    /// Meshes to draw, in drawing order (the 3D pass sorts them).
+    pub meshes: Vec<MeshDraw>,
+    /// Lights, in drawing order.
+    pub lights: Vec<LightDraw>,
     /// Counts for this frame.
     pub stats: FrameStats,
     /// The instances written since the renderer last uploaded them (the
@@ -199,7 +233,10 @@ impl Frame {
         self.stats = FrameStats::default();
         let (mut s_at, mut v_at) = (0u32, 0u32);
         let mut i = 0;
+        self.meshes.clear();
+        self.lights.clear();
         for seg in file.visible_at(alpha) {
+            self.collect_3d(&seg);
             let before = segments.get(i).filter(|_| aligned);
             if !before.is_some_and(|e| e.matches(&seg)) {
                 let sizes = before.map(|e| (e.sprites.len(), e.shapes.len()));
@@ -312,11 +349,42 @@ impl Frame {
         }
     }
 
-    /// Whether any world sprite is drawn opaque: only those hide others.
-    pub fn has_opaque_sprites(&self) -> bool {
+    /// Gathers the meshes and lights of `seg`: every frame, retained or
+    /// not, since the 3D pass sorts them afresh.
+    fn collect_3d(&mut self, seg: &SegmentView<'_>) {
+        for prim in seg.primitives {
+            match prim {
+                Primitive::Mesh {
+                    mesh,
+                    transform,
+                    tint,
+                } => self.meshes.push(MeshDraw {
+                    mesh: *mesh,
+                    world: seg.transform * *transform,
+                    tint: tint.modulate(seg.tint),
+                    highlighted: seg.highlighted,
+                }),
+                Primitive::Light(light) => self.lights.push(LightDraw {
+                    light: *light,
+                    world: seg.transform,
+                }),
+                _ => {}
+            }
+        }
+    }
+
+    /// Whether any world sprite has an opaque interior: only those hide
+    /// others.
+    pub fn has_occluders(&self) -> bool {
         self.batches
             .iter()
-            .any(|b| b.kind == BatchKind::SpritesOpaque && !b.screen)
+            .filter(|b| b.kind.is_sprites() && !b.screen)
+            .any(|b| {
+                b.kind == BatchKind::SpritesOpaque
+                    || self.sprites[b.range.start as usize..b.range.end as usize]
+                        .iter()
+                        .any(|s| !interior::is_empty(s.interior))
+            })
     }
 
     /// The draw-call, instance and vertex counts of what is now in the
@@ -330,8 +398,9 @@ impl Frame {
     /// Drops the sprites that nearer opaque sprites hide entirely, for a
     /// `target`-sized surface where `to_pixels` maps world to pixels and
     /// only `viewport` is drawn; the picture does not change. Sprites are
-    /// visited nearest first; an opaque, axis-aligned one marks the pixels
-    /// it covers, and a sprite all of whose pixels are marked is dropped.
+    /// visited nearest first; an axis-aligned one marks the pixels its
+    /// opaque interior covers (all of them for an opaque image), and a
+    /// sprite all of whose pixels are marked is dropped.
     /// Batches left empty go, and neighbours that meet merge. Returns the
     /// number dropped.
     pub fn cull_hidden(&mut self, to_pixels: &Affine2, target: UVec2, viewport: Viewport) -> u32 {
@@ -355,17 +424,16 @@ impl Frame {
             .rev()
             .filter(|b| b.kind.is_sprites() && !b.screen)
         {
-            let occludes = b.kind == BatchKind::SpritesOpaque;
             for i in b.range.clone().rev() {
                 let s = &self.sprites[i as usize];
                 let o = to_pixels.transform_point2(Vec2::from(s.origin));
                 let (ex, ey) = (m * Vec2::from(s.axis_x), m * Vec2::from(s.axis_y));
-                let lo = o + ex.min(Vec2::ZERO) + ey.min(Vec2::ZERO);
-                let hi = o + ex.max(Vec2::ZERO) + ey.max(Vec2::ZERO);
+                let (lo, hi) = span(o, ex, ey, [0.0, 0.0, 1.0, 1.0]);
                 if mask.covered(PixelRect::touched(lo, hi, clip)) {
                     keep[i as usize] = false;
                     culled += 1;
-                } else if occludes && axis_aligned(ex, ey) {
+                } else if !interior::is_empty(s.interior) && axis_aligned(ex, ey) {
+                    let (lo, hi) = span(o, ex, ey, s.interior.map(|f| f as f32 / 255.0));
                     mask.cover(PixelRect::inside(lo, hi, clip));
                 }
             }
@@ -453,7 +521,9 @@ impl Frame {
                     self.sprite(&glyph, &w, images);
                 }
             }
-            Primitive::Mesh { .. } => self.stats.skipped += 1,
+            // Drawn by the 3D pass from `meshes`; lights draw nothing.
+            Primitive::Mesh { .. } => self.stats.primitives += 1,
+            Primitive::Light(_) => {}
         }
     }
 
@@ -487,6 +557,11 @@ impl Frame {
             uv_size,
             tint: s.tint.to_array(),
             mode: img.mode,
+            interior: if s.tint.a == 255 {
+                img.interior
+            } else {
+                [0; 4]
+            },
         });
         self.extend_batch(kind, self.screen, start..start + 1);
         true
@@ -585,6 +660,16 @@ impl Frame {
     }
 }
 
+/// The pixel-space bounds of the part `[u0, v0, u1, v1]` of the unit
+/// square of a quad at `o` with edges `ex` and `ey` (either may point
+/// either way: flips, quarter turns).
+fn span(o: Vec2, ex: Vec2, ey: Vec2, part: [f32; 4]) -> (Vec2, Vec2) {
+    let [u0, v0, u1, v1] = part;
+    let (a, b) = (ex * u0, ex * u1);
+    let (c, d) = (ey * v0, ey * v1);
+    (o + a.min(b) + c.min(d), o + a.max(b) + c.max(d))
+}
+
 /// True when a quad with these pixel-space edges has its sides on the
 /// pixel grid's axes (any zoom and pan, flips, quarter turns; no tilt).
 fn axis_aligned(ex: Vec2, ey: Vec2) -> bool {
@@ -610,21 +695,31 @@ mod tests {
 
     /// An opaque and a translucent 8x8 image.
     fn images() -> (Images, ImageId, ImageId) {
+        let (images, opaque, glass, _) = images_and_disc();
+        (images, opaque, glass)
+    }
+
+    /// Those and a translucent "disc" opaque in its middle: texels 2..6
+    /// across, 1..7 down.
+    fn images_and_disc() -> (Images, ImageId, ImageId, ImageId) {
         let mut images = Images::default();
-        let mut add = |coverage| {
+        let mut add = |coverage, interior| {
             images
                 .reserve(
                     AtlasKind::Rgba,
                     UVec2::splat(8),
                     UVec2::splat(8),
                     coverage,
+                    interior,
                     0,
                 )
                 .unwrap()
                 .0
         };
-        let (opaque, glass) = (add(Coverage::Opaque), add(Coverage::Translucent));
-        (images, opaque, glass)
+        let opaque = add(Coverage::Opaque, interior::WHOLE);
+        let glass = add(Coverage::Translucent, [0; 4]);
+        let disc = add(Coverage::Translucent, [64, 32, 191, 223]);
+        (images, opaque, glass, disc)
     }
 
     /// Sprites (image, x, y, w, h) back to front, one segment; encoded and
@@ -759,9 +854,51 @@ mod tests {
         assert_eq!(cull(&images, &c, &[far, s]).stats.culled, 1);
     }
 
+    /// A translucent sprite's opaque interior hides what lies wholly
+    /// inside it, to the pixel; faded by its tint it hides nothing.
+    #[test]
+    fn soft_sprites_hide_behind_their_interiors() {
+        let (images, _, glass, disc) = images_and_disc();
+        // An 80x80 disc: its interior spans x 20.08..59.92, y 10.04..69.96,
+        // so pixels 20..=59 and 10..=69 have their centres inside it.
+        let front = (disc, 0.0, 0.0, 80.0, 80.0);
+        let inside = (glass, 20.0, 10.0, 40.0, 60.0);
+        assert_eq!(cull(&images, &camera(), &[inside, front]).stats.culled, 1);
+        for poking_out in [
+            (glass, 19.0, 10.0, 41.0, 60.0),
+            (glass, 20.0, 9.0, 40.0, 61.0),
+            (glass, 20.0, 10.0, 41.0, 60.0),
+            (glass, 20.0, 10.0, 40.0, 61.0),
+        ] {
+            let f = cull(&images, &camera(), &[poking_out, front]);
+            assert_eq!(f.stats.culled, 0, "{poking_out:?}");
+        }
+        let mut file = DisplayFile::new();
+        file.create("s").unwrap();
+        let (x, y, w, h) = (inside.1, inside.2, inside.3, inside.4);
+        file.append(Primitive::Sprite(Sprite::new(
+            glass,
+            Vec2::new(x, y),
+            Vec2::new(w, h),
+        )))
+        .unwrap();
+        let mut faded = Sprite::new(disc, Vec2::ZERO, Vec2::splat(80.0));
+        faded.tint = Color::rgba(255, 255, 255, 254);
+        file.append(Primitive::Sprite(faded)).unwrap();
+        file.close().unwrap();
+        let mut frame = Frame::default();
+        frame.encode(&file, &images);
+        assert!(!frame.has_occluders());
+        let c = camera();
+        assert_eq!(
+            frame.cull_hidden(&c.pixels_from_world(SIZE), SIZE, c.viewport(SIZE)),
+            0
+        );
+    }
+
     /// What a pixel shows, by brute force: from the top, every sprite
-    /// whose quad holds the pixel's centre, down to the first opaque one
-    /// (nothing under it shows).
+    /// whose quad holds the pixel's centre, down to the first whose opaque
+    /// interior holds it (nothing under that shows).
     fn stack(f: &Frame, to_pixels: &Affine2, c: Vec2) -> Vec<SpriteInstance> {
         let mut out = Vec::new();
         for b in f.batches.iter().rev() {
@@ -778,7 +915,8 @@ mod tests {
                 let uv = m.inverse() * (c - o);
                 if (0.0..1.0).contains(&uv.x) && (0.0..1.0).contains(&uv.y) {
                     out.push(s);
-                    if b.kind == BatchKind::SpritesOpaque {
+                    let [x0, y0, x1, y1] = s.interior.map(|f| f as f32 / 255.0);
+                    if (x0..x1).contains(&uv.x) && (y0..y1).contains(&uv.y) {
                         return out;
                     }
                 }
@@ -790,25 +928,25 @@ mod tests {
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
         /// Culling drops only what no pixel shows: for random crowds of
-        /// opaque and translucent sprites — flipped, some turned, under
+        /// opaque, translucent and soft-edged sprites — flipped, some turned, under
         /// zoomed, panned, sometimes tilted cameras, into a target that
         /// letterboxes — every pixel of the viewport shows the same stack
         /// of sprites with culling as without.
         #[test]
         fn culling_keeps_every_visible_sprite(
             sprites in proptest::collection::vec(
-                (0..2usize, -20.0f32..90.0, -20.0f32..70.0, -30.0f32..30.0, -30.0f32..30.0, 0..8u8),
+                (0..3usize, -20.0f32..90.0, -20.0f32..70.0, -30.0f32..30.0, -30.0f32..30.0, 0..8u8),
                 1..40,
             ),
             zoom in 0.5f32..3.0,
             pan in (-20.0f32..20.0, -20.0f32..20.0),
             tilt in proptest::prop_oneof![proptest::strategy::Just(0.0f32), -0.5f32..0.5],
         ) {
-            let (images, opaque, glass) = images();
+            let (images, opaque, glass, disc) = images_and_disc();
             let mut file = DisplayFile::new();
             file.create("crowd").unwrap();
             for &(kind, x, y, w, h, turn) in &sprites {
-                let image = if kind == 0 { opaque } else { glass };
+                let image = [opaque, glass, disc][kind];
                 // Grid-snapped places (tenths of a unit) put edges on pixel
                 // centres often; a few sprites turn.
                 let snap = |v: f32| (v * 10.0).round() / 10.0;

@@ -54,6 +54,14 @@ pub enum RenderError {
         /// Why.
         reason: Box<RenderError>,
     },
+    /// A model that cannot be uploaded (nothing of it is registered).
+    #[error("{path}: {reason}")]
+    Model {
+        /// The model's file.
+        path: String,
+        /// Why.
+        reason: String,
+    },
     /// An image file could not be read or decoded.
     #[error("{path}: {source}")]
     ImageFile {

@@ -8,6 +8,7 @@
 use glam::UVec2;
 
 use crate::primitive::ImageId;
+use crate::render::interior::Interior;
 
 /// Side of each atlas texture, in texels: the size every GPU supports.
 pub const ATLAS_SIZE: u32 = 2048;
@@ -49,6 +50,8 @@ pub(crate) struct Entry {
     columns: u32,
     cels: u32,
     pub(crate) coverage: Coverage,
+    /// The opaque rectangle every cel shares (see `render/interior.rs`).
+    pub(crate) interior: Interior,
     pub(crate) mode: u32,
     pub(crate) size: UVec2,
     pub(crate) cel_size: UVec2,
@@ -165,6 +168,7 @@ impl Images {
         size: UVec2,
         cel_size: UVec2,
         coverage: Coverage,
+        interior: Interior,
         mode: u32,
     ) -> Option<(ImageId, UVec2)> {
         let at = match atlas {
@@ -181,6 +185,7 @@ impl Images {
             columns,
             cels: columns * rows,
             coverage,
+            interior,
             mode,
             size,
             cel_size,
@@ -214,6 +219,7 @@ mod tests {
                 UVec2::new(64, 32),
                 UVec2::new(16, 16),
                 Coverage::Opaque,
+                crate::render::interior::WHOLE,
                 0,
             )
             .unwrap();

@@ -1,0 +1,261 @@
+//! The 3D half, headless on lavapipe:
+//!
+//! - `load`: a generated 100k-triangle textured model (a 224x224-quad
+//!   grid with normals and uvs, a 1024x1024 PNG) read from `.gltf` +
+//!   `.bin` and uploaded (`Model::load` + `Renderer::add_model`, GPU work
+//!   waited for), against `gltf::import` alone on the same file.
+//! - `meshes`: N lit unit cubes on a grid at 1280x720, each turning a
+//!   step an iteration, one sun, a 60-degree camera — the engine (display
+//!   file → encode → upload → draw) against a minimal hand-written
+//!   instanced-mesh renderer with the same lighting (`minimal_mesh/`), in
+//!   the same run. Each iteration waits for the GPU.
+//! - `mesh_encode`: the CPU's part per mesh instance at 10k: the display
+//!   file encoded to the frame's mesh list, and a whole frame into a 1x1
+//!   target (encode, sort, pack, upload, record; next to no fill).
+
+#[path = "../tests/support/gltf.rs"]
+mod gltf_writer;
+mod minimal_mesh;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use serde_json::json;
+use zoetrope::glam::{Affine3A, UVec2, Vec3};
+use zoetrope::model::{Light, LightKind, Material, MeshPart, Model};
+use zoetrope::render::Camera3d;
+use zoetrope::{Camera2d, DisplayFile, Gpu, Offscreen, Primitive, Renderer};
+
+const SIZE: UVec2 = UVec2::new(1280, 720);
+
+fn wait(gpu: &Gpu) {
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("the GPU finishes");
+}
+
+/// Writes the 100k-triangle model; returns its `.gltf` path.
+fn big_model(dir: &std::path::Path) -> std::path::PathBuf {
+    const Q: usize = 224;
+    let mut w = gltf_writer::Writer::new();
+    let (mut p, mut n, mut uv, mut idx) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for y in 0..=Q {
+        for x in 0..=Q {
+            let (u, v) = (x as f32 / Q as f32, y as f32 / Q as f32);
+            p.extend([u - 0.5, (u * 12.0).sin() * (v * 9.0).cos() * 0.05, v - 0.5]);
+            n.extend([0.0, 1.0, 0.0]);
+            uv.extend([u, v]);
+        }
+    }
+    for y in 0..Q {
+        for x in 0..Q {
+            let i = (y * (Q + 1) + x) as u32;
+            let r = (Q + 1) as u32;
+            idx.extend([i, i + r, i + 1, i + 1, i + r, i + r + 1]);
+        }
+    }
+    let mut texels = Vec::with_capacity(1024 * 1024 * 4);
+    for y in 0..1024u32 {
+        for x in 0..1024u32 {
+            texels.extend([(x / 4) as u8, (y / 4) as u8, ((x ^ y) & 255) as u8, 255]);
+        }
+    }
+    let tex = w.png_texture(&texels, 1024, 1024, None);
+    let mat = w.material(json!({"pbrMetallicRoughness": {"baseColorTexture": {"index": tex}}}));
+    let attributes = json!({
+        "POSITION": w.floats(&p, "VEC3"),
+        "NORMAL": w.floats(&n, "VEC3"),
+        "TEXCOORD_0": w.floats(&uv, "VEC2"),
+    });
+    let view = w.view(bytemuck::cast_slice(&idx));
+    w.doc["accessors"].as_array_mut().unwrap().push(
+        json!({"bufferView": view, "componentType": 5125, "count": idx.len(), "type": "SCALAR"}),
+    );
+    let i = w.doc["accessors"].as_array().unwrap().len() - 1;
+    let mesh = w.mesh(attributes, Some(i), Some(mat));
+    let node = w.node(json!({"name": "terrain", "mesh": mesh}));
+    w.root(node);
+    w.save_with_bin(dir, "terrain")
+}
+
+fn load(c: &mut Criterion) {
+    let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+    eprintln!("model bench on {}", gpu.adapter_summary());
+    let dir = std::env::temp_dir().join(format!("zoetrope-bench-model-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = big_model(&dir);
+    // A textured cube, so the warm-up makes the pipeline the big model's
+    // material uses too.
+    let textured = Material {
+        base_color_texture: Some(zoetrope::model::TextureRef {
+            image: 0,
+            sampler: Default::default(),
+            transform: Default::default(),
+        }),
+        ..Material::default()
+    };
+    let mut cube = Model::of_parts("cube", vec![MeshPart::cube(0.5)], textured);
+    cube.images.push(zoetrope::model::ModelImage {
+        size: UVec2::splat(2),
+        rgba: vec![255; 16],
+    });
+    let mut group = c.benchmark_group("load");
+    group.sample_size(10);
+    // Timed: the file read and uploaded, the GPU's copies waited for.
+    // Not timed: a fresh renderer each time, its 3D pass and the textured
+    // pipeline made with a cube first (llvmpipe compiles a pipeline in
+    // tens of milliseconds), dropped after —
+    // so uploads do not pile up in memory across iterations.
+    group.bench_function("zoetrope_load_upload_100k", |b| {
+        b.iter_custom(|iters| {
+            let mut total = std::time::Duration::ZERO;
+            for _ in 0..iters {
+                let mut r = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+                r.add_model(&cube).unwrap();
+                wait(&gpu);
+                let start = std::time::Instant::now();
+                let model = Model::load(&path).unwrap();
+                r.add_model(&model).unwrap();
+                wait(&gpu);
+                total += start.elapsed();
+            }
+            total
+        })
+    });
+    group.bench_function("zoetrope_load_100k", |b| {
+        b.iter(|| Model::load(&path).unwrap().meshes.len())
+    });
+    group.bench_function("gltf_import_100k", |b| {
+        b.iter(|| gltf::import(&path).unwrap().1.len())
+    });
+    group.finish();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// N cubes 1.6 apart on a square grid, turned by `angle`.
+fn grid(n: usize, angle: f32) -> Vec<Affine3A> {
+    let side = (n as f32).sqrt().ceil() as usize;
+    (0..n)
+        .map(|i| {
+            let at = Vec3::new((i % side) as f32, 0.0, (i / side) as f32) * 1.6
+                - Vec3::new(side as f32 - 1.0, 0.0, side as f32 - 1.0) * 0.8;
+            Affine3A::from_translation(at) * Affine3A::from_rotation_y(angle)
+        })
+        .collect()
+}
+
+fn camera(n: usize) -> Camera3d {
+    let reach = (n as f32).sqrt().ceil() * 1.6;
+    Camera3d::perspective(
+        Vec3::new(0.0, reach * 0.55, reach * 0.95),
+        Vec3::ZERO,
+        60f32.to_radians(),
+    )
+}
+
+/// A renderer holding N cube segments and a sun; returns it, the file
+/// and the cube segments' names.
+fn cube_scene(gpu: &Gpu, n: usize) -> (Renderer, DisplayFile, Vec<String>) {
+    let mut r = Renderer::new(gpu, zoetrope::render::OFFSCREEN_FORMAT);
+    let paint = Material {
+        base_color: zoetrope::glam::Vec4::new(0.8, 0.35, 0.2, 1.0),
+        metallic: 0.0,
+        roughness: 0.5,
+        ..Material::default()
+    };
+    let model = Model::of_parts("cube", vec![MeshPart::cube(0.5)], paint);
+    let meshes = r.add_model(&model).unwrap();
+    let mut file = DisplayFile::new();
+    let mut names = Vec::new();
+    for (i, t) in grid(n, 0.0).iter().enumerate() {
+        names.extend(
+            meshes
+                .instantiate(&model, &mut file, &format!("c{i}"), *t)
+                .unwrap(),
+        );
+    }
+    let sun = zoetrope::glam::Quat::from_rotation_arc(Vec3::NEG_Z, sun_dir());
+    file.put(
+        "sun",
+        [Primitive::Light(Light::new(LightKind::Directional, 3.0))],
+    );
+    file.set_transform("sun", Affine3A::from_quat(sun)).unwrap();
+    r.camera_3d = Some(camera(n));
+    (r, file, names)
+}
+
+fn sun_dir() -> Vec3 {
+    Vec3::new(-0.4, -1.0, -0.6).normalize()
+}
+
+fn meshes(c: &mut Criterion) {
+    let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+    let mut group = c.benchmark_group("meshes");
+    group.sample_size(10);
+    let part = MeshPart::cube(0.5);
+    let cube: Vec<[f32; 6]> = part
+        .positions
+        .iter()
+        .zip(&part.normals)
+        .map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z])
+        .collect();
+    for n in [1_000usize, 10_000] {
+        let (mut r, mut file, names) = cube_scene(&gpu, n);
+        let target = Offscreen::new(&gpu, SIZE);
+        let hud = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
+        let mut angle = 0.0f32;
+        group.bench_function(BenchmarkId::new("engine", n), |b| {
+            b.iter(|| {
+                angle += 0.02;
+                for (name, t) in names.iter().zip(grid(n, angle)) {
+                    file.set_transform(name, t).unwrap();
+                }
+                r.render(&file, &hud, target.view(), SIZE);
+                wait(&gpu);
+            })
+        });
+        let cam = camera(n);
+        let minimal = minimal_mesh::MinimalMesh::new(
+            &gpu.device,
+            zoetrope::render::OFFSCREEN_FORMAT,
+            SIZE,
+            &cube,
+            &part.indices,
+            n,
+            cam.clip_from_world(SIZE),
+            cam.eye,
+            sun_dir(),
+            3.0,
+        );
+        group.bench_function(BenchmarkId::new("minimal", n), |b| {
+            b.iter(|| {
+                angle += 0.02;
+                minimal.draw(&gpu.device, &gpu.queue, &grid(n, angle));
+                wait(&gpu);
+            })
+        });
+    }
+    group.finish();
+}
+
+fn mesh_encode(c: &mut Criterion) {
+    let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+    let n = 10_000;
+    let (mut r, file, _) = cube_scene(&gpu, n);
+    let mut group = c.benchmark_group("mesh_encode");
+    group.sample_size(20);
+    group.throughput(Throughput::Elements(n as u64));
+    group.bench_function(BenchmarkId::new("encode", n), |b| {
+        b.iter(|| r.encode(&file).meshes.len())
+    });
+    let tiny = Offscreen::new(&gpu, UVec2::ONE);
+    let hud = Camera2d::new(1.0, 1.0);
+    group.bench_function(BenchmarkId::new("frame_1x1", n), |b| {
+        b.iter(|| {
+            r.render(&file, &hud, tiny.view(), UVec2::ONE);
+            wait(&gpu);
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, load, meshes, mesh_encode);
+criterion_main!(benches);

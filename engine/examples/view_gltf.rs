@@ -1,0 +1,211 @@
+//! A glTF viewer: `cargo run --release --example view_gltf -- FILE.gltf`.
+//!
+//! Drag with the left button to orbit, the wheel to zoom; the model is
+//! framed by its bounds. `--headless --screenshot PATH [--tick N]` writes
+//! the frame at tick N. `--cubes N` draws N lit unit cubes on a grid, each
+//! turning a step a tick, one sun, a 60-degree camera: the scene other
+//! engines' 3D stress tests draw.
+
+use std::path::PathBuf;
+
+use zoetrope::app::{AppConfig, Game, RunOptions};
+use zoetrope::clap::Parser;
+use zoetrope::glam::{Affine3A, Quat, UVec2, Vec2, Vec3};
+use zoetrope::model::{Light, LightKind, Material, MeshPart, Model, ModelMeshes};
+use zoetrope::render::Camera3d;
+use zoetrope::{
+    Attributes, Camera2d, Color, DisplayFile, FrameTimes, Input, Primitive, RenderError, Renderer,
+    Tick,
+};
+
+#[derive(Parser)]
+#[command(about = "View a glTF model")]
+struct Args {
+    /// The .gltf or .glb file
+    file: Option<PathBuf>,
+    /// Headless: the tick whose frame is written (default 0)
+    #[arg(long, default_value_t = 0)]
+    tick: u32,
+    /// Instead of a file: N lit unit cubes on a grid, each turning
+    #[arg(long, value_name = "N")]
+    cubes: Option<u32>,
+    /// Time N frames after 60 warm-up ones, print the mean, p50 and p99
+    /// frame times, and stop
+    #[arg(long, value_name = "N")]
+    measure: Option<usize>,
+    #[command(flatten)]
+    run: RunOptions,
+}
+
+struct Viewer {
+    model: Model,
+    meshes: ModelMeshes,
+    file: DisplayFile,
+    hud: Camera2d,
+    camera: Camera3d,
+    /// Segments that turn a step a tick (the cubes).
+    turning: Vec<(String, Affine3A)>,
+    cubes: Option<u32>,
+    last_cursor: Vec2,
+    times: FrameTimes,
+    measure: Option<usize>,
+}
+
+impl Viewer {
+    fn new(model: Model, cubes: Option<u32>, measure: Option<usize>) -> Viewer {
+        let mut camera =
+            Camera3d::perspective(Vec3::new(1.0, 0.8, 2.0), Vec3::ZERO, 60f32.to_radians());
+        camera.frame(&model.bounds());
+        Viewer {
+            model,
+            meshes: ModelMeshes::default(),
+            file: DisplayFile::new(),
+            hud: Camera2d::new(640.0, 360.0),
+            camera,
+            turning: Vec::new(),
+            cubes,
+            last_cursor: Vec2::ZERO,
+            times: FrameTimes::new(60),
+            measure,
+        }
+    }
+}
+
+impl Game for Viewer {
+    fn init(&mut self, renderer: &mut Renderer) -> Result<(), RenderError> {
+        self.meshes = renderer.add_model(&self.model)?;
+        let fail = |e: zoetrope::SegmentError| RenderError::Model {
+            path: self.model.path.clone(),
+            reason: e.to_string(),
+        };
+        match self.cubes {
+            Some(n) => {
+                // A square grid, 1.6 units apart, seen from above and in
+                // front so it fills the view.
+                let side = (n as f32).sqrt().ceil().max(1.0) as u32;
+                for i in 0..n {
+                    let at = Vec3::new((i % side) as f32, 0.0, (i / side) as f32) * 1.6
+                        - Vec3::new(side as f32 - 1.0, 0.0, side as f32 - 1.0) * 0.8;
+                    let t = Affine3A::from_translation(at);
+                    let names = self
+                        .meshes
+                        .instantiate(&self.model, &mut self.file, &format!("cube{i}"), t)
+                        .map_err(fail)?;
+                    self.turning.extend(names.into_iter().map(|n| (n, t)));
+                }
+                let reach = side as f32 * 1.6;
+                self.camera = Camera3d::perspective(
+                    Vec3::new(0.0, reach * 0.55, reach * 0.95),
+                    Vec3::ZERO,
+                    60f32.to_radians(),
+                );
+            }
+            None => {
+                self.meshes
+                    .instantiate(&self.model, &mut self.file, "model", Affine3A::IDENTITY)
+                    .map_err(fail)?;
+            }
+        }
+        if self.model.lights.is_empty() {
+            // The model brings no light: a sun over the viewer's shoulder.
+            let sun = Quat::from_rotation_arc(Vec3::NEG_Z, Vec3::new(-0.4, -1.0, -0.6).normalize());
+            self.file.put(
+                "sun",
+                [Primitive::Light(Light::new(LightKind::Directional, 3.0))],
+            );
+            let _ = self.file.set_transform("sun", Affine3A::from_quat(sun));
+        }
+        let label = match self.cubes {
+            Some(n) => format!("{n} CUBES"),
+            None => self
+                .model
+                .path
+                .rsplit('/')
+                .next()
+                .unwrap_or("")
+                .to_uppercase(),
+        };
+        let text = Primitive::text(label, Vec2::new(6.0, 6.0), 8.0, Color::WHITE);
+        self.file
+            .put_with("label", Attributes::screen_layer(), [text]);
+        renderer.clear_color = Color::rgb(38, 44, 56);
+        Ok(())
+    }
+
+    fn update(&mut self, tick: Tick, input: &Input) {
+        let cursor = input.cursor();
+        if input.down(zoetrope::winit::event::MouseButton::Left) {
+            let d = cursor - self.last_cursor;
+            self.camera.orbit(-d.x * 0.01, -d.y * 0.01);
+        }
+        self.last_cursor = cursor;
+        let wheel = input.wheel().y;
+        if wheel != 0.0 {
+            self.camera.zoom(0.9f32.powf(wheel));
+        }
+        let angle = tick.index as f32 * 0.02;
+        for (name, at) in &self.turning {
+            let t = *at * Affine3A::from_rotation_y(angle);
+            let _ = self.file.set_transform(name, t);
+        }
+    }
+
+    fn prepare(&mut self, renderer: &mut Renderer) {
+        renderer.camera_3d = Some(self.camera);
+        self.times.frame();
+    }
+
+    fn finished(&self) -> bool {
+        self.measure.is_some_and(|n| self.times.len() >= n)
+    }
+
+    fn stopped(&mut self, _: &zoetrope::profile::Profiler) {
+        if let (Some(_), Some(s)) = (self.measure, self.times.summary()) {
+            println!(
+                "view_gltf: mean {:.2} ms p50 {:.2} ms p99 {:.2} ms ({} frames)",
+                s.mean.as_secs_f64() * 1e3,
+                s.p50.as_secs_f64() * 1e3,
+                s.p99.as_secs_f64() * 1e3,
+                s.frames
+            );
+        }
+    }
+
+    fn scene(&self) -> (&DisplayFile, &Camera2d) {
+        (&self.file, &self.hud)
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    env_logger::init();
+    let mut args = Args::parse();
+    let model = match (&args.file, args.cubes) {
+        (_, Some(_)) => {
+            let paint = Material {
+                base_color: zoetrope::glam::Vec4::new(0.8, 0.35, 0.2, 1.0),
+                metallic: 0.0,
+                roughness: 0.5,
+                ..Material::default()
+            };
+            Model::of_parts("cube", vec![MeshPart::cube(0.5)], paint)
+        }
+        (Some(path), None) => Model::load(path)?,
+        (None, None) => return Err("give a .gltf or .glb file, or --cubes N".into()),
+    };
+    if args.run.headless && args.run.frames.is_none() {
+        args.run.frames = Some(match args.measure {
+            Some(n) => n as u32 + 61,
+            None => args.tick + 1,
+        });
+    }
+    let config = AppConfig {
+        title: "Zoetrope glTF viewer".into(),
+        size: UVec2::new(1280, 720),
+        // Frame times measure drawing, not waiting for the display.
+        vsync: args.measure.is_none(),
+        ..AppConfig::default()
+    };
+    args.run
+        .run(config, Viewer::new(model, args.cubes, args.measure))?;
+    Ok(())
+}

@@ -1,0 +1,404 @@
+//! glTF 2.0 models as plain data: meshes, materials, images, the node
+//! tree, cameras and lights, read from `.gltf` (embedded or beside its
+//! `.bin` and images) and `.glb` files.
+//!
+//! Loading touches no GPU, so it is tested and fuzzed on its own like the
+//! other loaders; [`Renderer::add_model`](crate::Renderer::add_model)
+//! uploads a model, and [`ModelMeshes::instantiate`] turns its nodes into
+//! segments of a [`DisplayFile`](crate::DisplayFile), one per node, so
+//! visibility, highlighting, picking and scripts work on 3D parts exactly
+//! as on 2D ones.
+//!
+//! Every size read from a file is bounded before anything is allocated:
+//! files up to [`MAX_FILE_BYTES`], images up to [`MAX_IMAGE_SIDE`] texels
+//! a side, and every accessor must lie inside its buffer. A malformed file
+//! is a [`ModelError`] naming it and what is wrong.
+//!
+//! ```no_run
+//! let model = zoetrope::model::Model::load("assets/box.gltf")?;
+//! println!("{} meshes, {} nodes", model.meshes.len(), model.nodes.len());
+//! # Ok::<(), zoetrope::model::ModelError>(())
+//! ```
+
+mod error;
+mod geometry;
+mod instance;
+mod load;
+mod material;
+mod store;
+
+use glam::{Affine3A, Vec2, Vec3, Vec4};
+
+pub use error::ModelError;
+pub use instance::ModelMeshes;
+pub use material::{AlphaMode, Filter, Material, Sampler, TextureRef, UvTransform, Wrap};
+pub(crate) use store::ray_mesh;
+pub use store::{MeshGeometry, MeshStore};
+
+/// The largest model file (`.gltf`, `.glb`, `.bin`) read: 512 MiB.
+pub const MAX_FILE_BYTES: u64 = 512 << 20;
+/// The longest image side accepted, in texels.
+pub const MAX_IMAGE_SIDE: u32 = 8192;
+/// The deepest node tree accepted (deeper is taken for a cycle).
+pub const MAX_NODE_DEPTH: usize = 256;
+
+/// A loaded model: everything a renderer needs, in CPU memory.
+#[derive(Clone, Debug, Default)]
+pub struct Model {
+    /// The file it came from, for messages.
+    pub path: String,
+    /// Meshes, in the file's order.
+    pub meshes: Vec<Mesh>,
+    /// Materials, in the file's order. A part with no material uses
+    /// [`Material::default`].
+    pub materials: Vec<Material>,
+    /// Decoded images, RGBA8.
+    pub images: Vec<ModelImage>,
+    /// Nodes, in the file's order.
+    pub nodes: Vec<Node>,
+    /// The nodes at the top of the scene shown (the default scene, else
+    /// the first, else every node without a parent).
+    pub roots: Vec<usize>,
+    /// Cameras, in the file's order.
+    pub cameras: Vec<Projection>,
+    /// Lights (`KHR_lights_punctual`), in the file's order.
+    pub lights: Vec<Light>,
+}
+
+/// A glTF mesh: parts that each have their own material.
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    /// Its name, or `mesh{index}`.
+    pub name: String,
+    /// Its triangle lists.
+    pub parts: Vec<MeshPart>,
+}
+
+/// A list of triangles with one material. Attributes are per vertex, all
+/// as long as `positions`; `indices` holds three a triangle.
+#[derive(Clone, Debug, Default)]
+pub struct MeshPart {
+    /// Positions, in the mesh's space (morph targets applied at their
+    /// default weights).
+    pub positions: Vec<Vec3>,
+    /// Unit normals (flat ones generated when the file has none).
+    pub normals: Vec<Vec3>,
+    /// Tangents with handedness in `w` (generated when a normal map
+    /// needs them and the file has none; else empty).
+    pub tangents: Vec<Vec4>,
+    /// Texture coordinates set 0 (empty when absent).
+    pub uvs: Vec<Vec2>,
+    /// Vertex colours, linear RGBA (empty when absent).
+    pub colors: Vec<Vec4>,
+    /// Three vertex indices a triangle.
+    pub indices: Vec<u32>,
+    /// Index into [`Model::materials`], `None` for the default material.
+    pub material: Option<usize>,
+    /// Bounds of `positions`.
+    pub bounds: Aabb,
+}
+
+impl MeshPart {
+    /// A cube from `-half` to `half` on each axis: four vertices a face
+    /// with its normal, each face showing the whole texture upright, 12
+    /// triangles wound counter-clockwise seen from outside.
+    pub fn cube(half: f32) -> MeshPart {
+        let mut part = MeshPart::default();
+        // Each face: its normal, and the axes across (u) and up (v) it.
+        let faces = [
+            (Vec3::X, Vec3::NEG_Z, Vec3::Y),
+            (Vec3::NEG_X, Vec3::Z, Vec3::Y),
+            (Vec3::Y, Vec3::X, Vec3::NEG_Z),
+            (Vec3::NEG_Y, Vec3::X, Vec3::Z),
+            (Vec3::Z, Vec3::X, Vec3::Y),
+            (Vec3::NEG_Z, Vec3::NEG_X, Vec3::Y),
+        ];
+        for (n, u, v) in faces {
+            let first = part.positions.len() as u32;
+            for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                part.positions.push((n + u * a + v * b) * half);
+                part.normals.push(n);
+                part.uvs.push(Vec2::new((a + 1.0) * 0.5, (1.0 - b) * 0.5));
+            }
+            part.indices.extend([0, 1, 2, 0, 2, 3].map(|i| first + i));
+        }
+        part.bounds = Aabb::of(&part.positions);
+        part
+    }
+}
+
+impl Model {
+    /// A model of one mesh (the parts given, each with material `0`) on
+    /// one node named `name`, with `material` as its only material.
+    pub fn of_parts(name: &str, parts: Vec<MeshPart>, material: Material) -> Model {
+        let parts = parts
+            .into_iter()
+            .map(|p| MeshPart {
+                material: Some(0),
+                ..p
+            })
+            .collect();
+        Model {
+            path: name.to_owned(),
+            meshes: vec![Mesh {
+                name: name.to_owned(),
+                parts,
+            }],
+            materials: vec![material],
+            nodes: vec![Node {
+                name: name.to_owned(),
+                parent: None,
+                children: Vec::new(),
+                transform: Affine3A::IDENTITY,
+                mesh: Some(0),
+                camera: None,
+                light: None,
+            }],
+            roots: vec![0],
+            ..Model::default()
+        }
+    }
+}
+
+/// An axis-aligned box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    /// The least corner.
+    pub min: Vec3,
+    /// The greatest corner.
+    pub max: Vec3,
+}
+
+impl Default for Aabb {
+    fn default() -> Self {
+        Aabb::EMPTY
+    }
+}
+
+impl Aabb {
+    /// The box holding nothing: any point grows it to itself.
+    pub const EMPTY: Aabb = Aabb {
+        min: Vec3::splat(f32::INFINITY),
+        max: Vec3::splat(f32::NEG_INFINITY),
+    };
+
+    /// The box round `points`.
+    pub fn of(points: &[Vec3]) -> Aabb {
+        points.iter().fold(Aabb::EMPTY, |b, &p| b.grow(p))
+    }
+
+    /// This box grown to hold `p`.
+    pub fn grow(self, p: Vec3) -> Aabb {
+        Aabb {
+            min: self.min.min(p),
+            max: self.max.max(p),
+        }
+    }
+
+    /// The box holding both.
+    pub fn union(self, o: Aabb) -> Aabb {
+        Aabb {
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
+        }
+    }
+
+    /// True when it holds no point.
+    pub fn is_empty(&self) -> bool {
+        self.min.cmpgt(self.max).any()
+    }
+
+    /// The box round this one carried by `t`.
+    pub fn transformed(&self, t: &Affine3A) -> Aabb {
+        if self.is_empty() {
+            return *self;
+        }
+        let mut out = Aabb::EMPTY;
+        for i in 0..8 {
+            let c = Vec3::new(
+                if i & 1 == 0 { self.min.x } else { self.max.x },
+                if i & 2 == 0 { self.min.y } else { self.max.y },
+                if i & 4 == 0 { self.min.z } else { self.max.z },
+            );
+            out = out.grow(t.transform_point3(c));
+        }
+        out
+    }
+
+    /// The centre.
+    pub fn center(&self) -> Vec3 {
+        (self.min + self.max) * 0.5
+    }
+}
+
+/// A decoded image.
+#[derive(Clone, Debug, Default)]
+pub struct ModelImage {
+    /// Width and height in texels.
+    pub size: glam::UVec2,
+    /// RGBA8 texels, rows top to bottom.
+    pub rgba: Vec<u8>,
+}
+
+/// A node of the scene tree.
+#[derive(Clone, Debug)]
+pub struct Node {
+    /// Its name, or `node{index}`; unique within the model (a repeated
+    /// name gets `#index` appended), as segment names must be.
+    pub name: String,
+    /// Its parent's index.
+    pub parent: Option<usize>,
+    /// Its children's indices.
+    pub children: Vec<usize>,
+    /// Its transform relative to its parent.
+    pub transform: Affine3A,
+    /// The mesh it shows.
+    pub mesh: Option<usize>,
+    /// The camera it carries (looking down its −Z).
+    pub camera: Option<usize>,
+    /// The light it carries (shining down its −Z).
+    pub light: Option<usize>,
+}
+
+/// A camera's lens.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Projection {
+    /// Perspective: vertical field of view in radians, near and far
+    /// planes (`far` infinite when `None`), and the aspect the file asks
+    /// for (`None`: the target's).
+    Perspective {
+        /// Vertical field of view, radians.
+        yfov: f32,
+        /// Width over height the file asks for.
+        aspect: Option<f32>,
+        /// Near plane distance.
+        near: f32,
+        /// Far plane distance; `None` is infinite.
+        far: Option<f32>,
+    },
+    /// Orthographic: half the view's width and height, near and far.
+    Orthographic {
+        /// Half the view's width.
+        xmag: f32,
+        /// Half the view's height.
+        ymag: f32,
+        /// Near plane distance.
+        near: f32,
+        /// Far plane distance.
+        far: f32,
+    },
+}
+
+/// What kind of light, and its shape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    /// Parallel rays down the light's −Z, like the sun.
+    Directional,
+    /// From a point in every direction.
+    Point,
+    /// From a point in a cone round −Z, full inside `inner`, fading to
+    /// nothing at `outer` (half-angles, radians).
+    Spot {
+        /// Half-angle of the full cone.
+        inner: f32,
+        /// Half-angle where it has faded out.
+        outer: f32,
+    },
+}
+
+/// A punctual light (`KHR_lights_punctual`): it sits at its segment's
+/// origin and shines down its −Z.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Light {
+    /// Its shape.
+    pub kind: LightKind,
+    /// Linear RGB colour.
+    pub color: Vec3,
+    /// Intensity: lux for directional lights, candela for the others
+    /// (the renderer's exposure maps it to the display).
+    pub intensity: f32,
+    /// Distance where point and spot lights end (`None`: inverse square
+    /// forever).
+    pub range: Option<f32>,
+}
+
+impl Light {
+    /// A white light of `kind` and `intensity`.
+    pub fn new(kind: LightKind, intensity: f32) -> Light {
+        Light {
+            kind,
+            color: Vec3::ONE,
+            intensity,
+            range: None,
+        }
+    }
+}
+
+impl Model {
+    /// Reads a `.gltf` or `.glb` file and everything it refers to.
+    pub fn load(path: impl AsRef<std::path::Path>) -> Result<Model, ModelError> {
+        load::load(path.as_ref())
+    }
+
+    /// Reads a model from the bytes of a `.gltf` or `.glb` file; relative
+    /// references are looked up under `dir` (`None`: only embedded data
+    /// is allowed). `path` names it in errors.
+    pub fn from_bytes(
+        bytes: &[u8],
+        path: &str,
+        dir: Option<&std::path::Path>,
+    ) -> Result<Model, ModelError> {
+        load::from_bytes(bytes, path, dir)
+    }
+
+    /// Each node's transform from the model's space: its parents' composed
+    /// with its own.
+    pub fn world_transforms(&self) -> Vec<Affine3A> {
+        let mut world = vec![Affine3A::IDENTITY; self.nodes.len()];
+        let mut stack: Vec<(usize, Affine3A)> = self
+            .roots
+            .iter()
+            .map(|&r| (r, Affine3A::IDENTITY))
+            .collect();
+        while let Some((i, parent)) = stack.pop() {
+            let w = parent * self.nodes[i].transform;
+            world[i] = w;
+            stack.extend(self.nodes[i].children.iter().map(|&c| (c, w)));
+        }
+        world
+    }
+
+    /// The bounds of every mesh the scene shows, in the model's space.
+    pub fn bounds(&self) -> Aabb {
+        let world = self.world_transforms();
+        let mut b = Aabb::EMPTY;
+        for (node, w) in self.nodes.iter().zip(&world) {
+            if let Some(m) = node.mesh.and_then(|m| self.meshes.get(m)) {
+                for part in &m.parts {
+                    b = b.union(part.bounds.transformed(w));
+                }
+            }
+        }
+        b
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every triangle of the cube faces outwards (counter-clockwise seen
+    /// from outside) and lies on the face its normals say.
+    #[test]
+    fn cube_faces_outwards() {
+        let c = MeshPart::cube(0.5);
+        assert_eq!((c.positions.len(), c.indices.len()), (24, 36));
+        for t in c.indices.chunks_exact(3) {
+            let [a, b, d] = [t[0], t[1], t[2]].map(|i| c.positions[i as usize]);
+            let n = (b - a).cross(d - a).normalize();
+            assert_eq!(n, c.normals[t[0] as usize]);
+            assert!((a.dot(n) - 0.5).abs() < 1e-6);
+        }
+        assert_eq!(c.bounds.max, Vec3::splat(0.5));
+    }
+}

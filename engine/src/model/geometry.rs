@@ -1,0 +1,408 @@
+//! Mesh parts read from accessors: each accessor checked against its
+//! buffer before the `gltf` crate's reader touches it (the reader slices
+//! and asserts, so a lying file would panic it), then normals and
+//! tangents made where the file has none.
+
+use glam::{Vec2, Vec3, Vec4};
+use gltf::accessor::{DataType, Dimensions};
+
+use super::{Aabb, MeshPart};
+
+/// Why an accessor cannot be read, for the message.
+type Why = String;
+
+/// Checks that every byte `acc` reads lies inside its buffer view and the
+/// view inside its buffer, and that its type is one of `want`.
+pub(super) fn check(
+    acc: &gltf::Accessor<'_>,
+    want: &[(DataType, Dimensions)],
+    buffers: &[Vec<u8>],
+) -> Result<(), Why> {
+    let name = format!("accessor {}", acc.index());
+    if !want.contains(&(acc.data_type(), acc.dimensions())) {
+        return Err(format!(
+            "{name} is {:?} {:?}, not what the attribute needs",
+            acc.data_type(),
+            acc.dimensions()
+        ));
+    }
+    let size = acc.size();
+    if acc.count() == 0 {
+        return Err(format!("{name} has no elements"));
+    }
+    if let Some(view) = acc.view() {
+        span(&view, acc.offset(), acc.count(), size, buffers)
+            .map_err(|w| format!("{name}: {w}"))?;
+    } else if acc.sparse().is_none() {
+        return Err(format!("{name} has no buffer view"));
+    }
+    if let Some(sparse) = acc.sparse() {
+        let n = sparse.count();
+        if n == 0 || n > acc.count() {
+            return Err(format!(
+                "{name}: sparse count {n} of {} elements",
+                acc.count()
+            ));
+        }
+        let (i, v) = (sparse.indices(), sparse.values());
+        span(&i.view(), i.offset(), n, i.index_type().size(), buffers)
+            .map_err(|w| format!("{name}: sparse indices: {w}"))?;
+        span(&v.view(), v.offset(), n, size, buffers)
+            .map_err(|w| format!("{name}: sparse values: {w}"))?;
+    }
+    Ok(())
+}
+
+/// Checks that `count` elements of `size` bytes from `offset` in `view`
+/// lie inside it, and it inside its buffer.
+fn span(
+    view: &gltf::buffer::View<'_>,
+    offset: usize,
+    count: usize,
+    size: usize,
+    buffers: &[Vec<u8>],
+) -> Result<(), Why> {
+    let stride = view.stride().unwrap_or(size);
+    if stride < size {
+        return Err(format!(
+            "stride {stride} is less than an element's {size} bytes"
+        ));
+    }
+    let end = stride
+        .checked_mul(count - 1)
+        .and_then(|n| n.checked_add(size))
+        .and_then(|n| n.checked_add(offset));
+    if end.is_none_or(|e| e > view.length()) {
+        return Err(format!(
+            "{count} elements of {size} bytes from byte {offset} pass the end of buffer view {} ({} bytes)",
+            view.index(),
+            view.length()
+        ));
+    }
+    let buffer = buffers.get(view.buffer().index()).map_or(0, Vec::len);
+    let view_end = view.offset().checked_add(view.length());
+    if view_end.is_none_or(|e| e > buffer) {
+        return Err(format!(
+            "buffer view {} passes the end of buffer {} ({buffer} bytes)",
+            view.index(),
+            view.buffer().index()
+        ));
+    }
+    Ok(())
+}
+
+const F32: DataType = DataType::F32;
+const VEC2: &[(DataType, Dimensions)] = &[
+    (F32, Dimensions::Vec2),
+    (DataType::U8, Dimensions::Vec2),
+    (DataType::U16, Dimensions::Vec2),
+];
+const VEC3: &[(DataType, Dimensions)] = &[(F32, Dimensions::Vec3)];
+const VEC4: &[(DataType, Dimensions)] = &[(F32, Dimensions::Vec4)];
+const COLOR: &[(DataType, Dimensions)] = &[
+    (F32, Dimensions::Vec3),
+    (F32, Dimensions::Vec4),
+    (DataType::U8, Dimensions::Vec3),
+    (DataType::U8, Dimensions::Vec4),
+    (DataType::U16, Dimensions::Vec3),
+    (DataType::U16, Dimensions::Vec4),
+];
+const INDEX: &[(DataType, Dimensions)] = &[
+    (DataType::U8, Dimensions::Scalar),
+    (DataType::U16, Dimensions::Scalar),
+    (DataType::U32, Dimensions::Scalar),
+];
+
+/// Reads one triangle-list primitive of a mesh, with the mesh's default
+/// morph `weights`. `Ok(None)` for points and lines (not drawn).
+pub(super) fn read(
+    prim: &gltf::Primitive<'_>,
+    weights: &[f32],
+    buffers: &[Vec<u8>],
+    needs_tangents: bool,
+) -> Result<Option<MeshPart>, Why> {
+    use gltf::Semantic;
+    use gltf::mesh::Mode;
+    if !matches!(
+        prim.mode(),
+        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+    ) {
+        return Ok(None);
+    }
+    let attr = |s: &Semantic, want| -> Result<Option<gltf::Accessor<'_>>, Why> {
+        prim.get(s)
+            .map(|a| check(&a, want, buffers).map(|()| a))
+            .transpose()
+    };
+    let position = attr(&Semantic::Positions, VEC3)?.ok_or("a primitive has no POSITION")?;
+    attr(&Semantic::Normals, VEC3)?;
+    attr(&Semantic::Tangents, VEC4)?;
+    attr(&Semantic::TexCoords(0), VEC2)?;
+    attr(&Semantic::Colors(0), COLOR)?;
+    if let Some(i) = prim.indices() {
+        check(&i, INDEX, buffers)?;
+    }
+    for t in prim.morph_targets() {
+        for a in [t.positions(), t.normals(), t.tangents()]
+            .into_iter()
+            .flatten()
+        {
+            check(&a, VEC3, buffers)?;
+            if a.count() != position.count() {
+                return Err(format!(
+                    "morph target accessor {} is not as long as POSITION",
+                    a.index()
+                ));
+            }
+        }
+    }
+    let n = position.count();
+    let same_length = |a: Option<gltf::Accessor<'_>>, what: &str| match a {
+        Some(a) if a.count() != n => {
+            Err(format!("{what} has {} elements, POSITION {n}", a.count()))
+        }
+        _ => Ok(()),
+    };
+    same_length(prim.get(&Semantic::Normals), "NORMAL")?;
+    same_length(prim.get(&Semantic::Tangents), "TANGENT")?;
+    same_length(prim.get(&Semantic::TexCoords(0)), "TEXCOORD_0")?;
+    same_length(prim.get(&Semantic::Colors(0)), "COLOR_0")?;
+
+    let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    let mut positions: Vec<Vec3> = reader
+        .read_positions()
+        .ok_or("POSITION cannot be read")?
+        .map(Vec3::from)
+        .collect();
+    let mut normals: Vec<Vec3> = reader
+        .read_normals()
+        .map(|it| it.map(Vec3::from).collect())
+        .unwrap_or_default();
+    for (i, (p, nrm, _)) in reader.read_morph_targets().enumerate() {
+        let w = weights.get(i).copied().unwrap_or(0.0);
+        if w == 0.0 || !w.is_finite() {
+            continue;
+        }
+        if let Some(d) = p {
+            for (v, d) in positions.iter_mut().zip(d) {
+                *v += Vec3::from(d) * w;
+            }
+        }
+        if let Some(d) = nrm {
+            for (v, d) in normals.iter_mut().zip(d) {
+                *v += Vec3::from(d) * w;
+            }
+        }
+    }
+    if positions.len() != n || positions.iter().any(|p| !p.is_finite()) {
+        return Err("POSITION holds a value that is not a finite number".into());
+    }
+    let tangents: Vec<Vec4> = reader
+        .read_tangents()
+        .map(|it| it.map(Vec4::from).collect())
+        .unwrap_or_default();
+    let uvs: Vec<Vec2> = reader
+        .read_tex_coords(0)
+        .map(|it| it.into_f32().map(Vec2::from).collect())
+        .unwrap_or_default();
+    let colors: Vec<Vec4> = reader
+        .read_colors(0)
+        .map(|it| it.into_rgba_f32().map(Vec4::from).collect())
+        .unwrap_or_default();
+    let listed: Vec<u32> = match reader.read_indices() {
+        Some(i) => i.into_u32().collect(),
+        None => (0..n as u32).collect(),
+    };
+    if let Some(bad) = listed.iter().find(|&&i| i as usize >= n) {
+        return Err(format!("index {bad} is out of range: {n} vertices"));
+    }
+    let indices = match prim.mode() {
+        // A list already: whole triangles only, no copy.
+        gltf::mesh::Mode::Triangles => {
+            let mut listed = listed;
+            listed.truncate(listed.len() / 3 * 3);
+            listed
+        }
+        mode => triangles(mode, &listed),
+    };
+    let mut part = MeshPart {
+        bounds: Aabb::of(&positions),
+        positions,
+        normals,
+        tangents,
+        uvs,
+        colors,
+        indices,
+        material: prim.material().index(),
+    };
+    clean(&mut part);
+    if part.normals.is_empty() {
+        flat_normals(&mut part);
+    }
+    if needs_tangents && part.tangents.is_empty() && !part.uvs.is_empty() {
+        part.tangents = tangents_from_uvs(&part);
+    }
+    Ok(Some(part))
+}
+
+/// Strips and fans as lists of three indices a triangle.
+fn triangles(mode: gltf::mesh::Mode, i: &[u32]) -> Vec<u32> {
+    use gltf::mesh::Mode;
+    match mode {
+        Mode::TriangleStrip => (2..i.len())
+            .flat_map(|k| {
+                if k % 2 == 0 {
+                    [i[k - 2], i[k - 1], i[k]]
+                } else {
+                    [i[k - 1], i[k - 2], i[k]]
+                }
+            })
+            .collect(),
+        Mode::TriangleFan => (2..i.len()).flat_map(|k| [i[0], i[k - 1], i[k]]).collect(),
+        _ => i[..i.len() / 3 * 3].to_vec(),
+    }
+}
+
+/// Attributes that are not finite numbers become harmless ones (a NaN
+/// normal would blacken a pixel, not break anything); normals are made
+/// unit length.
+fn clean(part: &mut MeshPart) {
+    for n in &mut part.normals {
+        *n = n.try_normalize().unwrap_or(Vec3::Z);
+    }
+    for t in &mut part.tangents {
+        if !t.is_finite() {
+            *t = Vec4::new(1.0, 0.0, 0.0, 1.0);
+        }
+    }
+    for uv in &mut part.uvs {
+        if !uv.is_finite() {
+            *uv = Vec2::ZERO;
+        }
+    }
+    for c in &mut part.colors {
+        if !c.is_finite() {
+            *c = Vec4::ONE;
+        }
+    }
+}
+
+/// Gives every triangle its own three vertices with the face's normal:
+/// glTF's rule for a mesh without normals.
+fn flat_normals(part: &mut MeshPart) {
+    let old = std::mem::take(part);
+    let pick = |v: &Vec<Vec2>, i: u32| v.get(i as usize).copied();
+    for tri in old.indices.chunks_exact(3) {
+        let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| old.positions[i as usize]);
+        let n = (b - a).cross(c - a).try_normalize().unwrap_or(Vec3::Z);
+        for &i in tri {
+            part.indices.push(part.positions.len() as u32);
+            part.positions.push(old.positions[i as usize]);
+            part.normals.push(n);
+            if let Some(uv) = pick(&old.uvs, i) {
+                part.uvs.push(uv);
+            }
+            if let Some(c) = old.colors.get(i as usize) {
+                part.colors.push(*c);
+            }
+            if let Some(t) = old.tangents.get(i as usize) {
+                part.tangents.push(*t);
+            }
+        }
+    }
+    part.material = old.material;
+    part.bounds = old.bounds;
+}
+
+/// Per-vertex tangents from the texture coordinates' directions across
+/// each triangle, averaged and made perpendicular to the normal, with the
+/// handedness in `w`: `normal × tangent · w` points up the image (where v
+/// decreases), which is +Y of a glTF normal map.
+fn tangents_from_uvs(part: &MeshPart) -> Vec<Vec4> {
+    let n = part.positions.len();
+    let (mut tan, mut bit) = (vec![Vec3::ZERO; n], vec![Vec3::ZERO; n]);
+    for tri in part.indices.chunks_exact(3) {
+        let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| i as usize);
+        let (e1, e2) = (
+            part.positions[b] - part.positions[a],
+            part.positions[c] - part.positions[a],
+        );
+        let (d1, d2) = (part.uvs[b] - part.uvs[a], part.uvs[c] - part.uvs[a]);
+        let det = d1.x * d2.y - d2.x * d1.y;
+        if det.abs() < 1e-12 {
+            continue;
+        }
+        let t = (e1 * d2.y - e2 * d1.y) / det;
+        let s = (e2 * d1.x - e1 * d2.x) / det;
+        for i in [a, b, c] {
+            tan[i] += t;
+            bit[i] -= s;
+        }
+    }
+    (0..n)
+        .map(|i| {
+            let nrm = part.normals[i];
+            let t = (tan[i] - nrm * nrm.dot(tan[i]))
+                .try_normalize()
+                .unwrap_or_else(|| nrm.any_orthonormal_vector());
+            let w = if nrm.cross(t).dot(bit[i]) < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+            t.extend(w)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Strips alternate their winding so every triangle faces the same
+    /// way; fans share the first vertex.
+    #[test]
+    fn strips_and_fans() {
+        use gltf::mesh::Mode;
+        assert_eq!(
+            triangles(Mode::TriangleStrip, &[0, 1, 2, 3]),
+            vec![0, 1, 2, 2, 1, 3]
+        );
+        assert_eq!(
+            triangles(Mode::TriangleFan, &[0, 1, 2, 3]),
+            vec![0, 1, 2, 0, 2, 3]
+        );
+        assert_eq!(triangles(Mode::Triangles, &[0, 1, 2, 3]), vec![0, 1, 2]);
+    }
+
+    /// A quad in the xy plane with u along x and v down y: tangents point
+    /// along +x; flat normals along +z.
+    #[test]
+    fn generated_normals_and_tangents() {
+        let mut part = MeshPart {
+            positions: vec![
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                Vec3::new(1.0, 1.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+            ],
+            uvs: vec![
+                Vec2::new(0.0, 1.0),
+                Vec2::new(1.0, 1.0),
+                Vec2::new(1.0, 0.0),
+                Vec2::new(0.0, 0.0),
+            ],
+            indices: vec![0, 1, 2, 0, 2, 3],
+            ..Default::default()
+        };
+        flat_normals(&mut part);
+        assert_eq!(part.positions.len(), 6);
+        assert!(part.normals.iter().all(|n| (*n - Vec3::Z).length() < 1e-6));
+        let t = tangents_from_uvs(&part);
+        for t in t {
+            assert!((t.truncate() - Vec3::X).length() < 1e-5, "{t}");
+            // Up the image is +y, and z × x = +y.
+            assert_eq!(t.w, 1.0);
+        }
+    }
+}

@@ -1,0 +1,226 @@
+// Zoetrope's 3D pass: instanced meshes lit by the metallic-roughness
+// model (Cook-Torrance: GGX distribution, height-correlated Smith
+// visibility, Schlick Fresnel; Lambert diffuse), in linear light, then
+// exposed, tonemapped and encoded for the target.
+
+// Laid out so every kind is lit by the same straight-line code (no
+// branch per light: on a software rasterizer a branch costs both sides).
+struct Light {
+    // Positional lights: xyz position, w 1. Directional: xyz towards the
+    // light, w 0 (so "position - w * world" is the way to it either way).
+    position: vec4<f32>,
+    // xyz the direction light travels; w 1 / range² (0: no range).
+    direction: vec4<f32>,
+    // rgb colour times intensity.
+    color: vec4<f32>,
+    // Spot factor clamp((cos - x) * y + z): spots x cos(outer), y
+    // 1 / (cos(inner) - cos(outer)), z 0; other lights 0, 0, 1.
+    cone: vec4<f32>,
+};
+
+struct Scene {
+    clip_from_world: mat4x4<f32>,
+    eye: vec4<f32>,
+    // rgb ambient light; w exposure.
+    ambient: vec4<f32>,
+    // x light count; y 1 when the shader encodes sRGB itself.
+    counts: vec4<u32>,
+    lights: array<Light, 8>,
+};
+
+struct Material {
+    base: vec4<f32>,
+    // rgb emissive; w normal scale.
+    emissive: vec4<f32>,
+    // x metallic, y roughness, z occlusion strength, w alpha cutoff
+    // (read by the cut-out pipelines). What textures a material has is
+    // its pipeline's `features`, not data.
+    params: vec4<f32>,
+    // Two rows of each texture's uv transform, in the bit order.
+    uv: array<vec4<f32>, 10>,
+};
+
+// True only in the cut-out pipelines: elsewhere the discard is compiled
+// out, keeping the early depth test.
+override cutout: bool = false;
+// What the material uses, fixed per pipeline so the driver drops the
+// rest (a software rasterizer runs both sides of a branch): textures 1
+// base, 2 metallic-roughness, 4 normal, 8 occlusion, 16 emissive; 32
+// unlit; 64 the mesh has vertex colours (else the varying is dropped).
+override features: u32 = 0u;
+
+@group(0) @binding(0) var<uniform> scene: Scene;
+@group(1) @binding(0) var<uniform> material: Material;
+@group(1) @binding(1) var base_tex: texture_2d<f32>;
+@group(1) @binding(2) var mr_tex: texture_2d<f32>;
+@group(1) @binding(3) var normal_tex: texture_2d<f32>;
+@group(1) @binding(4) var occlusion_tex: texture_2d<f32>;
+@group(1) @binding(5) var emissive_tex: texture_2d<f32>;
+@group(1) @binding(6) var base_s: sampler;
+@group(1) @binding(7) var mr_s: sampler;
+@group(1) @binding(8) var normal_s: sampler;
+@group(1) @binding(9) var occlusion_s: sampler;
+@group(1) @binding(10) var emissive_s: sampler;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    @location(3) color: vec4<f32>,
+    @location(4) tangent: vec4<f32>,
+    // The instance: model matrix columns, normal matrix columns (w of
+    // the first: highlight), tint.
+    @location(5) m0: vec4<f32>,
+    @location(6) m1: vec4<f32>,
+    @location(7) m2: vec4<f32>,
+    @location(8) m3: vec4<f32>,
+    @location(9) n0: vec4<f32>,
+    @location(10) n1: vec4<f32>,
+    @location(11) n2: vec4<f32>,
+    @location(12) tint: vec4<f32>,
+};
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    @location(3) color: vec4<f32>,
+    @location(4) tangent: vec4<f32>,
+    @location(5) @interpolate(flat) highlight: f32,
+    @location(6) @interpolate(flat) tint: vec4<f32>,
+};
+
+@vertex
+fn mesh_vs(v: VertexIn) -> VertexOut {
+    let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
+    let normal_m = mat3x3<f32>(v.n0.xyz, v.n1.xyz, v.n2.xyz);
+    let world = model * vec4<f32>(v.position, 1.0);
+    var out: VertexOut;
+    out.clip = scene.clip_from_world * world;
+    out.world = world.xyz;
+    out.normal = normal_m * v.normal;
+    out.uv = v.uv;
+    out.color = v.color;
+    out.tint = v.tint;
+    out.tangent = vec4<f32>((model * vec4<f32>(v.tangent.xyz, 0.0)).xyz, v.tangent.w);
+    out.highlight = v.n0.w;
+    return out;
+}
+
+fn uv_of(k: u32, uv: vec2<f32>) -> vec2<f32> {
+    let p = vec3<f32>(uv, 1.0);
+    return vec2<f32>(dot(material.uv[2u * k].xyz, p), dot(material.uv[2u * k + 1u].xyz, p));
+}
+
+const PI: f32 = 3.14159265;
+
+fn ggx(n_h: f32, a: f32) -> f32 {
+    let a2 = a * a;
+    let d = n_h * n_h * (a2 - 1.0) + 1.0;
+    return a2 / (PI * d * d);
+}
+
+fn smith(n_v: f32, n_l: f32, a: f32) -> f32 {
+    let a2 = a * a;
+    let gv = n_l * sqrt(n_v * n_v * (1.0 - a2) + a2);
+    let gl = n_v * sqrt(n_l * n_l * (1.0 - a2) + a2);
+    return 0.5 / max(gv + gl, 1e-5);
+}
+
+// A fit of the ACES filmic curve (Narkowicz): keeps mid-tones, rolls
+// highlights off instead of clipping them.
+fn tonemap(c: vec3<f32>) -> vec3<f32> {
+    return clamp((c * (2.51 * c + 0.03)) / (c * (2.43 * c + 0.59) + 0.14), vec3<f32>(0.0), vec3<f32>(1.0));
+}
+
+fn encode_srgb(c: vec3<f32>) -> vec3<f32> {
+    let low = c * 12.92;
+    let high = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(high, low, c <= vec3<f32>(0.0031308));
+}
+
+@fragment
+fn mesh_fs(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    let bits = features;
+    var base = material.base * in.tint;
+    if (features & 64u) != 0u {
+        base *= in.color;
+    }
+    if (bits & 1u) != 0u {
+        base *= textureSample(base_tex, base_s, uv_of(0u, in.uv));
+    }
+    if cutout && base.a < material.params.w {
+        discard;
+    }
+    var rgb: vec3<f32>;
+    if (features & 32u) != 0u {
+        rgb = base.rgb;
+    } else {
+        var metallic = material.params.x;
+        var roughness = material.params.y;
+        if (bits & 2u) != 0u {
+            let mr = textureSample(mr_tex, mr_s, uv_of(1u, in.uv));
+            metallic *= mr.b;
+            roughness *= mr.g;
+        }
+        var n = normalize(in.normal);
+        if !front {
+            n = -n;
+        }
+        if (bits & 4u) != 0u {
+            // Sampled in uniform control flow; used where there is a
+            // tangent frame.
+            var m = textureSample(normal_tex, normal_s, uv_of(2u, in.uv)).xyz * 2.0 - 1.0;
+            if dot(in.tangent.xyz, in.tangent.xyz) > 1e-8 {
+                let t = normalize(in.tangent.xyz - n * dot(n, in.tangent.xyz));
+                let b = cross(n, t) * in.tangent.w;
+                m = vec3<f32>(m.xy * material.emissive.w, m.z);
+                n = normalize(t * m.x + b * m.y + n * m.z);
+            }
+        }
+        var ao = 1.0;
+        if (bits & 8u) != 0u {
+            let o = textureSample(occlusion_tex, occlusion_s, uv_of(3u, in.uv)).r;
+            ao = 1.0 + material.params.z * (o - 1.0);
+        }
+        let a = max(roughness * roughness, 0.002);
+        let v = normalize(scene.eye.xyz - in.world);
+        let n_v = max(dot(n, v), 1e-4);
+        let f0 = mix(vec3<f32>(0.04), base.rgb, metallic);
+        let diffuse = base.rgb * (1.0 - metallic) / PI;
+        var lit = vec3<f32>(0.0);
+        for (var i = 0u; i < scene.counts.x; i++) {
+            let light = scene.lights[i];
+            let positional = light.position.w;
+            let to = light.position.xyz - in.world * positional;
+            let d2 = max(dot(to, to), 1e-8);
+            let l = to * inverseSqrt(d2);
+            // Inverse square for positional lights (1 for the sun), cut
+            // smoothly to nothing at the range.
+            let r = d2 * light.direction.w;
+            var fall = mix(1.0, 1.0 / d2, positional) * clamp(1.0 - r * r, 0.0, 1.0);
+            let s = clamp((dot(light.direction.xyz, -l) - light.cone.x) * light.cone.y + light.cone.z, 0.0, 1.0);
+            fall *= s * s;
+            let n_l = max(dot(n, l), 0.0);
+            let h = normalize(l + v);
+            let v_h = max(dot(v, h), 0.0);
+            let f = f0 + (1.0 - f0) * pow(1.0 - v_h, 5.0);
+            let spec = f * ggx(max(dot(n, h), 0.0), a) * smith(n_v, n_l, a);
+            lit += ((1.0 - f) * diffuse + spec) * light.color.rgb * (fall * n_l);
+        }
+        // Ambient: diffuse, and the specular colour as it faces the eye.
+        let ambient = scene.ambient.rgb * (base.rgb * (1.0 - metallic) + f0 * 0.25) * ao;
+        var emissive = material.emissive.rgb;
+        if (bits & 16u) != 0u {
+            emissive *= textureSample(emissive_tex, emissive_s, uv_of(4u, in.uv)).rgb;
+        }
+        rgb = lit + ambient + emissive;
+        rgb = tonemap(rgb * scene.ambient.w);
+    }
+    rgb = mix(rgb, vec3<f32>(1.0, 0.86, 0.0), in.highlight * 0.45);
+    if scene.counts.y != 0u {
+        rgb = encode_srgb(rgb);
+    }
+    return vec4<f32>(rgb, base.a);
+}

@@ -1,0 +1,596 @@
+//! The 3D pass: meshes uploaded once and drawn instanced under a
+//! [`Camera3d`], depth-buffered with reversed depth, lit by the frame's
+//! lights (see `mesh.wgsl`), before the 2D batches are drawn over them.
+//!
+//! Opaque and cut-out meshes are drawn first, grouped by mesh (one
+//! instanced draw a mesh, whatever segments show it); blended ones after,
+//! farthest first, testing depth without writing it.
+
+use std::collections::HashMap;
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat3, UVec2, Vec3, Vec4};
+
+mod material;
+
+use super::buffer::GrowingBuffer;
+use super::camera3d::Camera3d;
+use super::encode::{LightDraw, MeshDraw};
+use crate::model::{LightKind, Material, Model, Sampler};
+use material::{GpuMaterial, write_level};
+
+/// The most lights a frame is lit by; further ones are left out (the
+/// first in drawing order count).
+pub const MAX_LIGHTS: usize = 8;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub(crate) struct Vertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+    uv: [f32; 2],
+    color: [f32; 4],
+    tangent: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+struct Instance {
+    model: [[f32; 4]; 4],
+    normal: [[f32; 4]; 3],
+    tint: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+struct LightGpu {
+    position: [f32; 4],
+    direction: [f32; 4],
+    color: [f32; 4],
+    cone: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+struct SceneGpu {
+    clip_from_world: [[f32; 4]; 4],
+    eye: [f32; 4],
+    ambient: [f32; 4],
+    counts: [u32; 4],
+    lights: [LightGpu; MAX_LIGHTS],
+}
+
+const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
+    0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4, 4 => Float32x4
+];
+const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 8] = wgpu::vertex_attr_array![
+    5 => Float32x4, 6 => Float32x4, 7 => Float32x4, 8 => Float32x4,
+    9 => Float32x4, 10 => Float32x4, 11 => Float32x4, 12 => Float32x4
+];
+
+/// One uploaded mesh part.
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+    material: usize,
+    /// The material's pipeline, with the vertex-colour bit when the part
+    /// has `COLOR_0`.
+    pipeline: Pipeline,
+}
+
+/// Which pipeline family a material is drawn by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub(super) enum Pass {
+    /// Depth-tested and written, no discard (early depth test).
+    Opaque = 0,
+    /// As opaque, cutting out below the material's alpha cutoff.
+    Mask = 1,
+    /// Blended, farthest first, depth tested but not written.
+    Blend = 2,
+}
+
+/// What a pipeline is specialised for. On a software rasterizer both
+/// sides of a branch run (under a mask), so a texture a material lacks
+/// would still be sampled, and a shader that may discard loses the early
+/// depth test: each material's pipeline is compiled with exactly what it
+/// uses (override constants), so the driver drops the rest.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub(super) struct Pipeline {
+    /// Blended ones sort last.
+    pass: Pass,
+    /// The shader's `features` bits: textures used, unlit.
+    features: u32,
+    /// Back faces drawn.
+    double_sided: bool,
+}
+
+/// The `features` bit of a mesh with vertex colours.
+const VERTEX_COLOURS: u32 = 64;
+
+/// What the 3D pass drew, for [`FrameStats`](super::FrameStats).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Drawn {
+    pub draw_calls: u32,
+    pub instances: u32,
+    pub bytes: u64,
+}
+
+pub(crate) struct MeshPass {
+    scene_buffer: wgpu::Buffer,
+    scene_group: wgpu::BindGroup,
+    material_layout: wgpu::BindGroupLayout,
+    shader: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    format: wgpu::TextureFormat,
+    /// By what a material uses (see [`Pipeline`]), made with its first
+    /// material.
+    pipelines: HashMap<Pipeline, wgpu::RenderPipeline>,
+    instances: GrowingBuffer,
+    depth: Option<(UVec2, wgpu::TextureView)>,
+    /// By mesh id (the store's numbering): `None` for ids registered
+    /// without GPU data.
+    meshes: Vec<Option<GpuMesh>>,
+    materials: Vec<GpuMaterial>,
+    white: wgpu::TextureView,
+    flat_normal: wgpu::TextureView,
+    samplers: HashMap<Sampler, wgpu::Sampler>,
+    scratch: Vec<(Pipeline, f32, usize)>,
+    staged: Vec<Instance>,
+}
+
+impl MeshPass {
+    pub(crate) fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        format: wgpu::TextureFormat,
+    ) -> MeshPass {
+        let shader = device.create_shader_module(wgpu::include_wgsl!("mesh.wgsl"));
+        let uniform = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("3d scene"),
+            entries: &[uniform(0)],
+        });
+        let mut entries = vec![uniform(0)];
+        for b in 1..=5 {
+            entries.push(wgpu::BindGroupLayoutEntry {
+                binding: b,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: super::texture_binding(),
+                count: None,
+            });
+        }
+        for b in 6..=10 {
+            entries.push(wgpu::BindGroupLayoutEntry {
+                binding: b,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            });
+        }
+        let material_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("3d material"),
+            entries: &entries,
+        });
+        let scene_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("3d scene"),
+            size: std::mem::size_of::<SceneGpu>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let scene_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("3d scene"),
+            layout: &scene_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: scene_buffer.as_entire_binding(),
+            }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("3d"),
+            bind_group_layouts: &[Some(&scene_layout), Some(&material_layout)],
+            immediate_size: 0,
+        });
+        let one = |label, texel: [u8; 4], format| {
+            let t = super::texture_2d(
+                device,
+                label,
+                UVec2::ONE,
+                format,
+                wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            );
+            write_level(queue, &t, 0, UVec2::ONE, &texel);
+            t.create_view(&Default::default())
+        };
+        MeshPass {
+            white: one("white", [255; 4], wgpu::TextureFormat::Rgba8Unorm),
+            flat_normal: one(
+                "flat normal",
+                [128, 128, 255, 255],
+                wgpu::TextureFormat::Rgba8Unorm,
+            ),
+            scene_buffer,
+            scene_group,
+            material_layout,
+            shader,
+            layout,
+            format,
+            pipelines: HashMap::new(),
+            instances: GrowingBuffer::new("mesh instances"),
+            depth: None,
+            meshes: Vec::new(),
+            materials: Vec::new(),
+            samplers: HashMap::new(),
+            scratch: Vec::new(),
+            staged: Vec::new(),
+        }
+    }
+
+    /// Uploads `model`'s images, materials and mesh parts; `ids` gives
+    /// each part (in order, mesh by mesh) the id the mesh store gave it.
+    pub(crate) fn add_model(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        model: &Model,
+        ids: &[Vec<crate::primitive::MeshId>],
+    ) {
+        let mut textures: HashMap<(usize, bool), wgpu::TextureView> = HashMap::new();
+        let first_material = self.materials.len();
+        let default = Material::default();
+        let materials = model.materials.iter().chain(std::iter::once(&default));
+        for m in materials {
+            let group = self.material(device, queue, model, m, &mut textures);
+            self.materials.push(group);
+        }
+        for (mesh, mesh_ids) in model.meshes.iter().zip(ids) {
+            for (part, id) in mesh.parts.iter().zip(mesh_ids) {
+                let vertices: Vec<Vertex> = (0..part.positions.len())
+                    .map(|i| Vertex {
+                        position: part.positions[i].to_array(),
+                        normal: part.normals.get(i).copied().unwrap_or(Vec3::Z).to_array(),
+                        uv: part.uvs.get(i).copied().unwrap_or_default().to_array(),
+                        color: part.colors.get(i).copied().unwrap_or(Vec4::ONE).to_array(),
+                        tangent: part
+                            .tangents
+                            .get(i)
+                            .copied()
+                            .unwrap_or(Vec4::ZERO)
+                            .to_array(),
+                    })
+                    .collect();
+                let buffer = |label, bytes: &[u8], usage| {
+                    let b = device.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some(label),
+                        size: (bytes.len() as u64).next_multiple_of(4).max(4),
+                        usage: usage | wgpu::BufferUsages::COPY_DST,
+                        mapped_at_creation: false,
+                    });
+                    queue.write_buffer(&b, 0, bytes);
+                    b
+                };
+                let material = first_material + part.material.unwrap_or(model.materials.len());
+                let mut pipeline = self.materials[material].pipeline;
+                if !part.colors.is_empty() {
+                    pipeline.features |= VERTEX_COLOURS;
+                }
+                self.make_pipeline(device, pipeline);
+                let gpu = GpuMesh {
+                    vertices: buffer(
+                        "mesh vertices",
+                        bytemuck::cast_slice(&vertices),
+                        wgpu::BufferUsages::VERTEX,
+                    ),
+                    indices: buffer(
+                        "mesh indices",
+                        bytemuck::cast_slice(&part.indices),
+                        wgpu::BufferUsages::INDEX,
+                    ),
+                    index_count: part.indices.len() as u32,
+                    material,
+                    pipeline,
+                };
+                let at = id.0 as usize;
+                if self.meshes.len() <= at {
+                    self.meshes.resize_with(at + 1, || None);
+                }
+                self.meshes[at] = Some(gpu);
+            }
+        }
+    }
+
+    /// Makes the pipeline for `key` if it is not made yet.
+    fn make_pipeline(&mut self, device: &wgpu::Device, key: Pipeline) {
+        if self.pipelines.contains_key(&key) {
+            return;
+        }
+        let blend = key.pass == Pass::Blend;
+        let label = format!(
+            "mesh {:?} {:#x}{}",
+            key.pass,
+            key.features,
+            if key.double_sided {
+                " double-sided"
+            } else {
+                ""
+            }
+        );
+        let constants = [
+            ("cutout", f64::from(u8::from(key.pass == Pass::Mask))),
+            ("features", f64::from(key.features)),
+        ];
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(&label),
+            layout: Some(&self.layout),
+            vertex: wgpu::VertexState {
+                module: &self.shader,
+                entry_point: Some("mesh_vs"),
+                compilation_options: Default::default(),
+                buffers: &[
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<Vertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &VERTEX_ATTRIBUTES,
+                    }),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<Instance>() as u64,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &INSTANCE_ATTRIBUTES,
+                    }),
+                ],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                front_face: wgpu::FrontFace::Ccw,
+                cull_mode: (!key.double_sided).then_some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(!blend),
+                // Reversed depth: nearer is greater.
+                depth_compare: Some(wgpu::CompareFunction::Greater),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &self.shader,
+                entry_point: Some("mesh_fs"),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &constants,
+                    ..Default::default()
+                },
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: self.format,
+                    blend: blend.then_some(wgpu::BlendState::ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        self.pipelines.insert(key, pipeline);
+    }
+
+    /// True when `draw` can be drawn (its mesh has GPU data).
+    pub(crate) fn knows(&self, draw: &MeshDraw) -> bool {
+        self.meshes
+            .get(draw.mesh.0 as usize)
+            .is_some_and(Option::is_some)
+    }
+
+    /// Records the 3D pass into `encoder`: clears `target` to `clear`
+    /// and the depth buffer, then draws `draws` lit by `lights`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn draw(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        size: UVec2,
+        clear: wgpu::Color,
+        camera: &Camera3d,
+        lighting: &Lighting,
+        draws: &[MeshDraw],
+        lights: &[LightDraw],
+    ) -> Drawn {
+        let mut drawn = Drawn::default();
+        let scene = scene(camera, size, lighting, lights);
+        queue.write_buffer(&self.scene_buffer, 0, bytemuck::bytes_of(&scene));
+        drawn.bytes += std::mem::size_of::<SceneGpu>() as u64;
+
+        // Order: opaque and cut-out grouped by pipeline then mesh; blended
+        // farthest first. The key's first part is the pipeline, 2 * pass
+        // + double-sided.
+        let view = camera.view();
+        self.scratch.clear();
+        for (i, d) in draws.iter().enumerate() {
+            let Some(Some(mesh)) = self.meshes.get(d.mesh.0 as usize) else {
+                continue;
+            };
+            let pipeline = mesh.pipeline;
+            let depth = if pipeline.pass == Pass::Blend {
+                view.transform_point3(d.world.translation.into()).z
+            } else {
+                0.0
+            };
+            self.scratch.push((pipeline, depth, i));
+        }
+        let blended = |p: &Pipeline| p.pass == Pass::Blend;
+        self.scratch.sort_by(|a, b| {
+            let (pa, pb) = (blended(&a.0), blended(&b.0));
+            pa.cmp(&pb).then_with(|| {
+                if !pa {
+                    (a.0, draws[a.2].mesh).cmp(&(b.0, draws[b.2].mesh))
+                } else {
+                    // View space looks down -z: more negative is farther.
+                    a.1.total_cmp(&b.1)
+                }
+            })
+        });
+        self.staged.clear();
+        self.staged
+            .extend(self.scratch.iter().map(|&(_, _, i)| instance(&draws[i])));
+        drawn.bytes += self
+            .instances
+            .write(device, queue, bytemuck::cast_slice(&self.staged));
+        drawn.instances = self.staged.len() as u32;
+
+        if self.depth.as_ref().is_none_or(|(s, _)| *s != size) {
+            let t = super::texture_2d(
+                device,
+                "depth",
+                size,
+                DEPTH_FORMAT,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            );
+            self.depth = Some((size, t.create_view(&Default::default())));
+        }
+        let Some((_, depth)) = &self.depth else {
+            return drawn;
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("3d"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        let Some(instances) = self.instances.buffer() else {
+            return drawn;
+        };
+        pass.set_bind_group(0, &self.scene_group, &[]);
+        pass.set_vertex_buffer(1, instances.slice(..));
+        let mut start = 0;
+        while start < self.scratch.len() {
+            let (pipeline, _, i) = self.scratch[start];
+            let mesh_id = draws[i].mesh;
+            let mut end = start + 1;
+            while end < self.scratch.len()
+                && self.scratch[end].0 == pipeline
+                && draws[self.scratch[end].2].mesh == mesh_id
+            {
+                end += 1;
+            }
+            if let Some(Some(mesh)) = self.meshes.get(mesh_id.0 as usize) {
+                let Some(p) = self.pipelines.get(&pipeline) else {
+                    start = end;
+                    continue;
+                };
+                pass.set_pipeline(p);
+                pass.set_bind_group(1, &self.materials[mesh.material].bind_group, &[]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, start as u32..end as u32);
+                drawn.draw_calls += 1;
+            }
+            start = end;
+        }
+        drawn
+    }
+}
+
+/// How the 3D pass lights and exposes a frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lighting {
+    /// Light from everywhere, linear RGB, added to every lit surface.
+    pub ambient: Vec3,
+    /// Multiplies the light before tonemapping.
+    pub exposure: f32,
+    /// Whether the target stores display values the shader must encode
+    /// (a linear-format target) or decodes them itself (an sRGB one).
+    pub(crate) encode_srgb: bool,
+}
+
+impl Default for Lighting {
+    fn default() -> Self {
+        Lighting {
+            ambient: Vec3::splat(0.08),
+            exposure: 1.0,
+            encode_srgb: true,
+        }
+    }
+}
+
+fn instance(d: &MeshDraw) -> Instance {
+    let m = glam::Mat4::from(d.world);
+    let n = Mat3::from(d.world.matrix3).inverse().transpose();
+    let n = if n.is_finite() { n } else { Mat3::IDENTITY };
+    let c = d.tint.to_array().map(|v| f32::from(v) / 255.0);
+    Instance {
+        model: m.to_cols_array_2d(),
+        normal: [
+            n.x_axis
+                .extend(if d.highlighted { 1.0 } else { 0.0 })
+                .to_array(),
+            n.y_axis.extend(0.0).to_array(),
+            n.z_axis.extend(0.0).to_array(),
+        ],
+        tint: c,
+    }
+}
+
+fn scene(camera: &Camera3d, size: UVec2, lighting: &Lighting, lights: &[LightDraw]) -> SceneGpu {
+    let mut s = SceneGpu {
+        clip_from_world: camera.clip_from_world(size).to_cols_array_2d(),
+        eye: camera.eye.extend(1.0).to_array(),
+        ambient: lighting.ambient.extend(lighting.exposure).to_array(),
+        counts: [0, u32::from(lighting.encode_srgb), 0, 0],
+        ..Default::default()
+    };
+    let mut n = 0;
+    for l in lights.iter().take(MAX_LIGHTS) {
+        let pos = Vec3::from(l.world.translation);
+        let dir = l
+            .world
+            .transform_vector3(Vec3::NEG_Z)
+            .normalize_or(Vec3::NEG_Z);
+        // See the shader's Light: one layout for every kind.
+        let (position, cone) = match l.light.kind {
+            LightKind::Directional => ((-dir).extend(0.0), [0.0, 0.0, 1.0, 0.0]),
+            LightKind::Point => (pos.extend(1.0), [0.0, 0.0, 1.0, 0.0]),
+            LightKind::Spot { inner, outer } => {
+                let (ci, co) = (inner.cos(), outer.cos());
+                (pos.extend(1.0), [co, 1.0 / (ci - co).max(1e-4), 0.0, 0.0])
+            }
+        };
+        let inv_range2 = l.light.range.map_or(0.0, |r| 1.0 / (r * r));
+        s.lights[n] = LightGpu {
+            position: position.to_array(),
+            direction: dir.extend(inv_range2).to_array(),
+            color: (l.light.color * l.light.intensity).extend(0.0).to_array(),
+            cone,
+        };
+        n += 1;
+    }
+    s.counts[0] = n as u32;
+    s
+}

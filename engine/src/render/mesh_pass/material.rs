@@ -1,0 +1,284 @@
+//! Materials and their textures on the GPU: a uniform block and a bind
+//! group a material, textures uploaded once per image and colour space
+//! with box-filtered mipmaps, samplers shared by their settings.
+
+use std::collections::HashMap;
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat3, UVec2};
+
+use super::MeshPass;
+use crate::model::{AlphaMode, Material, Model, ModelImage, Sampler, TextureRef};
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub(super) struct MaterialGpu {
+    base: [f32; 4],
+    emissive: [f32; 4],
+    params: [f32; 4],
+    uv: [[f32; 4]; 10],
+}
+
+pub(super) struct GpuMaterial {
+    pub(super) bind_group: wgpu::BindGroup,
+    pub(super) pipeline: super::Pipeline,
+}
+
+/// The `features` bit of an unlit material (below it, one bit a
+/// texture slot).
+const UNLIT: u32 = 32;
+
+impl MeshPass {
+    fn sampler(&mut self, device: &wgpu::Device, s: Sampler) -> &wgpu::Sampler {
+        use crate::model::{Filter, Wrap};
+        self.samplers.entry(s).or_insert_with(|| {
+            let wrap = |w| match w {
+                Wrap::Repeat => wgpu::AddressMode::Repeat,
+                Wrap::MirroredRepeat => wgpu::AddressMode::MirrorRepeat,
+                Wrap::ClampToEdge => wgpu::AddressMode::ClampToEdge,
+            };
+            let filter = |f| match f {
+                Filter::Nearest => wgpu::FilterMode::Nearest,
+                Filter::Linear => wgpu::FilterMode::Linear,
+            };
+            device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some("mesh texture"),
+                address_mode_u: wrap(s.wrap_u),
+                address_mode_v: wrap(s.wrap_v),
+                mag_filter: filter(s.mag),
+                min_filter: filter(s.min),
+                mipmap_filter: wgpu::MipmapFilterMode::Linear,
+                lod_max_clamp: if s.mipmaps { 32.0 } else { 0.0 },
+                ..Default::default()
+            })
+        })
+    }
+
+    pub(super) fn material(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        model: &Model,
+        m: &Material,
+        textures: &mut HashMap<(usize, bool), wgpu::TextureView>,
+    ) -> GpuMaterial {
+        let slots: [(Option<TextureRef>, bool); 5] = [
+            (m.base_color_texture, true),
+            (m.metallic_roughness_texture, false),
+            (m.normal_texture, false),
+            (m.occlusion_texture, false),
+            (m.emissive_texture, true),
+        ];
+        let mut bits = 0u32;
+        let mut uv = [[0.0f32; 4]; 10];
+        let mut views: Vec<wgpu::TextureView> = Vec::new();
+        let mut samplers: Vec<wgpu::Sampler> = Vec::new();
+        for (k, (tex, srgb)) in slots.iter().enumerate() {
+            let image = tex.and_then(|t| model.images.get(t.image).map(|i| (t, i)));
+            let (view, sampler, matrix) = match image {
+                Some((t, img)) => {
+                    bits |= 1 << k;
+                    let view = textures
+                        .entry((t.image, *srgb))
+                        .or_insert_with(|| {
+                            upload_image(device, queue, img, *srgb, t.sampler.mipmaps)
+                        })
+                        .clone();
+                    (
+                        view,
+                        self.sampler(device, t.sampler).clone(),
+                        t.transform.matrix(),
+                    )
+                }
+                None => {
+                    let view = if k == 2 {
+                        self.flat_normal.clone()
+                    } else {
+                        self.white.clone()
+                    };
+                    (
+                        view,
+                        self.sampler(device, Sampler::default()).clone(),
+                        Mat3::IDENTITY,
+                    )
+                }
+            };
+            // Rows of the 3x3 uv matrix, the last row (0 0 1) implied.
+            let rows = matrix.transpose();
+            uv[2 * k] = rows.x_axis.extend(0.0).to_array();
+            uv[2 * k + 1] = rows.y_axis.extend(0.0).to_array();
+            views.push(view);
+            samplers.push(sampler);
+        }
+        let cutoff = match m.alpha {
+            AlphaMode::Mask(c) => c,
+            _ => -1.0,
+        };
+        let gpu = MaterialGpu {
+            base: m.base_color.to_array(),
+            emissive: m.emissive.extend(m.normal_scale).to_array(),
+            params: [m.metallic, m.roughness, m.occlusion_strength, cutoff],
+            uv,
+        };
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("material"),
+            size: std::mem::size_of::<MaterialGpu>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        queue.write_buffer(&uniform, 0, bytemuck::bytes_of(&gpu));
+        let mut entries = vec![wgpu::BindGroupEntry {
+            binding: 0,
+            resource: uniform.as_entire_binding(),
+        }];
+        for (k, v) in views.iter().enumerate() {
+            entries.push(wgpu::BindGroupEntry {
+                binding: 1 + k as u32,
+                resource: wgpu::BindingResource::TextureView(v),
+            });
+        }
+        for (k, s) in samplers.iter().enumerate() {
+            entries.push(wgpu::BindGroupEntry {
+                binding: 6 + k as u32,
+                resource: wgpu::BindingResource::Sampler(s),
+            });
+        }
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(&m.name),
+            layout: &self.material_layout,
+            entries: &entries,
+        });
+        GpuMaterial {
+            bind_group,
+            pipeline: super::Pipeline {
+                pass: match m.alpha {
+                    AlphaMode::Opaque => super::Pass::Opaque,
+                    AlphaMode::Mask(_) => super::Pass::Mask,
+                    AlphaMode::Blend => super::Pass::Blend,
+                },
+                features: bits | if m.unlit { UNLIT } else { 0 },
+                double_sided: m.double_sided,
+            },
+        }
+    }
+}
+
+/// An image as a mipmapped texture (each level a box-filtered half of
+/// the one above), sRGB for colours, linear for data.
+fn upload_image(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    img: &ModelImage,
+    srgb: bool,
+    mipmaps: bool,
+) -> wgpu::TextureView {
+    let size = img.size.max(UVec2::ONE);
+    let levels = if mipmaps {
+        32 - size.max_element().leading_zeros()
+    } else {
+        1
+    };
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("model image"),
+        size: wgpu::Extent3d {
+            width: size.x,
+            height: size.y,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: levels,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: if srgb {
+            wgpu::TextureFormat::Rgba8UnormSrgb
+        } else {
+            wgpu::TextureFormat::Rgba8Unorm
+        },
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    if img.rgba.len() as u64 == u64::from(size.x) * u64::from(size.y) * 4 {
+        let mut level = std::borrow::Cow::Borrowed(&img.rgba[..]);
+        let mut at = size;
+        for l in 0..levels {
+            write_level(queue, &texture, l, at, &level);
+            if l + 1 < levels {
+                let next = (at / 2).max(UVec2::ONE);
+                level = std::borrow::Cow::Owned(halve(&level, at, next));
+                at = next;
+            }
+        }
+    }
+    texture.create_view(&Default::default())
+}
+
+/// A 2x2 box filter down to `to` (an odd side keeps its last texel).
+fn halve(rgba: &[u8], from: UVec2, to: UVec2) -> Vec<u8> {
+    let (w, h) = (from.x as usize, from.y as usize);
+    let mut out = vec![0u8; (to.x * to.y * 4) as usize];
+    // Row by row, each destination texel the mean of its 2x2 source
+    // block (the last row or column repeated where the side is odd).
+    for (y, dst) in out.chunks_exact_mut(to.x as usize * 4).enumerate() {
+        let (y0, y1) = ((2 * y).min(h - 1), (2 * y + 1).min(h - 1));
+        let (r0, r1) = (
+            &rgba[y0 * w * 4..(y0 + 1) * w * 4],
+            &rgba[y1 * w * 4..(y1 + 1) * w * 4],
+        );
+        for (x, texel) in dst.chunks_exact_mut(4).enumerate() {
+            let (a, b) = ((2 * x).min(w - 1) * 4, (2 * x + 1).min(w - 1) * 4);
+            for c in 0..4 {
+                let sum = u16::from(r0[a + c])
+                    + u16::from(r0[b + c])
+                    + u16::from(r1[a + c])
+                    + u16::from(r1[b + c]);
+                texel[c] = ((sum + 2) / 4) as u8;
+            }
+        }
+    }
+    out
+}
+
+pub(super) fn write_level(
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    level: u32,
+    size: UVec2,
+    rgba: &[u8],
+) {
+    queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: level,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        rgba,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(size.x * 4),
+            rows_per_image: Some(size.y),
+        },
+        wgpu::Extent3d {
+            width: size.x,
+            height: size.y,
+            depth_or_array_layers: 1,
+        },
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each texel of the half is the rounded mean of its 2x2 block; an
+    /// odd side repeats its last row or column.
+    #[test]
+    fn halving() {
+        let rgba: Vec<u8> = (0..3 * 2 * 4).map(|i| (i * 10) as u8).collect();
+        let half = halve(&rgba, UVec2::new(3, 2), UVec2::new(1, 1));
+        // Texels 0, 1 (row 0) and 3, 4 (row 1), channel 0: 0, 40, 120, 160.
+        assert_eq!(half[0], 80);
+        let half = halve(&rgba, UVec2::new(3, 2), UVec2::new(2, 1));
+        // The second column: texel 2 twice in each row, 80 and 200.
+        assert_eq!(half[4], 140);
+    }
+}

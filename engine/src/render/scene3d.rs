@@ -1,0 +1,87 @@
+//! The renderer's 3D entry points: uploading models, the meshes' CPU
+//! geometry for picking, and running the 3D pass before the 2D batches.
+
+use glam::UVec2;
+
+use super::{RenderError, Renderer, mesh_pass, to_wgpu};
+
+impl Renderer {
+    /// The registered meshes' geometry, for
+    /// [`DisplayFile::pick_ray`](crate::DisplayFile::pick_ray).
+    pub fn meshes(&self) -> &crate::model::MeshStore {
+        &self.mesh_store
+    }
+
+    /// Uploads a model's meshes, materials and images; the handles it
+    /// returns put the model into display files
+    /// ([`ModelMeshes::instantiate`](crate::model::ModelMeshes::instantiate)),
+    /// as many times as wanted, sharing the GPU data. An image larger
+    /// than the device takes is an error, and then nothing is registered.
+    pub fn add_model(
+        &mut self,
+        model: &crate::model::Model,
+    ) -> Result<crate::model::ModelMeshes, RenderError> {
+        let max = self.device.limits().max_texture_dimension_2d;
+        if let Some((i, img)) = model
+            .images
+            .iter()
+            .enumerate()
+            .find(|(_, img)| img.size.max_element() > max)
+        {
+            return Err(RenderError::Model {
+                path: model.path.clone(),
+                reason: format!(
+                    "image {i} is {}x{}, more than the device's {max} a side",
+                    img.size.x, img.size.y
+                ),
+            });
+        }
+        let pass = self.mesh_pass.get_or_insert_with(|| {
+            mesh_pass::MeshPass::new(&self.device, &self.queue, self.format)
+        });
+        let parts: Vec<Vec<crate::primitive::MeshId>> = model
+            .meshes
+            .iter()
+            .map(|m| {
+                m.parts
+                    .iter()
+                    .map(|p| {
+                        self.mesh_store.add(crate::model::MeshGeometry {
+                            positions: p.positions.clone(),
+                            indices: p.indices.clone(),
+                            bounds: p.bounds,
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        pass.add_model(&self.device, &self.queue, model, &parts);
+        Ok(crate::model::ModelMeshes { parts })
+    }
+
+    /// The 3D pass, when there are meshes, a camera and the pass.
+    pub(super) fn draw_3d(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        size: UVec2,
+    ) -> Option<mesh_pass::Drawn> {
+        let camera = self.camera_3d.as_ref()?;
+        let pass = self.mesh_pass.as_mut()?;
+        if !self.frame.meshes.iter().any(|d| pass.knows(d)) || size.min_element() == 0 {
+            return None;
+        }
+        Some(pass.draw(
+            &self.device,
+            &self.queue,
+            encoder,
+            target,
+            size,
+            to_wgpu(self.clear_color, self.format.is_srgb()),
+            camera,
+            &self.lighting,
+            &self.frame.meshes,
+            &self.frame.lights,
+        ))
+    }
+}

@@ -1,0 +1,247 @@
+//! Writing glTF files in code, for the model tests, benches and fuzz
+//! seeds: a document built with `serde_json` over one binary buffer,
+//! saved embedded (base64), beside a `.bin`, or as `.glb`.
+
+#![allow(dead_code)]
+
+use base64::Engine;
+use serde_json::{Value, json};
+
+/// A glTF document being built.
+pub struct Writer {
+    /// The document; `buffers` is filled in when saved.
+    pub doc: Value,
+    /// The one buffer's bytes.
+    pub bin: Vec<u8>,
+}
+
+impl Default for Writer {
+    fn default() -> Self {
+        Writer::new()
+    }
+}
+
+impl Writer {
+    pub fn new() -> Writer {
+        Writer {
+            doc: json!({
+                "asset": {"version": "2.0", "generator": "zoetrope tests"},
+                "accessors": [], "bufferViews": [], "meshes": [], "nodes": [],
+                "materials": [], "scenes": [{"nodes": []}], "scene": 0,
+            }),
+            bin: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, key: &str, v: Value) -> usize {
+        let a = self.doc[key]
+            .as_array_mut()
+            .unwrap_or_else(|| panic!("{key} is not an array"));
+        a.push(v);
+        a.len() - 1
+    }
+
+    /// A buffer view over `bytes`, 4-byte aligned.
+    pub fn view(&mut self, bytes: &[u8]) -> usize {
+        while !self.bin.len().is_multiple_of(4) {
+            self.bin.push(0);
+        }
+        let offset = self.bin.len();
+        self.bin.extend_from_slice(bytes);
+        self.push(
+            "bufferViews",
+            json!({"buffer": 0, "byteOffset": offset, "byteLength": bytes.len()}),
+        )
+    }
+
+    /// A float accessor of `kind` ("VEC3", ...) over `data`.
+    pub fn floats(&mut self, data: &[f32], kind: &str) -> usize {
+        let n = match kind {
+            "SCALAR" => 1,
+            "VEC2" => 2,
+            "VEC3" => 3,
+            "MAT4" => 16,
+            _ => 4,
+        };
+        let view = self.view(bytemuck::cast_slice(data));
+        let mut acc = json!({"bufferView": view, "componentType": 5126,
+            "count": data.len() / n, "type": kind});
+        if kind == "VEC3" {
+            let (mut lo, mut hi) = ([f32::MAX; 3], [f32::MIN; 3]);
+            for p in data.chunks_exact(3) {
+                for k in 0..3 {
+                    lo[k] = lo[k].min(p[k]);
+                    hi[k] = hi[k].max(p[k]);
+                }
+            }
+            acc["min"] = json!(lo);
+            acc["max"] = json!(hi);
+        }
+        self.push("accessors", acc)
+    }
+
+    /// A u16 index accessor.
+    pub fn indices(&mut self, data: &[u16]) -> usize {
+        let view = self.view(bytemuck::cast_slice(data));
+        self.push(
+            "accessors",
+            json!({"bufferView": view, "componentType": 5123, "count": data.len(), "type": "SCALAR"}),
+        )
+    }
+
+    /// A material; returns its index.
+    pub fn material(&mut self, m: Value) -> usize {
+        self.push("materials", m)
+    }
+
+    /// A mesh of one primitive with these attributes, indices and
+    /// material.
+    pub fn mesh(
+        &mut self,
+        attributes: Value,
+        indices: Option<usize>,
+        material: Option<usize>,
+    ) -> usize {
+        let mut p = json!({"attributes": attributes});
+        if let Some(i) = indices {
+            p["indices"] = json!(i);
+        }
+        if let Some(m) = material {
+            p["material"] = json!(m);
+        }
+        self.push("meshes", json!({"primitives": [p]}))
+    }
+
+    /// A node; a node with no parent should also be made a root.
+    pub fn node(&mut self, n: Value) -> usize {
+        self.push("nodes", n)
+    }
+
+    /// Makes node `n` a root of the scene.
+    pub fn root(&mut self, n: usize) {
+        self.doc["scenes"][0]["nodes"]
+            .as_array_mut()
+            .unwrap()
+            .push(json!(n));
+    }
+
+    /// An embedded PNG image and a texture of it; returns the texture.
+    pub fn png_texture(&mut self, rgba: &[u8], w: u32, h: u32, sampler: Option<Value>) -> usize {
+        let mut png = Vec::new();
+        image::RgbaImage::from_raw(w, h, rgba.to_vec())
+            .unwrap()
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .unwrap();
+        let view = self.view(&png);
+        for key in ["images", "textures", "samplers"] {
+            if self.doc.get(key).is_none() {
+                self.doc[key] = json!([]);
+            }
+        }
+        let image = self.push(
+            "images",
+            json!({"bufferView": view, "mimeType": "image/png"}),
+        );
+        let mut t = json!({"source": image});
+        if let Some(s) = sampler {
+            t["sampler"] = json!(self.push("samplers", s));
+        }
+        self.push("textures", t)
+    }
+
+    /// The cube from -h to h on each axis as a mesh with normals and
+    /// uvs (each face the whole texture), 24 vertices, 12 triangles.
+    pub fn cube(&mut self, h: f32, material: Option<usize>) -> usize {
+        let (p, n, uv, idx) = cube(h);
+        let attributes = json!({
+            "POSITION": self.floats(&p, "VEC3"),
+            "NORMAL": self.floats(&n, "VEC3"),
+            "TEXCOORD_0": self.floats(&uv, "VEC2"),
+        });
+        let i = self.indices(&idx);
+        self.mesh(attributes, Some(i), material)
+    }
+
+    fn finished(&self, uri: Option<String>) -> Value {
+        let mut doc = self.doc.clone();
+        let mut buffer = json!({"byteLength": self.bin.len()});
+        if let Some(u) = uri {
+            buffer["uri"] = json!(u);
+        }
+        doc["buffers"] = json!([buffer]);
+        doc
+    }
+
+    /// The document with its buffer as a base64 data URI.
+    pub fn embedded(&self) -> Vec<u8> {
+        let b64 = base64::engine::general_purpose::STANDARD.encode(&self.bin);
+        let doc = self.finished(Some(format!("data:application/octet-stream;base64,{b64}")));
+        serde_json::to_vec_pretty(&doc).unwrap()
+    }
+
+    /// The document referring to its buffer as the file `name.bin`.
+    pub fn with_bin_uri(&self, name: &str) -> Vec<u8> {
+        serde_json::to_vec_pretty(&self.finished(Some(format!("{name}.bin")))).unwrap()
+    }
+
+    /// Writes `dir/name.gltf` and `dir/name.bin`; returns the `.gltf`.
+    pub fn save_with_bin(&self, dir: &std::path::Path, name: &str) -> std::path::PathBuf {
+        let doc = self.finished(Some(format!("{name}.bin")));
+        std::fs::write(dir.join(format!("{name}.bin")), &self.bin).unwrap();
+        let path = dir.join(format!("{name}.gltf"));
+        std::fs::write(&path, serde_json::to_vec_pretty(&doc).unwrap()).unwrap();
+        path
+    }
+
+    /// The document as a GLB: header, JSON chunk, BIN chunk.
+    pub fn glb(&self) -> Vec<u8> {
+        let mut json = serde_json::to_vec(&self.finished(None)).unwrap();
+        while !json.len().is_multiple_of(4) {
+            json.push(b' ');
+        }
+        let mut bin = self.bin.clone();
+        while !bin.len().is_multiple_of(4) {
+            bin.push(0);
+        }
+        let total = 12 + 8 + json.len() + 8 + bin.len();
+        let mut out = Vec::with_capacity(total);
+        out.extend(b"glTF");
+        out.extend(2u32.to_le_bytes());
+        out.extend((total as u32).to_le_bytes());
+        out.extend((json.len() as u32).to_le_bytes());
+        out.extend(b"JSON");
+        out.extend(&json);
+        out.extend((bin.len() as u32).to_le_bytes());
+        out.extend(b"BIN\0");
+        out.extend(&bin);
+        out
+    }
+}
+
+/// A cube's positions, normals, uvs and indices: four vertices a face,
+/// counter-clockwise seen from outside.
+pub fn cube(h: f32) -> (Vec<f32>, Vec<f32>, Vec<f32>, Vec<u16>) {
+    let (mut p, mut n, mut uv, mut idx) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    // Each face: its normal and two axes spanning it (u across, v up).
+    let faces: [([f32; 3], [f32; 3], [f32; 3]); 6] = [
+        ([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]),
+        ([-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]),
+        ([0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]),
+        ([0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
+        ([0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+        ([0.0, 0.0, -1.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+    ];
+    for (f, (normal, u, v)) in faces.iter().enumerate() {
+        for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+            for k in 0..3 {
+                p.push(h * (normal[k] + a * u[k] + b * v[k]));
+            }
+            n.extend(normal);
+            // v down the image: the face's "up" is v = 0.
+            uv.extend([(a + 1.0) * 0.5, (1.0 - b) * 0.5]);
+        }
+        let o = (f * 4) as u16;
+        idx.extend([o, o + 1, o + 2, o, o + 2, o + 3]);
+    }
+    (p, n, uv, idx)
+}
