@@ -144,6 +144,15 @@ pub struct Renderer {
     pub alpha: f32,
 }
 
+impl Drop for Renderer {
+    /// wgpu holds whatever a queued write touches until the next submit:
+    /// without one, a renderer dropped before drawing (a loader, a test)
+    /// would keep its atlases and uploads alive as long as the device.
+    fn drop(&mut self) {
+        self.queue.submit([]);
+    }
+}
+
 impl Renderer {
     /// A renderer drawing into targets of `format` (one of the 8-bit
     /// RGBA/BGRA formats).
@@ -325,10 +334,7 @@ impl Renderer {
             mesh_pass: None,
             mesh_store: crate::model::MeshStore::default(),
             camera_3d: None,
-            lighting: Lighting {
-                encode_srgb: !format.is_srgb(),
-                ..Lighting::default()
-            },
+            lighting: Lighting::default(),
             clear_color: Color::BLACK,
             occlusion_culling: gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu,
             letterbox_color: Color::BLACK,

@@ -107,32 +107,23 @@ pub(super) fn from_bytes(
         .enumerate()
         .map(|(i, m)| material::read(m, i))
         .collect();
-    let images = doc
-        .images()
-        .map(|img| refs.image(&img, &buffers))
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut meshes = Vec::new();
-    for m in doc.meshes() {
-        let weights = m.weights().unwrap_or(&[]);
-        let mut parts = Vec::new();
-        for (k, prim) in m.primitives().enumerate() {
-            let needs_tangents = prim
-                .material()
-                .index()
-                .and_then(|i| materials.get(i))
-                .is_some_and(|m| m.normal_texture.is_some());
-            let part = geometry::read(&prim, weights, &buffers, needs_tangents).map_err(|w| {
-                ModelError::data(path, format!("mesh {} primitive {k}: {w}", m.index()))
-            })?;
-            parts.extend(part);
-        }
-        meshes.push(Mesh {
-            name: m
-                .name()
-                .map_or_else(|| format!("mesh{}", m.index()), str::to_owned),
-            parts,
+    // Images decode on a second thread while this one reads the meshes:
+    // decoding is most of a textured model's load, and the two share
+    // nothing but the buffers.
+    let (images, meshes) = std::thread::scope(|s| {
+        let images = s.spawn(|| {
+            doc.images()
+                .map(|img| refs.image(&img, &buffers))
+                .collect::<Result<Vec<_>, _>>()
         });
-    }
+        let meshes = meshes(doc, &materials, &buffers, path);
+        // A decoder panic is a bug in a dependency: reported, not passed on.
+        let images = images
+            .join()
+            .unwrap_or_else(|_| Err(ModelError::data(path, "an image decoder failed".to_owned())));
+        (images, meshes)
+    });
+    let (images, meshes) = (images?, meshes?);
     let (nodes, roots) = nodes(doc, path)?;
     let cameras = doc.cameras().map(|c| projection(&c)).collect();
     let lights = doc
@@ -149,6 +140,38 @@ pub(super) fn from_bytes(
         cameras,
         lights,
     })
+}
+
+/// Every mesh's triangle parts, in file order.
+fn meshes(
+    doc: &gltf::Document,
+    materials: &[super::Material],
+    buffers: &[Vec<u8>],
+    path: &str,
+) -> Result<Vec<Mesh>, ModelError> {
+    let mut meshes = Vec::new();
+    for m in doc.meshes() {
+        let weights = m.weights().unwrap_or(&[]);
+        let mut parts = Vec::new();
+        for (k, prim) in m.primitives().enumerate() {
+            let needs_tangents = prim
+                .material()
+                .index()
+                .and_then(|i| materials.get(i))
+                .is_some_and(|m| m.normal_texture.is_some());
+            let part = geometry::read(&prim, weights, buffers, needs_tangents).map_err(|w| {
+                ModelError::data(path, format!("mesh {} primitive {k}: {w}", m.index()))
+            })?;
+            parts.extend(part);
+        }
+        meshes.push(Mesh {
+            name: m
+                .name()
+                .map_or_else(|| format!("mesh{}", m.index()), str::to_owned),
+            parts,
+        });
+    }
+    Ok(meshes)
 }
 
 /// Where references in the file are looked up.
@@ -215,12 +238,14 @@ impl Refs<'_> {
                             "buffer view {} passes its buffer's end",
                             view.index()
                         ))
-                    })?
-                    .to_vec()
+                    })
+                    .map(std::borrow::Cow::Borrowed)?
             }
-            gltf::image::Source::Uri { uri, .. } => self.read(uri, &format!("image {index}"))?,
+            gltf::image::Source::Uri { uri, .. } => {
+                std::borrow::Cow::Owned(self.read(uri, &format!("image {index}"))?)
+            }
         };
-        let mut reader = image::ImageReader::new(std::io::Cursor::new(&bytes))
+        let mut reader = image::ImageReader::new(std::io::Cursor::new(&*bytes))
             .with_guessed_format()
             .map_err(|e| fail(e.to_string()))?;
         let mut limits = image::Limits::default();

@@ -23,7 +23,7 @@ struct Scene {
     eye: vec4<f32>,
     // rgb ambient light; w exposure.
     ambient: vec4<f32>,
-    // x light count; y 1 when the shader encodes sRGB itself.
+    // x light count.
     counts: vec4<u32>,
     lights: array<Light, 8>,
 };
@@ -48,6 +48,11 @@ override cutout: bool = false;
 // base, 2 metallic-roughness, 4 normal, 8 occlusion, 16 emissive; 32
 // unlit; 64 the mesh has vertex colours (else the varying is dropped).
 override features: u32 = 0u;
+// Every light is directional: no falloff or cone to work out.
+override suns_only: bool = false;
+// The target stores display values (a linear format): the shader
+// encodes sRGB. Fixed by the target, so a constant, not a branch.
+override encode: bool = true;
 
 @group(0) @binding(0) var<uniform> scene: Scene;
 @group(1) @binding(0) var<uniform> material: Material;
@@ -192,16 +197,20 @@ fn mesh_fs(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
         var lit = vec3<f32>(0.0);
         for (var i = 0u; i < scene.counts.x; i++) {
             let light = scene.lights[i];
-            let positional = light.position.w;
-            let to = light.position.xyz - in.world * positional;
-            let d2 = max(dot(to, to), 1e-8);
-            let l = to * inverseSqrt(d2);
-            // Inverse square for positional lights (1 for the sun), cut
-            // smoothly to nothing at the range.
-            let r = d2 * light.direction.w;
-            var fall = mix(1.0, 1.0 / d2, positional) * clamp(1.0 - r * r, 0.0, 1.0);
-            let s = clamp((dot(light.direction.xyz, -l) - light.cone.x) * light.cone.y + light.cone.z, 0.0, 1.0);
-            fall *= s * s;
+            var l = light.position.xyz;
+            var fall = 1.0;
+            if !suns_only {
+                let positional = light.position.w;
+                let to = light.position.xyz - in.world * positional;
+                let d2 = max(dot(to, to), 1e-8);
+                l = to * inverseSqrt(d2);
+                // Inverse square for positional lights (1 for the sun),
+                // cut smoothly to nothing at the range.
+                let r = d2 * light.direction.w;
+                fall = mix(1.0, 1.0 / d2, positional) * clamp(1.0 - r * r, 0.0, 1.0);
+                let s = clamp((dot(light.direction.xyz, -l) - light.cone.x) * light.cone.y + light.cone.z, 0.0, 1.0);
+                fall *= s * s;
+            }
             let n_l = max(dot(n, l), 0.0);
             let h = normalize(l + v);
             let v_h = max(dot(v, h), 0.0);
@@ -219,7 +228,7 @@ fn mesh_fs(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
         rgb = tonemap(rgb * scene.ambient.w);
     }
     rgb = mix(rgb, vec3<f32>(1.0, 0.86, 0.0), in.highlight * 0.45);
-    if scene.counts.y != 0u {
+    if encode {
         rgb = encode_srgb(rgb);
     }
     return vec4<f32>(rgb, base.a);

@@ -104,6 +104,9 @@ pub(super) struct Pipeline {
     features: u32,
     /// Back faces drawn.
     double_sided: bool,
+    /// Every light of the frame is directional: the falloff and cone
+    /// arithmetic is compiled out (most outdoor scenes have only a sun).
+    suns_only: bool,
 }
 
 /// The `features` bit of a mesh with vertex colours.
@@ -138,6 +141,9 @@ pub(crate) struct MeshPass {
     samplers: HashMap<Sampler, wgpu::Sampler>,
     scratch: Vec<(Pipeline, f32, usize)>,
     staged: Vec<Instance>,
+    /// Whether the last frame's lights were all directional: the
+    /// pipelines a new model's parts are made with first.
+    suns_only: bool,
 }
 
 impl MeshPass {
@@ -233,6 +239,7 @@ impl MeshPass {
             samplers: HashMap::new(),
             scratch: Vec::new(),
             staged: Vec::new(),
+            suns_only: false,
         }
     }
 
@@ -245,14 +252,40 @@ impl MeshPass {
         model: &Model,
         ids: &[Vec<crate::primitive::MeshId>],
     ) {
-        let mut textures: HashMap<(usize, bool), wgpu::TextureView> = HashMap::new();
         let first_material = self.materials.len();
         let default = Material::default();
-        let materials = model.materials.iter().chain(std::iter::once(&default));
-        for m in materials {
-            let group = self.material(device, queue, model, m, &mut textures);
+        let materials: Vec<&Material> = model
+            .materials
+            .iter()
+            .chain(std::iter::once(&default))
+            .collect();
+        // Textures upload on a second thread while this one uploads the
+        // meshes: mip chains and texel copies are half of a textured
+        // model's upload, and the two share nothing.
+        let textures = std::thread::scope(|s| {
+            let worker = s.spawn(|| material::upload_textures(device, queue, model, &materials));
+            self.add_parts(device, queue, model, ids, first_material, &materials);
+            worker.join().unwrap_or_else(|_| {
+                log::error!("{}: uploading its textures failed", model.path);
+                HashMap::new()
+            })
+        });
+        for m in &materials {
+            let group = self.material(device, queue, model, m, &textures);
             self.materials.push(group);
         }
+    }
+
+    /// Uploads each mesh part of `model` and makes its pipeline.
+    fn add_parts(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        model: &Model,
+        ids: &[Vec<crate::primitive::MeshId>],
+        first_material: usize,
+        materials: &[&Material],
+    ) {
         for (mesh, mesh_ids) in model.meshes.iter().zip(ids) {
             for (part, id) in mesh.parts.iter().zip(mesh_ids) {
                 let vertices: Vec<Vertex> = (0..part.positions.len())
@@ -279,8 +312,15 @@ impl MeshPass {
                     queue.write_buffer(&b, 0, bytes);
                     b
                 };
-                let material = first_material + part.material.unwrap_or(model.materials.len());
-                let mut pipeline = self.materials[material].pipeline;
+                let index = part.material.unwrap_or(model.materials.len());
+                let material = first_material + index;
+                let Some(m) = materials.get(index) else {
+                    continue;
+                };
+                let mut pipeline = Pipeline {
+                    suns_only: self.suns_only,
+                    ..material::pipeline_of(m, model)
+                };
                 if !part.colors.is_empty() {
                     pipeline.features |= VERTEX_COLOURS;
                 }
@@ -328,6 +368,8 @@ impl MeshPass {
         let constants = [
             ("cutout", f64::from(u8::from(key.pass == Pass::Mask))),
             ("features", f64::from(key.features)),
+            ("suns_only", f64::from(u8::from(key.suns_only))),
+            ("encode", f64::from(u8::from(!self.format.is_srgb()))),
         ];
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&label),
@@ -415,12 +457,20 @@ impl MeshPass {
         // farthest first. The key's first part is the pipeline, 2 * pass
         // + double-sided.
         let view = camera.view();
+        let suns_only = lights
+            .iter()
+            .take(MAX_LIGHTS)
+            .all(|l| l.light.kind == LightKind::Directional);
+        self.suns_only = suns_only;
         self.scratch.clear();
         for (i, d) in draws.iter().enumerate() {
             let Some(Some(mesh)) = self.meshes.get(d.mesh.0 as usize) else {
                 continue;
             };
-            let pipeline = mesh.pipeline;
+            let pipeline = Pipeline {
+                suns_only,
+                ..mesh.pipeline
+            };
             let depth = if pipeline.pass == Pass::Blend {
                 view.transform_point3(d.world.translation.into()).z
             } else {
@@ -440,6 +490,15 @@ impl MeshPass {
                 }
             })
         });
+        // A change of lights may need pipelines not made yet (once).
+        let mut last = None;
+        for k in 0..self.scratch.len() {
+            let key = self.scratch[k].0;
+            if last != Some(key) {
+                self.make_pipeline(device, key);
+                last = Some(key);
+            }
+        }
         self.staged.clear();
         self.staged
             .extend(self.scratch.iter().map(|&(_, _, i)| instance(&draws[i])));
@@ -525,9 +584,6 @@ pub struct Lighting {
     pub ambient: Vec3,
     /// Multiplies the light before tonemapping.
     pub exposure: f32,
-    /// Whether the target stores display values the shader must encode
-    /// (a linear-format target) or decodes them itself (an sRGB one).
-    pub(crate) encode_srgb: bool,
 }
 
 impl Default for Lighting {
@@ -535,7 +591,6 @@ impl Default for Lighting {
         Lighting {
             ambient: Vec3::splat(0.08),
             exposure: 1.0,
-            encode_srgb: true,
         }
     }
 }
@@ -563,7 +618,7 @@ fn scene(camera: &Camera3d, size: UVec2, lighting: &Lighting, lights: &[LightDra
         clip_from_world: camera.clip_from_world(size).to_cols_array_2d(),
         eye: camera.eye.extend(1.0).to_array(),
         ambient: lighting.ambient.extend(lighting.exposure).to_array(),
-        counts: [0, u32::from(lighting.encode_srgb), 0, 0],
+        counts: [0; 4],
         ..Default::default()
     };
     let mut n = 0;

@@ -56,6 +56,10 @@ impl Renderer {
             })
             .collect();
         pass.add_model(&self.device, &self.queue, model, &parts);
+        // Start the copies now rather than with the next frame: the GPU
+        // works while the game goes on, and a renderer dropped before it
+        // draws does not keep its uploads alive.
+        self.queue.submit([]);
         Ok(crate::model::ModelMeshes { parts })
     }
 

@@ -21,7 +21,6 @@ pub(super) struct MaterialGpu {
 
 pub(super) struct GpuMaterial {
     pub(super) bind_group: wgpu::BindGroup,
-    pub(super) pipeline: super::Pipeline,
 }
 
 /// The `features` bit of an unlit material (below it, one bit a
@@ -60,32 +59,20 @@ impl MeshPass {
         queue: &wgpu::Queue,
         model: &Model,
         m: &Material,
-        textures: &mut HashMap<(usize, bool), wgpu::TextureView>,
+        textures: &HashMap<(usize, bool), wgpu::TextureView>,
     ) -> GpuMaterial {
-        let slots: [(Option<TextureRef>, bool); 5] = [
-            (m.base_color_texture, true),
-            (m.metallic_roughness_texture, false),
-            (m.normal_texture, false),
-            (m.occlusion_texture, false),
-            (m.emissive_texture, true),
-        ];
+        let slots = slots(m);
         let mut bits = 0u32;
         let mut uv = [[0.0f32; 4]; 10];
         let mut views: Vec<wgpu::TextureView> = Vec::new();
         let mut samplers: Vec<wgpu::Sampler> = Vec::new();
         for (k, (tex, srgb)) in slots.iter().enumerate() {
-            let image = tex.and_then(|t| model.images.get(t.image).map(|i| (t, i)));
-            let (view, sampler, matrix) = match image {
-                Some((t, img)) => {
+            let view = tex.and_then(|t| Some((t, textures.get(&(t.image, *srgb))?)));
+            let (view, sampler, matrix) = match view {
+                Some((t, view)) => {
                     bits |= 1 << k;
-                    let view = textures
-                        .entry((t.image, *srgb))
-                        .or_insert_with(|| {
-                            upload_image(device, queue, img, *srgb, t.sampler.mipmaps)
-                        })
-                        .clone();
                     (
-                        view,
+                        view.clone(),
                         self.sampler(device, t.sampler).clone(),
                         t.transform.matrix(),
                     )
@@ -148,18 +135,62 @@ impl MeshPass {
             layout: &self.material_layout,
             entries: &entries,
         });
-        GpuMaterial {
-            bind_group,
-            pipeline: super::Pipeline {
-                pass: match m.alpha {
-                    AlphaMode::Opaque => super::Pass::Opaque,
-                    AlphaMode::Mask(_) => super::Pass::Mask,
-                    AlphaMode::Blend => super::Pass::Blend,
-                },
-                features: bits | if m.unlit { UNLIT } else { 0 },
-                double_sided: m.double_sided,
-            },
+        debug_assert_eq!(pipeline_of(m, model).features & 31, bits);
+        GpuMaterial { bind_group }
+    }
+}
+
+/// A material's texture slots in the shader's bit order, each with
+/// whether it holds colours (sRGB) rather than data.
+fn slots(m: &Material) -> [(Option<TextureRef>, bool); 5] {
+    [
+        (m.base_color_texture, true),
+        (m.metallic_roughness_texture, false),
+        (m.normal_texture, false),
+        (m.occlusion_texture, false),
+        (m.emissive_texture, true),
+    ]
+}
+
+/// The textures `materials` use, uploaded once per image and colour
+/// space, by (image, sRGB).
+pub(super) fn upload_textures(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    model: &Model,
+    materials: &[&Material],
+) -> HashMap<(usize, bool), wgpu::TextureView> {
+    let mut textures = HashMap::new();
+    for m in materials {
+        for (t, srgb) in slots(m) {
+            let Some((t, img)) = t.and_then(|t| Some((t, model.images.get(t.image)?))) else {
+                continue;
+            };
+            textures
+                .entry((t.image, srgb))
+                .or_insert_with(|| upload_image(device, queue, img, srgb, t.sampler.mipmaps));
         }
+    }
+    textures
+}
+
+/// The pipeline a material is drawn by: its pass, the textures it has
+/// (an index past the model's images counts as none), unlit, sides.
+pub(super) fn pipeline_of(m: &Material, model: &Model) -> super::Pipeline {
+    let bits = slots(m)
+        .iter()
+        .enumerate()
+        .filter(|(_, (t, _))| t.is_some_and(|t| t.image < model.images.len()))
+        .fold(0, |bits, (k, _)| bits | 1 << k);
+    super::Pipeline {
+        pass: match m.alpha {
+            AlphaMode::Opaque => super::Pass::Opaque,
+            AlphaMode::Mask(_) => super::Pass::Mask,
+            AlphaMode::Blend => super::Pass::Blend,
+        },
+        features: bits | if m.unlit { UNLIT } else { 0 },
+        double_sided: m.double_sided,
+        suns_only: false,
     }
 }
 
@@ -215,6 +246,31 @@ fn upload_image(
 fn halve(rgba: &[u8], from: UVec2, to: UVec2) -> Vec<u8> {
     let (w, h) = (from.x as usize, from.y as usize);
     let mut out = vec![0u8; (to.x * to.y * 4) as usize];
+    if w == 2 * to.x as usize && h == 2 * to.y as usize {
+        // Both sides even, the common case: whole 2x2 blocks, in a form
+        // the compiler vectorises (a mip chain is most of an upload).
+        let rows = rgba.chunks_exact(w * 4);
+        for ((dst, r0), r1) in out
+            .chunks_exact_mut(to.x as usize * 4)
+            .zip(rows.clone().step_by(2))
+            .zip(rows.skip(1).step_by(2))
+        {
+            for ((t, a), b) in dst
+                .chunks_exact_mut(4)
+                .zip(r0.chunks_exact(8))
+                .zip(r1.chunks_exact(8))
+            {
+                for c in 0..4 {
+                    let sum = u16::from(a[c])
+                        + u16::from(a[c + 4])
+                        + u16::from(b[c])
+                        + u16::from(b[c + 4]);
+                    t[c] = ((sum + 2) / 4) as u8;
+                }
+            }
+        }
+        return out;
+    }
     // Row by row, each destination texel the mean of its 2x2 source
     // block (the last row or column repeated where the side is odd).
     for (y, dst) in out.chunks_exact_mut(to.x as usize * 4).enumerate() {
@@ -280,5 +336,11 @@ mod tests {
         let half = halve(&rgba, UVec2::new(3, 2), UVec2::new(2, 1));
         // The second column: texel 2 twice in each row, 80 and 200.
         assert_eq!(half[4], 140);
+        // Even sides take the whole-block path: the same means.
+        let rgba: Vec<u8> = (0..4 * 2 * 4).map(|i| (i * 7) as u8).collect();
+        let half = halve(&rgba, UVec2::new(4, 2), UVec2::new(2, 1));
+        // Channel 0 of texels 0, 1, 4, 5: 0, 28, 112, 140 -> 70; of
+        // texels 2, 3, 6, 7: 56, 84, 168, 196 -> 126.
+        assert_eq!([half[0], half[4]], [70, 126]);
     }
 }
