@@ -52,6 +52,7 @@ pub mod motion;
 pub mod prelude;
 mod primitive;
 pub mod profile;
+pub mod raster;
 pub mod render;
 pub mod segment;
 pub mod time;

@@ -20,6 +20,12 @@ pub enum RenderError {
     /// Reading a frame back from the GPU failed.
     #[error("reading the frame back from the GPU failed: {0}")]
     Readback(String),
+    /// No RGBA image has this id (it is unknown, or palette-indexed).
+    #[error("image {id} is not an RGBA image of this renderer")]
+    UnknownImage {
+        /// The id given.
+        id: u32,
+    },
     /// The image does not fit in what is left of the atlas.
     #[error("no room for a {width}x{height} image in the {atlas_size}x{atlas_size} atlas")]
     AtlasFull {

@@ -55,6 +55,8 @@ pub(crate) struct Entry {
     pub(crate) mode: u32,
     pub(crate) size: UVec2,
     pub(crate) cel_size: UVec2,
+    /// Its top-left texel in its atlas.
+    at: UVec2,
 }
 
 impl Entry {
@@ -151,6 +153,26 @@ impl Images {
         self.entry(id).map(|e| e.cel_size)
     }
 
+    /// Where an RGBA image lies in the atlas, its size and cel size;
+    /// `None` for unknown ids and palette-indexed images.
+    pub(crate) fn rgba_place(&self, id: ImageId) -> Option<(UVec2, UVec2, UVec2)> {
+        let e = self.entry(id).filter(|e| e.mode == 0)?;
+        Some((e.at, e.size, e.cel_size))
+    }
+
+    /// Gives an image new texels' coverage. Frames encoded from the
+    /// registry before are not reused (the pipeline a sprite needs may
+    /// have changed).
+    pub(crate) fn set_coverage(&mut self, id: ImageId, coverage: Coverage, interior: Interior) {
+        if let Some(e) = self.entries.get_mut(id.0 as usize)
+            && (e.coverage != coverage || e.interior != interior)
+        {
+            e.coverage = coverage;
+            e.interior = interior;
+            self.identity = crate::identity::Identity::default();
+        }
+    }
+
     pub(crate) fn font(&self) -> ImageId {
         self.font
     }
@@ -189,6 +211,7 @@ impl Images {
             mode,
             size,
             cel_size,
+            at,
         });
         Some((ImageId(self.entries.len() as u32 - 1), at))
     }

@@ -37,6 +37,27 @@ impl Renderer {
         Ok(id)
     }
 
+    /// Rewrites an RGBA image's texels in place (the same size it was
+    /// added with): every sprite showing it changes on the next frame,
+    /// and only these texels are uploaded — for sprites redrawn by the
+    /// game each tick, as [`raster`](crate::raster) operations do. Its
+    /// coverage (opaque, cut-out, translucent) is worked out again.
+    pub fn set_image(&mut self, id: ImageId, rgba: &[u8]) -> Result<(), RenderError> {
+        let Some((at, size, cel_size)) = self.images.rgba_place(id) else {
+            return Err(RenderError::UnknownImage { id: id.0 });
+        };
+        check_len(rgba.len(), size, 4)?;
+        let coverage = Coverage::of_rgba(rgba);
+        let interior = match coverage {
+            Coverage::Opaque => interior::WHOLE,
+            _ => interior::of_rgba(rgba, size, cel_size),
+        };
+        self.images.set_coverage(id, coverage, interior);
+        self.upload(&self.atlas, at, size, rgba, 4);
+        self.frame.stats.bytes_uploaded += rgba.len() as u64;
+        Ok(())
+    }
+
     /// Loads a PNG (or any format the `image` crate reads) as a sheet of
     /// `cel_size` cels (`None`: one cel).
     pub fn load_image(
