@@ -28,6 +28,7 @@ mod player;
 mod script;
 mod set;
 pub(crate) mod source;
+pub mod timeline;
 mod track;
 mod transition;
 
@@ -43,5 +44,6 @@ pub use player::{CameraPose, Pose, ScriptEvent, ScriptPlayer, ScriptWatcher};
 pub use script::{Action, Axis, MAX_FRAME, Script, Spacing, Statement};
 pub use set::{AnimSet, Sheet};
 pub use source::{Diagnostic, MAX_DIAGNOSTICS, MAX_SOURCE_BYTES, SourceError};
+pub use timeline::Timeline;
 pub use track::{Animatable, CameraTracks, Key, SegmentTracks, Track};
 pub use transition::{MAX_SECONDS as TRANSITION_MAX_SECONDS, Transition};

@@ -60,6 +60,16 @@ struct Options {
     /// Validate scripts and .anim files, print every error, and exit
     #[arg(long, value_name = "FILE", num_args = 1.., exclusive = true)]
     check_script: Vec<PathBuf>,
+    /// Draw a script's timeline (a row per object, a bar per statement)
+    /// into the PNG given by --out, and exit
+    #[arg(long, value_name = "SCRIPT", requires = "out")]
+    timeline: Option<PathBuf>,
+    /// Where --timeline writes its picture
+    #[arg(long, value_name = "PATH.png", requires = "timeline")]
+    out: Option<PathBuf>,
+    /// The frame --timeline's cursor marks
+    #[arg(long, value_name = "N", default_value_t = 0, requires = "timeline")]
+    cursor: u32,
 }
 
 fn screenshot(v: &str) -> Result<(u64, PathBuf), String> {
@@ -195,6 +205,29 @@ fn check_scripts(files: &[PathBuf]) -> ExitCode {
     }
 }
 
+/// `meadow --timeline SCRIPT --out PATH`: the script's timeline, 1280
+/// pixels wide, drawn offscreen and saved as a PNG.
+fn timeline_png(script: &Path, out: &Path, cursor: u32) -> Result<ExitCode, String> {
+    use zoetrope::anim::Timeline;
+    use zoetrope::{Camera2d, DisplayFile, Gpu, Offscreen, Renderer};
+    let s = Script::load(script).map_err(|e| e.to_string().trim_end().to_owned())?;
+    let view = Timeline::layout(&s, 1280.0);
+    let gpu = Gpu::headless().map_err(|e| e.to_string())?;
+    let mut renderer = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+    let mut file = DisplayFile::new();
+    file.put("timeline", view.primitives(&s, cursor));
+    let size = view.size.ceil().as_uvec2();
+    let target = Offscreen::new(&gpu, size);
+    let camera = Camera2d::new(size.x as f32, size.y as f32);
+    renderer.render(&file, &camera, target.view(), size);
+    let image = target.read(&gpu).map_err(|e| e.to_string())?;
+    image
+        .save(out)
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    println!("{}: the timeline of {}", out.display(), script.display());
+    Ok(ExitCode::SUCCESS)
+}
+
 fn main() -> ExitCode {
     // Before the audio threads start (see its docs).
     zoetrope::render::avoid_driver_faults();
@@ -203,7 +236,9 @@ fn main() -> ExitCode {
     if !o.check_script.is_empty() {
         return check_scripts(&o.check_script);
     }
-    let result = if o.headless {
+    let result = if let (Some(script), Some(out)) = (&o.timeline, &o.out) {
+        timeline_png(script, out, o.cursor)
+    } else if o.headless {
         headless(&o)
     } else {
         windowed(o)
