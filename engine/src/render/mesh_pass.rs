@@ -271,7 +271,7 @@ impl MeshPass {
             })
         });
         for m in &materials {
-            let group = self.material(device, queue, model, m, &textures);
+            let group = self.material(device, queue, m, &textures);
             self.materials.push(group);
         }
     }
@@ -302,16 +302,6 @@ impl MeshPass {
                             .to_array(),
                     })
                     .collect();
-                let buffer = |label, bytes: &[u8], usage| {
-                    let b = device.create_buffer(&wgpu::BufferDescriptor {
-                        label: Some(label),
-                        size: (bytes.len() as u64).next_multiple_of(4).max(4),
-                        usage: usage | wgpu::BufferUsages::COPY_DST,
-                        mapped_at_creation: false,
-                    });
-                    queue.write_buffer(&b, 0, bytes);
-                    b
-                };
                 let index = part.material.unwrap_or(model.materials.len());
                 let material = first_material + index;
                 let Some(m) = materials.get(index) else {
@@ -326,12 +316,16 @@ impl MeshPass {
                 }
                 self.make_pipeline(device, pipeline);
                 let gpu = GpuMesh {
-                    vertices: buffer(
+                    vertices: buffer_with(
+                        device,
+                        queue,
                         "mesh vertices",
                         bytemuck::cast_slice(&vertices),
                         wgpu::BufferUsages::VERTEX,
                     ),
-                    indices: buffer(
+                    indices: buffer_with(
+                        device,
+                        queue,
                         "mesh indices",
                         bytemuck::cast_slice(&part.indices),
                         wgpu::BufferUsages::INDEX,
@@ -454,8 +448,7 @@ impl MeshPass {
         drawn.bytes += std::mem::size_of::<SceneGpu>() as u64;
 
         // Order: opaque and cut-out grouped by pipeline then mesh; blended
-        // farthest first. The key's first part is the pipeline, 2 * pass
-        // + double-sided.
+        // farthest first (a pipeline sorts by its pass first).
         let view = camera.view();
         let suns_only = lights
             .iter()
@@ -593,6 +586,25 @@ impl Default for Lighting {
             exposure: 1.0,
         }
     }
+}
+
+/// A buffer holding `bytes` (padded to a whole, non-zero number of
+/// words, as copies and bindings need), written through the queue.
+fn buffer_with(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    label: &str,
+    bytes: &[u8],
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    let b = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: (bytes.len() as u64).next_multiple_of(4).max(4),
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    queue.write_buffer(&b, 0, bytes);
+    b
 }
 
 fn instance(d: &MeshDraw) -> Instance {

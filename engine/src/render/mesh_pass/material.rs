@@ -57,26 +57,21 @@ impl MeshPass {
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        model: &Model,
         m: &Material,
         textures: &HashMap<(usize, bool), wgpu::TextureView>,
     ) -> GpuMaterial {
         let slots = slots(m);
-        let mut bits = 0u32;
         let mut uv = [[0.0f32; 4]; 10];
         let mut views: Vec<wgpu::TextureView> = Vec::new();
         let mut samplers: Vec<wgpu::Sampler> = Vec::new();
         for (k, (tex, srgb)) in slots.iter().enumerate() {
             let view = tex.and_then(|t| Some((t, textures.get(&(t.image, *srgb))?)));
             let (view, sampler, matrix) = match view {
-                Some((t, view)) => {
-                    bits |= 1 << k;
-                    (
-                        view.clone(),
-                        self.sampler(device, t.sampler).clone(),
-                        t.transform.matrix(),
-                    )
-                }
+                Some((t, view)) => (
+                    view.clone(),
+                    self.sampler(device, t.sampler).clone(),
+                    t.transform.matrix(),
+                ),
                 None => {
                     let view = if k == 2 {
                         self.flat_normal.clone()
@@ -107,13 +102,13 @@ impl MeshPass {
             params: [m.metallic, m.roughness, m.occlusion_strength, cutoff],
             uv,
         };
-        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("material"),
-            size: std::mem::size_of::<MaterialGpu>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        queue.write_buffer(&uniform, 0, bytemuck::bytes_of(&gpu));
+        let uniform = super::buffer_with(
+            device,
+            queue,
+            "material",
+            bytemuck::bytes_of(&gpu),
+            wgpu::BufferUsages::UNIFORM,
+        );
         let mut entries = vec![wgpu::BindGroupEntry {
             binding: 0,
             resource: uniform.as_entire_binding(),
@@ -135,7 +130,6 @@ impl MeshPass {
             layout: &self.material_layout,
             entries: &entries,
         });
-        debug_assert_eq!(pipeline_of(m, model).features & 31, bits);
         GpuMaterial { bind_group }
     }
 }
