@@ -1,8 +1,9 @@
 //! Meadow, the demo game of the Zoetrope framework: play it in a window,
 //! or run its walkthrough headless (`meadow --help` lists the options).
 //!
-//! Keys: Esc quits, F3 frame-time overlay, F10 vsync, F11 full screen,
-//! F12 screenshot (into `screenshots/` under the working directory), M mute.
+//! Keys: Esc quits, F3 frame-time overlay, F4 the intro's timeline, F10
+//! vsync, F11 full screen, F12 screenshot (into `screenshots/` under the
+//! working directory), M mute.
 
 mod meadow;
 
@@ -22,7 +23,8 @@ use meadow::{Meadow, SCREEN};
 #[derive(Debug, Parser)]
 #[command(
     version,
-    after_help = "Keys: Esc quits, F3 frame-time overlay, F10 vsync, F11 full screen, \
+    after_help = "Keys: Esc quits, F3 frame-time overlay, F4 the intro's timeline (drag to \
+                  scrub or retime, arrows step, Space plays), F10 vsync, F11 full screen, \
                   F12 screenshot (into screenshots/ under the working directory), M mute.\n\
                   Set RUST_LOG=info to see what the engine says."
 )]

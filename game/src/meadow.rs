@@ -5,6 +5,7 @@
 mod hud;
 mod scene;
 mod story;
+mod timeline;
 mod verbs;
 
 use std::path::{Path, PathBuf};
@@ -14,7 +15,7 @@ pub use verbs::SCREENSHOTS;
 
 use zoetrope::anim::{
     AnimSet, ClipPlayer, CostumePlayer, Ease, IndexedImage, PaletteAnimator, Path as Spline,
-    Script, ScriptEvent, ScriptPlayer, Track,
+    ScriptEvent, ScriptPlayer, TimelineEditor, Track,
 };
 use zoetrope::app::Game;
 use zoetrope::audio::Audio;
@@ -85,6 +86,8 @@ pub struct Meadow {
     sky: PaletteAnimator,
     river: PaletteAnimator,
     script: ScriptPlayer,
+    /// The intro script's timeline, opened with F4 to scrub and retime it.
+    timeline: TimelineEditor,
     bird_path: Spline,
     bird_clip: Option<ClipPlayer>,
     flap: Arc<zoetrope::anim::Clip>,
@@ -142,7 +145,12 @@ impl Meadow {
         let sky_cycles = anim("sky.anim")?.cycles;
         let river_cycles = anim("river.anim")?.cycles;
         let floor = Floor::load(dir.join("meadow.floor")).map_err(err)?;
-        let script = Script::load(dir.join("intro.script")).map_err(err)?;
+        let mut timeline =
+            TimelineEditor::load(dir.join("intro.script"), Vec2::ZERO, SCREEN.x - 16.0)
+                .map_err(err)?;
+        // Along the bottom of the screen, 8 pixels in.
+        timeline.set_origin(Vec2::new(8.0, SCREEN.y - 8.0 - timeline.view().size.y));
+        let script = timeline.script().clone();
         let costume = |set: &AnimSet, name: &str, file: &str| {
             set.costume(name).cloned().ok_or_else(|| {
                 MeadowError(format!(
@@ -221,6 +229,7 @@ impl Meadow {
             sky,
             river,
             script: ScriptPlayer::new(script),
+            timeline,
             bird_path,
             bird_clip: None,
             flap,
@@ -317,10 +326,15 @@ impl Game for Meadow {
         self.input(input);
         self.replay.issue(self.tick, &mut self.stage);
         p.begin("animation");
+        self.follow_timeline(input);
         for e in self
             .script
-            .apply(self.tick as u32, &mut self.file, &mut self.camera)
+            .apply(self.script_frame(), &mut self.file, &mut self.camera)
         {
+            if self.timeline.is_open() && !self.timeline.is_playing() {
+                // Scrubbing and stepping show frames; they play no sounds.
+                continue;
+            }
             match e {
                 ScriptEvent::Sound { name } => {
                     self.audio.play(&name);

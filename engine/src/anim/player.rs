@@ -220,6 +220,8 @@ struct Bound {
     /// The object's polygon and colour, for morphs.
     shape: Option<(Vec<Vec2>, Color)>,
     morph_shown: Option<(String, u32)>,
+    /// The segment's primitives before its first morph, to put back.
+    unmorphed: Option<Vec<Primitive>>,
 }
 
 /// Plays a script on a display file and a camera.
@@ -304,8 +306,10 @@ impl ScriptPlayer {
             let _ = file.set_transform(&segment, pose.transform * transform);
             let _ = file.set_tint(&segment, tint);
             let _ = file.set_visibility(&segment, pose.visible.unwrap_or(visible));
-            if let Some((target, p)) = pose.morph {
-                self.morph(object, &target, p, file);
+            match pose.morph {
+                Some((target, p)) => self.morph(object, &target, p, file),
+                // Before a morph's start (a scrub back): the shape as bound.
+                None => self.unmorph(object, file),
             }
         }
         self.objects = objects;
@@ -361,6 +365,7 @@ impl ScriptPlayer {
                 pivot,
                 shape,
                 morph_shown: None,
+                unmorphed: None,
             },
         );
         Some(())
@@ -387,11 +392,30 @@ impl ScriptPlayer {
         };
         let polygon = Primitive::polygon(m.at(p), from.1.lerp(to.1, p));
         let segment = self.bound[object].segment.clone();
+        let before = file.primitives(&segment).map(<[Primitive]>::to_vec);
         if let Err(e) = file.replace_with(&segment, [polygon]) {
             log::warn!("script: cannot morph \"{object}\": {e}");
         }
         if let Some(b) = self.bound.get_mut(object) {
             b.morph_shown = Some(key);
+            if b.unmorphed.is_none() {
+                b.unmorphed = before;
+            }
+        }
+    }
+
+    /// Puts back what a morph replaced, once the frame is before it.
+    fn unmorph(&mut self, object: &str, file: &mut DisplayFile) {
+        let Some(b) = self.bound.get_mut(object) else {
+            return;
+        };
+        if b.morph_shown.take().is_none() {
+            return;
+        }
+        if let Some(primitives) = b.unmorphed.clone()
+            && let Err(e) = file.replace_with(&b.segment, primitives)
+        {
+            log::warn!("script: cannot put \"{object}\" back from its morph: {e}");
         }
     }
 }
@@ -410,22 +434,37 @@ pub struct ScriptWatcher {
 impl ScriptWatcher {
     /// Loads `path` and starts watching it.
     pub fn load(path: impl AsRef<Path>) -> Result<(ScriptWatcher, Script), SourceError> {
-        let path = path.as_ref().to_owned();
-        let modified = modified(&path);
-        let script = Script::load(&path)?;
-        Ok((ScriptWatcher { path, modified }, script))
+        Self::load_text(path.as_ref()).map(|(w, script, _)| (w, script))
     }
 
     /// The new script if the file changed since the last look; an error if
     /// it changed into something that does not parse (keep the old one).
     pub fn poll(&mut self) -> Option<Result<Script, SourceError>> {
+        self.poll_text().map(|r| r.map(|(script, _)| script))
+    }
+
+    /// [`load`](Self::load), with the file's text (for editing it).
+    pub(crate) fn load_text(path: &Path) -> Result<(ScriptWatcher, Script, String), SourceError> {
+        let path = path.to_owned();
+        let modified = modified(&path);
+        let (script, text) = read_script(&path)?;
+        Ok((ScriptWatcher { path, modified }, script, text))
+    }
+
+    /// [`poll`](Self::poll), with the file's text.
+    pub(crate) fn poll_text(&mut self) -> Option<Result<(Script, String), SourceError>> {
         let now = modified(&self.path);
         if now == self.modified {
             return None;
         }
         self.modified = now;
-        Some(Script::load(&self.path))
+        Some(read_script(&self.path))
     }
+}
+
+fn read_script(path: &Path) -> Result<(Script, String), SourceError> {
+    let (name, text) = super::source::read(path)?;
+    Ok((Script::parse(&name, &text)?, text))
 }
 
 fn modified(path: &Path) -> Option<SystemTime> {

@@ -6,7 +6,11 @@
 //! stacked in lanes; the current frame as a cursor. Drawn as primitives,
 //! so it is a segment like anything else.
 
+mod editor;
+
 use glam::Vec2;
+
+pub use editor::{GRAB_DISTANCE, TimelineEditor, TimelineError};
 
 use super::script::{Action, Script, Statement};
 use crate::primitive::{Color, Primitive};
@@ -67,9 +71,16 @@ pub struct Timeline {
 }
 
 impl Timeline {
-    /// Lays out `script` in a view `width` pixels wide.
+    /// Lays out `script` in a view `width` pixels wide, showing frames
+    /// up to the script's end.
     pub fn layout(script: &Script, width: f32) -> Timeline {
-        let last_frame = script.end().max(1);
+        Self::layout_until(script, width, script.end())
+    }
+
+    /// [`layout`](Self::layout), showing frames up to `last` at least
+    /// (so a view keeps its scale while a bar is dragged shorter).
+    pub fn layout_until(script: &Script, width: f32, last: u32) -> Timeline {
+        let last_frame = script.end().max(last).max(1);
         let mut rows: Vec<Row> = Vec::new();
         // Per row, per lane: the last frame taken.
         let mut lane_ends: Vec<Vec<u32>> = Vec::new();

@@ -13,7 +13,7 @@ use super::{FARMER, HERO, Meadow, Story};
 /// the first is taken).
 pub const SCREENSHOTS: &str = "screenshots";
 /// How long a line saying what a key did stays up.
-const TOAST_TICKS: u64 = 150;
+pub(super) const TOAST_TICKS: u64 = 150;
 
 impl Meadow {
     /// The tick's input: keys, and clicks (left) and looks (right) at
@@ -28,10 +28,20 @@ impl Meadow {
             }
             return;
         }
-        for key in [KeyCode::F3, KeyCode::F10, KeyCode::F12, KeyCode::KeyM] {
+        for key in [
+            KeyCode::F3,
+            KeyCode::F4,
+            KeyCode::F10,
+            KeyCode::F12,
+            KeyCode::KeyM,
+        ] {
             if input.pressed(key) {
                 self.key(key);
             }
+        }
+        // A click on the open timeline is the timeline's.
+        if self.timeline.covers(input.cursor_layer(&self.camera)) {
+            return;
         }
         if input.pressed(MouseButton::Left) {
             self.click(self.cursor, false);
@@ -115,6 +125,11 @@ impl Meadow {
         let said = match key {
             KeyCode::F3 => {
                 self.overlay = !self.overlay;
+                return;
+            }
+            KeyCode::F4 => {
+                let now = self.script_frame();
+                self.timeline.toggle(now);
                 return;
             }
             KeyCode::F10 => {
