@@ -9,6 +9,8 @@ echo "== cargo fmt --check"
 cargo fmt --all --check
 echo "== cargo clippy"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
+echo "== cargo clippy, the engine alone (its shadows feature off: Meadow turns it on)"
+cargo clippy -p zoetrope --all-targets --quiet -- -D warnings
 echo "== cargo doc (warnings are errors: broken links, docs on private items)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 echo "== cargo test"

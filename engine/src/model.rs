@@ -318,8 +318,13 @@ pub struct Light {
     /// (the renderer's exposure maps it to the display).
     pub intensity: f32,
     /// Distance where point and spot lights end (`None`: inverse square
-    /// forever).
+    /// forever in 3D, no falloff in 2D).
     pub range: Option<f32>,
+    /// How big the light is, for soft shadows (the `shadows` feature): a
+    /// point or spot light's radius in world units, a directional light's
+    /// angular radius in radians (the sun's is about 0.0047). 0 casts
+    /// hard shadows. glTF lights have none.
+    pub radius: f32,
 }
 
 impl Light {
@@ -330,6 +335,7 @@ impl Light {
             color: Vec3::ONE,
             intensity,
             range: None,
+            radius: 0.0,
         }
     }
 }

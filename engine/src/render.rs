@@ -35,6 +35,8 @@ mod offscreen;
 mod register;
 mod retain;
 mod scene3d;
+#[cfg(feature = "shadows")]
+mod shadow;
 mod tessellate;
 mod timer;
 
@@ -50,6 +52,8 @@ pub use images::{ATLAS_SIZE, Images};
 pub use mesh_pass::{Lighting, MAX_LIGHTS};
 pub(crate) use offscreen::read_texture;
 pub use offscreen::{OFFSCREEN_FORMAT, Offscreen};
+#[cfg(feature = "shadows")]
+pub use shadow::{MAX_FIELD_SIDE, MAX_LIGHTS_2D, Shadows2d};
 
 use glam::{UVec2, Vec2};
 
@@ -142,6 +146,11 @@ pub struct Renderer {
     /// before every frame's `prepare`, so a game reads it there to draw its
     /// own state in between ticks. 1.0 (the default) draws the current state.
     pub alpha: f32,
+    /// Lights and soft shadows of 2D frames (the `shadows` feature).
+    #[cfg(feature = "shadows")]
+    pub shadows: Shadows2d,
+    #[cfg(feature = "shadows")]
+    shadow_pass: Option<shadow::ShadowPass>,
 }
 
 impl Drop for Renderer {
@@ -339,6 +348,10 @@ impl Renderer {
             occlusion_culling: gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu,
             letterbox_color: Color::BLACK,
             alpha: 1.0,
+            #[cfg(feature = "shadows")]
+            shadows: Shadows2d::default(),
+            #[cfg(feature = "shadows")]
+            shadow_pass: None,
         };
         let (w, h, pixels) = font::sheet();
         let font = renderer
@@ -405,6 +418,10 @@ impl Renderer {
         // tried one frame in RETRY (the picture is the same either way).
         let worth_it = self.frame.has_occluders()
             && (self.fruitless < FRUITLESS || self.frames.is_multiple_of(RETRY));
+        // Culling rewrites the instance list the shadow mask's draws
+        // point into.
+        #[cfg(feature = "shadows")]
+        let worth_it = worth_it && (self.frame.shadow_batches.is_empty() || !self.shadows_active());
         if self.occlusion_culling && worth_it {
             let started = std::time::Instant::now();
             let culled = self.frame.cull_hidden(
@@ -469,12 +486,20 @@ impl Renderer {
             });
         let timed = self.time_gpu && self.timer.as_mut().is_some_and(timer::GpuTimer::ready);
         let drew_3d = self.draw_3d(&mut encoder, target, target_size);
+        #[cfg(feature = "shadows")]
+        let shadows = self.plan_shadows(camera, target_size);
+        #[cfg(feature = "shadows")]
+        if let Some(plan) = &shadows {
+            self.encode_shadows(&mut encoder, plan);
+        }
+        #[cfg(not(feature = "shadows"))]
+        let shadows: Option<()> = None;
         let frame = &self.frame;
         // Over a 3D pass with nothing 2D to add, a 2D pass would only load
         // and store the whole target again: a full-screen copy on a
         // software rasterizer. A timed frame keeps it: it carries the
         // timestamps resolved below.
-        if drew_3d.is_none() || !frame.batches.is_empty() || timed {
+        if drew_3d.is_none() || !frame.batches.is_empty() || timed || shadows.is_some() {
             let clear = if full {
                 self.clear_color
             } else {
@@ -508,8 +533,6 @@ impl Renderer {
             if vp.size.min_element() >= 1.0 {
                 pass.set_viewport(vp.origin.x, vp.origin.y, vp.size.x, vp.size.y, 0.0, 1.0);
                 pass.set_bind_group(0, &self.bind_group, &[0]);
-                let mut draw_calls = 0;
-                let mut screen = false;
                 if !full
                     && drew_3d.is_none()
                     && let Some(b) = self.background_buffer.buffer()
@@ -520,27 +543,17 @@ impl Renderer {
                     pass.set_vertex_buffer(0, b.slice(..));
                     pass.draw(0..6, 0..1);
                 }
-                for batch in &frame.batches {
-                    if batch.screen != screen {
-                        screen = batch.screen;
-                        let offset = if screen { UNIFORM_STRIDE as u32 } else { 0 };
-                        pass.set_bind_group(0, &self.bind_group, &[offset]);
-                    }
-                    let pipeline = &self.pipelines[batch.kind as usize];
-                    pass.set_pipeline(pipeline);
-                    if batch.kind.is_sprites() {
-                        if let Some(b) = self.sprite_buffer.buffer() {
-                            pass.set_vertex_buffer(0, b.slice(..));
-                            pass.draw(0..4, batch.range.clone());
-                            draw_calls += 1;
-                        }
-                    } else if let Some(b) = self.shape_buffer.buffer() {
-                        pass.set_vertex_buffer(0, b.slice(..));
-                        pass.draw(batch.range.clone(), 0..1);
-                        draw_calls += 1;
-                    }
+                // The world, lit (the screen layer, drawn last, is not).
+                let world = frame.batches.partition_point(|b| !b.screen);
+                let mut draw_calls = self.draw_batches(&mut pass, &frame.batches[..world]);
+                #[cfg(feature = "shadows")]
+                if let Some(plan) = &shadows {
+                    self.composite_shadows(&mut pass, plan);
+                    pass.set_viewport(vp.origin.x, vp.origin.y, vp.size.x, vp.size.y, 0.0, 1.0);
+                    pass.set_bind_group(0, &self.bind_group, &[0]);
                 }
-                debug_assert_eq!(draw_calls, frame.batches.len());
+                draw_calls += self.draw_batches(&mut pass, &frame.batches[world..]);
+                debug_assert_eq!(draw_calls, frame.batches.len() as u32);
             }
         }
         if timed && let Some(t) = &self.timer {
@@ -569,6 +582,40 @@ impl Renderer {
         }
         self.frame.stats.bytes_uploaded = 0;
         stats
+    }
+}
+
+impl Renderer {
+    /// Records `batches` (drawing order; bind group 0 set to the world's
+    /// matrix): pipelines, buffers, and the layer's matrix where they
+    /// cross into the screen layer. Returns the draw calls recorded.
+    fn draw_batches(&self, pass: &mut wgpu::RenderPass<'_>, batches: &[Batch]) -> u32 {
+        let mut draw_calls = 0;
+        let mut screen = false;
+        for batch in batches {
+            if batch.screen != screen {
+                screen = batch.screen;
+                let offset = if screen { UNIFORM_STRIDE as u32 } else { 0 };
+                pass.set_bind_group(0, &self.bind_group, &[offset]);
+            }
+            pass.set_pipeline(&self.pipelines[batch.kind as usize]);
+            let buffer = if batch.kind.is_sprites() {
+                self.sprite_buffer.buffer()
+            } else {
+                self.shape_buffer.buffer()
+            };
+            let Some(b) = buffer else {
+                continue;
+            };
+            pass.set_vertex_buffer(0, b.slice(..));
+            if batch.kind.is_sprites() {
+                pass.draw(0..4, batch.range.clone());
+            } else {
+                pass.draw(batch.range.clone(), 0..1);
+            }
+            draw_calls += 1;
+        }
+        draw_calls
     }
 }
 

@@ -116,6 +116,11 @@ pub struct Attributes {
     /// inherited: a child follows its parent's transform but lives in its
     /// own layer.
     pub screen: bool,
+    /// Casts 2D shadows: its polygons, polylines and shapes by their
+    /// area, its sprites by their alpha (where it is at least half), block
+    /// the lights of the renderer's shadow pass (the `shadows` feature).
+    /// World segments only; not inherited.
+    pub casts_shadow: bool,
 }
 
 impl Attributes {
@@ -140,6 +145,7 @@ impl Default for Attributes {
             tint: Color::WHITE,
             interpolated: false,
             screen: false,
+            casts_shadow: false,
         }
     }
 }
@@ -190,6 +196,8 @@ pub struct SegmentView<'a> {
     pub tint: Color,
     /// In the screen layer (see [`Attributes::screen`]).
     pub screen: bool,
+    /// Casts 2D shadows (see [`Attributes::casts_shadow`]).
+    pub casts_shadow: bool,
     /// Changes whenever the segment's primitives or attributes change (or
     /// an ancestor's transform or visibility), so a renderer may cache
     /// what it builds from a segment.
@@ -497,6 +505,12 @@ impl DisplayFile {
     /// Sets a segment's tint (see [`Attributes::tint`]).
     pub fn set_tint(&mut self, name: &str, tint: Color) -> Result<()> {
         self.update_attributes(name, |a| a.tint = tint)
+    }
+
+    /// Makes a segment cast 2D shadows or not (see
+    /// [`Attributes::casts_shadow`]).
+    pub fn set_casts_shadow(&mut self, name: &str, casts: bool) -> Result<()> {
+        self.update_attributes(name, |a| a.casts_shadow = casts)
     }
 
     /// Sets a segment's transformation.
@@ -1019,6 +1033,7 @@ impl DisplayFile {
             priority: seg.attributes.priority,
             tint,
             screen: seg.attributes.screen,
+            casts_shadow: seg.attributes.casts_shadow,
             revision,
         })
     }

@@ -417,5 +417,6 @@ fn light(l: &gltf::khr_lights_punctual::Light<'_>) -> Light {
         },
         intensity: positive(l.intensity(), 1.0),
         range: l.range().filter(|r| r.is_finite() && *r > 0.0),
+        radius: 0.0,
     }
 }

@@ -186,6 +186,10 @@ pub struct Frame {
     pub shapes: Vec<ShapeVertex>,
     /// Draw calls in order.
     pub batches: Vec<Batch>,
+    /// The draws of the segments that [cast 2D
+    /// shadows](crate::Attributes::casts_shadow), ranges into the same
+    /// instances and vertices: what the shadow pass's occluder mask draws.
+    pub shadow_batches: Vec<Batch>,
     /// Meshes to draw, in drawing order (the 3D pass sorts them).
     pub meshes: Vec<MeshDraw>,
     /// Lights, in drawing order.
@@ -269,6 +273,14 @@ impl Frame {
                 self.extend_batch(b.kind, b.screen, b.range.clone());
             }
         }
+        self.shadow_batches.clear();
+        for b in segments
+            .iter()
+            .filter(|e| e.casts_shadow)
+            .flat_map(|e| &e.batches)
+        {
+            extend(&mut self.shadow_batches, b.kind, b.screen, b.range.clone());
+        }
         self.retained.segments = segments;
         self.count();
     }
@@ -341,6 +353,7 @@ impl Frame {
             revision: seg.revision,
             transform: seg.transform,
             tint: seg.tint,
+            casts_shadow: seg.casts_shadow && !seg.screen,
             sprites: s_at..s_at + sn,
             shapes: v_at..v_at + vn,
             batches,
@@ -644,19 +657,25 @@ impl Frame {
     /// Appends `range` to the last batch when it continues it with the same
     /// pipeline, else starts a new batch.
     fn extend_batch(&mut self, kind: BatchKind, screen: bool, range: Range<u32>) {
-        if range.is_empty() {
-            return;
+        extend(&mut self.batches, kind, screen, range);
+    }
+}
+
+/// Appends a draw of `range` to `batches`, into the last one when it
+/// continues it.
+fn extend(batches: &mut Vec<Batch>, kind: BatchKind, screen: bool, range: Range<u32>) {
+    if range.is_empty() {
+        return;
+    }
+    match batches.last_mut() {
+        Some(b) if b.kind == kind && b.screen == screen && b.range.end == range.start => {
+            b.range.end = range.end
         }
-        match self.batches.last_mut() {
-            Some(b) if b.kind == kind && b.screen == screen && b.range.end == range.start => {
-                b.range.end = range.end
-            }
-            _ => self.batches.push(Batch {
-                kind,
-                range,
-                screen,
-            }),
-        }
+        _ => batches.push(Batch {
+            kind,
+            range,
+            screen,
+        }),
     }
 }
 

@@ -122,13 +122,19 @@ impl Gpu {
             }
         }
         let adapter = adapter.ok_or(RenderError::NoAdapter)?;
+        // The 2D shadow pass is compute work over storage buffers: asked
+        // for where the adapter has them (the pass is skipped where not).
+        let mut limits = wgpu::Limits::downlevel_webgl2_defaults();
+        let compute = wgpu::Limits::downlevel_defaults();
+        if cfg!(feature = "shadows") && compute.check_limits(&adapter.limits()) {
+            limits = compute;
+        }
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("zoetrope"),
                 // Timestamps time the 2D pass for the profiler, where offered.
                 required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
-                required_limits: wgpu::Limits::downlevel_webgl2_defaults()
-                    .using_resolution(adapter.limits()),
+                required_limits: limits.using_resolution(adapter.limits()),
                 ..Default::default()
             })
             .await?;

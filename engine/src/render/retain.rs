@@ -26,6 +26,8 @@ pub(crate) struct Encoded {
     pub revision: u64,
     pub transform: Affine3A,
     pub tint: Color,
+    /// It casts 2D shadows: its batches draw into the shadow pass's mask.
+    pub casts_shadow: bool,
     /// Its instances in [`Frame::sprites`](super::Frame::sprites).
     pub sprites: Range<u32>,
     /// Its vertices in [`Frame::shapes`](super::Frame::shapes).
@@ -43,6 +45,7 @@ impl Encoded {
         self.revision == seg.revision
             && self.transform == seg.transform
             && self.tint == seg.tint
+            && self.casts_shadow == seg.casts_shadow
             && *self.name == *seg.name
     }
 }

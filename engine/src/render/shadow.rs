@@ -1,0 +1,590 @@
+//! Soft 2D shadows (the `shadows` feature): the segments that [cast
+//! shadows](crate::Attributes::casts_shadow) are drawn into an occluder
+//! mask, jump flooding makes it a distance field, and each light's rays
+//! are marched through the field into a light map that multiplies the
+//! world layer (the screen layer, the HUD, is drawn after, unlit). See
+//! shadow.wgsl for the passes.
+//!
+//! The field's cost does not depend on how many occluders there are:
+//! one mask draw, then `floor(log2(side)) + 2` passes over the field,
+//! against per-texel-per-occluder fields (bevy_light_2d's and others').
+
+use glam::{Affine2, UVec2, Vec2, Vec3};
+
+use super::encode::LightDraw;
+use super::{Camera2d, Renderer, Viewport, texture_2d};
+use crate::model::LightKind;
+
+/// How the 2D shadow pass lights a frame: [`Renderer::shadows`].
+///
+/// It runs on frames with at least one light and no 3D camera. Lights
+/// are [`Primitive::Light`](crate::Primitive::Light)s anywhere in the
+/// display file, so they move, hide and follow parents as segments do: a
+/// light sits at its segment's origin; spot and directional lights shine
+/// along the segment's +Y (down the screen), turned with it; its
+/// [`radius`](crate::model::Light::radius) softens its shadows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shadows2d {
+    /// Draw lights and shadows at all (on by default).
+    pub enabled: bool,
+    /// Light where no light reaches, linear RGB (0 black shadows, 1 no
+    /// shadows). Light adds up to 1 at most: lights reveal the scene as
+    /// drawn, they do not brighten it.
+    pub ambient: Vec3,
+    /// The distance field's and light map's size as a fraction of the
+    /// viewport's (0.5 by default: a quarter of the texels; the light map
+    /// is smoothed back up).
+    pub resolution: f32,
+    /// Ray-march steps per texel and light at most.
+    pub max_steps: u32,
+}
+
+impl Default for Shadows2d {
+    fn default() -> Self {
+        Shadows2d {
+            enabled: true,
+            ambient: Vec3::splat(0.4),
+            resolution: 0.5,
+            max_steps: 64,
+        }
+    }
+}
+
+/// Lights a frame's shadow pass takes at most (the rest are ignored).
+pub const MAX_LIGHTS_2D: usize = 64;
+/// The distance field's longest side at most, in texels.
+pub const MAX_FIELD_SIDE: u32 = 4096;
+/// Jump-flood steps at most (the step's uniform slots).
+const MAX_JUMPS: usize = 13;
+/// Uniform offsets are aligned to this.
+const SLOT: u64 = 256;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Params {
+    size: [u32; 2],
+    count: u32,
+    max_steps: u32,
+    ambient: [f32; 4],
+    // x the longest ray (the field's diagonal); y the clearance known
+    // where jump flooding found no occluder (its reach).
+    extent: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+struct GpuLight {
+    at: [f32; 4],
+    dir: [f32; 4],
+    color: [f32; 4],
+}
+
+/// The GPU side of the shadow pass, made on the first frame that needs it.
+pub(crate) struct ShadowPass {
+    layout: wgpu::BindGroupLayout,
+    seed: wgpu::ComputePipeline,
+    jump: wgpu::ComputePipeline,
+    resolve: wgpu::ComputePipeline,
+    light: wgpu::ComputePipeline,
+    composite_layout: wgpu::BindGroupLayout,
+    composite: wgpu::RenderPipeline,
+    sampler: wgpu::Sampler,
+    params: wgpu::Buffer,
+    steps: wgpu::Buffer,
+    lights: wgpu::Buffer,
+    composite_uniform: wgpu::Buffer,
+    sized: Option<Sized>,
+    /// Passes the last frame's distance field took.
+    pub field_passes: u32,
+}
+
+/// What depends on the field's size.
+struct Sized {
+    size: UVec2,
+    mask: wgpu::TextureView,
+    /// in = A, out = B; and in = B, out = A.
+    groups: [wgpu::BindGroup; 2],
+    composite_group: wgpu::BindGroup,
+}
+
+/// What a frame's shadow pass needs, worked out before drawing.
+pub(crate) struct Plan {
+    field: UVec2,
+    jumps: Vec<u32>,
+    viewport: Viewport,
+}
+
+fn compute_entry(binding: u32, ty: wgpu::BindingType) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty,
+        count: None,
+    }
+}
+
+fn storage(read_only: bool) -> wgpu::BindingType {
+    wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Storage { read_only },
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    }
+}
+
+fn uniform(has_dynamic_offset: bool) -> wgpu::BindingType {
+    wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Uniform,
+        has_dynamic_offset,
+        min_binding_size: None,
+    }
+}
+
+impl ShadowPass {
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> ShadowPass {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("zoetrope shadows"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shadow.wgsl").into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadows"),
+            entries: &[
+                compute_entry(0, uniform(false)),
+                compute_entry(1, super::texture_binding()),
+                compute_entry(2, storage(true)),
+                compute_entry(3, storage(false)),
+                compute_entry(4, storage(false)),
+                compute_entry(5, storage(true)),
+                compute_entry(
+                    6,
+                    wgpu::BindingType::StorageTexture {
+                        access: wgpu::StorageTextureAccess::WriteOnly,
+                        format: wgpu::TextureFormat::Rgba16Float,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                    },
+                ),
+                compute_entry(7, uniform(true)),
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadows"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let compute = |entry: &str| {
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(entry),
+                layout: Some(&pipeline_layout),
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        };
+        let composite_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("zoetrope shadow composite"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shadow_composite.wgsl").into()),
+        });
+        let composite_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow composite"),
+            entries: &[
+                super::layout_entry(0, uniform(false)),
+                super::layout_entry(1, super::texture_binding()),
+                super::layout_entry(
+                    2,
+                    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                ),
+            ],
+        });
+        let composite_pipeline_layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("shadow composite"),
+                bind_group_layouts: &[Some(&composite_layout)],
+                immediate_size: 0,
+            });
+        let encode = [("encode", if format.is_srgb() { 0.0 } else { 1.0 })];
+        let composite = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow composite"),
+            layout: Some(&composite_pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &composite_module,
+                entry_point: Some("composite_vs"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &composite_module,
+                entry_point: Some("composite_fs"),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &encode,
+                    ..Default::default()
+                },
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    // The scene times the light; its alpha kept.
+                    blend: Some(wgpu::BlendState {
+                        color: wgpu::BlendComponent {
+                            src_factor: wgpu::BlendFactor::Zero,
+                            dst_factor: wgpu::BlendFactor::Src,
+                            operation: wgpu::BlendOperation::Add,
+                        },
+                        alpha: wgpu::BlendComponent {
+                            src_factor: wgpu::BlendFactor::Zero,
+                            dst_factor: wgpu::BlendFactor::One,
+                            operation: wgpu::BlendOperation::Add,
+                        },
+                    }),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            multiview_mask: None,
+            cache: None,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("light map"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let buffer = |label: &str, size: u64, usage: wgpu::BufferUsages| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: usage | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        ShadowPass {
+            seed: compute("seed"),
+            jump: compute("jump"),
+            resolve: compute("resolve"),
+            light: compute("light"),
+            layout,
+            composite_layout,
+            composite,
+            sampler,
+            params: buffer(
+                "shadow params",
+                std::mem::size_of::<Params>() as u64,
+                wgpu::BufferUsages::UNIFORM,
+            ),
+            steps: buffer(
+                "jump steps",
+                SLOT * MAX_JUMPS as u64,
+                wgpu::BufferUsages::UNIFORM,
+            ),
+            lights: buffer(
+                "lights",
+                (std::mem::size_of::<GpuLight>() * MAX_LIGHTS_2D) as u64,
+                wgpu::BufferUsages::STORAGE,
+            ),
+            composite_uniform: buffer("shadow composite", 16, wgpu::BufferUsages::UNIFORM),
+            sized: None,
+            field_passes: 0,
+        }
+    }
+
+    /// The field's textures and buffers for a `size` field.
+    fn sized(&mut self, device: &wgpu::Device, format: wgpu::TextureFormat, size: UVec2) {
+        if self.sized.as_ref().is_some_and(|s| s.size == size) {
+            return;
+        }
+        let texels = u64::from(size.x) * u64::from(size.y);
+        let mask = texture_2d(
+            device,
+            "occluder mask",
+            size,
+            format,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        )
+        .create_view(&Default::default());
+        let light_map = texture_2d(
+            device,
+            "light map",
+            size,
+            wgpu::TextureFormat::Rgba16Float,
+            wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
+        )
+        .create_view(&Default::default());
+        let buffer = |label: &str| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: texels * 4,
+                usage: wgpu::BufferUsages::STORAGE,
+                mapped_at_creation: false,
+            })
+        };
+        let (a, b) = (buffer("seeds a"), buffer("seeds b"));
+        // A point (two floats) a texel.
+        let field = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("field"),
+            size: texels * 8,
+            usage: wgpu::BufferUsages::STORAGE,
+            mapped_at_creation: false,
+        });
+        let group = |input: &wgpu::Buffer, output: &wgpu::Buffer| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("shadows"),
+                layout: &self.layout,
+                entries: &[
+                    entry(0, self.params.as_entire_binding()),
+                    entry(1, wgpu::BindingResource::TextureView(&mask)),
+                    entry(2, input.as_entire_binding()),
+                    entry(3, output.as_entire_binding()),
+                    entry(4, field.as_entire_binding()),
+                    entry(5, self.lights.as_entire_binding()),
+                    entry(6, wgpu::BindingResource::TextureView(&light_map)),
+                    entry(
+                        7,
+                        wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                            buffer: &self.steps,
+                            offset: 0,
+                            size: wgpu::BufferSize::new(4),
+                        }),
+                    ),
+                ],
+            })
+        };
+        let groups = [group(&a, &b), group(&b, &a)];
+        let composite_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow composite"),
+            layout: &self.composite_layout,
+            entries: &[
+                entry(0, self.composite_uniform.as_entire_binding()),
+                entry(1, wgpu::BindingResource::TextureView(&light_map)),
+                entry(2, wgpu::BindingResource::Sampler(&self.sampler)),
+            ],
+        });
+        self.sized = Some(Sized {
+            size,
+            mask,
+            groups,
+            composite_group,
+        });
+    }
+}
+
+fn entry(binding: u32, resource: wgpu::BindingResource<'_>) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry { binding, resource }
+}
+
+/// The field's size for a viewport: `resolution` of it, 1 texel at least,
+/// [`MAX_FIELD_SIDE`] at most.
+pub(crate) fn field_size(viewport: Vec2, resolution: f32) -> UVec2 {
+    let r = if resolution.is_finite() {
+        resolution.clamp(0.01, 1.0)
+    } else {
+        0.5
+    };
+    (viewport * r)
+        .ceil()
+        .as_uvec2()
+        .clamp(UVec2::ONE, UVec2::splat(MAX_FIELD_SIDE))
+}
+
+/// The jump-flood steps for a field whose longest side is `side`: powers
+/// of two halving down to 1, `floor(log2(side))` of them, reaching
+/// `2^n - 1` texels (at least half the side).
+pub(crate) fn jumps(side: u32) -> Vec<u32> {
+    let n = side.max(1).ilog2();
+    (0..n).rev().map(|k| 1 << k).collect()
+}
+
+/// A frame's lights in field texels.
+fn gpu_lights(lights: &[LightDraw], to_field: &Affine2) -> Vec<GpuLight> {
+    let scale = to_field.matrix2.x_axis.length();
+    lights
+        .iter()
+        .take(MAX_LIGHTS_2D)
+        .map(|d| {
+            let l = &d.light;
+            let at = to_field.transform_point2(d.world.translation.truncate());
+            let down = d.world.transform_vector3(Vec3::Y).truncate();
+            let dir = to_field.transform_vector2(down).normalize_or(Vec2::Y);
+            let (kind, radius, cone) = match l.kind {
+                LightKind::Point => (0.0, l.radius * scale, [0.0, 1.0]),
+                LightKind::Spot { inner, outer } => {
+                    let (ci, co) = (inner.cos(), outer.cos());
+                    (1.0, l.radius * scale, [co, 1.0 / (ci - co).max(1e-4)])
+                }
+                LightKind::Directional => (2.0, l.radius.clamp(0.0, 1.5).tan(), [0.0, 1.0]),
+            };
+            let c = l.color * l.intensity.max(0.0);
+            GpuLight {
+                at: [at.x, at.y, radius.max(0.0), kind],
+                dir: [dir.x, dir.y, cone[0], cone[1]],
+                color: [c.x, c.y, c.z, l.range.map_or(0.0, |r| r * scale)],
+            }
+        })
+        .collect()
+}
+
+impl Renderer {
+    /// Whether this frame draws 2D shadows: on, lights, no 3D camera.
+    pub(super) fn shadows_active(&self) -> bool {
+        self.shadows.enabled
+            && self.camera_3d.is_none()
+            && !self.frame.lights.is_empty()
+            && self.device.limits().max_storage_buffers_per_shader_stage >= 4
+    }
+
+    /// Uploads the frame's lights and the field's settings; `None` when
+    /// the frame draws no shadows.
+    pub(super) fn plan_shadows(&mut self, camera: &Camera2d, target_size: UVec2) -> Option<Plan> {
+        if !self.shadows_active() {
+            return None;
+        }
+        let viewport = camera.viewport(target_size);
+        if viewport.size.min_element() < 1.0 {
+            return None;
+        }
+        let field = field_size(viewport.size, self.shadows.resolution);
+        let pass = self
+            .shadow_pass
+            .get_or_insert_with(|| ShadowPass::new(&self.device, self.format));
+        pass.sized(&self.device, self.format, field);
+        let to_field = Affine2::from_scale(field.as_vec2() / viewport.size)
+            * Affine2::from_translation(-viewport.origin)
+            * camera.pixels_from_world(target_size);
+        let lights = gpu_lights(&self.frame.lights, &to_field);
+        let jumps = jumps(field.max_element());
+        let reach = (1u32 << jumps.len()) - 1;
+        let s = &self.shadows;
+        let params = Params {
+            size: field.to_array(),
+            count: lights.len() as u32,
+            max_steps: s.max_steps.clamp(1, 1024),
+            ambient: [s.ambient.x, s.ambient.y, s.ambient.z, 0.0],
+            extent: [field.as_vec2().length(), reach as f32, 0.0, 0.0],
+        };
+        self.queue
+            .write_buffer(&pass.params, 0, bytemuck::bytes_of(&params));
+        self.queue
+            .write_buffer(&pass.lights, 0, bytemuck::cast_slice(&lights));
+        let mut steps = vec![0u8; SLOT as usize * MAX_JUMPS];
+        for (i, step) in jumps.iter().enumerate().take(MAX_JUMPS) {
+            steps[i * SLOT as usize..][..4].copy_from_slice(&step.to_le_bytes());
+        }
+        self.queue.write_buffer(&pass.steps, 0, &steps);
+        let vp = [
+            viewport.origin.x,
+            viewport.origin.y,
+            viewport.size.x,
+            viewport.size.y,
+        ];
+        self.queue
+            .write_buffer(&pass.composite_uniform, 0, bytemuck::cast_slice(&vp));
+        Some(Plan {
+            field,
+            jumps,
+            viewport,
+        })
+    }
+
+    /// Records the occluder mask, the distance field and the light map.
+    pub(super) fn encode_shadows(&mut self, encoder: &mut wgpu::CommandEncoder, plan: &Plan) {
+        let Some(pass) = self.shadow_pass.as_ref() else {
+            return;
+        };
+        let Some(sized) = pass.sized.as_ref() else {
+            return;
+        };
+        {
+            let mut mask = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("occluder mask"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &sized.mask,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            mask.set_bind_group(0, &self.bind_group, &[0]);
+            self.draw_batches(&mut mask, &self.frame.shadow_batches);
+        }
+        let groups = (plan.field + 7) / 8;
+        let mut c = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("shadow field and light"),
+            timestamp_writes: None,
+        });
+        let dispatch = |c: &mut wgpu::ComputePass<'_>, pipeline, group: usize, slot: usize| {
+            c.set_pipeline(pipeline);
+            c.set_bind_group(0, &sized.groups[group], &[(slot as u64 * SLOT) as u32]);
+            c.dispatch_workgroups(groups.x, groups.y, 1);
+        };
+        // Seeds into A (group 1 writes A), then back and forth.
+        dispatch(&mut c, &pass.seed, 1, 0);
+        let mut in_a = true;
+        for i in 0..plan.jumps.len().min(MAX_JUMPS) {
+            dispatch(&mut c, &pass.jump, if in_a { 0 } else { 1 }, i);
+            in_a = !in_a;
+        }
+        dispatch(&mut c, &pass.resolve, if in_a { 0 } else { 1 }, 0);
+        dispatch(&mut c, &pass.light, 0, 0);
+        drop(c);
+        if let Some(p) = self.shadow_pass.as_mut() {
+            p.field_passes = plan.jumps.len() as u32 + 2;
+        }
+    }
+
+    /// Multiplies what the pass has drawn so far by the light map.
+    pub(super) fn composite_shadows(&self, pass: &mut wgpu::RenderPass<'_>, plan: &Plan) {
+        let Some(shadows) = self.shadow_pass.as_ref() else {
+            return;
+        };
+        let Some(sized) = shadows.sized.as_ref() else {
+            return;
+        };
+        let vp = plan.viewport;
+        pass.set_viewport(vp.origin.x, vp.origin.y, vp.size.x, vp.size.y, 0.0, 1.0);
+        pass.set_pipeline(&shadows.composite);
+        pass.set_bind_group(0, &sized.composite_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+
+    /// Passes the last shadowed frame's distance field took: the seeds,
+    /// the jumps, the resolve (`floor(log2(side)) + 2`); 0 before any.
+    pub fn shadow_field_passes(&self) -> u32 {
+        self.shadow_pass.as_ref().map_or(0, |p| p.field_passes)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jumps_halve_to_one_and_reach_half_the_side() {
+        assert_eq!(jumps(640), [256, 128, 64, 32, 16, 8, 4, 2, 1]);
+        assert_eq!(jumps(512), [256, 128, 64, 32, 16, 8, 4, 2, 1]);
+        assert_eq!(jumps(1), Vec::<u32>::new());
+        for side in [2u32, 3, 100, 640, 1023, 4096] {
+            let n = jumps(side).len() as u32;
+            assert!(n as f32 <= (side as f32).log2());
+            assert!((1u32 << n) > side / 2, "{side}");
+        }
+    }
+
+    #[test]
+    fn field_size_is_bounded() {
+        assert_eq!(
+            field_size(Vec2::new(1280.0, 720.0), 0.5),
+            UVec2::new(640, 360)
+        );
+        assert_eq!(
+            field_size(Vec2::new(1280.0, 720.0), f32::NAN),
+            UVec2::new(640, 360)
+        );
+        assert_eq!(field_size(Vec2::new(1e6, 3.0), 1.0), UVec2::new(4096, 3));
+        assert_eq!(field_size(Vec2::new(10.0, 10.0), 0.0), UVec2::ONE);
+    }
+}

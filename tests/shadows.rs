@@ -1,0 +1,219 @@
+//! Soft 2D shadows (the `shadows` feature): goldens of a point light over
+//! three occluders (small and large light) and a spot light; the
+//! penumbra's width against the geometry; determinism; the field's pass
+//! count.
+
+#![cfg(feature = "shadows")]
+
+mod support;
+
+use image::RgbaImage;
+use zoetrope::glam::{Affine3A, UVec2, Vec2, Vec3, vec2};
+use zoetrope::model::{Light, LightKind};
+use zoetrope::render::Shadows2d;
+use zoetrope::{Camera2d, Color, DisplayFile, Gpu, Offscreen, Primitive, Renderer};
+
+const SIZE: UVec2 = UVec2::new(320, 180);
+
+fn light(kind: LightKind, radius: f32) -> Primitive {
+    let mut l = Light::new(kind, 1.0);
+    l.radius = radius;
+    Primitive::Light(l)
+}
+
+/// A pale floor and three occluders (a square, a disc, a triangle), and
+/// `light` at `at`, turned by `angle`.
+fn three_occluders(light: Primitive, at: Vec2, angle: f32) -> DisplayFile {
+    let mut file = DisplayFile::new();
+    file.put(
+        "floor",
+        [Primitive::rect(
+            Vec2::ZERO,
+            SIZE.as_vec2(),
+            Color::rgb(230, 226, 214),
+        )],
+    );
+    file.put(
+        "square",
+        [Primitive::rect(
+            vec2(150.0, 40.0),
+            vec2(24.0, 24.0),
+            Color::rgb(70, 90, 160),
+        )],
+    );
+    file.put(
+        "disc",
+        [Primitive::circle(
+            vec2(120.0, 130.0),
+            14.0,
+            Color::rgb(160, 70, 60),
+        )],
+    );
+    file.put(
+        "triangle",
+        [Primitive::polygon(
+            vec![vec2(220.0, 100.0), vec2(250.0, 140.0), vec2(205.0, 145.0)],
+            Color::rgb(60, 140, 80),
+        )],
+    );
+    for name in ["square", "disc", "triangle"] {
+        file.set_casts_shadow(name, true).unwrap();
+    }
+    file.put("light", [light]);
+    file.set_transform(
+        "light",
+        Affine3A::from_translation(at.extend(0.0)) * Affine3A::from_rotation_z(angle),
+    )
+    .unwrap();
+    file
+}
+
+fn render(gpu: &Gpu, file: &DisplayFile, shadows: Shadows2d) -> (RgbaImage, u32) {
+    let mut r = Renderer::new(gpu, zoetrope::render::OFFSCREEN_FORMAT);
+    r.shadows = shadows;
+    let target = Offscreen::new(gpu, SIZE);
+    let camera = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
+    r.render(file, &camera, target.view(), SIZE);
+    (target.read(gpu).unwrap(), r.shadow_field_passes())
+}
+
+fn gpu() -> Gpu {
+    Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)")
+}
+
+#[test]
+fn point_light_over_three_occluders() {
+    let gpu = gpu();
+    let at = vec2(90.0, 70.0);
+    let (hard, passes) = render(
+        &gpu,
+        &three_occluders(light(LightKind::Point, 0.0), at, 0.0),
+        Shadows2d::default(),
+    );
+    support::check("shadows_point_hard", &hard);
+    let (soft, _) = render(
+        &gpu,
+        &three_occluders(light(LightKind::Point, 12.0), at, 0.0),
+        Shadows2d::default(),
+    );
+    support::check("shadows_point_soft", &soft);
+    // 160x90 texels at half resolution: floor(log2(160)) = 7 jumps, a
+    // seed pass and a resolve.
+    assert_eq!(passes, 7 + 2);
+    assert!(passes as f32 <= 160f32.log2() + 2.0);
+}
+
+#[test]
+fn spot_light() {
+    let gpu = gpu();
+    let mut l = Light::new(
+        LightKind::Spot {
+            inner: 0.35,
+            outer: 0.6,
+        },
+        1.0,
+    );
+    l.radius = 6.0;
+    // At the top left, turned to shine down and to the right.
+    let file = three_occluders(Primitive::Light(l), vec2(60.0, 10.0), -0.9);
+    let (image, _) = render(&gpu, &file, Shadows2d::default());
+    support::check("shadows_spot", &image);
+}
+
+#[test]
+fn the_same_scene_renders_the_same_twice() {
+    let gpu = gpu();
+    let file = three_occluders(light(LightKind::Point, 12.0), vec2(90.0, 70.0), 0.0);
+    let (a, _) = render(&gpu, &file, Shadows2d::default());
+    let (b, _) = render(&gpu, &file, Shadows2d::default());
+    assert!(a == b, "two renders of one scene differ");
+}
+
+/// Without lights the pass does nothing: the picture is the plain one.
+#[test]
+fn no_light_no_pass() {
+    let gpu = gpu();
+    let mut file = three_occluders(light(LightKind::Point, 0.0), Vec2::ZERO, 0.0);
+    file.delete("light").unwrap();
+    let (lit, passes) = render(&gpu, &file, Shadows2d::default());
+    let (plain, _) = render(
+        &gpu,
+        &file,
+        Shadows2d {
+            enabled: false,
+            ..Default::default()
+        },
+    );
+    assert_eq!(passes, 0);
+    assert!(lit == plain);
+    let _ = Vec3::ZERO;
+}
+
+/// A point light of radius `r` level with the end of a thin wall 60
+/// pixels away; the light reaching the column 240 pixels from the light,
+/// down from the wall's shadow edge (fraction of the light, 0..1).
+fn profile_behind_a_wall(gpu: &Gpu, r: f32) -> Vec<f32> {
+    let mut file = DisplayFile::new();
+    file.put(
+        "floor",
+        [Primitive::rect(Vec2::ZERO, SIZE.as_vec2(), Color::WHITE)],
+    );
+    file.put(
+        "wall",
+        [Primitive::rect(
+            vec2(100.0, 0.0),
+            vec2(4.0, 100.0),
+            Color::BLACK,
+        )],
+    );
+    file.set_casts_shadow("wall", true).unwrap();
+    file.put("light", [light(LightKind::Point, r)]);
+    file.set_transform(
+        "light",
+        Affine3A::from_translation(Vec3::new(40.0, 100.0, 0.0)),
+    )
+    .unwrap();
+    let shadows = Shadows2d {
+        ambient: Vec3::ZERO,
+        resolution: 1.0,
+        ..Default::default()
+    };
+    let (image, _) = render(gpu, &file, shadows);
+    // The composite multiplies display values by the light's; white
+    // floor: the pixel is the light, encoded.
+    (0..SIZE.y)
+        .map(|y| (f32::from(image.get_pixel(280, y)[0]) / 255.0).powf(2.2))
+        .collect()
+}
+
+/// Where `profile` first rises through `level`, interpolated.
+fn crossing(profile: &[f32], level: f32) -> f32 {
+    let i = profile
+        .windows(2)
+        .position(|w| w[0] < level && w[1] >= level)
+        .expect("the profile crosses the level");
+    i as f32 + (level - profile[i]) / (profile[i + 1] - profile[i])
+}
+
+/// The penumbra (where part of the light is hidden) is as wide as the
+/// light's radius times how much farther the receiver is than the
+/// occluder: R · (d_r − d_b) / d_b, within 15%, for three radii.
+#[test]
+fn penumbra_width_follows_the_geometry() {
+    let gpu = gpu();
+    let (d_r, d_b) = (240.0, 60.0);
+    for r in [4.0, 8.0, 12.0] {
+        let profile = profile_behind_a_wall(&gpu, r);
+        // Dark under the wall's shadow, lit well below it.
+        assert!(profile[60] < 0.02, "{r}: {}", profile[60]);
+        assert!(profile[170] > 0.98, "{r}: {}", profile[170]);
+        // The estimate is linear across the penumbra: its middle half
+        // spans half of it.
+        let width = 2.0 * (crossing(&profile, 0.75) - crossing(&profile, 0.25));
+        let geometric = r * (d_r - d_b) / d_b;
+        assert!(
+            (width / geometric - 1.0).abs() <= 0.15,
+            "radius {r}: penumbra {width:.1} px, geometry says {geometric:.1}"
+        );
+    }
+}
