@@ -97,10 +97,10 @@ fn point_light_over_three_occluders() {
         Shadows2d::default(),
     );
     support::check("shadows_point_soft", &soft);
-    // 160x90 texels at half resolution: floor(log2(160)) = 7 jumps, a
-    // seed pass and a resolve.
-    assert_eq!(passes, 7 + 2);
-    assert!(passes as f32 <= 160f32.log2() + 2.0);
+    // 80x45 texels at a quarter of the resolution: floor(log2(80)) = 6
+    // jumps, a seed pass and a resolve.
+    assert_eq!(passes, 6 + 2);
+    assert!(passes as f32 <= 80f32.log2() + 2.0);
 }
 
 #[test]

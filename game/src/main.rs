@@ -3,7 +3,7 @@
 //!
 //! Keys: Esc quits, F3 frame-time overlay, F4 the intro's timeline, F10
 //! vsync, F11 full screen, F12 screenshot (into `screenshots/` under the
-//! working directory), M mute.
+//! working directory), L shadows, M mute.
 
 mod meadow;
 
@@ -25,7 +25,7 @@ use meadow::{Meadow, SCREEN};
     version,
     after_help = "Keys: Esc quits, F3 frame-time overlay, F4 the intro's timeline (drag to \
                   scrub or retime, arrows step, Space plays), F10 vsync, F11 full screen, \
-                  F12 screenshot (into screenshots/ under the working directory), M mute.\n\
+                  F12 screenshot (into screenshots/ under the working directory), L shadows, M mute.\n\
                   Set RUST_LOG=info to see what the engine says."
 )]
 struct Options {
@@ -55,6 +55,9 @@ struct Options {
     /// memory every 1,000 frames
     #[arg(long, requires = "frames")]
     soak: bool,
+    /// Draw the sun's light without shadows (L toggles them in the game)
+    #[arg(long)]
+    no_shadows: bool,
     /// Advance 1/60 s every frame whatever the clock says, so a window
     /// shows exactly the headless frames, tick for tick
     #[arg(long)]
@@ -126,6 +129,7 @@ fn headless(o: &Options) -> Result<ExitCode, String> {
     let mut game = Meadow::load(&root.join("meadow"), replay).map_err(|e| e.to_string())?;
     game.screenshots = o.screenshot.clone();
     game.soak = o.soak;
+    game.shadows = !o.no_shadows;
     let frames = o.frames.unwrap_or(u32::MAX);
     run_headless(&config, &mut game, frames, FRAME_TIME).map_err(|e| e.to_string())?;
     report(&game, o)?;
@@ -166,6 +170,7 @@ fn windowed(o: Options) -> Result<ExitCode, String> {
     let config = config(&o, &replay);
     let mut game = Meadow::load(&root.join("meadow"), replay).map_err(|e| e.to_string())?;
     game.screenshots = o.screenshot.clone();
+    game.shadows = !o.no_shadows;
     match run_window(config, game) {
         Ok(game) => {
             report(&game, &o)?;

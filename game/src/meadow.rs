@@ -118,6 +118,8 @@ pub struct Meadow {
     vsync: bool,
     hovered: Option<String>,
     overlay: bool,
+    /// The sun's soft shadows (`--no-shadows` and L turn them off).
+    pub shadows: bool,
     /// Frame times since the start, for the summary line.
     pub times: FrameTimes,
     /// Screenshots still to take: (tick, path).
@@ -252,6 +254,7 @@ impl Meadow {
             vsync: true,
             hovered: None,
             overlay: false,
+            shadows: true,
             times: FrameTimes::new(0),
             screenshots: Vec::new(),
             patience,
@@ -345,6 +348,7 @@ impl Game for Meadow {
                 ScriptEvent::Play { .. } => {}
             }
         }
+        self.lower_sun();
         if let Some(c) = &mut self.bird_clip {
             c.advance();
         }
@@ -376,6 +380,7 @@ impl Game for Meadow {
 
     fn prepare_profiled(&mut self, renderer: &mut Renderer, p: &mut Profiler) {
         self.times.frame();
+        renderer.shadows.enabled = self.shadows;
         p.begin("palettes");
         renderer.set_palette(self.art.sky_palette, &self.sky.palette(self.tick).0);
         renderer.set_palette(self.art.river_palette, &self.river.palette(self.tick).0);

@@ -386,6 +386,27 @@ impl Frame {
         }
     }
 
+    /// A fingerprint of what the shadow pass's occluder mask draws: the
+    /// casting segments' instances, vertices and draws as encoded (not
+    /// their revisions: a segment rebuilt each tick the same, an idle
+    /// actor, draws the same mask). Equal from one frame to the next, the
+    /// mask (and the distance field made from it) would come out the same.
+    #[cfg(feature = "shadows")]
+    pub(crate) fn shadow_key(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        for e in self.retained.segments.iter().filter(|e| e.casts_shadow) {
+            let sprites = &self.sprites[e.sprites.start as usize..e.sprites.end as usize];
+            let shapes = &self.shapes[e.shapes.start as usize..e.shapes.end as usize];
+            bytemuck::cast_slice::<_, u8>(sprites).hash(&mut h);
+            bytemuck::cast_slice::<_, u8>(shapes).hash(&mut h);
+        }
+        for b in &self.shadow_batches {
+            (b.kind as u8, b.range.clone()).hash(&mut h);
+        }
+        h.finish()
+    }
+
     /// Whether any world sprite has an opaque interior: only those hide
     /// others.
     pub fn has_occluders(&self) -> bool {

@@ -32,8 +32,9 @@ pub struct Shadows2d {
     /// drawn, they do not brighten it.
     pub ambient: Vec3,
     /// The distance field's and light map's size as a fraction of the
-    /// viewport's (0.5 by default: a quarter of the texels; the light map
-    /// is smoothed back up).
+    /// viewport's (0.25 by default: a texel per 4x4 pixels, the light map
+    /// smoothed back up; hard shadows get edges that soft; 1.0 for exact
+    /// ones). The pass's cost goes with the texels.
     pub resolution: f32,
     /// Ray-march steps per texel and light at most.
     pub max_steps: u32,
@@ -44,7 +45,7 @@ impl Default for Shadows2d {
         Shadows2d {
             enabled: true,
             ambient: Vec3::splat(0.4),
-            resolution: 0.5,
+            resolution: 0.25,
             max_steps: 64,
         }
     }
@@ -81,53 +82,75 @@ struct GpuLight {
 
 /// The GPU side of the shadow pass, made on the first frame that needs it.
 pub(crate) struct ShadowPass {
-    layout: wgpu::BindGroupLayout,
-    seed: wgpu::ComputePipeline,
-    jump: wgpu::ComputePipeline,
-    resolve: wgpu::ComputePipeline,
-    light: wgpu::ComputePipeline,
-    composite_layout: wgpu::BindGroupLayout,
+    seed: wgpu::RenderPipeline,
+    jump: wgpu::RenderPipeline,
+    resolve: wgpu::RenderPipeline,
+    light: wgpu::RenderPipeline,
     composite: wgpu::RenderPipeline,
+    layouts: Layouts,
     sampler: wgpu::Sampler,
     params: wgpu::Buffer,
     steps: wgpu::Buffer,
     lights: wgpu::Buffer,
     composite_uniform: wgpu::Buffer,
+    params_group: wgpu::BindGroup,
     sized: Option<Sized>,
     /// Passes the last frame's distance field took.
     pub field_passes: u32,
+    /// What the field and the light map were last made from (see
+    /// [`Plan`]): equal, they are still right.
+    field_key: Option<u64>,
+    light_key: Option<u64>,
+}
+
+/// The bind group layouts of shadow.wgsl's groups, and the composite's.
+struct Layouts {
+    params: wgpu::BindGroupLayout,
+    mask: wgpu::BindGroupLayout,
+    seeds: wgpu::BindGroupLayout,
+    light: wgpu::BindGroupLayout,
+    composite: wgpu::BindGroupLayout,
 }
 
 /// What depends on the field's size.
 struct Sized {
     size: UVec2,
     mask: wgpu::TextureView,
-    /// in = A, out = B; and in = B, out = A.
-    groups: [wgpu::BindGroup; 2],
+    /// The seeds, flooded back and forth between the two.
+    seeds: [wgpu::TextureView; 2],
+    field: wgpu::TextureView,
+    light_map: wgpu::TextureView,
+    mask_group: wgpu::BindGroup,
+    /// Reading seeds A, and B.
+    seeds_groups: [wgpu::BindGroup; 2],
+    light_group: wgpu::BindGroup,
     composite_group: wgpu::BindGroup,
 }
 
 /// What a frame's shadow pass needs, worked out before drawing.
 pub(crate) struct Plan {
-    field: UVec2,
     jumps: Vec<u32>,
     viewport: Viewport,
+    /// The occluders (or the view of them) changed: mask and field anew.
+    build_field: bool,
+    /// The field or the lights changed: the light map anew.
+    relight: bool,
 }
 
-fn compute_entry(binding: u32, ty: wgpu::BindingType) -> wgpu::BindGroupLayoutEntry {
+/// A hash of `parts`.
+fn key(parts: &[&[u8]]) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    parts.hash(&mut h);
+    h.finish()
+}
+
+fn fragment_entry(binding: u32, ty: wgpu::BindingType) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
+        visibility: wgpu::ShaderStages::FRAGMENT,
         ty,
         count: None,
-    }
-}
-
-fn storage(read_only: bool) -> wgpu::BindingType {
-    wgpu::BindingType::Buffer {
-        ty: wgpu::BufferBindingType::Storage { read_only },
-        has_dynamic_offset: false,
-        min_binding_size: None,
     }
 }
 
@@ -139,109 +162,159 @@ fn uniform(has_dynamic_offset: bool) -> wgpu::BindingType {
     }
 }
 
+/// Read-only storage, not uniforms, for what the field's shaders branch
+/// and loop on: lavapipe specialises a shader on the uniform values its
+/// control flow reads and keeps every variant it compiles, so uniforms
+/// that change each frame (a moving light) cost a compile and memory
+/// that is never given back (about 600 KB a frame, measured).
+fn storage() -> wgpu::BindingType {
+    wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Storage { read_only: true },
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    }
+}
+
+fn texture(sample_type: wgpu::TextureSampleType) -> wgpu::BindingType {
+    wgpu::BindingType::Texture {
+        sample_type,
+        view_dimension: wgpu::TextureViewDimension::D2,
+        multisampled: false,
+    }
+}
+
+/// The field's render targets.
+const SEED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
+const FIELD_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
+const LIGHT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
 impl ShadowPass {
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> ShadowPass {
+        let layout = |label: &str, entries: &[wgpu::BindGroupLayoutEntry]| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(label),
+                entries,
+            })
+        };
+        let unfiltered = wgpu::TextureSampleType::Float { filterable: false };
+        let layouts = Layouts {
+            params: layout("shadow params", &[fragment_entry(0, storage())]),
+            mask: layout("occluder mask", &[fragment_entry(0, texture(unfiltered))]),
+            seeds: layout(
+                "seeds",
+                &[
+                    fragment_entry(0, texture(wgpu::TextureSampleType::Uint)),
+                    fragment_entry(1, uniform(true)),
+                ],
+            ),
+            light: layout(
+                "field and lights",
+                &[
+                    fragment_entry(0, texture(unfiltered)),
+                    fragment_entry(1, storage()),
+                ],
+            ),
+            composite: layout(
+                "shadow composite",
+                &[
+                    super::layout_entry(0, uniform(false)),
+                    super::layout_entry(1, super::texture_binding()),
+                    super::layout_entry(
+                        2,
+                        wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    ),
+                ],
+            ),
+        };
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("zoetrope shadows"),
             source: wgpu::ShaderSource::Wgsl(include_str!("shadow.wgsl").into()),
         });
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadows"),
-            entries: &[
-                compute_entry(0, uniform(false)),
-                compute_entry(1, super::texture_binding()),
-                compute_entry(2, storage(true)),
-                compute_entry(3, storage(false)),
-                compute_entry(4, storage(false)),
-                compute_entry(5, storage(true)),
-                compute_entry(
-                    6,
-                    wgpu::BindingType::StorageTexture {
-                        access: wgpu::StorageTextureAccess::WriteOnly,
-                        format: wgpu::TextureFormat::Rgba16Float,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                    },
-                ),
-                compute_entry(7, uniform(true)),
-            ],
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("shadows"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let compute = |entry: &str| {
-            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(entry),
-                layout: Some(&pipeline_layout),
-                module: &module,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                cache: None,
-            })
-        };
         let composite_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("zoetrope shadow composite"),
             source: wgpu::ShaderSource::Wgsl(include_str!("shadow_composite.wgsl").into()),
         });
-        let composite_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadow composite"),
-            entries: &[
-                super::layout_entry(0, uniform(false)),
-                super::layout_entry(1, super::texture_binding()),
-                super::layout_entry(
-                    2,
-                    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                ),
-            ],
-        });
-        let composite_pipeline_layout =
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("shadow composite"),
-                bind_group_layouts: &[Some(&composite_layout)],
+        let encode = [("encode", if format.is_srgb() { 0.0 } else { 1.0 })];
+        let pipeline = |label: &str,
+                        module: &wgpu::ShaderModule,
+                        (vs, fs): (&str, &str),
+                        groups: &[Option<&wgpu::BindGroupLayout>],
+                        target: wgpu::ColorTargetState| {
+            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: groups,
                 immediate_size: 0,
             });
-        let encode = [("encode", if format.is_srgb() { 0.0 } else { 1.0 })];
-        let composite = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow composite"),
-            layout: Some(&composite_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &composite_module,
-                entry_point: Some("composite_vs"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &composite_module,
-                entry_point: Some("composite_fs"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &encode,
-                    ..Default::default()
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some(vs),
+                    compilation_options: Default::default(),
+                    buffers: &[],
                 },
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    // The scene times the light; its alpha kept.
-                    blend: Some(wgpu::BlendState {
-                        color: wgpu::BlendComponent {
-                            src_factor: wgpu::BlendFactor::Zero,
-                            dst_factor: wgpu::BlendFactor::Src,
-                            operation: wgpu::BlendOperation::Add,
-                        },
-                        alpha: wgpu::BlendComponent {
-                            src_factor: wgpu::BlendFactor::Zero,
-                            dst_factor: wgpu::BlendFactor::One,
-                            operation: wgpu::BlendOperation::Add,
-                        },
-                    }),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            multiview_mask: None,
-            cache: None,
-        });
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some(fs),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: if fs == "light_fs" { &encode } else { &[] },
+                        ..Default::default()
+                    },
+                    targets: &[Some(target)],
+                }),
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState::default(),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let l = &layouts;
+        let field_pass = |label: &str,
+                          fs: &str,
+                          groups: &[Option<&wgpu::BindGroupLayout>],
+                          f: wgpu::TextureFormat| {
+            pipeline(label, &module, ("field_vs", fs), groups, f.into())
+        };
+        let seed = field_pass(
+            "shadow seed",
+            "seed_fs",
+            &[Some(&l.params), Some(&l.mask)],
+            SEED_FORMAT,
+        );
+        let seeds_groups = [Some(&l.params), None, Some(&l.seeds)];
+        let jump = field_pass("shadow jump", "jump_fs", &seeds_groups, SEED_FORMAT);
+        let resolve = field_pass("shadow resolve", "resolve_fs", &seeds_groups, FIELD_FORMAT);
+        let light = field_pass(
+            "shadow light",
+            "light_fs",
+            &[Some(&l.params), None, None, Some(&l.light)],
+            LIGHT_FORMAT,
+        );
+        let composite = pipeline(
+            "shadow composite",
+            &composite_module,
+            ("composite_vs", "composite_fs"),
+            &[Some(&l.composite)],
+            wgpu::ColorTargetState {
+                format,
+                // The scene times the light; its alpha kept.
+                blend: Some(wgpu::BlendState {
+                    color: wgpu::BlendComponent {
+                        src_factor: wgpu::BlendFactor::Zero,
+                        dst_factor: wgpu::BlendFactor::Src,
+                        operation: wgpu::BlendOperation::Add,
+                    },
+                    alpha: wgpu::BlendComponent {
+                        src_factor: wgpu::BlendFactor::Zero,
+                        dst_factor: wgpu::BlendFactor::One,
+                        operation: wgpu::BlendOperation::Add,
+                    },
+                }),
+                write_mask: wgpu::ColorWrites::ALL,
+            },
+        );
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("light map"),
             mag_filter: wgpu::FilterMode::Linear,
@@ -256,114 +329,139 @@ impl ShadowPass {
                 mapped_at_creation: false,
             })
         };
+        let (uniform_use, storage_use) = (wgpu::BufferUsages::UNIFORM, wgpu::BufferUsages::STORAGE);
+        let params = buffer(
+            "shadow params",
+            std::mem::size_of::<Params>() as u64,
+            storage_use,
+        );
+        let params_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow params"),
+            layout: &layouts.params,
+            entries: &[entry(0, params.as_entire_binding())],
+        });
         ShadowPass {
-            seed: compute("seed"),
-            jump: compute("jump"),
-            resolve: compute("resolve"),
-            light: compute("light"),
-            layout,
-            composite_layout,
+            seed,
+            jump,
+            resolve,
+            light,
             composite,
             sampler,
-            params: buffer(
-                "shadow params",
-                std::mem::size_of::<Params>() as u64,
-                wgpu::BufferUsages::UNIFORM,
-            ),
-            steps: buffer(
-                "jump steps",
-                SLOT * MAX_JUMPS as u64,
-                wgpu::BufferUsages::UNIFORM,
-            ),
+            params,
+            steps: buffer("jump steps", SLOT * MAX_JUMPS as u64, uniform_use),
             lights: buffer(
                 "lights",
                 (std::mem::size_of::<GpuLight>() * MAX_LIGHTS_2D) as u64,
-                wgpu::BufferUsages::STORAGE,
+                storage_use,
             ),
-            composite_uniform: buffer("shadow composite", 16, wgpu::BufferUsages::UNIFORM),
+            composite_uniform: buffer("shadow composite", 16, uniform_use),
+            params_group,
+            layouts,
             sized: None,
             field_passes: 0,
+            field_key: None,
+            light_key: None,
         }
     }
 
-    /// The field's textures and buffers for a `size` field.
+    /// The field's textures for a `size` field.
     fn sized(&mut self, device: &wgpu::Device, format: wgpu::TextureFormat, size: UVec2) {
         if self.sized.as_ref().is_some_and(|s| s.size == size) {
             return;
         }
-        let texels = u64::from(size.x) * u64::from(size.y);
-        let mask = texture_2d(
-            device,
-            "occluder mask",
-            size,
-            format,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-        )
-        .create_view(&Default::default());
-        let light_map = texture_2d(
-            device,
-            "light map",
-            size,
-            wgpu::TextureFormat::Rgba16Float,
-            wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
-        )
-        .create_view(&Default::default());
-        let buffer = |label: &str| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: texels * 4,
-                usage: wgpu::BufferUsages::STORAGE,
-                mapped_at_creation: false,
-            })
+        // New textures hold nothing yet.
+        (self.field_key, self.light_key) = (None, None);
+        let target = |label: &str, format| {
+            texture_2d(
+                device,
+                label,
+                size,
+                format,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            )
+            .create_view(&Default::default())
         };
-        let (a, b) = (buffer("seeds a"), buffer("seeds b"));
-        // A point (two floats) a texel.
-        let field = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("field"),
-            size: texels * 8,
-            usage: wgpu::BufferUsages::STORAGE,
-            mapped_at_creation: false,
+        let mask = target("occluder mask", format);
+        let seeds = [
+            target("seeds a", SEED_FORMAT),
+            target("seeds b", SEED_FORMAT),
+        ];
+        let field = target("field", FIELD_FORMAT);
+        let light_map = target("light map", LIGHT_FORMAT);
+        let group =
+            |label: &str, layout: &wgpu::BindGroupLayout, entries: &[wgpu::BindGroupEntry<'_>]| {
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some(label),
+                    layout,
+                    entries,
+                })
+            };
+        let view = wgpu::BindingResource::TextureView;
+        let step = wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+            buffer: &self.steps,
+            offset: 0,
+            size: wgpu::BufferSize::new(4),
         });
-        let group = |input: &wgpu::Buffer, output: &wgpu::Buffer| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("shadows"),
-                layout: &self.layout,
-                entries: &[
-                    entry(0, self.params.as_entire_binding()),
-                    entry(1, wgpu::BindingResource::TextureView(&mask)),
-                    entry(2, input.as_entire_binding()),
-                    entry(3, output.as_entire_binding()),
-                    entry(4, field.as_entire_binding()),
-                    entry(5, self.lights.as_entire_binding()),
-                    entry(6, wgpu::BindingResource::TextureView(&light_map)),
-                    entry(
-                        7,
-                        wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                            buffer: &self.steps,
-                            offset: 0,
-                            size: wgpu::BufferSize::new(4),
-                        }),
-                    ),
-                ],
-            })
-        };
-        let groups = [group(&a, &b), group(&b, &a)];
-        let composite_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow composite"),
-            layout: &self.composite_layout,
-            entries: &[
-                entry(0, self.composite_uniform.as_entire_binding()),
-                entry(1, wgpu::BindingResource::TextureView(&light_map)),
-                entry(2, wgpu::BindingResource::Sampler(&self.sampler)),
-            ],
+        let l = &self.layouts;
+        let seeds_groups = [0, 1].map(|i| {
+            group(
+                "seeds",
+                &l.seeds,
+                &[entry(0, view(&seeds[i])), entry(1, step.clone())],
+            )
         });
         self.sized = Some(Sized {
+            mask_group: group("occluder mask", &l.mask, &[entry(0, view(&mask))]),
+            light_group: group(
+                "field and lights",
+                &l.light,
+                &[
+                    entry(0, view(&field)),
+                    entry(1, self.lights.as_entire_binding()),
+                ],
+            ),
+            composite_group: group(
+                "shadow composite",
+                &l.composite,
+                &[
+                    entry(0, self.composite_uniform.as_entire_binding()),
+                    entry(1, view(&light_map)),
+                    entry(2, wgpu::BindingResource::Sampler(&self.sampler)),
+                ],
+            ),
+            seeds_groups,
             size,
             mask,
-            groups,
-            composite_group,
+            seeds,
+            field,
+            light_map,
         });
     }
+}
+
+/// A render pass over all of `target`, cleared to `clear` or loaded.
+fn field_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    target: &wgpu::TextureView,
+    clear: Option<wgpu::Color>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: target,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: clear.map_or(wgpu::LoadOp::Load, wgpu::LoadOp::Clear),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
 }
 
 fn entry(binding: u32, resource: wgpu::BindingResource<'_>) -> wgpu::BindGroupEntry<'_> {
@@ -459,6 +557,21 @@ impl Renderer {
             ambient: [s.ambient.x, s.ambient.y, s.ambient.z, 0.0],
             extent: [field.as_vec2().length(), reach as f32, 0.0, 0.0],
         };
+        // A still scene (or one whose occluders stand still while lights
+        // move) skips what would come out the same.
+        let field_key = key(&[
+            &self.frame.shadow_key().to_le_bytes(),
+            bytemuck::cast_slice(&to_field.to_cols_array()),
+            bytemuck::cast_slice(&field.to_array()),
+        ]);
+        let light_key = key(&[
+            &field_key.to_le_bytes(),
+            bytemuck::bytes_of(&params),
+            bytemuck::cast_slice(&lights),
+        ]);
+        let build_field = pass.field_key != Some(field_key);
+        let relight = pass.light_key != Some(light_key);
+        (pass.field_key, pass.light_key) = (Some(field_key), Some(light_key));
         self.queue
             .write_buffer(&pass.params, 0, bytemuck::bytes_of(&params));
         self.queue
@@ -477,9 +590,10 @@ impl Renderer {
         self.queue
             .write_buffer(&pass.composite_uniform, 0, bytemuck::cast_slice(&vp));
         Some(Plan {
-            field,
             jumps,
             viewport,
+            build_field,
+            relight,
         })
     }
 
@@ -491,47 +605,53 @@ impl Renderer {
         let Some(sized) = pass.sized.as_ref() else {
             return;
         };
-        {
-            let mut mask = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("occluder mask"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &sized.mask,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+        if plan.build_field {
+            let clear = Some(wgpu::Color::TRANSPARENT);
+            let mut mask = field_pass(encoder, "occluder mask", &sized.mask, clear);
             mask.set_bind_group(0, &self.bind_group, &[0]);
             self.draw_batches(&mut mask, &self.frame.shadow_batches);
+            drop(mask);
+            // Each pass draws one triangle over its target; every texel is
+            // written, so nothing needs clearing or loading.
+            let mut run = |label: &str,
+                           pipeline: &wgpu::RenderPipeline,
+                           target: &wgpu::TextureView,
+                           group: (u32, &wgpu::BindGroup, u64)| {
+                let mut p = field_pass(encoder, label, target, None);
+                p.set_pipeline(pipeline);
+                p.set_bind_group(0, &pass.params_group, &[]);
+                let offsets = [(group.2 * SLOT) as u32];
+                let dynamic = if group.0 == 2 { &offsets[..] } else { &[] };
+                p.set_bind_group(group.0, group.1, dynamic);
+                p.draw(0..3, 0..1);
+            };
+            // Seeds into A, then back and forth.
+            run(
+                "shadow seed",
+                &pass.seed,
+                &sized.seeds[0],
+                (1, &sized.mask_group, 0),
+            );
+            let mut from = 0;
+            for (i, _) in plan.jumps.iter().enumerate().take(MAX_JUMPS) {
+                let to = 1 - from;
+                let group = (2, &sized.seeds_groups[from], i as u64);
+                run("shadow jump", &pass.jump, &sized.seeds[to], group);
+                from = to;
+            }
+            let group = (2, &sized.seeds_groups[from], 0);
+            run("shadow resolve", &pass.resolve, &sized.field, group);
         }
-        let groups = (plan.field + 7) / 8;
-        let mut c = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("shadow field and light"),
-            timestamp_writes: None,
-        });
-        let dispatch = |c: &mut wgpu::ComputePass<'_>, pipeline, group: usize, slot: usize| {
-            c.set_pipeline(pipeline);
-            c.set_bind_group(0, &sized.groups[group], &[(slot as u64 * SLOT) as u32]);
-            c.dispatch_workgroups(groups.x, groups.y, 1);
-        };
-        // Seeds into A (group 1 writes A), then back and forth.
-        dispatch(&mut c, &pass.seed, 1, 0);
-        let mut in_a = true;
-        for i in 0..plan.jumps.len().min(MAX_JUMPS) {
-            dispatch(&mut c, &pass.jump, if in_a { 0 } else { 1 }, i);
-            in_a = !in_a;
+        if plan.build_field || plan.relight {
+            let mut p = field_pass(encoder, "shadow light", &sized.light_map, None);
+            p.set_pipeline(&pass.light);
+            p.set_bind_group(0, &pass.params_group, &[]);
+            p.set_bind_group(3, &sized.light_group, &[]);
+            p.draw(0..3, 0..1);
         }
-        dispatch(&mut c, &pass.resolve, if in_a { 0 } else { 1 }, 0);
-        dispatch(&mut c, &pass.light, 0, 0);
-        drop(c);
-        if let Some(p) = self.shadow_pass.as_mut() {
+        if plan.build_field
+            && let Some(p) = self.shadow_pass.as_mut()
+        {
             p.field_passes = plan.jumps.len() as u32 + 2;
         }
     }

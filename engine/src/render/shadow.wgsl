@@ -15,6 +15,10 @@
 //             shadows whose penumbra widens with the light's size and the
 //             distance from the occluder, at no extra march cost;
 // 5. the composite (shadow_composite.wgsl) multiplies the scene by the light.
+//
+// Each is a full-field render pass (a triangle over the target, one
+// fragment a texel), not a compute dispatch: lavapipe (Mesa 22.3) keeps
+// about 200 KB for every dispatch and never gives it back.
 
 struct Params {
     // Field size in texels.
@@ -46,22 +50,28 @@ struct Step {
 };
 
 const NONE: u32 = 0xffffffffu;
+const MAX_LIGHTS: u32 = 64u;
 
-@group(0) @binding(0) var<uniform> params: Params;
-@group(0) @binding(1) var mask: texture_2d<f32>;
-@group(0) @binding(2) var<storage, read> seeds_in: array<u32>;
-@group(0) @binding(3) var<storage, read_write> seeds_out: array<u32>;
-@group(0) @binding(4) var<storage, read_write> field: array<vec2<f32>>;
-@group(0) @binding(5) var<storage, read> lights: array<Light>;
-@group(0) @binding(6) var light_map: texture_storage_2d<rgba16float, write>;
-@group(0) @binding(7) var<uniform> jump_step: Step;
+// Every pass: the field's size and settings.
+@group(0) @binding(0) var<storage, read> params: Params;
+// seed: the occluder mask. jump, resolve: the seeds so far, and the step.
+// light: the field and the lights.
+@group(1) @binding(0) var mask: texture_2d<f32>;
+@group(2) @binding(0) var seeds_in: texture_2d<u32>;
+@group(2) @binding(1) var<uniform> jump_step: Step;
+@group(3) @binding(0) var field: texture_2d<f32>;
+@group(3) @binding(1) var<storage, read> lights: array<Light, 64>;
 
-fn inside(id: vec3<u32>) -> bool {
-    return id.x < params.size.x && id.y < params.size.y;
-}
+// The target stores display values (a linear format): the light is
+// encoded too, since encode(c · l) = encode(c) · encode(l) for the power
+// law sRGB approximates. (An sRGB target blends in linear light.) Done
+// here, on the field's texels, not on every pixel of the composite.
+override encode: bool = true;
 
-fn index(p: vec2<u32>) -> u32 {
-    return p.y * params.size.x + p.x;
+@vertex
+fn field_vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
 }
 
 fn pack(p: vec2<u32>) -> u32 {
@@ -72,25 +82,20 @@ fn unpack(s: u32) -> vec2<f32> {
     return vec2<f32>(f32(s & 0xffffu), f32(s >> 16u));
 }
 
-@compute @workgroup_size(8, 8)
-fn seed(@builtin(global_invocation_id) id: vec3<u32>) {
-    if !inside(id) {
-        return;
-    }
-    let covered = textureLoad(mask, vec2<i32>(id.xy), 0).a >= 0.5;
-    seeds_out[index(id.xy)] = select(NONE, pack(id.xy), covered);
+@fragment
+fn seed_fs(@builtin(position) at: vec4<f32>) -> @location(0) u32 {
+    let p = vec2<u32>(at.xy);
+    let covered = textureLoad(mask, vec2<i32>(p), 0).a >= 0.5;
+    return select(NONE, pack(p), covered);
 }
 
-@compute @workgroup_size(8, 8)
-fn jump(@builtin(global_invocation_id) id: vec3<u32>) {
-    if !inside(id) {
-        return;
-    }
-    let p = vec2<i32>(id.xy);
-    let here = vec2<f32>(id.xy);
+@fragment
+fn jump_fs(@builtin(position) at: vec4<f32>) -> @location(0) u32 {
+    let p = vec2<i32>(at.xy);
+    let here = vec2<f32>(p);
     let size = vec2<i32>(params.size);
     let s = i32(jump_step.step);
-    var best = seeds_in[index(id.xy)];
+    var best = textureLoad(seeds_in, p, 0).r;
     var best_d = 1e30;
     if best != NONE {
         let d = unpack(best) - here;
@@ -102,7 +107,7 @@ fn jump(@builtin(global_invocation_id) id: vec3<u32>) {
             if any(q < vec2<i32>(0)) || any(q >= size) {
                 continue;
             }
-            let c = seeds_in[index(vec2<u32>(q))];
+            let c = textureLoad(seeds_in, q, 0).r;
             if c == NONE {
                 continue;
             }
@@ -114,20 +119,17 @@ fn jump(@builtin(global_invocation_id) id: vec3<u32>) {
             }
         }
     }
-    seeds_out[index(id.xy)] = best;
+    return best;
 }
 
-@compute @workgroup_size(8, 8)
-fn resolve(@builtin(global_invocation_id) id: vec3<u32>) {
-    if !inside(id) {
-        return;
-    }
-    let s = seeds_in[index(id.xy)];
-    var at = vec2<f32>(1e9);
+@fragment
+fn resolve_fs(@builtin(position) at: vec4<f32>) -> @location(0) vec4<f32> {
+    let s = textureLoad(seeds_in, vec2<i32>(at.xy), 0).r;
+    var seed = vec2<f32>(1e9);
     if s != NONE {
-        at = unpack(s) + 0.5;
+        seed = unpack(s) + 0.5;
     }
-    field[index(id.xy)] = at;
+    return vec4<f32>(seed, 0.0, 0.0);
 }
 
 // The clearance at a point in texels: the distance to its texel's
@@ -139,7 +141,7 @@ fn clearance(p: vec2<f32>) -> f32 {
     if any(q < vec2<i32>(0)) || any(q >= vec2<i32>(params.size)) {
         return params.extent.x;
     }
-    let seed = field[index(vec2<u32>(q))];
+    let seed = textureLoad(field, q, 0).xy;
     return clamp(length(p - seed) - 0.5, 0.0, params.extent.y);
 }
 
@@ -165,16 +167,13 @@ fn visible(p: vec2<f32>, dir: vec2<f32>, reach: f32, spread: f32) -> f32 {
     return clamp(seen, 0.0, 1.0);
 }
 
-@compute @workgroup_size(8, 8)
-fn light(@builtin(global_invocation_id) id: vec3<u32>) {
-    if !inside(id) {
-        return;
-    }
-    let p = vec2<f32>(id.xy) + 0.5;
+@fragment
+fn light_fs(@builtin(position) at: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = floor(at.xy) + 0.5;
     // Occluders are lit, not shadowed by themselves.
     let on_occluder = clearance(p) <= 0.0;
     var sum = params.ambient.rgb;
-    for (var i = 0u; i < params.count; i++) {
+    for (var i = 0u; i < min(params.count, MAX_LIGHTS); i++) {
         let l = lights[i];
         let kind = u32(l.at.w);
         var dir: vec2<f32>;
@@ -207,5 +206,10 @@ fn light(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         sum += l.color.rgb * (fall * seen);
     }
-    textureStore(light_map, vec2<i32>(id.xy), vec4<f32>(sum, 1.0));
+    // Light reveals the scene as drawn; it does not brighten it.
+    var l = min(sum, vec3<f32>(1.0));
+    if encode {
+        l = pow(l, vec3<f32>(1.0 / 2.2));
+    }
+    return vec4<f32>(l, 1.0);
 }

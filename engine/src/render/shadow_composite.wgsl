@@ -10,11 +10,6 @@ struct Composite {
 @group(0) @binding(1) var lit: texture_2d<f32>;
 @group(0) @binding(2) var smooth_s: sampler;
 
-// The target stores display values (a linear format): the light is
-// encoded too, since encode(c · l) = encode(c) · encode(l) for the power
-// law sRGB approximates. An sRGB target blends in linear light.
-override encode: bool = true;
-
 @vertex
 fn composite_vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
     let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
@@ -24,9 +19,5 @@ fn composite_vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
 @fragment
 fn composite_fs(@builtin(position) at: vec4<f32>) -> @location(0) vec4<f32> {
     let uv = (at.xy - composite.viewport.xy) / composite.viewport.zw;
-    var l = min(textureSampleLevel(lit, smooth_s, uv, 0.0).rgb, vec3<f32>(1.0));
-    if encode {
-        l = pow(l, vec3<f32>(1.0 / 2.2));
-    }
-    return vec4<f32>(l, 1.0);
+    return vec4<f32>(textureSampleLevel(lit, smooth_s, uv, 0.0).rgb, 1.0);
 }

@@ -2,10 +2,15 @@
 //! once a frame.
 
 use zoetrope::anim::ClipPlayer;
-use zoetrope::glam::{Affine3A, Vec2};
+use zoetrope::glam::{Affine3A, Vec2, Vec3};
+use zoetrope::model::{Light, LightKind};
 use zoetrope::{Attributes, Color, DisplayFile, Primitive, Sprite};
 
 use super::{FARMER, HERO, Meadow, MeadowError, err};
+
+/// Where the sun is drawn before the script moves it, and its size.
+pub(super) const SUN_CENTRE: Vec2 = Vec2::new(520.0, 150.0);
+const SUN_RADIUS: f32 = 26.0;
 
 impl Meadow {
     pub(super) fn build_scene(&mut self) -> Result<(), MeadowError> {
@@ -30,13 +35,8 @@ impl Meadow {
             ))],
         )?;
         // A 20-sided sun: round enough, and the seed's own.
-        let sun = Primitive::regular_polygon(
-            Vec2::new(520.0, 150.0),
-            26.0,
-            20,
-            0.0,
-            Color::rgb(250, 214, 80),
-        );
+        let sun =
+            Primitive::regular_polygon(SUN_CENTRE, SUN_RADIUS, 20, 0.0, Color::rgb(250, 214, 80));
         seg(f, "sun", 1, vec![sun])?;
         seg(
             f,
@@ -168,6 +168,21 @@ impl Meadow {
                 },
                 [],
             );
+        }
+        // The sun's light, at its centre and moving with it; its size
+        // softens the shadows of the tree, the gate and the two actors.
+        let mut sunlight = Light::new(LightKind::Point, 1.0);
+        sunlight.color = Vec3::new(1.0, 0.97, 0.9);
+        sunlight.radius = SUN_RADIUS;
+        f.put("sunlight", [Primitive::Light(sunlight)]);
+        f.set_transform(
+            "sunlight",
+            Affine3A::from_translation(SUN_CENTRE.extend(0.0)),
+        )
+        .map_err(err)?;
+        f.set_parent("sunlight", Some("sun")).map_err(err)?;
+        for name in ["tree", "gate", "hero", "farmer"] {
+            f.set_casts_shadow(name, true).map_err(err)?;
         }
         f.set_detectability("sky", false).map_err(err)?;
         f.set_detectability("meadow", false).map_err(err)?;

@@ -3,10 +3,14 @@
 
 use zoetrope::anim::Ease;
 use zoetrope::behaviour::{Event, Goal, Status};
-use zoetrope::glam::Vec2;
+use zoetrope::glam::{Affine3A, Vec2, Vec3};
 use zoetrope::{Color, Primitive};
 
 use super::{ENDING_TICKS, FARMER, HERO, Meadow, SCREEN, Story};
+
+/// How far the sun goes down while the story ends (virtual pixels): from
+/// high in the sky to behind the hills.
+const SUN_SETS_BY: f32 = 140.0;
 
 impl Meadow {
     /// Whether the replay's `expect` lines hold (`expect ended`,
@@ -165,6 +169,20 @@ impl Meadow {
             Story::Ending(start) => Some(self.tick - start),
             Story::Ended => Some(ENDING_TICKS),
             _ => None,
+        }
+    }
+
+    /// While the story ends the sun goes down behind the hills, and the
+    /// shadows lengthen: on top of where the script put it this tick.
+    pub(super) fn lower_sun(&mut self) {
+        let Some(elapsed) = self.ending_elapsed() else {
+            return;
+        };
+        let t = Ease::SineInOut.apply((elapsed as f32 / ENDING_TICKS as f32).min(1.0));
+        if let Some(row) = self.file.row("sun") {
+            let placed = row.attributes.transform;
+            let down = Affine3A::from_translation(Vec3::new(0.0, SUN_SETS_BY * t, 0.0));
+            let _ = self.file.set_transform("sun", down * placed);
         }
     }
 

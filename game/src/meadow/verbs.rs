@@ -33,6 +33,7 @@ impl Meadow {
             KeyCode::F4,
             KeyCode::F10,
             KeyCode::F12,
+            KeyCode::KeyL,
             KeyCode::KeyM,
         ] {
             if input.pressed(key) {
@@ -141,6 +142,10 @@ impl Meadow {
                 let path = Path::new(SCREENSHOTS).join(format!("meadow-{}.png", self.tick));
                 self.screenshots.push((self.tick, path.clone()));
                 format!("screenshot: {}", path.display())
+            }
+            KeyCode::KeyL => {
+                self.shadows = !self.shadows;
+                format!("shadows {}", if self.shadows { "on" } else { "off" })
             }
             KeyCode::KeyM if !self.audio.is_audible() => "no sound device: nothing to mute".into(),
             KeyCode::KeyM => {
