@@ -97,9 +97,9 @@ fn point_light_over_three_occluders() {
         Shadows2d::default(),
     );
     support::check("shadows_point_soft", &soft);
-    // 80x45 texels at a quarter of the resolution: floor(log2(80)) = 6
-    // jumps, a seed pass and a resolve.
-    assert_eq!(passes, 6 + 2);
+    // 80x45 texels at a quarter of the resolution: a seed pass and
+    // floor(log2(80)) = 6 jumps.
+    assert_eq!(passes, 1 + 6);
     assert!(passes as f32 <= 80f32.log2() + 2.0);
 }
 

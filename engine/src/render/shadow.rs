@@ -6,7 +6,7 @@
 //! shadow.wgsl for the passes.
 //!
 //! The field's cost does not depend on how many occluders there are:
-//! one mask draw, then `floor(log2(side)) + 2` passes over the field,
+//! one mask draw, then `floor(log2(side)) + 1` passes over the field,
 //! against per-texel-per-occluder fields (bevy_light_2d's and others').
 
 use glam::{Affine2, UVec2, Vec2, Vec3};
@@ -84,7 +84,6 @@ struct GpuLight {
 pub(crate) struct ShadowPass {
     seed: wgpu::RenderPipeline,
     jump: wgpu::RenderPipeline,
-    resolve: wgpu::RenderPipeline,
     light: wgpu::RenderPipeline,
     composite: wgpu::RenderPipeline,
     layouts: Layouts,
@@ -118,12 +117,12 @@ struct Sized {
     mask: wgpu::TextureView,
     /// The seeds, flooded back and forth between the two.
     seeds: [wgpu::TextureView; 2],
-    field: wgpu::TextureView,
     light_map: wgpu::TextureView,
     mask_group: wgpu::BindGroup,
     /// Reading seeds A, and B.
     seeds_groups: [wgpu::BindGroup; 2],
-    light_group: wgpu::BindGroup,
+    /// Lighting from seeds A, and B.
+    light_groups: [wgpu::BindGroup; 2],
     composite_group: wgpu::BindGroup,
 }
 
@@ -135,6 +134,12 @@ pub(crate) struct Plan {
     build_field: bool,
     /// The field or the lights changed: the light map anew.
     relight: bool,
+}
+
+/// Which seeds texture the flood ends in: it starts in A and each jump
+/// crosses over.
+fn flooded_into(plan: &Plan) -> usize {
+    plan.jumps.len().min(MAX_JUMPS) % 2
 }
 
 /// A hash of `parts`.
@@ -185,7 +190,6 @@ fn texture(sample_type: wgpu::TextureSampleType) -> wgpu::BindingType {
 
 /// The field's render targets.
 const SEED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
-const FIELD_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
 const LIGHT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 impl ShadowPass {
@@ -210,7 +214,7 @@ impl ShadowPass {
             light: layout(
                 "field and lights",
                 &[
-                    fragment_entry(0, texture(unfiltered)),
+                    fragment_entry(0, texture(wgpu::TextureSampleType::Uint)),
                     fragment_entry(1, storage()),
                 ],
             ),
@@ -285,7 +289,6 @@ impl ShadowPass {
         );
         let seeds_groups = [Some(&l.params), None, Some(&l.seeds)];
         let jump = field_pass("shadow jump", "jump_fs", &seeds_groups, SEED_FORMAT);
-        let resolve = field_pass("shadow resolve", "resolve_fs", &seeds_groups, FIELD_FORMAT);
         let light = field_pass(
             "shadow light",
             "light_fs",
@@ -343,7 +346,6 @@ impl ShadowPass {
         ShadowPass {
             seed,
             jump,
-            resolve,
             light,
             composite,
             sampler,
@@ -386,7 +388,6 @@ impl ShadowPass {
             target("seeds a", SEED_FORMAT),
             target("seeds b", SEED_FORMAT),
         ];
-        let field = target("field", FIELD_FORMAT);
         let light_map = target("light map", LIGHT_FORMAT);
         let group =
             |label: &str, layout: &wgpu::BindGroupLayout, entries: &[wgpu::BindGroupEntry<'_>]| {
@@ -412,14 +413,16 @@ impl ShadowPass {
         });
         self.sized = Some(Sized {
             mask_group: group("occluder mask", &l.mask, &[entry(0, view(&mask))]),
-            light_group: group(
-                "field and lights",
-                &l.light,
-                &[
-                    entry(0, view(&field)),
-                    entry(1, self.lights.as_entire_binding()),
-                ],
-            ),
+            light_groups: [0, 1].map(|i| {
+                group(
+                    "field and lights",
+                    &l.light,
+                    &[
+                        entry(0, view(&seeds[i])),
+                        entry(1, self.lights.as_entire_binding()),
+                    ],
+                )
+            }),
             composite_group: group(
                 "shadow composite",
                 &l.composite,
@@ -433,7 +436,6 @@ impl ShadowPass {
             size,
             mask,
             seeds,
-            field,
             light_map,
         });
     }
@@ -639,20 +641,19 @@ impl Renderer {
                 run("shadow jump", &pass.jump, &sized.seeds[to], group);
                 from = to;
             }
-            let group = (2, &sized.seeds_groups[from], 0);
-            run("shadow resolve", &pass.resolve, &sized.field, group);
+            debug_assert_eq!(from, flooded_into(plan));
         }
         if plan.build_field || plan.relight {
             let mut p = field_pass(encoder, "shadow light", &sized.light_map, None);
             p.set_pipeline(&pass.light);
             p.set_bind_group(0, &pass.params_group, &[]);
-            p.set_bind_group(3, &sized.light_group, &[]);
+            p.set_bind_group(3, &sized.light_groups[flooded_into(plan)], &[]);
             p.draw(0..3, 0..1);
         }
         if plan.build_field
             && let Some(p) = self.shadow_pass.as_mut()
         {
-            p.field_passes = plan.jumps.len() as u32 + 2;
+            p.field_passes = plan.jumps.len() as u32 + 1;
         }
     }
 
@@ -672,7 +673,7 @@ impl Renderer {
     }
 
     /// Passes the last shadowed frame's distance field took: the seeds,
-    /// the jumps, the resolve (`floor(log2(side)) + 2`); 0 before any.
+    /// then the jumps (`floor(log2(side)) + 1`); 0 before any.
     pub fn shadow_field_passes(&self) -> u32 {
         self.shadow_pass.as_ref().map_or(0, |p| p.field_passes)
     }

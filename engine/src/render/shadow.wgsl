@@ -5,16 +5,15 @@
 //             occluder texel; the rest have none yet;
 // 2. jump:    jump flooding, steps halving down to 1: each texel takes the
 //             nearest of the seeds its 8 neighbours at ±step know;
-// 3. resolve: that seed's centre as a point (far off where there is none),
-//             so a ray's clearance anywhere in a texel is the exact distance
-//             from its own point to the texel's seed: smooth, not stepped;
-// 4. light:   per texel, per light, a ray marched towards the light
+// 3. light:   a ray's clearance anywhere in a texel is the exact distance
+//             from its own point to the texel's seed (smooth, not stepped
+//             as texel-centre distances would be); per texel, per light, a ray marched towards the light
 //             through the field (sphere tracing) keeps the least k·h/t —
 //             the clearance h at distance t as a fraction of the light's
 //             angular radius — as the visible part of the light: soft
 //             shadows whose penumbra widens with the light's size and the
 //             distance from the occluder, at no extra march cost;
-// 5. the composite (shadow_composite.wgsl) multiplies the scene by the light.
+// 4. the composite (shadow_composite.wgsl) multiplies the scene by the light.
 //
 // Each is a full-field render pass (a triangle over the target, one
 // fragment a texel), not a compute dispatch: lavapipe (Mesa 22.3) keeps
@@ -55,11 +54,11 @@ const MAX_LIGHTS: u32 = 64u;
 // Every pass: the field's size and settings.
 @group(0) @binding(0) var<storage, read> params: Params;
 // seed: the occluder mask. jump, resolve: the seeds so far, and the step.
-// light: the field and the lights.
+// light: the flooded seeds and the lights.
 @group(1) @binding(0) var mask: texture_2d<f32>;
 @group(2) @binding(0) var seeds_in: texture_2d<u32>;
 @group(2) @binding(1) var<uniform> jump_step: Step;
-@group(3) @binding(0) var field: texture_2d<f32>;
+@group(3) @binding(0) var field: texture_2d<u32>;
 @group(3) @binding(1) var<storage, read> lights: array<Light, 64>;
 
 // The target stores display values (a linear format): the light is
@@ -122,16 +121,6 @@ fn jump_fs(@builtin(position) at: vec4<f32>) -> @location(0) u32 {
     return best;
 }
 
-@fragment
-fn resolve_fs(@builtin(position) at: vec4<f32>) -> @location(0) vec4<f32> {
-    let s = textureLoad(seeds_in, vec2<i32>(at.xy), 0).r;
-    var seed = vec2<f32>(1e9);
-    if s != NONE {
-        seed = unpack(s) + 0.5;
-    }
-    return vec4<f32>(seed, 0.0, 0.0);
-}
-
 // The clearance at a point in texels: the distance to its texel's
 // nearest occluder texel, less the half texel to that texel's edge (0 on
 // occluders); at most the flood's reach where it found none; off the
@@ -141,8 +130,11 @@ fn clearance(p: vec2<f32>) -> f32 {
     if any(q < vec2<i32>(0)) || any(q >= vec2<i32>(params.size)) {
         return params.extent.x;
     }
-    let seed = textureLoad(field, q, 0).xy;
-    return clamp(length(p - seed) - 0.5, 0.0, params.extent.y);
+    let seed = textureLoad(field, q, 0).r;
+    if seed == NONE {
+        return params.extent.y;
+    }
+    return clamp(length(p - (unpack(seed) + 0.5)) - 0.5, 0.0, params.extent.y);
 }
 
 // How much of a light of angular radius `spread` (tangent) is seen from
