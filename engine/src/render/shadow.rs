@@ -492,32 +492,42 @@ pub(crate) fn jumps(side: u32) -> Vec<u32> {
     (0..n).rev().map(|k| 1 << k).collect()
 }
 
-/// A frame's lights in field texels.
+/// A frame's lights in field texels. Lights at no finite place are
+/// left out; a size, colour, intensity or range that is not a finite
+/// number counts as none (so a bad value dims or hardens one light, never
+/// the frame).
 fn gpu_lights(lights: &[LightDraw], to_field: &Affine2) -> Vec<GpuLight> {
     let scale = to_field.matrix2.x_axis.length();
+    let finite = |v: f32| if v.is_finite() { v.max(0.0) } else { 0.0 };
     lights
         .iter()
-        .take(MAX_LIGHTS_2D)
-        .map(|d| {
+        .filter_map(|d| {
             let l = &d.light;
             let at = to_field.transform_point2(d.world.translation.truncate());
+            if !at.is_finite() {
+                return None;
+            }
             let down = d.world.transform_vector3(Vec3::Y).truncate();
             let dir = to_field.transform_vector2(down).normalize_or(Vec2::Y);
-            let (kind, radius, cone) = match l.kind {
-                LightKind::Point => (0.0, l.radius * scale, [0.0, 1.0]),
+            let radius = finite(l.radius);
+            let (kind, size, cone) = match l.kind {
+                LightKind::Point => (0.0, radius * scale, [0.0, 1.0]),
                 LightKind::Spot { inner, outer } => {
-                    let (ci, co) = (inner.cos(), outer.cos());
-                    (1.0, l.radius * scale, [co, 1.0 / (ci - co).max(1e-4)])
+                    let (ci, co) = (finite(inner).cos(), finite(outer).cos());
+                    (1.0, radius * scale, [co, 1.0 / (ci - co).max(1e-4)])
                 }
-                LightKind::Directional => (2.0, l.radius.clamp(0.0, 1.5).tan(), [0.0, 1.0]),
+                LightKind::Directional => (2.0, radius.min(1.5).tan(), [0.0, 1.0]),
             };
-            let c = l.color * l.intensity.max(0.0);
-            GpuLight {
-                at: [at.x, at.y, radius.max(0.0), kind],
+            let c = l.color.to_array().map(finite);
+            let i = finite(l.intensity);
+            let range = l.range.map_or(0.0, finite) * scale;
+            Some(GpuLight {
+                at: [at.x, at.y, finite(size), kind],
                 dir: [dir.x, dir.y, cone[0], cone[1]],
-                color: [c.x, c.y, c.z, l.range.map_or(0.0, |r| r * scale)],
-            }
+                color: [c[0] * i, c[1] * i, c[2] * i, finite(range)],
+            })
         })
+        .take(MAX_LIGHTS_2D)
         .collect()
 }
 
@@ -693,6 +703,35 @@ mod tests {
             assert!(n as f32 <= (side as f32).log2());
             assert!((1u32 << n) > side / 2, "{side}");
         }
+    }
+
+    #[test]
+    fn bad_light_values_make_finite_lights() {
+        use crate::model::Light;
+        let mut bad = Light::new(
+            LightKind::Spot {
+                inner: f32::NAN,
+                outer: 1.0,
+            },
+            f32::INFINITY,
+        );
+        bad.radius = f32::NAN;
+        bad.range = Some(f32::NEG_INFINITY);
+        bad.color = Vec3::new(f32::NAN, 1.0, -2.0);
+        let at = |x: f32| LightDraw {
+            light: bad,
+            world: glam::Affine3A::from_translation(Vec3::new(x, 5.0, 0.0)),
+        };
+        let lights = gpu_lights(&[at(f32::NAN), at(3.0)], &Affine2::IDENTITY);
+        assert_eq!(lights.len(), 1, "the light at no place is left out");
+        let l = lights[0];
+        for v in l.at.iter().chain(&l.dir).chain(&l.color) {
+            assert!(v.is_finite(), "{l:?}");
+        }
+        assert_eq!(l.at[..3], [3.0, 5.0, 0.0]);
+        // 65 lights: the first 64 are taken.
+        let many: Vec<LightDraw> = (0..65).map(|i| at(i as f32)).collect();
+        assert_eq!(gpu_lights(&many, &Affine2::IDENTITY).len(), MAX_LIGHTS_2D);
     }
 
     #[test]
