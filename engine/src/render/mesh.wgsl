@@ -96,20 +96,80 @@ struct VertexOut {
     @location(6) @interpolate(flat) tint: vec4<f32>,
 };
 
-@vertex
-fn mesh_vs(v: VertexIn) -> VertexOut {
+// What a mesh without vertex colours whose material has no normal map
+// reads and hands on: the colour and tangent neither fetched nor
+// interpolated (on a software rasterizer every varying costs each
+// fragment; 10,000 small cubes drew 12% faster without them).
+struct PlainIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    @location(5) m0: vec4<f32>,
+    @location(6) m1: vec4<f32>,
+    @location(7) m2: vec4<f32>,
+    @location(8) m3: vec4<f32>,
+    @location(9) n0: vec4<f32>,
+    @location(10) n1: vec4<f32>,
+    @location(11) n2: vec4<f32>,
+    @location(12) tint: vec4<f32>,
+};
+
+struct PlainOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    @location(5) @interpolate(flat) highlight: f32,
+    @location(6) @interpolate(flat) tint: vec4<f32>,
+};
+
+// Where a vertex lands and what every pipeline hands on from it.
+fn place(v: PlainIn) -> PlainOut {
     let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
     let normal_m = mat3x3<f32>(v.n0.xyz, v.n1.xyz, v.n2.xyz);
     let world = model * vec4<f32>(v.position, 1.0);
-    var out: VertexOut;
+    var out: PlainOut;
     out.clip = scene.clip_from_world * world;
     out.world = world.xyz;
     out.normal = normal_m * v.normal;
     out.uv = v.uv;
-    out.color = v.color;
     out.tint = v.tint;
-    out.tangent = vec4<f32>((model * vec4<f32>(v.tangent.xyz, 0.0)).xyz, v.tangent.w);
     out.highlight = v.n0.w;
+    return out;
+}
+
+@vertex
+fn mesh_plain_vs(v: PlainIn) -> PlainOut {
+    return place(v);
+}
+
+@fragment
+fn mesh_plain_fs(in: PlainOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    var full: VertexOut;
+    full.clip = in.clip;
+    full.world = in.world;
+    full.normal = in.normal;
+    full.uv = in.uv;
+    full.color = vec4<f32>(1.0);
+    full.tangent = vec4<f32>(0.0);
+    full.highlight = in.highlight;
+    full.tint = in.tint;
+    return shade(full, front);
+}
+
+@vertex
+fn mesh_vs(v: VertexIn) -> VertexOut {
+    let p = place(PlainIn(v.position, v.normal, v.uv, v.m0, v.m1, v.m2, v.m3, v.n0, v.n1, v.n2, v.tint));
+    var out: VertexOut;
+    out.clip = p.clip;
+    out.world = p.world;
+    out.normal = p.normal;
+    out.uv = p.uv;
+    out.color = v.color;
+    out.tint = p.tint;
+    let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
+    out.tangent = vec4<f32>((model * vec4<f32>(v.tangent.xyz, 0.0)).xyz, v.tangent.w);
+    out.highlight = p.highlight;
     return out;
 }
 
@@ -147,6 +207,11 @@ fn encode_srgb(c: vec3<f32>) -> vec3<f32> {
 
 @fragment
 fn mesh_fs(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return shade(in, front);
+}
+
+// The fragment's colour: the material, lit, tonemapped, encoded.
+fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     let bits = features;
     var base = material.base * in.tint;
     if (features & 64u) != 0u {

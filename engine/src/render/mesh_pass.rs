@@ -111,6 +111,8 @@ pub(super) struct Pipeline {
 
 /// The `features` bit of a mesh with vertex colours.
 const VERTEX_COLOURS: u32 = 64;
+/// The `features` bit of a material with a normal map.
+const NORMAL_MAP: u32 = 4;
 
 /// What the 3D pass drew, for [`FrameStats`](super::FrameStats).
 #[derive(Clone, Copy, Debug, Default)]
@@ -365,18 +367,26 @@ impl MeshPass {
             ("suns_only", f64::from(u8::from(key.suns_only))),
             ("encode", f64::from(u8::from(!self.format.is_srgb()))),
         ];
+        // Without vertex colours or a normal map, neither colour nor
+        // tangent is fetched or interpolated (see mesh.wgsl's PlainIn).
+        let plain = key.features & (VERTEX_COLOURS | NORMAL_MAP) == 0;
+        let (vs, fs, attributes): (_, _, &[wgpu::VertexAttribute]) = if plain {
+            ("mesh_plain_vs", "mesh_plain_fs", &VERTEX_ATTRIBUTES[..3])
+        } else {
+            ("mesh_vs", "mesh_fs", &VERTEX_ATTRIBUTES)
+        };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&label),
             layout: Some(&self.layout),
             vertex: wgpu::VertexState {
                 module: &self.shader,
-                entry_point: Some("mesh_vs"),
+                entry_point: Some(vs),
                 compilation_options: Default::default(),
                 buffers: &[
                     Some(wgpu::VertexBufferLayout {
                         array_stride: std::mem::size_of::<Vertex>() as u64,
                         step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &VERTEX_ATTRIBUTES,
+                        attributes,
                     }),
                     Some(wgpu::VertexBufferLayout {
                         array_stride: std::mem::size_of::<Instance>() as u64,
@@ -402,7 +412,7 @@ impl MeshPass {
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &self.shader,
-                entry_point: Some("mesh_fs"),
+                entry_point: Some(fs),
                 compilation_options: wgpu::PipelineCompilationOptions {
                     constants: &constants,
                     ..Default::default()
