@@ -114,6 +114,9 @@ struct Layouts {
 /// What depends on the field's size.
 struct Sized {
     size: UVec2,
+    /// The jump-flood steps for this size (their uniform slots written
+    /// once, with the textures).
+    jumps: Vec<u32>,
     mask: wgpu::TextureView,
     /// The seeds, flooded back and forth between the two.
     seeds: [wgpu::TextureView; 2],
@@ -128,7 +131,6 @@ struct Sized {
 
 /// What a frame's shadow pass needs, worked out before drawing.
 pub(crate) struct Plan {
-    jumps: Vec<u32>,
     viewport: Viewport,
     /// The occluders (or the view of them) changed: mask and field anew.
     build_field: bool,
@@ -138,8 +140,8 @@ pub(crate) struct Plan {
 
 /// Which seeds texture the flood ends in: it starts in A and each jump
 /// crosses over.
-fn flooded_into(plan: &Plan) -> usize {
-    plan.jumps.len().min(MAX_JUMPS) % 2
+fn flooded_into(sized: &Sized) -> usize {
+    sized.jumps.len() % 2
 }
 
 /// A hash of `parts`.
@@ -366,13 +368,27 @@ impl ShadowPass {
         }
     }
 
-    /// The field's textures for a `size` field.
-    fn sized(&mut self, device: &wgpu::Device, format: wgpu::TextureFormat, size: UVec2) {
+    /// The field's textures and jump steps for a `size` field.
+    fn sized(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        format: wgpu::TextureFormat,
+        size: UVec2,
+    ) {
         if self.sized.as_ref().is_some_and(|s| s.size == size) {
             return;
         }
         // New textures hold nothing yet.
         (self.field_key, self.light_key) = (None, None);
+        // At most 12 for a side of MAX_FIELD_SIDE.
+        let mut jumps = jumps(size.max_element());
+        jumps.truncate(MAX_JUMPS);
+        let mut steps = vec![0u8; SLOT as usize * MAX_JUMPS];
+        for (i, step) in jumps.iter().enumerate() {
+            steps[i * SLOT as usize..][..4].copy_from_slice(&step.to_le_bytes());
+        }
+        queue.write_buffer(&self.steps, 0, &steps);
         let target = |label: &str, format| {
             texture_2d(
                 device,
@@ -412,6 +428,7 @@ impl ShadowPass {
             )
         });
         self.sized = Some(Sized {
+            jumps,
             mask_group: group("occluder mask", &l.mask, &[entry(0, view(&mask))]),
             light_groups: [0, 1].map(|i| {
                 group(
@@ -554,13 +571,15 @@ impl Renderer {
         let pass = self
             .shadow_pass
             .get_or_insert_with(|| ShadowPass::new(&self.device, self.format));
-        pass.sized(&self.device, self.format, field);
+        pass.sized(&self.device, &self.queue, self.format, field);
+        let reach = pass
+            .sized
+            .as_ref()
+            .map_or(0, |s| (1u32 << s.jumps.len()) - 1);
         let to_field = Affine2::from_scale(field.as_vec2() / viewport.size)
             * Affine2::from_translation(-viewport.origin)
             * camera.pixels_from_world(target_size);
         let lights = gpu_lights(&self.frame.lights, &to_field);
-        let jumps = jumps(field.max_element());
-        let reach = (1u32 << jumps.len()) - 1;
         let s = &self.shadows;
         let params = Params {
             size: field.to_array(),
@@ -571,10 +590,17 @@ impl Renderer {
         };
         // A still scene (or one whose occluders stand still while lights
         // move) skips what would come out the same.
+        let vp = [
+            viewport.origin.x,
+            viewport.origin.y,
+            viewport.size.x,
+            viewport.size.y,
+        ];
         let field_key = key(&[
             &self.frame.shadow_key().to_le_bytes(),
             bytemuck::cast_slice(&to_field.to_cols_array()),
             bytemuck::cast_slice(&field.to_array()),
+            bytemuck::cast_slice(&vp),
         ]);
         let light_key = key(&[
             &field_key.to_le_bytes(),
@@ -584,25 +610,17 @@ impl Renderer {
         let build_field = pass.field_key != Some(field_key);
         let relight = pass.light_key != Some(light_key);
         (pass.field_key, pass.light_key) = (Some(field_key), Some(light_key));
-        self.queue
-            .write_buffer(&pass.params, 0, bytemuck::bytes_of(&params));
-        self.queue
-            .write_buffer(&pass.lights, 0, bytemuck::cast_slice(&lights));
-        let mut steps = vec![0u8; SLOT as usize * MAX_JUMPS];
-        for (i, step) in jumps.iter().enumerate().take(MAX_JUMPS) {
-            steps[i * SLOT as usize..][..4].copy_from_slice(&step.to_le_bytes());
+        // What the keys cover is on the GPU already when they match (the
+        // viewport is in the field's key, so in the light's).
+        if relight {
+            self.queue
+                .write_buffer(&pass.params, 0, bytemuck::bytes_of(&params));
+            self.queue
+                .write_buffer(&pass.lights, 0, bytemuck::cast_slice(&lights));
+            self.queue
+                .write_buffer(&pass.composite_uniform, 0, bytemuck::cast_slice(&vp));
         }
-        self.queue.write_buffer(&pass.steps, 0, &steps);
-        let vp = [
-            viewport.origin.x,
-            viewport.origin.y,
-            viewport.size.x,
-            viewport.size.y,
-        ];
-        self.queue
-            .write_buffer(&pass.composite_uniform, 0, bytemuck::cast_slice(&vp));
         Some(Plan {
-            jumps,
             viewport,
             build_field,
             relight,
@@ -645,25 +663,26 @@ impl Renderer {
                 (1, &sized.mask_group, 0),
             );
             let mut from = 0;
-            for (i, _) in plan.jumps.iter().enumerate().take(MAX_JUMPS) {
+            for i in 0..sized.jumps.len() {
                 let to = 1 - from;
                 let group = (2, &sized.seeds_groups[from], i as u64);
                 run("shadow jump", &pass.jump, &sized.seeds[to], group);
                 from = to;
             }
-            debug_assert_eq!(from, flooded_into(plan));
+            debug_assert_eq!(from, flooded_into(sized));
         }
         if plan.build_field || plan.relight {
             let mut p = field_pass(encoder, "shadow light", &sized.light_map, None);
             p.set_pipeline(&pass.light);
             p.set_bind_group(0, &pass.params_group, &[]);
-            p.set_bind_group(3, &sized.light_groups[flooded_into(plan)], &[]);
+            p.set_bind_group(3, &sized.light_groups[flooded_into(sized)], &[]);
             p.draw(0..3, 0..1);
         }
+        let passes = sized.jumps.len() as u32 + 1;
         if plan.build_field
             && let Some(p) = self.shadow_pass.as_mut()
         {
-            p.field_passes = plan.jumps.len() as u32 + 1;
+            p.field_passes = passes;
         }
     }
 
