@@ -49,6 +49,8 @@ pub use encode::{
 };
 pub use gpu::{Gpu, RenderError, avoid_driver_faults};
 pub use images::{ATLAS_SIZE, Images};
+#[cfg(feature = "shadows")]
+pub use mesh_pass::shadow_plan::{MAX_SHADOW_MAPS, Shadows3d};
 pub use mesh_pass::{Lighting, MAX_LIGHTS};
 pub(crate) use offscreen::read_texture;
 pub use offscreen::{OFFSCREEN_FORMAT, Offscreen};
@@ -149,6 +151,10 @@ pub struct Renderer {
     /// Lights and soft shadows of 2D frames (the `shadows` feature).
     #[cfg(feature = "shadows")]
     pub shadows: Shadows2d,
+    /// Shadow maps and contact shadows of 3D frames (the `shadows`
+    /// feature).
+    #[cfg(feature = "shadows")]
+    pub shadows_3d: Shadows3d,
     #[cfg(feature = "shadows")]
     shadow_pass: Option<shadow::ShadowPass>,
 }
@@ -350,6 +356,8 @@ impl Renderer {
             alpha: 1.0,
             #[cfg(feature = "shadows")]
             shadows: Shadows2d::default(),
+            #[cfg(feature = "shadows")]
+            shadows_3d: Shadows3d::default(),
             #[cfg(feature = "shadows")]
             shadow_pass: None,
         };

@@ -238,6 +238,9 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         if !front {
             n = -n;
         }
+        // The surface's own normal (not the normal map's) places shadow
+        // lookups off it.
+        let geometric = n;
         if (bits & 4u) != 0u {
             // Sampled in uniform control flow; used where there is a
             // tangent frame.
@@ -277,6 +280,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
                 fall *= s * s;
             }
             let n_l = max(dot(n, l), 0.0);
+            fall *= shadow_of(i, in.world, geometric, l, fall * max(dot(geometric, l), 0.0));
             let h = normalize(l + v);
             let v_h = max(dot(v, h), 0.0);
             let f = f0 + (1.0 - f0) * pow(1.0 - v_h, 5.0);

@@ -12,6 +12,10 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, UVec2, Vec3, Vec4};
 
 mod material;
+#[cfg(feature = "shadows")]
+mod shadow_maps;
+#[cfg(feature = "shadows")]
+pub(crate) mod shadow_plan;
 
 use super::buffer::GrowingBuffer;
 use super::camera3d::Camera3d;
@@ -75,6 +79,9 @@ struct GpuMesh {
     indices: wgpu::Buffer,
     index_count: u32,
     material: usize,
+    /// Bounds in the mesh's space, for fitting shadow maps.
+    #[cfg(feature = "shadows")]
+    bounds: crate::model::Aabb,
     /// The material's pipeline, with the vertex-colour bit when the part
     /// has `COLOR_0`.
     pipeline: Pipeline,
@@ -107,6 +114,9 @@ pub(super) struct Pipeline {
     /// Every light of the frame is directional: the falloff and cone
     /// arithmetic is compiled out (most outdoor scenes have only a sun).
     suns_only: bool,
+    /// Reads shadow maps and contact shadows (only with the `shadows`
+    /// feature; without, always false).
+    shadowed: bool,
 }
 
 /// The `features` bit of a mesh with vertex colours.
@@ -142,10 +152,16 @@ pub(crate) struct MeshPass {
     flat_normal: wgpu::TextureView,
     samplers: HashMap<Sampler, wgpu::Sampler>,
     scratch: Vec<(Pipeline, f32, usize)>,
+    /// The frame's instanced draws: instance range, pipeline, mesh.
+    runs: Vec<(std::ops::Range<u32>, Pipeline, crate::primitive::MeshId)>,
     staged: Vec<Instance>,
     /// Whether the last frame's lights were all directional: the
     /// pipelines a new model's parts are made with first.
     suns_only: bool,
+    #[cfg(feature = "shadows")]
+    shadow_maps: shadow_maps::ShadowMaps,
+    /// Whether the last frame read shadows (as `suns_only`).
+    shadowed: bool,
 }
 
 impl MeshPass {
@@ -154,7 +170,18 @@ impl MeshPass {
         queue: &wgpu::Queue,
         format: wgpu::TextureFormat,
     ) -> MeshPass {
-        let shader = device.create_shader_module(wgpu::include_wgsl!("mesh.wgsl"));
+        // The shadow functions the light loop calls: the real ones with
+        // the feature, ones that let every light through without.
+        #[cfg(feature = "shadows")]
+        let shadow_source = include_str!("mesh_shadow.wgsl");
+        #[cfg(not(feature = "shadows"))]
+        let shadow_source = include_str!("mesh_unshadowed.wgsl");
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("mesh.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(
+                format!("{}\n{shadow_source}", include_str!("mesh.wgsl")).into(),
+            ),
+        });
         let uniform = |binding| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
@@ -204,9 +231,16 @@ impl MeshPass {
                 resource: scene_buffer.as_entire_binding(),
             }],
         });
+        #[cfg(feature = "shadows")]
+        let shadow_maps = shadow_maps::ShadowMaps::new(device);
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("3d"),
-            bind_group_layouts: &[Some(&scene_layout), Some(&material_layout)],
+            bind_group_layouts: &[
+                Some(&scene_layout),
+                Some(&material_layout),
+                #[cfg(feature = "shadows")]
+                Some(&shadow_maps.layout),
+            ],
             immediate_size: 0,
         });
         let one = |label, texel: [u8; 4], format| {
@@ -240,8 +274,12 @@ impl MeshPass {
             materials: Vec::new(),
             samplers: HashMap::new(),
             scratch: Vec::new(),
+            runs: Vec::new(),
             staged: Vec::new(),
             suns_only: false,
+            #[cfg(feature = "shadows")]
+            shadow_maps,
+            shadowed: false,
         }
     }
 
@@ -311,6 +349,7 @@ impl MeshPass {
                 };
                 let mut pipeline = Pipeline {
                     suns_only: self.suns_only,
+                    shadowed: self.shadowed,
                     ..material::pipeline_of(m, model)
                 };
                 if !part.colors.is_empty() {
@@ -334,6 +373,8 @@ impl MeshPass {
                     ),
                     index_count: part.indices.len() as u32,
                     material,
+                    #[cfg(feature = "shadows")]
+                    bounds: part.bounds,
                     pipeline,
                 };
                 let at = id.0 as usize;
@@ -366,6 +407,8 @@ impl MeshPass {
             ("features", f64::from(key.features)),
             ("suns_only", f64::from(u8::from(key.suns_only))),
             ("encode", f64::from(u8::from(!self.format.is_srgb()))),
+            #[cfg(feature = "shadows")]
+            ("shadowed", f64::from(u8::from(key.shadowed))),
         ];
         // Without vertex colours or a normal map, neither colour nor
         // tangent is fetched or interpolated (see mesh.wgsl's PlainIn).
@@ -451,6 +494,7 @@ impl MeshPass {
         lighting: &Lighting,
         draws: &[MeshDraw],
         lights: &[LightDraw],
+        #[cfg(feature = "shadows")] shadows: &shadow_plan::Shadows3d,
     ) -> Drawn {
         let mut drawn = Drawn::default();
         let scene = scene(camera, size, lighting, lights);
@@ -465,6 +509,13 @@ impl MeshPass {
             .take(MAX_LIGHTS)
             .all(|l| l.light.kind == LightKind::Directional);
         self.suns_only = suns_only;
+        #[cfg(feature = "shadows")]
+        let plan = self.plan_shadows(shadows, camera, size, draws, lights);
+        #[cfg(feature = "shadows")]
+        let shadowed = plan.layers > 0 || plan.gpu.contact[2] > 0.0;
+        #[cfg(not(feature = "shadows"))]
+        let shadowed = false;
+        self.shadowed = shadowed;
         self.scratch.clear();
         for (i, d) in draws.iter().enumerate() {
             let Some(Some(mesh)) = self.meshes.get(d.mesh.0 as usize) else {
@@ -472,6 +523,7 @@ impl MeshPass {
             };
             let pipeline = Pipeline {
                 suns_only,
+                shadowed,
                 ..mesh.pipeline
             };
             let depth = if pipeline.pass == Pass::Blend {
@@ -509,6 +561,47 @@ impl MeshPass {
             .instances
             .write(device, queue, bytemuck::cast_slice(&self.staged));
         drawn.instances = self.staged.len() as u32;
+        // Runs of one pipeline and mesh: one instanced draw each.
+        self.runs.clear();
+        let mut start = 0;
+        while start < self.scratch.len() {
+            let (pipeline, _, i) = self.scratch[start];
+            let mesh_id = draws[i].mesh;
+            let mut end = start + 1;
+            while end < self.scratch.len()
+                && self.scratch[end].0 == pipeline
+                && draws[self.scratch[end].2].mesh == mesh_id
+            {
+                end += 1;
+            }
+            self.runs
+                .push((start as u32..end as u32, pipeline, mesh_id));
+            start = end;
+        }
+        #[cfg(feature = "shadows")]
+        {
+            drawn.bytes +=
+                self.shadow_maps
+                    .prepare(device, queue, &plan, size, camera.clip_from_world(size));
+            if let Some(instances) = self.instances.buffer() {
+                // Blended meshes cast no shadow.
+                let casters: Vec<shadow_maps::DepthDraw<'_>> = self
+                    .runs
+                    .iter()
+                    .filter(|(_, p, _)| p.pass != Pass::Blend)
+                    .filter_map(|(range, _, id)| {
+                        let mesh = self.meshes.get(id.0 as usize)?.as_ref()?;
+                        Some(shadow_maps::DepthDraw {
+                            vertices: &mesh.vertices,
+                            indices: &mesh.indices,
+                            index_count: mesh.index_count,
+                            instances: range.clone(),
+                        })
+                    })
+                    .collect();
+                drawn.draw_calls += self.shadow_maps.encode(encoder, &plan, instances, &casters);
+            }
+        }
 
         if self.depth.as_ref().is_none_or(|(s, _)| *s != size) {
             let t = super::texture_2d(
@@ -550,33 +643,75 @@ impl MeshPass {
             return drawn;
         };
         pass.set_bind_group(0, &self.scene_group, &[]);
+        #[cfg(feature = "shadows")]
+        {
+            let Some(group) = self.shadow_maps.group() else {
+                return drawn;
+            };
+            pass.set_bind_group(2, group, &[]);
+        }
         pass.set_vertex_buffer(1, instances.slice(..));
-        let mut start = 0;
-        while start < self.scratch.len() {
-            let (pipeline, _, i) = self.scratch[start];
-            let mesh_id = draws[i].mesh;
-            let mut end = start + 1;
-            while end < self.scratch.len()
-                && self.scratch[end].0 == pipeline
-                && draws[self.scratch[end].2].mesh == mesh_id
-            {
-                end += 1;
-            }
-            if let Some(Some(mesh)) = self.meshes.get(mesh_id.0 as usize) {
-                let Some(p) = self.pipelines.get(&pipeline) else {
-                    start = end;
-                    continue;
-                };
-                pass.set_pipeline(p);
-                pass.set_bind_group(1, &self.materials[mesh.material].bind_group, &[]);
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..mesh.index_count, 0, start as u32..end as u32);
-                drawn.draw_calls += 1;
-            }
-            start = end;
+        for (range, pipeline, mesh_id) in &self.runs {
+            let Some(Some(mesh)) = self.meshes.get(mesh_id.0 as usize) else {
+                continue;
+            };
+            let Some(p) = self.pipelines.get(pipeline) else {
+                continue;
+            };
+            pass.set_pipeline(p);
+            pass.set_bind_group(1, &self.materials[mesh.material].bind_group, &[]);
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.index_count, 0, range.clone());
+            drawn.draw_calls += 1;
         }
         drawn
+    }
+}
+
+#[cfg(feature = "shadows")]
+impl MeshPass {
+    /// The frame's shadow maps: every opaque and cut-out mesh's world
+    /// bounds set how deep the maps reach.
+    fn plan_shadows(
+        &self,
+        settings: &shadow_plan::Shadows3d,
+        camera: &Camera3d,
+        size: UVec2,
+        draws: &[MeshDraw],
+        lights: &[LightDraw],
+    ) -> shadow_plan::ShadowPlan {
+        let mut casters = crate::model::Aabb::EMPTY;
+        if settings.enabled {
+            for d in draws {
+                let Some(Some(mesh)) = self.meshes.get(d.mesh.0 as usize) else {
+                    continue;
+                };
+                if mesh.pipeline.pass == Pass::Blend || mesh.bounds.is_empty() {
+                    continue;
+                }
+                let b = world_bounds(mesh.bounds, &d.world);
+                if b.min.is_finite() && b.max.is_finite() {
+                    casters = casters.union(b);
+                }
+            }
+        }
+        shadow_plan::plan(settings, camera, size, lights, casters)
+    }
+}
+
+/// `b` moved by `t`: the box round the moved box.
+#[cfg(feature = "shadows")]
+fn world_bounds(b: crate::model::Aabb, t: &glam::Affine3A) -> crate::model::Aabb {
+    let c = t.transform_point3((b.min + b.max) * 0.5);
+    let e = (b.max - b.min) * 0.5;
+    let m = t.matrix3;
+    let r = Vec3::from(m.x_axis).abs() * e.x
+        + Vec3::from(m.y_axis).abs() * e.y
+        + Vec3::from(m.z_axis).abs() * e.z;
+    crate::model::Aabb {
+        min: c - r,
+        max: c + r,
     }
 }
 

@@ -86,6 +86,8 @@ impl Renderer {
             &self.lighting,
             &self.frame.meshes,
             &self.frame.lights,
+            #[cfg(feature = "shadows")]
+            &self.shadows_3d,
         ))
     }
 }

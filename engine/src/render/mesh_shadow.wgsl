@@ -1,0 +1,213 @@
+// Soft 3D shadows (the `shadows` feature), appended to mesh.wgsl: each
+// shadowed light has depth maps (a directional light one per cascade, a
+// spot one, a point light one per cube face) read by PCSS — a blocker
+// search, a penumbra from the light's size and the blockers' distance,
+// a filter that wide — and a short ray march against the camera's
+// depth prepass for the contacts the maps are too coarse to see.
+
+struct ShadowLight {
+    // x first layer, y kind (0 unshadowed, 1 directional, 2 spot,
+    // 3 point), z layers.
+    index: vec4<u32>,
+    // x tan of a directional light's angular radius, y a positional
+    // light's radius (world units).
+    size: vec4<f32>,
+};
+
+struct ShadowLayer {
+    clip_from_world: mat4x4<f32>,
+    // World units one uv unit covers at light-view depth d: x + y * d;
+    // z near, w far.
+    params: vec4<f32>,
+    // The world directions of +u and +v (w of `right`: 1 orthographic).
+    right: vec4<f32>,
+    down: vec4<f32>,
+};
+
+struct Shadows {
+    lights: array<ShadowLight, 8>,
+    layers: array<ShadowLayer, 16>,
+    // The view depth where each cascade ends.
+    splits: vec4<f32>,
+    // The camera's view depth of a world point: dot(view_row, p).
+    view_row: vec4<f32>,
+    // The camera's view depth from a reversed depth z: (x z + y) / (z z + w).
+    depth_from_ndc: vec4<f32>,
+    // x the contact march's length (world units), y how thick a surface
+    // in the depth buffer counts as, z 1 when contact shadows are on.
+    contact: vec4<f32>,
+    // x map side in texels, y its inverse; zw the target's size.
+    map: vec4<f32>,
+};
+
+// Whether this pipeline reads shadows at all (off: the light loop is the
+// plain one; the driver drops the rest).
+override shadowed: bool = false;
+
+@group(2) @binding(0) var<uniform> shadows: Shadows;
+@group(2) @binding(1) var shadow_maps: texture_depth_2d_array;
+@group(2) @binding(2) var shadow_cmp: sampler_comparison;
+@group(2) @binding(3) var shadow_point: sampler;
+@group(2) @binding(4) var scene_depth: texture_depth_2d;
+
+// Blocker-search and filter taps: Vogel disks in the unit circle.
+const SEARCH = array<vec2<f32>, 8>(
+    vec2<f32>(0.2500, 0.0000),
+    vec2<f32>(-0.3193, 0.2925),
+    vec2<f32>(0.0489, -0.5569),
+    vec2<f32>(0.4024, 0.5249),
+    vec2<f32>(-0.7385, -0.1306),
+    vec2<f32>(0.6996, -0.4450),
+    vec2<f32>(-0.2340, 0.8705),
+    vec2<f32>(-0.4463, -0.8593)
+);
+const FILTER = array<vec2<f32>, 16>(
+    vec2<f32>(0.1768, 0.0000),
+    vec2<f32>(-0.2258, 0.2068),
+    vec2<f32>(0.0346, -0.3938),
+    vec2<f32>(0.2846, 0.3712),
+    vec2<f32>(-0.5222, -0.0924),
+    vec2<f32>(0.4947, -0.3147),
+    vec2<f32>(-0.1655, 0.6155),
+    vec2<f32>(-0.3156, -0.6076),
+    vec2<f32>(0.6846, 0.2500),
+    vec2<f32>(-0.7123, 0.2940),
+    vec2<f32>(0.3434, -0.7337),
+    vec2<f32>(0.2537, 0.8089),
+    vec2<f32>(-0.7647, -0.4432),
+    vec2<f32>(0.8971, -0.1972),
+    vec2<f32>(-0.5475, 0.7788),
+    vec2<f32>(-0.1265, -0.9761)
+);
+// Search and filter radii in texels: at least a texel and a half (the
+// edge of a hard shadow still antialiased), at most this.
+const MAX_RADIUS: f32 = 24.0;
+
+// A map's depth as a distance from the light along its view.
+fn linear_depth(z: f32, layer: ShadowLayer) -> f32 {
+    let near = layer.params.z;
+    let far = layer.params.w;
+    let ortho = near + z * (far - near);
+    let persp = near * far / max(far - z * (far - near), 1e-6);
+    return select(persp, ortho, layer.right.w > 0.5);
+}
+
+// How much of light `i` reaches `world` (1 lit, 0 shadowed); `weight`
+// is the light's contribution there, so the search is skipped where it
+// gives none (a loop that no pixel of a block enters costs nothing).
+fn shadow_of(i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) -> f32 {
+    if !shadowed {
+        return 1.0;
+    }
+    let sl = shadows.lights[i];
+    let kind = sl.index.y;
+    var vis = 1.0;
+    if kind != 0u {
+        vis = map_shadow(sl, i, world, n, l, weight);
+    }
+    if shadows.contact.z > 0.5 {
+        vis = min(vis, contact_shadow(world, l, weight));
+    }
+    return vis;
+}
+
+fn map_shadow(sl: ShadowLight, i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) -> f32 {
+    let kind = sl.index.y;
+    // Which of the light's layers: the cascade by view depth, the cube
+    // face by the major axis of the way from the light.
+    let vd = dot(shadows.view_row, vec4<f32>(world, 1.0));
+    let cascade = min(u32(vd > shadows.splits.x) + u32(vd > shadows.splits.y) + u32(vd > shadows.splits.z), sl.index.z - 1u);
+    let d = world - scene.lights[i].position.xyz;
+    let a = abs(d);
+    let x_major = a.x >= a.y && a.x >= a.z;
+    let y_major = !x_major && a.y >= a.z;
+    let face = select(select(4u + u32(d.z < 0.0), 2u + u32(d.y < 0.0), y_major), u32(d.x < 0.0), x_major);
+    let index = select(select(0u, face, kind == 3u), cascade, kind == 1u);
+    let layer = shadows.layers[sl.index.x + index];
+    let beyond = kind == 1u && vd > shadows.splits[sl.index.z - 1u];
+
+    // Offset along the normal by about a texel (more as the light
+    // grazes) so a surface does not shadow itself.
+    let p0 = layer.clip_from_world * vec4<f32>(world, 1.0);
+    let texel = (layer.params.x + layer.params.y * p0.w) * shadows.map.y;
+    let n_l = clamp(dot(n, l), 0.0, 1.0);
+    let sin_l = sqrt(1.0 - n_l * n_l);
+    let lifted = world + n * (texel * (0.5 + 1.5 * sin_l)) + l * (texel * 0.5);
+    let p = layer.clip_from_world * vec4<f32>(lifted, 1.0);
+    let ndc = p.xyz / p.w;
+    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    let outside = any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || ndc.z > 1.0 || beyond;
+    let receiver = linear_depth(ndc.z, layer);
+    let world_per_uv = layer.params.x + layer.params.y * receiver;
+
+    // The receiver's plane seen from the light: how its depth changes
+    // across the map, so a wide filter on a sloping surface compares
+    // each tap with the surface there, not at the centre.
+    let slope = 1.0 / max(n_l, 0.1);
+    let du = dot(n, layer.right.xyz) * slope * world_per_uv;
+    let dv = dot(n, layer.down.xyz) * slope * world_per_uv;
+    // d(depth)/d(distance): constant for an orthographic map.
+    let z_per_world = select(layer.params.z * layer.params.w / ((layer.params.w - layer.params.z) * receiver * receiver), 1.0 / (layer.params.w - layer.params.z), layer.right.w > 0.5);
+
+    // Blocker search over the region a light of this size could be
+    // hidden from (assuming blockers half way), texel-clamped.
+    let grow = sl.size.x + sl.size.y / max(receiver * 0.5, layer.params.z);
+    let min_r = 1.5 * shadows.map.y;
+    let max_r = MAX_RADIUS * shadows.map.y;
+    let search = clamp(receiver * 0.5 * grow / world_per_uv, min_r, max_r);
+    let searches = select(8u, 0u, outside || weight <= 0.0);
+    var blockers = 0.0;
+    var sum = 0.0;
+    for (var k = 0u; k < searches; k++) {
+        let o = SEARCH[k] * search;
+        let g = textureGather(shadow_maps, shadow_point, uv + o, sl.index.x + index);
+        let reference = ndc.z + (o.x * du + o.y * dv) * z_per_world;
+        let lin = vec4<f32>(linear_depth(g.x, layer), linear_depth(g.y, layer), linear_depth(g.z, layer), linear_depth(g.w, layer));
+        let hit = vec4<f32>(g < vec4<f32>(reference));
+        blockers += dot(hit, vec4<f32>(1.0));
+        sum += dot(hit, lin);
+    }
+    // No blocker: lit; every tap a blocker: in the umbra. The filter
+    // runs only in between.
+    let all = f32(searches) * 4.0;
+    let penumbra = blockers > 0.0 && blockers < all;
+    let blocker = sum / max(blockers, 1.0);
+    let width = max(receiver - blocker, 0.0) * (sl.size.x + sl.size.y / max(blocker, 1e-3));
+    let radius = clamp(width / world_per_uv, min_r, max_r);
+    let filters = select(0u, 16u, penumbra);
+    var lit = 0.0;
+    for (var k = 0u; k < filters; k++) {
+        let o = FILTER[k] * radius;
+        let reference = ndc.z + (o.x * du + o.y * dv) * z_per_world;
+        lit += textureSampleCompareLevel(shadow_maps, shadow_cmp, uv + o, sl.index.x + index, reference);
+    }
+    let filtered = lit / 16.0;
+    let hard = select(1.0, 0.0, blockers >= all && all > 0.0);
+    return select(hard, filtered, penumbra);
+}
+
+// Marches a few steps from `world` towards the light through the
+// camera's depth prepass: a surface in front of the ray (but not by
+// more than a thin shell) hides the light.
+fn contact_shadow(world: vec3<f32>, l: vec3<f32>, weight: f32) -> f32 {
+    let steps = select(8u, 0u, weight <= 0.0);
+    let length = shadows.contact.x;
+    let thick = shadows.contact.y;
+    var vis = 1.0;
+    for (var k = 0u; k < steps; k++) {
+        let t = length * (f32(k) + 1.0) / 8.0;
+        let q = world + l * t;
+        let c = scene.clip_from_world * vec4<f32>(q, 1.0);
+        let ndc = c.xyz / c.w;
+        let px = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * shadows.map.zw;
+        let inside = all(px >= vec2<f32>(0.0)) && all(px < shadows.map.zw) && c.w > 0.0;
+        let texel = vec2<i32>(clamp(px, vec2<f32>(0.0), shadows.map.zw - 1.0));
+        let z = textureLoad(scene_depth, texel, 0);
+        let seen = (shadows.depth_from_ndc.x * z + shadows.depth_from_ndc.y) / (shadows.depth_from_ndc.z * z + shadows.depth_from_ndc.w);
+        let ray = dot(shadows.view_row, vec4<f32>(q, 1.0));
+        let bias = 0.002 * ray + 0.1 * t;
+        let hidden = inside && seen < ray - bias && seen > ray - thick - bias;
+        vis = select(vis, 0.0, hidden);
+    }
+    return vis;
+}

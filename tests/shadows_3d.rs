@@ -1,0 +1,380 @@
+//! Soft 3D shadows (the `shadows` feature): goldens of a cube on a plane
+//! under a sun and a spot light, with and without contact shadows; the
+//! contact line of a cube resting on the ground shadowed; no acne on a
+//! plane lit at 80° from its normal; determinism.
+
+#![cfg(feature = "shadows")]
+
+#[path = "support/gltf.rs"]
+mod gltf_writer;
+mod support;
+
+use gltf_writer::Writer;
+use image::RgbaImage;
+use serde_json::json;
+use support::Scene;
+use zoetrope::Color;
+use zoetrope::Primitive;
+use zoetrope::glam::{Affine3A, Quat, UVec2, Vec2, Vec3};
+use zoetrope::model::{Light, LightKind, Model};
+use zoetrope::render::{Camera3d, Shadows3d};
+
+const SIZE: UVec2 = UVec2::new(320, 240);
+const SKY: Color = Color::rgb(30, 40, 60);
+
+/// Adds a cube of side 2h and base colour `rgba` to the renderer and
+/// the file as `name` at `t`.
+fn add_cube(s: &mut Scene, name: &str, h: f32, rgba: [f32; 4], t: Affine3A) {
+    let mut w = Writer::new();
+    let mat = w.material(json!({"pbrMetallicRoughness": {
+        "baseColorFactor": rgba, "metallicFactor": 0, "roughnessFactor": 0.8}}));
+    let mesh = w.cube(h, Some(mat));
+    let n = w.node(json!({"name": "cube", "mesh": mesh}));
+    w.root(n);
+    let model = Model::from_bytes(&w.embedded(), "cube.gltf", None).unwrap();
+    let meshes = s.renderer.add_model(&model).unwrap();
+    meshes.instantiate(&model, &mut s.file, name, t).unwrap();
+}
+
+/// A pale ground slab whose top is y = 0, `half` to each side.
+fn add_ground(s: &mut Scene, half: f32) {
+    let t = Affine3A::from_scale_rotation_translation(
+        Vec3::new(half, 0.05, half),
+        Quat::IDENTITY,
+        Vec3::new(0.0, -0.05, 0.0),
+    );
+    add_cube(s, "ground", 1.0, [0.8, 0.8, 0.75, 1.0], t);
+}
+
+fn add_light(s: &mut Scene, name: &str, light: Light, t: Affine3A) {
+    s.segment(name, vec![Primitive::Light(light)]);
+    s.file.set_transform(name, t).unwrap();
+}
+
+/// A light at `at` shining towards `to` (lights shine down their −Z).
+fn aimed(at: Vec3, to: Vec3) -> Affine3A {
+    Affine3A::from_rotation_translation(
+        Quat::from_rotation_arc(Vec3::NEG_Z, (to - at).normalize()),
+        at,
+    )
+}
+
+fn sun(radius: f32, intensity: f32) -> Light {
+    let mut l = Light::new(LightKind::Directional, intensity);
+    l.radius = radius;
+    l
+}
+
+fn spot(radius: f32, intensity: f32) -> Light {
+    let mut l = Light::new(
+        LightKind::Spot {
+            inner: 0.35,
+            outer: 0.6,
+        },
+        intensity,
+    );
+    l.radius = radius;
+    l
+}
+
+/// The test scene: a red cube resting on the ground, a sun from the
+/// upper left and a spot light from the right.
+fn cube_on_plane(contact: bool) -> (Scene, Camera3d) {
+    let mut s = Scene::new(SKY);
+    add_ground(&mut s, 4.0);
+    add_cube(
+        &mut s,
+        "box",
+        0.5,
+        [0.85, 0.2, 0.15, 1.0],
+        Affine3A::from_rotation_translation(Quat::from_rotation_y(0.5), Vec3::new(0.0, 0.5, 0.0)),
+    );
+    add_light(
+        &mut s,
+        "sun",
+        sun(0.03, 1.2),
+        aimed(Vec3::new(-3.0, 4.0, 1.0), Vec3::ZERO),
+    );
+    add_light(
+        &mut s,
+        "spot",
+        spot(0.15, 12.0),
+        aimed(Vec3::new(2.5, 2.5, 2.0), Vec3::new(-0.7, 0.0, -0.6)),
+    );
+    // A thin tile lying on the ground: a contact the maps are too
+    // coarse for.
+    add_cube(
+        &mut s,
+        "tile",
+        1.0,
+        [0.2, 0.45, 0.8, 1.0],
+        Affine3A::from_scale_rotation_translation(
+            Vec3::new(0.3, 0.02, 0.2),
+            Quat::from_rotation_y(-0.3),
+            Vec3::new(1.1, 0.02, 0.6),
+        ),
+    );
+    // Pebbles: small contacts too.
+    for (i, (x, z)) in [(0.3f32, 1.2f32), (0.55, 1.0), (-0.6, 1.1)].iter().enumerate() {
+        add_cube(
+            &mut s,
+            &format!("pebble{i}"),
+            0.06,
+            [0.9, 0.8, 0.3, 1.0],
+            Affine3A::from_rotation_translation(Quat::from_rotation_y(*x * 3.0), Vec3::new(*x, 0.06, *z)),
+        );
+    }
+    // Coarse maps (a cheap setting), where contact shadows show most.
+    s.renderer.shadows_3d = Shadows3d {
+        contact,
+        map_size: 256,
+        ..Shadows3d::default()
+    };
+    let camera = Camera3d::perspective(Vec3::new(0.8, 2.6, 4.2), Vec3::new(-0.3, 0.2, -0.2), 0.8);
+    s.renderer.camera_3d = Some(camera);
+    (s, camera)
+}
+
+/// Where a world point lands on the `SIZE` target, in pixels.
+fn pixel_of(camera: &Camera3d, p: Vec3) -> Vec2 {
+    let ndc = camera.clip_from_world(SIZE).project_point3(p);
+    Vec2::new(
+        (ndc.x + 1.0) * 0.5 * SIZE.x as f32,
+        (1.0 - ndc.y) * 0.5 * SIZE.y as f32,
+    )
+}
+
+fn luma(img: &RgbaImage, q: Vec2) -> f32 {
+    let p = img.get_pixel(q.x as u32, q.y as u32).0;
+    0.2126 * f32::from(p[0]) + 0.7152 * f32::from(p[1]) + 0.0722 * f32::from(p[2])
+}
+
+fn dump(name: &str, img: &RgbaImage) {
+    if std::env::var_os("ZOETROPE_DUMP").is_some() {
+        img.save(format!("/tmp/{name}.png")).unwrap();
+    }
+}
+
+/// The test scene, with and without contact shadows: the sun's hard
+/// shadow falls to the right, the large spot light's softer one to the
+/// upper left (looked at).
+#[test]
+fn cube_on_plane_goldens() {
+    for (contact, name) in [
+        (true, "shadows_3d_cube"),
+        (false, "shadows_3d_cube_no_contact"),
+    ] {
+        let (mut s, _) = cube_on_plane(contact);
+        let img = s.render(SIZE);
+        dump(name, &img);
+        support::check(name, &img);
+    }
+}
+
+/// The same scene renders bit-identically twice (a fresh renderer each).
+#[test]
+fn deterministic() {
+    let a = cube_on_plane(true).0.render(SIZE);
+    let b = cube_on_plane(true).0.render(SIZE);
+    assert!(a == b, "two renders of one scene differ");
+}
+
+/// Where the spot and the sun are hidden by the cube the ground is
+/// darker than where nothing is in the way: both lights' maps work.
+#[test]
+fn both_lights_cast() {
+    let (mut s, camera) = cube_on_plane(true);
+    let lit = s.render(SIZE);
+    s.file.set_visibility("box/cube", false).unwrap();
+    let bare = s.render(SIZE);
+    // Behind the cube from each light, on the ground.
+    let behind = |from: Vec3| {
+        let d = Vec3::new(-from.x, 0.0, -from.z).normalize();
+        d * 1.0 + Vec3::new(0.0, 0.0, 0.0)
+    };
+    for (light, at) in [
+        ("sun", Vec3::new(-3.0, 4.0, 1.0)),
+        ("spot", Vec3::new(2.5, 2.5, 2.0)),
+    ] {
+        let q = pixel_of(&camera, behind(at));
+        let (shadowed, open) = (luma(&lit, q), luma(&bare, q));
+        println!("{light}: {shadowed} under the cube's shadow, {open} without the cube");
+        assert!(shadowed < open * 0.85, "{light}: {shadowed} vs {open}");
+    }
+}
+
+/// A scene for the contact line: a cube resting exactly on the ground,
+/// the sun from +x at 35° above the horizon, the camera on the shadow
+/// side.
+fn resting_cube(maps: bool, contact: bool) -> (Scene, Camera3d) {
+    let mut s = Scene::new(SKY);
+    add_ground(&mut s, 4.0);
+    add_cube(
+        &mut s,
+        "box",
+        0.5,
+        [0.85, 0.2, 0.15, 1.0],
+        Affine3A::from_translation(Vec3::new(0.0, 0.5, 0.0)),
+    );
+    let e = 35f32.to_radians();
+    let at = Vec3::new(e.cos(), e.sin(), 0.0) * 5.0;
+    add_light(&mut s, "sun", sun(0.01, 3.0), aimed(at, Vec3::ZERO));
+    s.renderer.shadows_3d = Shadows3d {
+        enabled: maps,
+        contact,
+        ..Shadows3d::default()
+    };
+    let camera = Camera3d::perspective(Vec3::new(-3.0, 2.0, 1.5), Vec3::new(0.0, 0.3, 0.0), 0.8);
+    s.renderer.camera_3d = Some(camera);
+    (s, camera)
+}
+
+/// Contact shadows: with the maps off, the ground along the base of the
+/// cube's shaded side is dark with contact shadows and lit without;
+/// on the lit side it is lit either way.
+#[test]
+fn contact_line_is_shadowed() {
+    let lit_ground =
+        |img: &RgbaImage, camera: &Camera3d| luma(img, pixel_of(camera, Vec3::new(-0.8, 0.0, 1.2)));
+    let mut results = Vec::new();
+    for (maps, contact) in [(false, true), (false, false), (true, true)] {
+        let (mut s, camera) = resting_cube(maps, contact);
+        let img = s.render(SIZE);
+        dump(&format!("resting_{maps}_{contact}"), &img);
+        let open = lit_ground(&img, &camera);
+        let line: Vec<f32> = [-0.53, -0.56, -0.6]
+            .iter()
+            .flat_map(|&x| {
+                [-0.3, 0.0, 0.3].map(|z| luma(&img, pixel_of(&camera, Vec3::new(x, 0.0, z))))
+            })
+            .collect();
+        let worst = line.iter().cloned().fold(0.0, f32::max);
+        println!("maps {maps} contact {contact}: lit ground {open}, contact line at most {worst}");
+        results.push((open, worst));
+    }
+    let (open, worst) = results[0];
+    assert!(
+        worst < open * 0.6,
+        "contact shadows: the line {worst} against {open}"
+    );
+    let (open, worst) = results[1];
+    assert!(
+        worst > open * 0.9,
+        "no contact shadows, no maps: the line {worst} is lit like {open}"
+    );
+    let (open, worst) = results[2];
+    assert!(
+        worst < open * 0.6,
+        "maps and contact: the line {worst} against {open}"
+    );
+}
+
+/// No acne: a plane lit 80° from its normal (the sun 10° above the
+/// horizon), from two sides, under a camera looking across it: no pixel
+/// of the lit plane is darker than 98% of the median of its 5x5
+/// neighbourhood, with contact shadows on and off (without the normal
+/// offset it fails at 88%).
+#[test]
+fn no_acne_at_grazing_light() {
+    for contact in [true, false] {
+        for azimuth in [0.3f32, 2.2] {
+            let mut s = Scene::new(SKY);
+            add_ground(&mut s, 6.0);
+            let e = 10f32.to_radians();
+            let at = Vec3::new(azimuth.cos() * e.cos(), e.sin(), azimuth.sin() * e.cos()) * 5.0;
+            add_light(&mut s, "sun", sun(0.01, 6.0), aimed(at, Vec3::ZERO));
+            s.renderer.shadows_3d = Shadows3d {
+                contact,
+                ..Shadows3d::default()
+            };
+            let camera =
+                Camera3d::perspective(Vec3::new(0.0, 2.0, 5.0), Vec3::new(0.0, 0.0, 0.0), 0.9);
+            s.renderer.camera_3d = Some(camera);
+            let img = s.render(SIZE);
+            dump(&format!("acne_{contact}_{azimuth}"), &img);
+            // The ground's pixels well inside its edges.
+            let mut checked = 0;
+            let mut worst = f32::MAX;
+            for y in 2..SIZE.y - 2 {
+                for x in 2..SIZE.x - 2 {
+                    let mut around = Vec::new();
+                    let mut ground = true;
+                    for dy in -2i32..=2 {
+                        for dx in -2i32..=2 {
+                            let p = img.get_pixel((x as i32 + dx) as u32, (y as i32 + dy) as u32);
+                            ground &= p.0[..3] != SKY.to_array()[..3];
+                            around.push(luma(
+                                &img,
+                                Vec2::new((x as i32 + dx) as f32, (y as i32 + dy) as f32),
+                            ));
+                        }
+                    }
+                    if !ground {
+                        continue;
+                    }
+                    let v = luma(&img, Vec2::new(x as f32, y as f32));
+                    around.sort_by(f32::total_cmp);
+                    let median = around[around.len() / 2];
+                    checked += 1;
+                    worst = worst.min(v / median.max(1.0));
+                    // The issue asks for 90%; held to 98% (the faint
+                    // rings of a receiver-plane bias with the wrong sign
+                    // reached 97%).
+                    assert!(
+                        v >= 0.98 * median,
+                        "contact {contact}, azimuth {azimuth}: pixel ({x}, {y}) {v} against its neighbours' median {median}"
+                    );
+                }
+            }
+            println!(
+                "contact {contact}, azimuth {azimuth}: {checked} pixels, darkest {worst:.3} of its neighbours' median"
+            );
+            assert!(checked > 20_000, "{checked} ground pixels checked");
+        }
+    }
+}
+
+/// A point light's six maps: the cube's shadow falls on every side of
+/// it, away from the light, whichever face of the light's cube sees it.
+#[test]
+fn point_light_casts_all_round() {
+    let mut s = Scene::new(SKY);
+    add_ground(&mut s, 4.0);
+    for (i, (x, z)) in [(1.2, 0.0), (-1.2, 0.0), (0.0, 1.2), (0.0, -1.2)]
+        .iter()
+        .enumerate()
+    {
+        add_cube(
+            &mut s,
+            &format!("c{i}"),
+            0.25,
+            [0.5, 0.5, 0.5, 1.0],
+            Affine3A::from_translation(Vec3::new(*x, 0.25, *z)),
+        );
+    }
+    let mut light = Light::new(LightKind::Point, 20.0);
+    light.radius = 0.05;
+    add_light(
+        &mut s,
+        "bulb",
+        light,
+        Affine3A::from_translation(Vec3::new(0.0, 1.0, 0.0)),
+    );
+    let camera = Camera3d::perspective(Vec3::new(0.0, 6.0, 0.01), Vec3::ZERO, 1.0);
+    s.renderer.camera_3d = Some(camera);
+    let img = s.render(SIZE);
+    dump("point_light", &img);
+    for (x, z) in [(2.0f32, 0.0f32), (-2.0, 0.0), (0.0, 2.0), (0.0, -2.0)] {
+        let behind = luma(&img, pixel_of(&camera, Vec3::new(x, 0.0, z)));
+        // As far from the light, but beside the cube's shadow.
+        let beside = luma(
+            &img,
+            pixel_of(
+                &camera,
+                Vec3::new(x * 0.7 + z * 0.7, 0.0, z * 0.7 + x * 0.7),
+            ),
+        );
+        println!("({x}, {z}): {behind} behind a cube, {beside} beside");
+        assert!(behind < beside * 0.7, "({x}, {z}): {behind} vs {beside}");
+    }
+}
