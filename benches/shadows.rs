@@ -6,6 +6,11 @@
 //!   mask, the jump-flooded field and the light map are all made anew
 //!   (the worst case: nothing kept). `off` is the same frame with the
 //!   pass off; the pass costs the difference.
+//! - `spots_3d/{ring,lamps}/{off,on}/N`: a 3D scene of 64 cubes turning
+//!   on a ground slab, lit by N spot lights (1 or 8), ringed over the
+//!   middle or hung as lamps each over its own patch; `on` draws each
+//!   spot's shadow map (1024²) every frame and filters it by PCSS, with
+//!   contact shadows; `off` is the same frame with 3D shadows off.
 //! - `brute_field/N`: the baseline, a distance field made per texel from
 //!   every one of N discs (the way per-occluder 2D lighting crates do), at
 //!   the pass's field size.
@@ -13,9 +18,9 @@
 mod brute_field;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use zoetrope::glam::{Affine3A, UVec2, Vec2, Vec3, vec2};
-use zoetrope::model::{Light, LightKind};
-use zoetrope::render::Shadows2d;
+use zoetrope::glam::{Affine3A, Quat, UVec2, Vec2, Vec3, Vec4, vec2};
+use zoetrope::model::{Light, LightKind, Material, MeshPart, Model};
+use zoetrope::render::{Camera3d, Shadows2d, Shadows3d};
 use zoetrope::{Camera2d, Color, DisplayFile, Gpu, Offscreen, Primitive, Renderer};
 
 const SIZE: UVec2 = UVec2::new(1280, 720);
@@ -118,5 +123,138 @@ fn brute(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, shadow_pass, brute);
+/// Where the spot lights of a [`spot_scene`] hang.
+#[derive(Clone, Copy, Debug)]
+enum Spots {
+    /// In a ring, all aimed into the middle: every cone covers about
+    /// half the ground, and the middle is under all of them.
+    Ring,
+    /// Lamps over a 4x2 grid, each straight down on its own patch (the
+    /// cones meet at the edges); one lamp is the first of them.
+    Lamps,
+}
+
+/// A renderer and file holding 64 cubes on a ground slab under `n`
+/// spot lights hung as `spots`; returns them and the cubes' segment names
+/// with their places.
+fn spot_scene(
+    gpu: &Gpu,
+    n: usize,
+    spots: Spots,
+    on: bool,
+) -> (Renderer, DisplayFile, Vec<(String, Affine3A)>) {
+    let mut r = Renderer::new(gpu, zoetrope::render::OFFSCREEN_FORMAT);
+    r.shadows_3d = Shadows3d {
+        enabled: on,
+        contact: on,
+        ..Shadows3d::default()
+    };
+    let paint = |rgb: Vec3| Material {
+        base_color: Vec4::from((rgb, 1.0)),
+        roughness: 0.6,
+        ..Material::default()
+    };
+    let cube = Model::of_parts(
+        "cube",
+        vec![MeshPart::cube(0.5)],
+        paint(Vec3::new(0.8, 0.35, 0.2)),
+    );
+    let ground = Model::of_parts("ground", vec![MeshPart::cube(1.0)], paint(Vec3::splat(0.8)));
+    let cubes = r.add_model(&cube).unwrap();
+    let slab = r.add_model(&ground).unwrap();
+    let mut file = DisplayFile::new();
+    slab.instantiate(
+        &ground,
+        &mut file,
+        "ground",
+        Affine3A::from_scale_rotation_translation(
+            Vec3::new(8.0, 0.05, 8.0),
+            Quat::IDENTITY,
+            Vec3::new(0.0, -0.05, 0.0),
+        ),
+    )
+    .unwrap();
+    let mut names = Vec::new();
+    for i in 0..64 {
+        let at = Vec3::new((i % 8) as f32 - 3.5, 0.5, (i / 8) as f32 - 3.5) * 1.6;
+        let t = Affine3A::from_translation(at);
+        for name in cubes
+            .instantiate(&cube, &mut file, &format!("c{i}"), t)
+            .unwrap()
+        {
+            names.push((name, t));
+        }
+    }
+    for k in 0..n {
+        let (at, to, outer, intensity) = match spots {
+            Spots::Ring => {
+                let a = k as f32 / n as f32 * std::f32::consts::TAU;
+                let at = Vec3::new(a.cos() * 5.0, 6.0, a.sin() * 5.0);
+                (
+                    at,
+                    Vec3::new(a.cos() * 2.5, 0.0, a.sin() * 2.5),
+                    0.6,
+                    60.0 / n as f32,
+                )
+            }
+            Spots::Lamps => {
+                let x = (k % 4) as f32 * 3.6 - 5.4;
+                let z = (k / 4) as f32 * 5.0 - 2.5;
+                (Vec3::new(x, 4.0, z), Vec3::new(x, 0.0, z), 0.45, 16.0)
+            }
+        };
+        let mut l = Light::new(
+            LightKind::Spot {
+                inner: outer - 0.15,
+                outer,
+            },
+            intensity,
+        );
+        l.radius = 0.1;
+        l.range = Some(12.0);
+        let name = format!("spot{k}");
+        file.put(&name, [Primitive::Light(l)]);
+        let turn = Quat::from_rotation_arc(Vec3::NEG_Z, (to - at).normalize());
+        file.set_transform(&name, Affine3A::from_rotation_translation(turn, at))
+            .unwrap();
+    }
+    r.camera_3d = Some(Camera3d::perspective(
+        Vec3::new(0.0, 9.0, 13.0),
+        Vec3::ZERO,
+        60f32.to_radians(),
+    ));
+    (r, file, names)
+}
+
+fn spots_3d(c: &mut Criterion) {
+    let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+    let mut group = c.benchmark_group("spots_3d");
+    group.sample_size(10);
+    let camera = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
+    let target = Offscreen::new(&gpu, SIZE);
+    for spots in [Spots::Ring, Spots::Lamps] {
+        for n in [1usize, 8] {
+            for on in [false, true] {
+                let (mut r, mut file, names) = spot_scene(&gpu, n, spots, on);
+                let mut k = 0u32;
+                let name = format!("{spots:?}/{}", if on { "on" } else { "off" }).to_lowercase();
+                group.bench_function(BenchmarkId::new(name, n), |b| {
+                    b.iter(|| {
+                        // Every cube turns a step: no map could be kept.
+                        k += 1;
+                        let turn = Affine3A::from_rotation_y(k as f32 * 0.01);
+                        for (name, t) in &names {
+                            file.set_transform(name, *t * turn).unwrap();
+                        }
+                        r.render(&file, &camera, target.view(), SIZE);
+                        wait(&gpu);
+                    })
+                });
+            }
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, shadow_pass, spots_3d, brute);
 criterion_main!(benches);

@@ -115,13 +115,19 @@ fn cube_on_plane(contact: bool) -> (Scene, Camera3d) {
         ),
     );
     // Pebbles: small contacts too.
-    for (i, (x, z)) in [(0.3f32, 1.2f32), (0.55, 1.0), (-0.6, 1.1)].iter().enumerate() {
+    for (i, (x, z)) in [(0.3f32, 1.2f32), (0.55, 1.0), (-0.6, 1.1)]
+        .iter()
+        .enumerate()
+    {
         add_cube(
             &mut s,
             &format!("pebble{i}"),
             0.06,
             [0.9, 0.8, 0.3, 1.0],
-            Affine3A::from_rotation_translation(Quat::from_rotation_y(*x * 3.0), Vec3::new(*x, 0.06, *z)),
+            Affine3A::from_rotation_translation(
+                Quat::from_rotation_y(*x * 3.0),
+                Vec3::new(*x, 0.06, *z),
+            ),
         );
     }
     // Coarse maps (a cheap setting), where contact shadows show most.
@@ -377,4 +383,74 @@ fn point_light_casts_all_round() {
         println!("({x}, {z}): {behind} behind a cube, {beside} beside");
         assert!(behind < beside * 0.7, "({x}, {z}): {behind} vs {beside}");
     }
+}
+
+/// PCSS: a slab 1 unit over the ground under a sun straight above casts
+/// an edge whose penumbra (10% to 90%) widens with the sun's angular
+/// radius θ. The geometry says 1.374·h·tan θ for a disc light (h the
+/// height, 1.05 to the slab's top); measured from straight above (60
+/// pixels a unit) it is within 40% of that, narrower: the filtered edge
+/// falls to nothing sooner under the slab than the geometry says.
+#[test]
+fn penumbra_widens_with_the_light() {
+    let mut widths = Vec::new();
+    for radius in [0.02f32, 0.05, 0.1] {
+        let mut s = Scene::new(SKY);
+        add_ground(&mut s, 4.0);
+        let slab = Affine3A::from_scale_rotation_translation(
+            Vec3::new(1.0, 0.05, 1.0),
+            Quat::IDENTITY,
+            Vec3::new(0.0, 1.0, 0.0),
+        );
+        add_cube(&mut s, "slab", 1.0, [0.3, 0.3, 0.3, 1.0], slab);
+        add_light(
+            &mut s,
+            "sun",
+            sun(radius, 3.0),
+            aimed(Vec3::new(0.0, 5.0, 0.0), Vec3::ZERO),
+        );
+        s.renderer.shadows_3d = Shadows3d {
+            contact: false,
+            ..Shadows3d::default()
+        };
+        let mut camera =
+            Camera3d::orthographic(Vec3::new(1.0, 0.5, 0.0), Vec3::new(1.0, 0.0, 0.0), 2.0);
+        camera.up = Vec3::NEG_Z;
+        s.renderer.camera_3d = Some(camera);
+        let img = s.render(SIZE);
+        dump(&format!("penumbra_{radius}"), &img);
+        // Along the row through z = 0, from under the slab out past its
+        // edge at x = 1 (the slab's bottom is 0.95 up).
+        let row: Vec<(f32, f32)> = (0..=200)
+            .map(|k| {
+                let x = 0.5 + k as f32 * 0.005;
+                (x, luma(&img, pixel_of(&camera, Vec3::new(x, 0.0, 0.0))))
+            })
+            .collect();
+        let dark = row[0].1;
+        let lit = row[row.len() - 1].1;
+        let at = |f: f32| {
+            let level = dark + f * (lit - dark);
+            row.iter()
+                .find(|(_, v)| *v >= level)
+                .map(|(x, _)| *x)
+                .unwrap()
+        };
+        let width = at(0.9) - at(0.1);
+        let expected = 1.374 * 1.05 * radius.tan();
+        println!(
+            "radius {radius}: penumbra {width:.3} (geometry {expected:.3}), dark {dark} lit {lit}"
+        );
+        widths.push((width, expected));
+    }
+    for (width, expected) in &widths[1..] {
+        assert!(
+            (width - expected).abs() < expected * 0.4,
+            "penumbra {width} against {expected}"
+        );
+    }
+    assert!(
+        widths[0].0 < widths[1].0 && widths[1].0 < widths[2].0,
+        "{widths:?}"
+    );
 }

@@ -26,6 +26,10 @@ struct Scene {
     // x light count.
     counts: vec4<u32>,
     lights: array<Light, 8>,
+    // The lights that can reach the tile of the target being drawn (see
+    // mesh_pass/tiles.rs; how many is the pipeline's `tile_lights`).
+    tile_count: vec4<u32>,
+    tile_lights: array<vec4<u32>, 2>,
 };
 
 struct Material {
@@ -50,6 +54,8 @@ override cutout: bool = false;
 override features: u32 = 0u;
 // Every light is directional: no falloff or cone to work out.
 override suns_only: bool = false;
+// How many lights the tile being drawn lists (scene.tile_lights).
+override tile_lights: u32 = 0u;
 // The target stores display values (a linear format): the shader
 // encodes sRGB. Fixed by the target, so a constant, not a branch.
 override encode: bool = true;
@@ -193,6 +199,23 @@ fn smith(n_v: f32, n_l: f32, a: f32) -> f32 {
     return 0.5 / max(gv + gl, 1e-5);
 }
 
+// The way to `light` from `world` (xyz) and how much of it arrives
+// there before shadows (w): inverse square for positional lights (1 for
+// the sun), cut smoothly to nothing at the range, and the spot's cone.
+fn toward(light: Light, world: vec3<f32>) -> vec4<f32> {
+    if suns_only {
+        return vec4<f32>(light.position.xyz, 1.0);
+    }
+    let positional = light.position.w;
+    let to = light.position.xyz - world * positional;
+    let d2 = max(dot(to, to), 1e-8);
+    let l = to * inverseSqrt(d2);
+    let r = d2 * light.direction.w;
+    var fall = mix(1.0, 1.0 / d2, positional) * clamp(1.0 - r * r, 0.0, 1.0);
+    let s = clamp((dot(light.direction.xyz, -l) - light.cone.x) * light.cone.y + light.cone.z, 0.0, 1.0);
+    return vec4<f32>(l, fall * s * s);
+}
+
 // A fit of the ACES filmic curve (Narkowicz): keeps mid-tones, rolls
 // highlights off instead of clipping them.
 fn tonemap(c: vec3<f32>) -> vec3<f32> {
@@ -263,22 +286,23 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         let f0 = mix(vec3<f32>(0.04), base.rgb, metallic);
         let diffuse = base.rgb * (1.0 - metallic) / PI;
         var lit = vec3<f32>(0.0);
-        for (var i = 0u; i < scene.counts.x; i++) {
+        // Which lights reach the fragment at all: a cheap test each.
+        var reach = 0u;
+        for (var k = 0u; k < tile_lights; k++) {
+            let i = scene.tile_lights[k / 4u][k % 4u];
+            let t = toward(scene.lights[i], in.world);
+            reach |= select(0u, 1u << i, t.w * dot(n, t.xyz) > 0.0);
+        }
+        // Only those are shaded. A software rasterizer runs every branch
+        // under a mask but leaves a loop once no pixel of a block is
+        // still in it: a block under one spot light of eight pays for one.
+        while reach != 0u {
+            let i = firstTrailingBit(reach);
+            reach &= reach - 1u;
             let light = scene.lights[i];
-            var l = light.position.xyz;
-            var fall = 1.0;
-            if !suns_only {
-                let positional = light.position.w;
-                let to = light.position.xyz - in.world * positional;
-                let d2 = max(dot(to, to), 1e-8);
-                l = to * inverseSqrt(d2);
-                // Inverse square for positional lights (1 for the sun),
-                // cut smoothly to nothing at the range.
-                let r = d2 * light.direction.w;
-                fall = mix(1.0, 1.0 / d2, positional) * clamp(1.0 - r * r, 0.0, 1.0);
-                let s = clamp((dot(light.direction.xyz, -l) - light.cone.x) * light.cone.y + light.cone.z, 0.0, 1.0);
-                fall *= s * s;
-            }
+            let t = toward(light, in.world);
+            let l = t.xyz;
+            var fall = t.w;
             let n_l = max(dot(n, l), 0.0);
             fall *= shadow_of(i, in.world, geometric, l, fall * max(dot(geometric, l), 0.0));
             let h = normalize(l + v);

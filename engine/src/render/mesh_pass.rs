@@ -16,6 +16,7 @@ mod material;
 mod shadow_maps;
 #[cfg(feature = "shadows")]
 pub(crate) mod shadow_plan;
+mod tiles;
 
 use super::buffer::GrowingBuffer;
 use super::camera3d::Camera3d;
@@ -63,7 +64,12 @@ struct SceneGpu {
     ambient: [f32; 4],
     counts: [u32; 4],
     lights: [LightGpu; MAX_LIGHTS],
+    /// The lights of the tile drawn with this slot.
+    tile: tiles::TileGpu,
 }
+
+/// The scene buffer's slots, one a tile, are this far apart.
+const SCENE_SLOT: u64 = std::mem::size_of::<SceneGpu>().next_multiple_of(256) as u64;
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
     0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4, 4 => Float32x4
@@ -79,8 +85,7 @@ struct GpuMesh {
     indices: wgpu::Buffer,
     index_count: u32,
     material: usize,
-    /// Bounds in the mesh's space, for fitting shadow maps.
-    #[cfg(feature = "shadows")]
+    /// Bounds in the mesh's space, for fitting shadow maps and tiles.
     bounds: crate::model::Aabb,
     /// The material's pipeline, with the vertex-colour bit when the part
     /// has `COLOR_0`.
@@ -117,6 +122,11 @@ pub(super) struct Pipeline {
     /// Reads shadow maps and contact shadows (only with the `shadows`
     /// feature; without, always false).
     shadowed: bool,
+    /// How many lights the tile drawn has (see `tiles`): the shader's
+    /// light loop is compiled for that count. A count in a uniform would
+    /// be one too, by lavapipe, but afresh (and slowly) whenever it
+    /// changes between draws.
+    lights: u8,
 }
 
 /// The `features` bit of a mesh with vertex colours.
@@ -134,7 +144,9 @@ pub(crate) struct Drawn {
 
 pub(crate) struct MeshPass {
     scene_buffer: wgpu::Buffer,
-    scene_group: wgpu::BindGroup,
+    /// Group 0 for each tile: the scene and the tile's slot.
+    scene_groups: Vec<wgpu::BindGroup>,
+    tiles: Vec<tiles::Tile>,
     material_layout: wgpu::BindGroupLayout,
     shader: wgpu::ShaderModule,
     layout: wgpu::PipelineLayout,
@@ -219,18 +231,30 @@ impl MeshPass {
         });
         let scene_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("3d scene"),
-            size: std::mem::size_of::<SceneGpu>() as u64,
+            size: SCENE_SLOT * tiles::MAX_TILES as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let scene_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("3d scene"),
-            layout: &scene_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: scene_buffer.as_entire_binding(),
-            }],
-        });
+        // A group a tile, each with its slot of the scene buffer: the scene
+        // and the tile's lights together (the tile as a uniform buffer of
+        // its own, a fourth in the fragment stage with shadows, crashed
+        // lavapipe 22.3).
+        let scene_groups = (0..tiles::MAX_TILES as u64)
+            .map(|k| {
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("3d scene"),
+                    layout: &scene_layout,
+                    entries: &[wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                            buffer: &scene_buffer,
+                            offset: SCENE_SLOT * k,
+                            size: wgpu::BufferSize::new(std::mem::size_of::<SceneGpu>() as u64),
+                        }),
+                    }],
+                })
+            })
+            .collect();
         #[cfg(feature = "shadows")]
         let shadow_maps = shadow_maps::ShadowMaps::new(device);
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -262,7 +286,8 @@ impl MeshPass {
                 wgpu::TextureFormat::Rgba8Unorm,
             ),
             scene_buffer,
-            scene_group,
+            scene_groups,
+            tiles: Vec::new(),
             material_layout,
             shader,
             layout,
@@ -373,7 +398,6 @@ impl MeshPass {
                     ),
                     index_count: part.indices.len() as u32,
                     material,
-                    #[cfg(feature = "shadows")]
                     bounds: part.bounds,
                     pipeline,
                 };
@@ -406,6 +430,7 @@ impl MeshPass {
             ("cutout", f64::from(u8::from(key.pass == Pass::Mask))),
             ("features", f64::from(key.features)),
             ("suns_only", f64::from(u8::from(key.suns_only))),
+            ("tile_lights", f64::from(key.lights)),
             ("encode", f64::from(u8::from(!self.format.is_srgb()))),
             #[cfg(feature = "shadows")]
             ("shadowed", f64::from(u8::from(key.shadowed))),
@@ -497,9 +522,28 @@ impl MeshPass {
         #[cfg(feature = "shadows")] shadows: &shadow_plan::Shadows3d,
     ) -> Drawn {
         let mut drawn = Drawn::default();
-        let scene = scene(camera, size, lighting, lights);
-        queue.write_buffer(&self.scene_buffer, 0, bytemuck::bytes_of(&scene));
-        drawn.bytes += std::mem::size_of::<SceneGpu>() as u64;
+        let mut scene = scene(camera, size, lighting, lights);
+        let mut bounds = crate::model::Aabb::EMPTY;
+        for d in draws {
+            if let Some(Some(mesh)) = self.meshes.get(d.mesh.0 as usize)
+                && !mesh.bounds.is_empty()
+            {
+                let b = world_bounds(mesh.bounds, &d.world);
+                if b.min.is_finite() && b.max.is_finite() {
+                    bounds = bounds.union(b);
+                }
+            }
+        }
+        self.tiles = tiles::tiles(lights, &camera.clip_from_world(size), size, bounds);
+        for (k, t) in self.tiles.iter().enumerate() {
+            scene.tile = t.gpu;
+            queue.write_buffer(
+                &self.scene_buffer,
+                SCENE_SLOT * k as u64,
+                bytemuck::bytes_of(&scene),
+            );
+            drawn.bytes += std::mem::size_of::<SceneGpu>() as u64;
+        }
 
         // Order: opaque and cut-out grouped by pipeline then mesh; blended
         // farthest first (a pipeline sorts by its pass first).
@@ -546,11 +590,16 @@ impl MeshPass {
             })
         });
         // A change of lights may need pipelines not made yet (once).
+        let mut counts: Vec<u8> = self.tiles.iter().map(|t| t.gpu.count[0] as u8).collect();
+        counts.sort_unstable();
+        counts.dedup();
         let mut last = None;
         for k in 0..self.scratch.len() {
             let key = self.scratch[k].0;
             if last != Some(key) {
-                self.make_pipeline(device, key);
+                for &lights in &counts {
+                    self.make_pipeline(device, Pipeline { lights, ..key });
+                }
                 last = Some(key);
             }
         }
@@ -642,7 +691,6 @@ impl MeshPass {
         let Some(instances) = self.instances.buffer() else {
             return drawn;
         };
-        pass.set_bind_group(0, &self.scene_group, &[]);
         #[cfg(feature = "shadows")]
         {
             let Some(group) = self.shadow_maps.group() else {
@@ -651,19 +699,28 @@ impl MeshPass {
             pass.set_bind_group(2, group, &[]);
         }
         pass.set_vertex_buffer(1, instances.slice(..));
-        for (range, pipeline, mesh_id) in &self.runs {
-            let Some(Some(mesh)) = self.meshes.get(mesh_id.0 as usize) else {
-                continue;
-            };
-            let Some(p) = self.pipelines.get(pipeline) else {
-                continue;
-            };
-            pass.set_pipeline(p);
-            pass.set_bind_group(1, &self.materials[mesh.material].bind_group, &[]);
-            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.index_count, 0, range.clone());
-            drawn.draw_calls += 1;
+        for (k, tile) in self.tiles.iter().enumerate() {
+            let [x, y, w, h] = tile.rect;
+            pass.set_scissor_rect(x, y, w, h);
+            pass.set_bind_group(0, &self.scene_groups[k], &[]);
+            for (range, pipeline, mesh_id) in &self.runs {
+                let Some(Some(mesh)) = self.meshes.get(mesh_id.0 as usize) else {
+                    continue;
+                };
+                let key = Pipeline {
+                    lights: tile.gpu.count[0] as u8,
+                    ..*pipeline
+                };
+                let Some(p) = self.pipelines.get(&key) else {
+                    continue;
+                };
+                pass.set_pipeline(p);
+                pass.set_bind_group(1, &self.materials[mesh.material].bind_group, &[]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, range.clone());
+                drawn.draw_calls += 1;
+            }
         }
         drawn
     }
@@ -701,7 +758,6 @@ impl MeshPass {
 }
 
 /// `b` moved by `t`: the box round the moved box.
-#[cfg(feature = "shadows")]
 fn world_bounds(b: crate::model::Aabb, t: &glam::Affine3A) -> crate::model::Aabb {
     let c = t.transform_point3((b.min + b.max) * 0.5);
     let e = (b.max - b.min) * 0.5;

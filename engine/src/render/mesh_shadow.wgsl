@@ -34,7 +34,7 @@ struct Shadows {
     // The camera's view depth from a reversed depth z: (x z + y) / (z z + w).
     depth_from_ndc: vec4<f32>,
     // x the contact march's length (world units), y how thick a surface
-    // in the depth buffer counts as, z 1 when contact shadows are on.
+    // in the depth buffer counts as, z 1 when contact shadows are on, w 0.
     contact: vec4<f32>,
     // x map side in texels, y its inverse; zw the target's size.
     map: vec4<f32>,
@@ -49,17 +49,21 @@ override shadowed: bool = false;
 @group(2) @binding(2) var shadow_cmp: sampler_comparison;
 @group(2) @binding(3) var shadow_point: sampler;
 @group(2) @binding(4) var scene_depth: texture_depth_2d;
+// x 1, y blocker-search taps, z filter taps, w contact steps: loop
+// counts the compiler cannot see. A software rasterizer runs both sides
+// of every branch under a mask, but leaves a loop as soon as no pixel
+// of a block is still in it; with counts it could see, it would unroll
+// the loops into branches. So work a pixel may skip is a loop of
+// `select(0, knobs.x, needed)` turns (read from a storage buffer, which
+// the driver does not fold into the shader as it does uniforms).
+@group(2) @binding(5) var<storage, read> knobs: vec4<u32>;
 
 // Blocker-search and filter taps: Vogel disks in the unit circle.
-const SEARCH = array<vec2<f32>, 8>(
-    vec2<f32>(0.2500, 0.0000),
-    vec2<f32>(-0.3193, 0.2925),
-    vec2<f32>(0.0489, -0.5569),
-    vec2<f32>(0.4024, 0.5249),
-    vec2<f32>(-0.7385, -0.1306),
-    vec2<f32>(0.6996, -0.4450),
-    vec2<f32>(-0.2340, 0.8705),
-    vec2<f32>(-0.4463, -0.8593)
+const SEARCH = array<vec2<f32>, 4>(
+    vec2<f32>(0.2704, 0.2278),
+    vec2<f32>(-0.6118, 0.0255),
+    vec2<f32>(0.5602, -0.5578),
+    vec2<f32>(-0.0429, 0.9344)
 );
 const FILTER = array<vec2<f32>, 16>(
     vec2<f32>(0.1768, 0.0000),
@@ -81,7 +85,7 @@ const FILTER = array<vec2<f32>, 16>(
 );
 // Search and filter radii in texels: at least a texel and a half (the
 // edge of a hard shadow still antialiased), at most this.
-const MAX_RADIUS: f32 = 24.0;
+const MAX_RADIUS: f32 = 64.0;
 
 // A map's depth as a distance from the light along its view.
 fn linear_depth(z: f32, layer: ShadowLayer) -> f32 {
@@ -100,18 +104,21 @@ fn shadow_of(i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) 
         return 1.0;
     }
     let sl = shadows.lights[i];
-    let kind = sl.index.y;
+    let lit = weight > 0.0;
     var vis = 1.0;
-    if kind != 0u {
-        vis = map_shadow(sl, i, world, n, l, weight);
+    // The point is moved by j times a zero the compiler cannot see, so
+    // none of the work can be hoisted out of the loops (it would then
+    // run for every pixel).
+    for (var j = 0u; j < select(0u, knobs.x, sl.index.y != 0u && lit); j++) {
+        vis = map_shadow(sl, i, world + l * (f32(j) * shadows.contact.w), n, l);
     }
-    if shadows.contact.z > 0.5 {
-        vis = min(vis, contact_shadow(world, l, weight));
+    for (var j = 0u; j < select(0u, knobs.x, shadows.contact.z > 0.5 && lit); j++) {
+        vis = min(vis, contact_shadow(world + l * (f32(j) * shadows.contact.w), l));
     }
     return vis;
 }
 
-fn map_shadow(sl: ShadowLight, i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) -> f32 {
+fn map_shadow(sl: ShadowLight, i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>) -> f32 {
     let kind = sl.index.y;
     // Which of the light's layers: the cascade by view depth, the cube
     // face by the major axis of the way from the light.
@@ -155,33 +162,34 @@ fn map_shadow(sl: ShadowLight, i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f
     let min_r = 1.5 * shadows.map.y;
     let max_r = MAX_RADIUS * shadows.map.y;
     let search = clamp(receiver * 0.5 * grow / world_per_uv, min_r, max_r);
-    let searches = select(8u, 0u, outside || weight <= 0.0);
+    let searches = select(knobs.y, 0u, outside);
     var blockers = 0.0;
     var sum = 0.0;
     for (var k = 0u; k < searches; k++) {
-        let o = SEARCH[k] * search;
+        let o = SEARCH[k & 3u] * search;
         let g = textureGather(shadow_maps, shadow_point, uv + o, sl.index.x + index);
         let reference = ndc.z + (o.x * du + o.y * dv) * z_per_world;
-        let lin = vec4<f32>(linear_depth(g.x, layer), linear_depth(g.y, layer), linear_depth(g.z, layer), linear_depth(g.w, layer));
         let hit = vec4<f32>(g < vec4<f32>(reference));
         blockers += dot(hit, vec4<f32>(1.0));
-        sum += dot(hit, lin);
+        sum += dot(hit, g);
     }
     // No blocker: lit; every tap a blocker: in the umbra. The filter
     // runs only in between.
     let all = f32(searches) * 4.0;
-    let penumbra = blockers > 0.0 && blockers < all;
-    let blocker = sum / max(blockers, 1.0);
+    let penumbra = blockers > 0.0;
+    // The blockers' mean map depth, then as a distance (one conversion,
+    // not one a texel).
+    let blocker = linear_depth(sum / max(blockers, 1.0), layer);
     let width = max(receiver - blocker, 0.0) * (sl.size.x + sl.size.y / max(blocker, 1e-3));
     let radius = clamp(width / world_per_uv, min_r, max_r);
-    let filters = select(0u, 16u, penumbra);
+    let filters = select(0u, knobs.z, penumbra);
     var lit = 0.0;
     for (var k = 0u; k < filters; k++) {
-        let o = FILTER[k] * radius;
+        let o = FILTER[k & 15u] * radius;
         let reference = ndc.z + (o.x * du + o.y * dv) * z_per_world;
         lit += textureSampleCompareLevel(shadow_maps, shadow_cmp, uv + o, sl.index.x + index, reference);
     }
-    let filtered = lit / 16.0;
+    let filtered = lit / f32(max(filters, 1u));
     let hard = select(1.0, 0.0, blockers >= all && all > 0.0);
     return select(hard, filtered, penumbra);
 }
@@ -189,23 +197,28 @@ fn map_shadow(sl: ShadowLight, i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f
 // Marches a few steps from `world` towards the light through the
 // camera's depth prepass: a surface in front of the ray (but not by
 // more than a thin shell) hides the light.
-fn contact_shadow(world: vec3<f32>, l: vec3<f32>, weight: f32) -> f32 {
-    let steps = select(8u, 0u, weight <= 0.0);
+fn contact_shadow(world: vec3<f32>, l: vec3<f32>) -> f32 {
+    let steps = knobs.w;
     let length = shadows.contact.x;
     let thick = shadows.contact.y;
+    // Clip space and view depth are linear along the ray: both ends once,
+    // then each step is a mix.
+    let c0 = scene.clip_from_world * vec4<f32>(world, 1.0);
+    let c1 = scene.clip_from_world * vec4<f32>(world + l * length, 1.0);
+    let d0 = dot(shadows.view_row, vec4<f32>(world, 1.0));
+    let d1 = dot(shadows.view_row, vec4<f32>(world + l * length, 1.0));
     var vis = 1.0;
     for (var k = 0u; k < steps; k++) {
-        let t = length * (f32(k) + 1.0) / 8.0;
-        let q = world + l * t;
-        let c = scene.clip_from_world * vec4<f32>(q, 1.0);
+        let f = (f32(k) + 1.0) / f32(steps);
+        let c = mix(c0, c1, f);
         let ndc = c.xyz / c.w;
         let px = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * shadows.map.zw;
         let inside = all(px >= vec2<f32>(0.0)) && all(px < shadows.map.zw) && c.w > 0.0;
         let texel = vec2<i32>(clamp(px, vec2<f32>(0.0), shadows.map.zw - 1.0));
         let z = textureLoad(scene_depth, texel, 0);
         let seen = (shadows.depth_from_ndc.x * z + shadows.depth_from_ndc.y) / (shadows.depth_from_ndc.z * z + shadows.depth_from_ndc.w);
-        let ray = dot(shadows.view_row, vec4<f32>(q, 1.0));
-        let bias = 0.002 * ray + 0.1 * t;
+        let ray = mix(d0, d1, f);
+        let bias = 0.002 * ray + 0.1 * length * f;
         let hidden = inside && seen < ray - bias && seen > ray - thick - bias;
         vis = select(vis, 0.0, hidden);
     }

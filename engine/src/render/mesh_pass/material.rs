@@ -186,6 +186,7 @@ pub(super) fn pipeline_of(m: &Material, model: &Model) -> super::Pipeline {
         double_sided: m.double_sided,
         suns_only: false,
         shadowed: false,
+        lights: 0,
     }
 }
 

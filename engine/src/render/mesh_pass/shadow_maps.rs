@@ -4,6 +4,7 @@
 //! contact shadows, and the bind group mesh_shadow.wgsl reads them by.
 
 use glam::UVec2;
+use wgpu::util::DeviceExt;
 
 use super::shadow_plan::{MAX_SHADOW_MAPS, ShadowPlan, ShadowsGpu};
 use super::{DEPTH_FORMAT, INSTANCE_ATTRIBUTES, Instance, Vertex};
@@ -12,6 +13,9 @@ use super::{DEPTH_FORMAT, INSTANCE_ATTRIBUTES, Instance, Vertex};
 const SLOT: u64 = 256;
 /// The prepass's slot, after the layers'.
 const CAMERA_SLOT: usize = MAX_SHADOW_MAPS;
+/// Loop counts the shader reads at run time (see mesh_shadow.wgsl's
+/// `knobs`): once, blocker-search taps, filter taps, contact steps.
+const KNOBS: [u32; 4] = [1, 4, 16, 4];
 
 /// One instanced draw of a mesh: what the depth passes repeat per view.
 pub(super) struct DepthDraw<'a> {
@@ -24,6 +28,8 @@ pub(super) struct DepthDraw<'a> {
 pub(super) struct ShadowMaps {
     pub layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
+    /// mesh_shadow.wgsl's `knobs`.
+    knobs: wgpu::Buffer,
     slots: wgpu::Buffer,
     slot_group: wgpu::BindGroup,
     /// Into the maps: standard depth, nearer wins.
@@ -73,6 +79,14 @@ impl ShadowMaps {
                     wgpu::BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
                 ),
                 entry(4, depth_texture(wgpu::TextureViewDimension::D2)),
+                entry(
+                    5,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Storage { read_only: true },
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                ),
             ],
         });
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
@@ -80,6 +94,11 @@ impl ShadowMaps {
             size: std::mem::size_of::<ShadowsGpu>() as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
+        });
+        let knobs = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("shadow knobs"),
+            contents: bytemuck::cast_slice(&KNOBS),
+            usage: wgpu::BufferUsages::STORAGE,
         });
         let slots = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("shadow views"),
@@ -181,6 +200,7 @@ impl ShadowMaps {
         ShadowMaps {
             layout,
             uniform,
+            knobs,
             slots,
             slot_group,
             map_pipeline,
@@ -311,6 +331,10 @@ impl ShadowMaps {
                         binding: 4,
                         resource: wgpu::BindingResource::TextureView(depth),
                     },
+                    wgpu::BindGroupEntry {
+                        binding: 5,
+                        resource: self.knobs.as_entire_binding(),
+                    },
                 ],
             }));
         }
@@ -373,6 +397,7 @@ impl ShadowMaps {
             run(view, k, 1.0, false);
         }
         if plan.gpu.contact[2] > 0.0
+            && std::env::var_os("ZB_NOPRE").is_none()
             && let Some((_, depth)) = &self.scene_depth
         {
             run(depth, CAMERA_SLOT, 0.0, true);
