@@ -119,7 +119,8 @@ pub struct Attributes {
     /// Casts 2D shadows: its polygons, polylines and shapes by their
     /// area, its sprites by their alpha (where it is at least half), block
     /// the lights of the renderer's shadow pass (the `shadows` feature).
-    /// World segments only; not inherited.
+    /// World segments only; not inherited. (In 3D every opaque and
+    /// cut-out mesh casts; see `Renderer::shadows_3d`.)
     pub casts_shadow: bool,
 }
 
