@@ -454,3 +454,53 @@ fn penumbra_widens_with_the_light() {
         "{widths:?}"
     );
 }
+
+/// While nothing the maps see changes, a frame draws no map again and
+/// looks the same; moving a light draws them anew, moving the camera
+/// only those that follow it; kept or not, the picture is a fresh
+/// renderer's.
+#[test]
+fn still_scenes_keep_their_maps() {
+    let (mut s, _) = cube_on_plane(true);
+    let target = zoetrope::Offscreen::new(&s.gpu, SIZE);
+    let mut frame = |s: &mut Scene| {
+        let stats = s.renderer.render(&s.file, &s.camera, target.view(), SIZE);
+        (stats.draw_calls, target.read(&s.gpu).unwrap())
+    };
+    let (first, a) = frame(&mut s);
+    let (second, b) = frame(&mut s);
+    assert!(second < first, "{second} draw calls, then {first}");
+    assert!(a == b, "the kept maps drew the same picture");
+    s.file
+        .set_transform(
+            "spot",
+            aimed(Vec3::new(2.0, 2.5, 2.0), Vec3::new(-0.7, 0.0, -0.6)),
+        )
+        .unwrap();
+    let (third, c) = frame(&mut s);
+    // Only the spot's map is drawn again.
+    assert!(second < third && third < first, "{second} < {third} < {first}");
+    assert!(c != b, "the moved spot moved its shadow");
+    // And the kept frame is the frame a fresh renderer draws.
+    let (mut fresh, _) = cube_on_plane(true);
+    fresh
+        .file
+        .set_transform(
+            "spot",
+            aimed(Vec3::new(2.0, 2.5, 2.0), Vec3::new(-0.7, 0.0, -0.6)),
+        )
+        .unwrap();
+    let d = fresh.render(SIZE);
+    let (kept, e) = frame(&mut s);
+    assert!(kept < first);
+    assert!(d == e && c == e, "kept maps against fresh ones");
+    // A camera move redraws the sun's cascades and the prepass, not the
+    // spot's map; the picture is a fresh renderer's.
+    let mut camera = s.renderer.camera_3d.unwrap();
+    camera.orbit(0.2, 0.0);
+    s.renderer.camera_3d = Some(camera);
+    fresh.renderer.camera_3d = Some(camera);
+    let (moved, f) = frame(&mut s);
+    assert!(kept < moved && moved < first, "{kept} < {moved} < {first}");
+    assert!(f == fresh.render(SIZE), "kept spot map against a fresh one");
+}

@@ -172,6 +172,9 @@ pub(crate) struct MeshPass {
     suns_only: bool,
     #[cfg(feature = "shadows")]
     shadow_maps: shadow_maps::ShadowMaps,
+    /// This frame's casters as bytes (see `ShadowMaps::encode`).
+    #[cfg(feature = "shadows")]
+    shadow_key: Vec<u8>,
     /// Whether the last frame read shadows (as `suns_only`).
     shadowed: bool,
 }
@@ -304,6 +307,8 @@ impl MeshPass {
             suns_only: false,
             #[cfg(feature = "shadows")]
             shadow_maps,
+            #[cfg(feature = "shadows")]
+            shadow_key: Vec::new(),
             shadowed: false,
         }
     }
@@ -629,9 +634,22 @@ impl MeshPass {
         }
         #[cfg(feature = "shadows")]
         {
-            drawn.bytes +=
-                self.shadow_maps
-                    .prepare(device, queue, &plan, size, camera.clip_from_world(size));
+            let clip = camera.clip_from_world(size);
+            drawn.bytes += self.shadow_maps.prepare(device, queue, &plan, size, clip);
+            // What the depth passes draw, as bytes: the maps and the
+            // prepass are drawn again only when it or their view changes.
+            let key = &mut self.shadow_key;
+            key.clear();
+            key.extend_from_slice(bytemuck::cast_slice(&self.staged));
+            for (range, p, id) in &self.runs {
+                let caster = u32::from(p.pass != Pass::Blend);
+                key.extend_from_slice(bytemuck::cast_slice(&[
+                    range.start,
+                    range.end,
+                    id.0,
+                    caster,
+                ]));
+            }
             if let Some(instances) = self.instances.buffer() {
                 // Blended meshes cast no shadow.
                 let casters: Vec<shadow_maps::DepthDraw<'_>> = self
@@ -648,7 +666,14 @@ impl MeshPass {
                         })
                     })
                     .collect();
-                drawn.draw_calls += self.shadow_maps.encode(encoder, &plan, instances, &casters);
+                drawn.draw_calls += self.shadow_maps.encode(
+                    encoder,
+                    &plan,
+                    clip,
+                    &self.shadow_key,
+                    instances,
+                    &casters,
+                );
             }
         }
 

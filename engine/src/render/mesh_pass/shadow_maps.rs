@@ -43,6 +43,14 @@ pub(super) struct ShadowMaps {
     scene_depth: Option<(UVec2, wgpu::TextureView)>,
     /// What `group` was made with (made anew when a texture is).
     group: Option<wgpu::BindGroup>,
+    /// The casters (their meshes, instances and places) as bytes, as
+    /// last drawn, and a count that goes up whenever they change.
+    casters: Vec<u8>,
+    generation: u64,
+    /// What each layer, and the prepass, holds: the view's matrix and the
+    /// casters' generation (`None`: nothing yet, or a new texture).
+    layer_views: Vec<Option<([[f32; 4]; 4], u64)>>,
+    prepass_view: Option<([[f32; 4]; 4], u64)>,
 }
 
 impl ShadowMaps {
@@ -210,6 +218,10 @@ impl ShadowMaps {
             maps: None,
             scene_depth: None,
             group: None,
+            casters: Vec::new(),
+            generation: 0,
+            layer_views: Vec::new(),
+            prepass_view: None,
         }
     }
 
@@ -265,6 +277,7 @@ impl ShadowMaps {
             });
             self.maps = Some((side, layers, views, array));
             self.group = None;
+            self.layer_views = vec![None; layers as usize];
         }
         // The prepass is the target's size; without contact shadows a
         // texel stands in for it.
@@ -287,6 +300,7 @@ impl ShadowMaps {
             );
             self.scene_depth = Some((depth_size, t.create_view(&Default::default())));
             self.group = None;
+            self.prepass_view = None;
         }
         queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&plan.gpu));
         let mut written = std::mem::size_of::<ShadowsGpu>() as u64;
@@ -347,15 +361,28 @@ impl ShadowMaps {
     }
 
     /// Draws `draws` into each of the plan's layers and, with contact
-    /// shadows, into the camera's prepass. Returns the draw calls.
+    /// shadows, into the camera's prepass (`camera` its world-to-clip) —
+    /// each only if what it holds is out of date: `casters` describes the
+    /// draws (their meshes, instances and places) as bytes, and while
+    /// neither they nor a view's matrix change, the view keeps what it
+    /// has (a lamp's map while the camera moves, all of them in a still
+    /// scene). Returns the draw calls.
     pub(super) fn encode(
-        &self,
+        &mut self,
         encoder: &mut wgpu::CommandEncoder,
         plan: &ShadowPlan,
+        camera: glam::Mat4,
+        casters: &[u8],
         instances: &wgpu::Buffer,
         draws: &[DepthDraw<'_>],
     ) -> u32 {
         let mut calls = 0;
+        if casters != self.casters.as_slice() {
+            self.casters.clear();
+            self.casters.extend_from_slice(casters);
+            self.generation += 1;
+        }
+        let generation = self.generation;
         let Some((_, _, views, _)) = &self.maps else {
             return 0;
         };
@@ -394,13 +421,19 @@ impl ShadowMaps {
             }
         };
         for (k, view) in views.iter().enumerate().take(plan.layers) {
-            run(view, k, 1.0, false);
+            let now = Some((plan.gpu.layers[k].clip_from_world, generation));
+            if self.layer_views[k] != now {
+                run(view, k, 1.0, false);
+                self.layer_views[k] = now;
+            }
         }
+        let now = Some((camera.to_cols_array_2d(), generation));
         if plan.gpu.contact[2] > 0.0
-            && std::env::var_os("ZB_NOPRE").is_none()
             && let Some((_, depth)) = &self.scene_depth
+            && self.prepass_view != now
         {
             run(depth, CAMERA_SLOT, 0.0, true);
+            self.prepass_view = now;
         }
         calls
     }
