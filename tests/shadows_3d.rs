@@ -463,7 +463,7 @@ fn penumbra_widens_with_the_light() {
 fn still_scenes_keep_their_maps() {
     let (mut s, _) = cube_on_plane(true);
     let target = zoetrope::Offscreen::new(&s.gpu, SIZE);
-    let mut frame = |s: &mut Scene| {
+    let frame = |s: &mut Scene| {
         let stats = s.renderer.render(&s.file, &s.camera, target.view(), SIZE);
         (stats.draw_calls, target.read(&s.gpu).unwrap())
     };
