@@ -726,3 +726,78 @@ fn khronos_box_textured() {
         Some("box/node1")
     );
 }
+
+/// Lights with a range light only the tiles they reach (the pass is
+/// drawn tile by tile): every ground point within 92% of a point
+/// light's reach on the ground is brighter than the unlit ground, in
+/// whichever tile it falls, and a point beyond every range is as dark as
+/// the ground with no light at all.
+#[test]
+fn ranged_lights_light_all_they_reach() {
+    let mut s = scene();
+    let ground = Affine3A::from_scale_rotation_translation(
+        Vec3::new(6.0, 0.05, 6.0),
+        Quat::IDENTITY,
+        Vec3::new(0.0, -0.05, 0.0),
+    );
+    let mut w = Writer::new();
+    let mat = w.material(json!({"pbrMetallicRoughness": {
+        "baseColorFactor": [0.8, 0.8, 0.8, 1], "metallicFactor": 0, "roughnessFactor": 0.9}}));
+    let mesh = w.cube(1.0, Some(mat));
+    let n = w.node(json!({"name": "slab", "mesh": mesh}));
+    w.root(n);
+    let model = load(&w, "ground.gltf");
+    let meshes = s.renderer.add_model(&model).unwrap();
+    meshes
+        .instantiate(&model, &mut s.file, "ground", ground)
+        .unwrap();
+    // The ground with no light, for comparison.
+    let camera = Camera3d::perspective(Vec3::new(0.0, 7.0, 5.0), Vec3::ZERO, 1.0);
+    s.renderer.camera_3d = Some(camera);
+    let dark = s.render(SIZE);
+    let (range, height) = (2.5f32, 0.6f32);
+    let places = [
+        Vec3::new(-2.5, 0.0, -1.0),
+        Vec3::new(2.0, 0.0, 1.5),
+        Vec3::new(0.5, 0.0, -2.5),
+    ];
+    for (i, p) in places.iter().enumerate() {
+        let mut l = Light::new(LightKind::Point, 3.0);
+        l.range = Some(range);
+        light(
+            &mut s,
+            &format!("bulb{i}"),
+            l,
+            Affine3A::from_translation(*p + Vec3::Y * height),
+        );
+    }
+    let img = s.render(SIZE);
+    let reach = (range * range - height * height).sqrt() * 0.92;
+    let luma = |img: &image::RgbaImage, q: Vec2| {
+        let p = img.get_pixel(q.x as u32, q.y as u32).0;
+        u32::from(p[0]) + u32::from(p[1]) + u32::from(p[2])
+    };
+    let mut checked = 0;
+    for p in &places {
+        for k in 0..12 {
+            let a = k as f32 * std::f32::consts::TAU / 12.0;
+            let q = pixel_of(&camera, *p + Vec3::new(a.cos(), 0.0, a.sin()) * reach);
+            if q.x < 0.0 || q.y < 0.0 || q.x >= SIZE.x as f32 || q.y >= SIZE.y as f32 {
+                continue;
+            }
+            checked += 1;
+            assert!(
+                luma(&img, q) > luma(&dark, q) + 3,
+                "at {q}: {} lit against {} unlit",
+                luma(&img, q),
+                luma(&dark, q)
+            );
+        }
+    }
+    assert!(checked > 20, "{checked} points checked");
+    let beyond = pixel_of(&camera, Vec3::new(5.0, 0.0, -5.0));
+    assert_eq!(
+        img.get_pixel(beyond.x as u32, beyond.y as u32),
+        dark.get_pixel(beyond.x as u32, beyond.y as u32)
+    );
+}

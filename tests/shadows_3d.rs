@@ -479,7 +479,10 @@ fn still_scenes_keep_their_maps() {
         .unwrap();
     let (third, c) = frame(&mut s);
     // Only the spot's map is drawn again.
-    assert!(second < third && third < first, "{second} < {third} < {first}");
+    assert!(
+        second < third && third < first,
+        "{second} < {third} < {first}"
+    );
     assert!(c != b, "the moved spot moved its shadow");
     // And the kept frame is the frame a fresh renderer draws.
     let (mut fresh, _) = cube_on_plane(true);
