@@ -386,11 +386,15 @@ fn point_light_casts_all_round() {
 }
 
 /// PCSS: a slab 1 unit over the ground under a sun straight above casts
-/// an edge whose penumbra (10% to 90%) widens with the sun's angular
-/// radius θ. The geometry says 1.374·h·tan θ for a disc light (h the
-/// height, 1.05 to the slab's top); measured from straight above (60
-/// pixels a unit) it is within 40% of that, narrower: the filtered edge
-/// falls to nothing sooner under the slab than the geometry says.
+/// an edge whose penumbra widens with the sun's angular radius θ as the
+/// geometry says: from the last point that sees none of the sun to the
+/// first that sees all of it is 2·h·tan θ (h the height, 1.05 to the
+/// slab's top), measured from straight above (60 pixels a unit) as where
+/// the ground leaves the umbra's shade and where it reaches the lit
+/// shade (a display value is not linear in light, so a 10%-90% width
+/// would be skewed towards the lit side). Within 30%, narrower: the
+/// filter's 16 taps reach 0.77 to 0.9 of its radius along an axis, so
+/// the faintest tails are not sampled.
 #[test]
 fn penumbra_widens_with_the_light() {
     let mut widths = Vec::new();
@@ -429,15 +433,14 @@ fn penumbra_widens_with_the_light() {
             .collect();
         let dark = row[0].1;
         let lit = row[row.len() - 1].1;
-        let at = |f: f32| {
-            let level = dark + f * (lit - dark);
+        let first = |level: f32| {
             row.iter()
                 .find(|(_, v)| *v >= level)
                 .map(|(x, _)| *x)
                 .unwrap()
         };
-        let width = at(0.9) - at(0.1);
-        let expected = 1.374 * 1.05 * radius.tan();
+        let width = first(lit - 2.0) - first(dark + 2.0);
+        let expected = 2.0 * 1.05 * radius.tan();
         println!(
             "radius {radius}: penumbra {width:.3} (geometry {expected:.3}), dark {dark} lit {lit}"
         );
@@ -445,7 +448,7 @@ fn penumbra_widens_with_the_light() {
     }
     for (width, expected) in &widths[1..] {
         assert!(
-            (width - expected).abs() < expected * 0.4,
+            *width <= *expected && *width > expected * 0.7,
             "penumbra {width} against {expected}"
         );
     }
