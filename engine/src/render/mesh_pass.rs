@@ -119,9 +119,11 @@ pub(super) struct Pipeline {
     /// Every light of the frame is directional: the falloff and cone
     /// arithmetic is compiled out (most outdoor scenes have only a sun).
     suns_only: bool,
-    /// Reads shadow maps and contact shadows (only with the `shadows`
-    /// feature; without, always false).
-    shadowed: bool,
+    /// What the shadow code reads (only with the `shadows` feature;
+    /// without, always 0): `MAPS`, `CONTACT`. Fixed per pipeline, as
+    /// `features`: on a software rasterizer code behind a branch (or a
+    /// loop of no turns) costs every pixel it is compiled for.
+    shadows: u8,
     /// How many lights the tile drawn has (see `tiles`): the shader's
     /// light loop is compiled for that count. A count in a uniform would
     /// be one too, by lavapipe, but afresh (and slowly) whenever it
@@ -133,6 +135,11 @@ pub(super) struct Pipeline {
 const VERTEX_COLOURS: u32 = 64;
 /// The `features` bit of a material with a normal map.
 const NORMAL_MAP: u32 = 4;
+/// `Pipeline::shadows` bits: shadow maps read; contact shadows marched.
+#[cfg(feature = "shadows")]
+const MAPS: u8 = 1;
+#[cfg(feature = "shadows")]
+const CONTACT: u8 = 2;
 
 /// What the 3D pass drew, for [`FrameStats`](super::FrameStats).
 #[derive(Clone, Copy, Debug, Default)]
@@ -175,8 +182,8 @@ pub(crate) struct MeshPass {
     /// This frame's casters as bytes (see `ShadowMaps::encode`).
     #[cfg(feature = "shadows")]
     shadow_key: Vec<u8>,
-    /// Whether the last frame read shadows (as `suns_only`).
-    shadowed: bool,
+    /// What the last frame's shadows read (as `suns_only`).
+    shadows: u8,
 }
 
 impl MeshPass {
@@ -309,7 +316,7 @@ impl MeshPass {
             shadow_maps,
             #[cfg(feature = "shadows")]
             shadow_key: Vec::new(),
-            shadowed: false,
+            shadows: 0,
         }
     }
 
@@ -379,7 +386,7 @@ impl MeshPass {
                 };
                 let mut pipeline = Pipeline {
                     suns_only: self.suns_only,
-                    shadowed: self.shadowed,
+                    shadows: self.shadows,
                     ..material::pipeline_of(m, model)
                 };
                 if !part.colors.is_empty() {
@@ -438,7 +445,9 @@ impl MeshPass {
             ("tile_lights", f64::from(key.lights)),
             ("encode", f64::from(u8::from(!self.format.is_srgb()))),
             #[cfg(feature = "shadows")]
-            ("shadowed", f64::from(u8::from(key.shadowed))),
+            ("shadow_maps_on", f64::from(key.shadows & MAPS)),
+            #[cfg(feature = "shadows")]
+            ("contact_on", f64::from((key.shadows & CONTACT) >> 1)),
         ];
         // Without vertex colours or a normal map, neither colour nor
         // tangent is fetched or interpolated (see mesh.wgsl's PlainIn).
@@ -561,10 +570,15 @@ impl MeshPass {
         #[cfg(feature = "shadows")]
         let plan = self.plan_shadows(shadows, camera, size, draws, lights);
         #[cfg(feature = "shadows")]
-        let shadowed = plan.layers > 0 || plan.gpu.contact[2] > 0.0;
+        let shadows = if plan.layers > 0 { MAPS } else { 0 }
+            | if plan.gpu.contact[2] > 0.0 {
+                CONTACT
+            } else {
+                0
+            };
         #[cfg(not(feature = "shadows"))]
-        let shadowed = false;
-        self.shadowed = shadowed;
+        let shadows = 0;
+        self.shadows = shadows;
         self.scratch.clear();
         for (i, d) in draws.iter().enumerate() {
             let Some(Some(mesh)) = self.meshes.get(d.mesh.0 as usize) else {
@@ -572,7 +586,7 @@ impl MeshPass {
             };
             let pipeline = Pipeline {
                 suns_only,
-                shadowed,
+                shadows,
                 ..mesh.pipeline
             };
             let depth = if pipeline.pass == Pass::Blend {

@@ -40,9 +40,11 @@ struct Shadows {
     map: vec4<f32>,
 };
 
-// Whether this pipeline reads shadows at all (off: the light loop is the
-// plain one; the driver drops the rest).
-override shadowed: bool = false;
+// What this pipeline reads: shadow maps, contact shadows. A part that is
+// off is compiled out (a software rasterizer would run it for every
+// pixel under a mask, even behind a branch no pixel takes).
+override shadow_maps_on: bool = false;
+override contact_on: bool = false;
 
 @group(2) @binding(0) var<uniform> shadows: Shadows;
 @group(2) @binding(1) var shadow_maps: texture_depth_2d_array;
@@ -100,7 +102,7 @@ fn linear_depth(z: f32, layer: ShadowLayer) -> f32 {
 // is the light's contribution there, so the search is skipped where it
 // gives none (a loop that no pixel of a block enters costs nothing).
 fn shadow_of(i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) -> f32 {
-    if !shadowed {
+    if !shadow_maps_on && !contact_on {
         return 1.0;
     }
     let sl = shadows.lights[i];
@@ -109,11 +111,15 @@ fn shadow_of(i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) 
     // The point is moved by j times a zero the compiler cannot see, so
     // none of the work can be hoisted out of the loops (it would then
     // run for every pixel).
-    for (var j = 0u; j < select(0u, knobs.x, sl.index.y != 0u && lit); j++) {
-        vis = map_shadow(sl, i, world + l * (f32(j) * shadows.contact.w), n, l);
+    if shadow_maps_on {
+        for (var j = 0u; j < select(0u, knobs.x, sl.index.y != 0u && lit); j++) {
+            vis = map_shadow(sl, i, world + l * (f32(j) * shadows.contact.w), n, l);
+        }
     }
-    for (var j = 0u; j < select(0u, knobs.x, shadows.contact.z > 0.5 && lit); j++) {
-        vis = min(vis, contact_shadow(world + l * (f32(j) * shadows.contact.w), l));
+    if contact_on {
+        for (var j = 0u; j < select(0u, knobs.x, lit); j++) {
+            vis = min(vis, contact_shadow(world + l * (f32(j) * shadows.contact.w), l));
+        }
     }
     return vis;
 }

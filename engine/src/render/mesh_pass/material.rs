@@ -185,7 +185,7 @@ pub(super) fn pipeline_of(m: &Material, model: &Model) -> super::Pipeline {
         features: bits | if m.unlit { UNLIT } else { 0 },
         double_sided: m.double_sided,
         suns_only: false,
-        shadowed: false,
+        shadows: 0,
         lights: 0,
     }
 }
