@@ -15,8 +15,8 @@ use serde_json::json;
 use support::Scene;
 use zoetrope::Color;
 use zoetrope::Primitive;
-use zoetrope::glam::{Affine3A, Quat, UVec2, Vec2, Vec3};
-use zoetrope::model::{Light, LightKind, Model};
+use zoetrope::glam::{Affine3A, Quat, UVec2, Vec2, Vec3, Vec4};
+use zoetrope::model::{Light, LightKind, Material, MeshPart, Model};
 use zoetrope::render::{Camera3d, Shadows3d};
 
 const SIZE: UVec2 = UVec2::new(320, 240);
@@ -509,4 +509,109 @@ fn still_scenes_keep_their_maps() {
     let (moved, f) = frame(&mut s);
     assert!(kept < moved && moved < first, "{kept} < {moved} < {first}");
     assert!(f == fresh.render(SIZE), "kept spot map against a fresh one");
+}
+
+/// A UV sphere of radius `r`: `rings` x `segments` quads, smooth normals,
+/// counter-clockwise seen from outside.
+fn sphere(r: f32, rings: u32, segments: u32) -> MeshPart {
+    let mut part = MeshPart::default();
+    for i in 0..=rings {
+        let v = i as f32 / rings as f32 * std::f32::consts::PI;
+        for j in 0..=segments {
+            let u = j as f32 / segments as f32 * std::f32::consts::TAU;
+            let n = Vec3::new(v.sin() * u.cos(), v.cos(), v.sin() * u.sin());
+            part.positions.push(n * r);
+            part.normals.push(n);
+        }
+    }
+    let row = segments + 1;
+    for i in 0..rings {
+        for j in 0..segments {
+            let (a, b) = (i * row + j, (i + 1) * row + j);
+            part.indices.extend([a, a + 1, b, a + 1, b + 1, b]);
+        }
+    }
+    part.bounds = zoetrope::model::Aabb::of(&part.positions);
+    part
+}
+
+/// No acne on a curved surface: a sphere resting on the ground under a
+/// sun 40° up, seen from the side: on the part of the sphere the sun
+/// lights squarely (n·l over 0.3, found by casting each pixel's ray at
+/// the sphere), no pixel is darker than 90% of its 5x5 neighbours'
+/// median (the sphere's own shading changes far less than that over 5
+/// pixels).
+#[test]
+fn no_acne_on_a_sphere() {
+    let mut s = Scene::new(SKY);
+    let paint = Material {
+        base_color: Vec4::new(0.8, 0.8, 0.8, 1.0),
+        roughness: 0.9,
+        ..Material::default()
+    };
+    add_ground(&mut s, 4.0);
+    let ball = Model::of_parts("ball", vec![sphere(0.5, 48, 96)], paint);
+    let meshes = s.renderer.add_model(&ball).unwrap();
+    let centre = Vec3::Y * 0.5;
+    meshes
+        .instantiate(
+            &ball,
+            &mut s.file,
+            "ball",
+            Affine3A::from_translation(centre),
+        )
+        .unwrap();
+    let mut sun = Light::new(LightKind::Directional, 3.0);
+    sun.radius = 0.02;
+    let e = 40f32.to_radians();
+    let to_sun = Vec3::new(e.cos() * 0.8, e.sin(), e.cos() * 0.6).normalize();
+    add_light(&mut s, "sun", sun, aimed(to_sun * 5.0, Vec3::ZERO));
+    let camera = Camera3d::perspective(Vec3::new(0.6, 1.0, 2.2), centre, 0.7);
+    s.renderer.camera_3d = Some(camera);
+    let size = UVec2::new(320, 240);
+    let img = s.render(size);
+    dump("sphere", &img);
+    let luma = |x: u32, y: u32| {
+        let p = img.get_pixel(x, y).0;
+        0.2126 * f32::from(p[0]) + 0.7152 * f32::from(p[1]) + 0.0722 * f32::from(p[2])
+    };
+    let mut checked = 0;
+    for y in 2..size.y - 2 {
+        for x in 2..size.x - 2 {
+            // Every pixel of the 5x5 block on the squarely lit sphere.
+            let lit = (-2i32..=2).all(|dy| {
+                (-2i32..=2).all(|dx| {
+                    let q = zoetrope::glam::Vec2::new(
+                        (x as i32 + dx) as f32 + 0.5,
+                        (y as i32 + dy) as f32 + 0.5,
+                    );
+                    let (o, d) = camera.ray(q, size);
+                    let oc = o - centre;
+                    let b = oc.dot(d);
+                    let disc = b * b - (oc.length_squared() - 0.25);
+                    disc > 0.0 && {
+                        let n = (o + d * (-b - disc.sqrt()) - centre).normalize();
+                        n.dot(to_sun) > 0.3
+                    }
+                })
+            });
+            if !lit {
+                continue;
+            }
+            let mut around: Vec<f32> = (-2i32..=2)
+                .flat_map(|dy| (-2i32..=2).map(move |dx| (dx, dy)))
+                .map(|(dx, dy)| luma((x as i32 + dx) as u32, (y as i32 + dy) as u32))
+                .collect();
+            around.sort_by(f32::total_cmp);
+            let median = around[12];
+            let v = luma(x, y);
+            checked += 1;
+            assert!(
+                v >= 0.9 * median,
+                "({x}, {y}): {v} against its neighbours' median {median}"
+            );
+        }
+    }
+    println!("{checked} pixels of the lit sphere checked");
+    assert!(checked > 3000, "{checked}");
 }
