@@ -537,7 +537,9 @@ impl MeshPass {
     ) -> Drawn {
         let mut drawn = Drawn::default();
         let mut scene = scene(camera, size, lighting, lights);
-        let mut bounds = crate::model::Aabb::EMPTY;
+        // Every mesh's world bounds (the lights' tiles are cut to them),
+        // and the casters' (opaque and cut-out: how deep shadow maps reach).
+        let (mut bounds, mut casters) = (crate::model::Aabb::EMPTY, crate::model::Aabb::EMPTY);
         for d in draws {
             if let Some(Some(mesh)) = self.meshes.get(d.mesh.0 as usize)
                 && !mesh.bounds.is_empty()
@@ -545,9 +547,14 @@ impl MeshPass {
                 let b = world_bounds(mesh.bounds, &d.world);
                 if b.min.is_finite() && b.max.is_finite() {
                     bounds = bounds.union(b);
+                    if mesh.pipeline.pass != Pass::Blend {
+                        casters = casters.union(b);
+                    }
                 }
             }
         }
+        #[cfg(not(feature = "shadows"))]
+        let _ = casters;
         self.tiles = tiles::tiles(lights, &camera.clip_from_world(size), size, bounds);
         for (k, t) in self.tiles.iter().enumerate() {
             scene.tile = t.gpu;
@@ -568,7 +575,7 @@ impl MeshPass {
             .all(|l| l.light.kind == LightKind::Directional);
         self.suns_only = suns_only;
         #[cfg(feature = "shadows")]
-        let plan = self.plan_shadows(shadows, camera, size, draws, lights);
+        let plan = shadow_plan::plan(shadows, camera, size, lights, casters);
         #[cfg(feature = "shadows")]
         let shadows = if plan.layers > 0 { MAPS } else { 0 }
             | if plan.gpu.contact[2] > 0.0 {
@@ -762,37 +769,6 @@ impl MeshPass {
             }
         }
         drawn
-    }
-}
-
-#[cfg(feature = "shadows")]
-impl MeshPass {
-    /// The frame's shadow maps: every opaque and cut-out mesh's world
-    /// bounds set how deep the maps reach.
-    fn plan_shadows(
-        &self,
-        settings: &shadow_plan::Shadows3d,
-        camera: &Camera3d,
-        size: UVec2,
-        draws: &[MeshDraw],
-        lights: &[LightDraw],
-    ) -> shadow_plan::ShadowPlan {
-        let mut casters = crate::model::Aabb::EMPTY;
-        if settings.enabled {
-            for d in draws {
-                let Some(Some(mesh)) = self.meshes.get(d.mesh.0 as usize) else {
-                    continue;
-                };
-                if mesh.pipeline.pass == Pass::Blend || mesh.bounds.is_empty() {
-                    continue;
-                }
-                let b = world_bounds(mesh.bounds, &d.world);
-                if b.min.is_finite() && b.max.is_finite() {
-                    casters = casters.union(b);
-                }
-            }
-        }
-        shadow_plan::plan(settings, camera, size, lights, casters)
     }
 }
 
