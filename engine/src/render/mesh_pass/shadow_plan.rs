@@ -438,6 +438,34 @@ mod tests {
         assert!(p.gpu.splits[3] <= s.distance + 1e-3);
     }
 
+    /// Settings out of range or not numbers, and lights with NaN sizes,
+    /// still plan finite maps.
+    #[test]
+    fn hostile_settings_plan_finite_maps() {
+        let cam = Camera3d::perspective(Vec3::new(0.0, 3.0, 6.0), Vec3::ZERO, 1.0);
+        let s = Shadows3d {
+            map_size: 0,
+            cascades: 99,
+            distance: f32::NAN,
+            contact_length: f32::NEG_INFINITY,
+            ..Shadows3d::default()
+        };
+        let mut sick = sun(Vec3::new(0.2, -1.0, 0.1));
+        sick.light.radius = f32::NAN;
+        let p = plan(&s, &cam, UVec2::new(0, 0), &[sick], Aabb::EMPTY);
+        assert_eq!(p.layers, 4);
+        assert_eq!(p.gpu.map[0], 64.0);
+        assert_eq!(p.gpu.contact[0], 0.25);
+        assert_eq!(p.gpu.lights[0].size[0], 0.0);
+        for l in &p.gpu.layers[..4] {
+            assert!(
+                l.clip_from_world.iter().flatten().all(|v| v.is_finite()),
+                "{l:?}"
+            );
+        }
+        assert!(p.gpu.splits.iter().all(|v| v.is_finite()));
+    }
+
     /// Lights take layers in order while they last; a light past them is
     /// left unshadowed, and a spot's map holds its cone.
     #[test]
