@@ -134,6 +134,20 @@ pub struct LightDraw {
     pub world: glam::Affine3A,
 }
 
+impl LightDraw {
+    /// Where the light is in the world.
+    pub(crate) fn position(&self) -> glam::Vec3 {
+        self.world.translation.into()
+    }
+
+    /// The unit direction its light travels in 3D (its segment's −Z).
+    pub(crate) fn direction(&self) -> glam::Vec3 {
+        self.world
+            .transform_vector3(glam::Vec3::NEG_Z)
+            .normalize_or(glam::Vec3::NEG_Z)
+    }
+}
+
 /// A run of instances (sprites) or vertices (shapes) drawn by one call.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Batch {

@@ -23,8 +23,6 @@ struct Scene {
     eye: vec4<f32>,
     // rgb ambient light; w exposure.
     ambient: vec4<f32>,
-    // x light count.
-    counts: vec4<u32>,
     lights: array<Light, 8>,
     // The lights that can reach the tile of the target being drawn (see
     // mesh_pass/tiles.rs; how many is the pipeline's `tile_lights`).

@@ -62,7 +62,6 @@ struct SceneGpu {
     clip_from_world: [[f32; 4]; 4],
     eye: [f32; 4],
     ambient: [f32; 4],
-    counts: [u32; 4],
     lights: [LightGpu; MAX_LIGHTS],
     /// The lights of the tile drawn with this slot.
     tile: tiles::TileGpu,
@@ -846,16 +845,11 @@ fn scene(camera: &Camera3d, size: UVec2, lighting: &Lighting, lights: &[LightDra
         clip_from_world: camera.clip_from_world(size).to_cols_array_2d(),
         eye: camera.eye.extend(1.0).to_array(),
         ambient: lighting.ambient.extend(lighting.exposure).to_array(),
-        counts: [0; 4],
         ..Default::default()
     };
-    let mut n = 0;
-    for l in lights.iter().take(MAX_LIGHTS) {
-        let pos = Vec3::from(l.world.translation);
-        let dir = l
-            .world
-            .transform_vector3(Vec3::NEG_Z)
-            .normalize_or(Vec3::NEG_Z);
+    for (n, l) in lights.iter().take(MAX_LIGHTS).enumerate() {
+        let pos = l.position();
+        let dir = l.direction();
         // See the shader's Light: one layout for every kind.
         let (position, cone) = match l.light.kind {
             LightKind::Directional => ((-dir).extend(0.0), [0.0, 0.0, 1.0, 0.0]),
@@ -872,8 +866,6 @@ fn scene(camera: &Camera3d, size: UVec2, lighting: &Lighting, lights: &[LightDra
             color: (l.light.color * l.light.intensity).extend(0.0).to_array(),
             cone,
         };
-        n += 1;
     }
-    s.counts[0] = n as u32;
     s
 }

@@ -171,11 +171,8 @@ pub(crate) fn plan(
         } else {
             0.0
         };
-        let pos = Vec3::from(l.world.translation);
-        let dir = l
-            .world
-            .transform_vector3(Vec3::NEG_Z)
-            .normalize_or(Vec3::NEG_Z);
+        let pos = l.position();
+        let dir = l.direction();
         let (kind, layers) = match l.light.kind {
             LightKind::Directional => {
                 let tan = radius.min(1.2).tan();

@@ -43,11 +43,8 @@ pub(super) struct Tile {
 /// on a `size` target, where `scene` bounds every mesh: `Some(None)` when
 /// it has no bounds, `None` when it reaches no pixel.
 fn reach(light: &LightDraw, clip: &Mat4, size: UVec2, scene: Aabb) -> Option<Option<[f32; 4]>> {
-    let pos = Vec3::from(light.world.translation);
-    let dir = light
-        .world
-        .transform_vector3(Vec3::NEG_Z)
-        .normalize_or(Vec3::NEG_Z);
+    let pos = light.position();
+    let dir = light.direction();
     let Some(range) = light.light.range.filter(|r| r.is_finite() && *r > 0.0) else {
         return Some(None);
     };
