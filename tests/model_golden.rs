@@ -596,6 +596,72 @@ fn instances_share_one_draw() {
     assert_eq!((stats.draw_calls, stats.skipped), (0, 49));
 }
 
+/// Highlighting and tinting work on 3D parts: a highlighted instance
+/// turns towards the highlight yellow, a tinted one loses what its tint
+/// takes, and an untouched neighbour of the same mesh keeps every pixel
+/// (the looked-at instances are drawn by another pipeline, which hands
+/// tint and highlight to its fragments; the rest hand on neither).
+#[test]
+fn highlight_and_tint_on_meshes() {
+    let mut s = scene();
+    let model = Model::of_parts(
+        "cube",
+        vec![zoetrope::model::MeshPart::cube(0.3)],
+        Default::default(),
+    );
+    let meshes = s.renderer.add_model(&model).unwrap();
+    let at = |i: usize| Vec3::new(i as f32 - 1.0, 0.0, 0.0);
+    for i in 0..3 {
+        meshes
+            .instantiate(
+                &model,
+                &mut s.file,
+                &format!("c{i}"),
+                Affine3A::from_translation(at(i)),
+            )
+            .unwrap();
+    }
+    let (l, t) = sun(Vec3::new(-0.3, -1.0, -0.5), 3.0);
+    light(&mut s, "sun", l, t);
+    let camera = Camera3d::perspective(Vec3::new(0.0, 1.5, 4.0), Vec3::ZERO, 0.8);
+    s.renderer.camera_3d = Some(camera);
+    let target = zoetrope::Offscreen::new(&s.gpu, SIZE);
+    s.renderer.render(&s.file, &s.camera, target.view(), SIZE);
+    let plain = target.read(&s.gpu).unwrap();
+    s.file.set_highlighting("c1/cube", true).unwrap();
+    s.file
+        .set_tint("c2/cube", Color::rgb(255, 64, 255))
+        .unwrap();
+    let stats = s.renderer.render(&s.file, &s.camera, target.view(), SIZE);
+    assert_eq!(stats.instances, 3);
+    let looked = target.read(&s.gpu).unwrap();
+    // The cubes' top faces, where the sun falls.
+    let top = |i: usize| at(i) + Vec3::new(0.0, 0.3, 0.0);
+    let [r0, g0, b0, _] = color_at(&plain, &camera, top(1));
+    let [r1, g1, b1, _] = color_at(&looked, &camera, top(1));
+    assert!(
+        r1 >= r0 && g1 >= g0 && b1 + 40 < b0,
+        "{:?} -> {:?}",
+        (r0, g0, b0),
+        (r1, g1, b1)
+    );
+    let [r0, g0, b0, _] = color_at(&plain, &camera, top(2));
+    let [r1, g1, b1, _] = color_at(&looked, &camera, top(2));
+    assert!(
+        (r1, b1) == (r0, b0) && g1 + 60 < g0,
+        "{:?} -> {:?}",
+        (r0, g0, b0),
+        (r1, g1, b1)
+    );
+    // Left of the middle cube's outline every pixel is as it was.
+    let left = (pixel_of(&camera, at(1) - Vec3::new(0.7, 0.0, 0.0)).x) as u32;
+    for y in 0..SIZE.y {
+        for x in 0..left {
+            assert_eq!(plain.get_pixel(x, y), looked.get_pixel(x, y), "{x},{y}");
+        }
+    }
+}
+
 /// A quad seen from behind: culled when single-sided, drawn (lit from
 /// the side seen) when double-sided.
 #[test]

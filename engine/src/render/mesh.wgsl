@@ -54,6 +54,9 @@ override features: u32 = 0u;
 override suns_only: bool = false;
 // How many lights the tile being drawn lists (scene.tile_lights).
 override tile_lights: u32 = 0u;
+// Shadows are on: a light's shading (with its shadow lookups) runs only
+// where it reaches (see the light loops in `shade`).
+override reach_first: bool = false;
 // The target stores display values (a linear format): the shader
 // encodes sRGB. Fixed by the target, so a constant, not a branch.
 override encode: bool = true;
@@ -71,14 +74,16 @@ override encode: bool = true;
 @group(1) @binding(9) var occlusion_s: sampler;
 @group(1) @binding(10) var emissive_s: sampler;
 
-struct VertexIn {
+// What every pipeline fetches: the vertex's place and normal, and the
+// instance (model matrix columns; normal matrix columns, the w of the
+// first the highlight). Each entry point below fetches only what else
+// its material and instances use, and hands on only that: on a software
+// rasterizer every varying costs at each vertex and fragment, read or
+// not (10,000 small cubes drew 12% faster without colour and tangent,
+// and a quarter faster again without uv, tint and highlight).
+struct BareIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(2) uv: vec2<f32>,
-    @location(3) color: vec4<f32>,
-    @location(4) tangent: vec4<f32>,
-    // The instance: model matrix columns, normal matrix columns (w of
-    // the first: highlight), tint.
     @location(5) m0: vec4<f32>,
     @location(6) m1: vec4<f32>,
     @location(7) m2: vec4<f32>,
@@ -86,9 +91,9 @@ struct VertexIn {
     @location(9) n0: vec4<f32>,
     @location(10) n1: vec4<f32>,
     @location(11) n2: vec4<f32>,
-    @location(12) tint: vec4<f32>,
 };
 
+// Everything: vertex colours and a normal map's tangent frame.
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
@@ -100,24 +105,8 @@ struct VertexOut {
     @location(6) @interpolate(flat) tint: vec4<f32>,
 };
 
-// What a mesh without vertex colours whose material has no normal map
-// reads and hands on: the colour and tangent neither fetched nor
-// interpolated (on a software rasterizer every varying costs each
-// fragment; 10,000 small cubes drew 12% faster without them).
-struct PlainIn {
-    @location(0) position: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) uv: vec2<f32>,
-    @location(5) m0: vec4<f32>,
-    @location(6) m1: vec4<f32>,
-    @location(7) m2: vec4<f32>,
-    @location(8) m3: vec4<f32>,
-    @location(9) n0: vec4<f32>,
-    @location(10) n1: vec4<f32>,
-    @location(11) n2: vec4<f32>,
-    @location(12) tint: vec4<f32>,
-};
-
+// Tinted or highlighted instances of a material without vertex colours
+// or a normal map.
 struct PlainOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
@@ -127,54 +116,85 @@ struct PlainOut {
     @location(6) @interpolate(flat) tint: vec4<f32>,
 };
 
-// Where a vertex lands and what every pipeline hands on from it.
-fn place(v: PlainIn) -> PlainOut {
+// Untinted, unhighlighted instances of a textured material ...
+struct UvOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+};
+
+// ... and of one without textures: the least.
+struct BareOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+};
+
+// Where a vertex lands and its normal, for every pipeline.
+fn place(v: BareIn) -> BareOut {
     let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
     let normal_m = mat3x3<f32>(v.n0.xyz, v.n1.xyz, v.n2.xyz);
     let world = model * vec4<f32>(v.position, 1.0);
-    var out: PlainOut;
+    var out: BareOut;
     out.clip = scene.clip_from_world * world;
     out.world = world.xyz;
     out.normal = normal_m * v.normal;
-    out.uv = v.uv;
-    out.tint = v.tint;
-    out.highlight = v.n0.w;
     return out;
 }
 
+// A fragment of a pipeline that hands on less, with what it lacks.
+fn unlooked(clip: vec4<f32>, world: vec3<f32>, normal: vec3<f32>, uv: vec2<f32>) -> VertexOut {
+    return VertexOut(clip, world, normal, uv, vec4<f32>(1.0), vec4<f32>(0.0), 0.0, vec4<f32>(1.0));
+}
+
 @vertex
-fn mesh_plain_vs(v: PlainIn) -> PlainOut {
+fn mesh_bare_vs(v: BareIn) -> BareOut {
     return place(v);
 }
 
 @fragment
+fn mesh_bare_fs(in: BareOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return shade(unlooked(in.clip, in.world, in.normal, vec2<f32>(0.0)), front);
+}
+
+@vertex
+fn mesh_uv_vs(v: BareIn, @location(2) uv: vec2<f32>) -> UvOut {
+    let p = place(v);
+    return UvOut(p.clip, p.world, p.normal, uv);
+}
+
+@fragment
+fn mesh_uv_fs(in: UvOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return shade(unlooked(in.clip, in.world, in.normal, in.uv), front);
+}
+
+@vertex
+fn mesh_plain_vs(v: BareIn, @location(2) uv: vec2<f32>, @location(12) tint: vec4<f32>) -> PlainOut {
+    let p = place(v);
+    return PlainOut(p.clip, p.world, p.normal, uv, v.n0.w, tint);
+}
+
+@fragment
 fn mesh_plain_fs(in: PlainOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    var full: VertexOut;
-    full.clip = in.clip;
-    full.world = in.world;
-    full.normal = in.normal;
-    full.uv = in.uv;
-    full.color = vec4<f32>(1.0);
-    full.tangent = vec4<f32>(0.0);
+    var full = unlooked(in.clip, in.world, in.normal, in.uv);
     full.highlight = in.highlight;
     full.tint = in.tint;
     return shade(full, front);
 }
 
 @vertex
-fn mesh_vs(v: VertexIn) -> VertexOut {
-    let p = place(PlainIn(v.position, v.normal, v.uv, v.m0, v.m1, v.m2, v.m3, v.n0, v.n1, v.n2, v.tint));
-    var out: VertexOut;
-    out.clip = p.clip;
-    out.world = p.world;
-    out.normal = p.normal;
-    out.uv = p.uv;
-    out.color = v.color;
-    out.tint = p.tint;
+fn mesh_vs(
+    v: BareIn,
+    @location(2) uv: vec2<f32>,
+    @location(3) color: vec4<f32>,
+    @location(4) tangent: vec4<f32>,
+    @location(12) tint: vec4<f32>,
+) -> VertexOut {
+    let p = place(v);
     let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
-    out.tangent = vec4<f32>((model * vec4<f32>(v.tangent.xyz, 0.0)).xyz, v.tangent.w);
-    out.highlight = p.highlight;
-    return out;
+    let t = vec4<f32>((model * vec4<f32>(tangent.xyz, 0.0)).xyz, tangent.w);
+    return VertexOut(p.clip, p.world, p.normal, uv, color, t, v.n0.w, tint);
 }
 
 fn uv_of(k: u32, uv: vec2<f32>) -> vec2<f32> {
@@ -224,6 +244,36 @@ fn encode_srgb(c: vec3<f32>) -> vec3<f32> {
     let low = c * 12.92;
     let high = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
     return select(high, low, c <= vec3<f32>(0.0031308));
+}
+
+// What a fragment's lighting needs of its surface.
+struct Surface {
+    world: vec3<f32>,
+    // The shading normal (normal-mapped) and the geometric one (which
+    // places shadow lookups off the surface).
+    n: vec3<f32>,
+    geometric: vec3<f32>,
+    // Towards the eye.
+    v: vec3<f32>,
+    n_v: f32,
+    // Roughness squared.
+    a: f32,
+    f0: vec3<f32>,
+    diffuse: vec3<f32>,
+};
+
+// What light `i` reflects from surface `s` towards the eye.
+fn light_on(s: Surface, i: u32) -> vec3<f32> {
+    let light = scene.lights[i];
+    let t = toward(light, s.world);
+    let l = t.xyz;
+    let n_l = max(dot(s.n, l), 0.0);
+    let fall = t.w * shadow_of(i, s.world, s.geometric, l, t.w * max(dot(s.geometric, l), 0.0));
+    let h = normalize(l + s.v);
+    let v_h = max(dot(s.v, h), 0.0);
+    let f = s.f0 + (1.0 - s.f0) * pow(1.0 - v_h, 5.0);
+    let spec = f * ggx(max(dot(s.n, h), 0.0), s.a) * smith(s.n_v, n_l, s.a);
+    return ((1.0 - f) * s.diffuse + spec) * light.color.rgb * (fall * n_l);
 }
 
 @fragment
@@ -283,31 +333,33 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         let n_v = max(dot(n, v), 1e-4);
         let f0 = mix(vec3<f32>(0.04), base.rgb, metallic);
         let diffuse = base.rgb * (1.0 - metallic) / PI;
+        let surface = Surface(in.world, n, geometric, v, n_v, a, f0, diffuse);
         var lit = vec3<f32>(0.0);
-        // Which lights reach the fragment at all: a cheap test each.
-        var reach = 0u;
-        for (var k = 0u; k < tile_lights; k++) {
-            let i = scene.tile_lights[k / 4u][k % 4u];
-            let t = toward(scene.lights[i], in.world);
-            reach |= select(0u, 1u << i, t.w * dot(n, t.xyz) > 0.0);
-        }
-        // Only those are shaded. A software rasterizer runs every branch
-        // under a mask but leaves a loop once no pixel of a block is
-        // still in it: a block under one spot light of eight pays for one.
-        while reach != 0u {
-            let i = firstTrailingBit(reach);
-            reach &= reach - 1u;
-            let light = scene.lights[i];
-            let t = toward(light, in.world);
-            let l = t.xyz;
-            var fall = t.w;
-            let n_l = max(dot(n, l), 0.0);
-            fall *= shadow_of(i, in.world, geometric, l, fall * max(dot(geometric, l), 0.0));
-            let h = normalize(l + v);
-            let v_h = max(dot(v, h), 0.0);
-            let f = f0 + (1.0 - f0) * pow(1.0 - v_h, 5.0);
-            let spec = f * ggx(max(dot(n, h), 0.0), a) * smith(n_v, n_l, a);
-            lit += ((1.0 - f) * diffuse + spec) * light.color.rgb * (fall * n_l);
+        if reach_first {
+            // Which lights reach the fragment at all: a cheap test each.
+            var reach = 0u;
+            for (var k = 0u; k < tile_lights; k++) {
+                let i = scene.tile_lights[k / 4u][k % 4u];
+                let t = toward(scene.lights[i], in.world);
+                reach |= select(0u, 1u << i, t.w * dot(n, t.xyz) > 0.0);
+            }
+            // Only those are shaded. A software rasterizer runs every
+            // branch under a mask but leaves a loop once no pixel of a
+            // block is still in it: a block under one spot light of
+            // eight pays for one's shadow lookups.
+            while reach != 0u {
+                let i = firstTrailingBit(reach);
+                reach &= reach - 1u;
+                lit += light_on(surface, i);
+            }
+        } else {
+            // Without shadows a light costs about what the test does,
+            // and here the light is the same for every pixel (above,
+            // each pixel fetches its own: 10,000 cubes under a sun drew
+            // in 33 ms instead of 41).
+            for (var k = 0u; k < tile_lights; k++) {
+                lit += light_on(surface, scene.tile_lights[k / 4u][k % 4u]);
+            }
         }
         // Ambient: diffuse, and the specular colour as it faces the eye.
         let ambient = scene.ambient.rgb * (base.rgb * (1.0 - metallic) + f0 * 0.25) * ao;

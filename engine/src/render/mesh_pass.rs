@@ -21,6 +21,7 @@ mod tiles;
 use super::buffer::GrowingBuffer;
 use super::camera3d::Camera3d;
 use super::encode::{LightDraw, MeshDraw};
+use crate::Color;
 use crate::model::{LightKind, Material, Model, Sampler};
 use material::{GpuMaterial, write_level};
 
@@ -128,8 +129,14 @@ pub(super) struct Pipeline {
     /// be one too, by lavapipe, but afresh (and slowly) whenever it
     /// changes between draws.
     lights: u8,
+    /// Some instance drawn by it is tinted or highlighted: tint and
+    /// highlight are handed to its fragments (else they are constants,
+    /// one varying fewer at every vertex and fragment).
+    look: bool,
 }
 
+/// The `features` bits of a material's textures (one a slot).
+const TEXTURES: u32 = 31;
 /// The `features` bit of a mesh with vertex colours.
 const VERTEX_COLOURS: u32 = 64;
 /// The `features` bit of a material with a normal map.
@@ -443,19 +450,26 @@ impl MeshPass {
             ("suns_only", f64::from(u8::from(key.suns_only))),
             ("tile_lights", f64::from(key.lights)),
             ("encode", f64::from(u8::from(!self.format.is_srgb()))),
+            ("reach_first", f64::from(u8::from(key.shadows != 0))),
             #[cfg(feature = "shadows")]
             ("shadow_maps_on", f64::from(key.shadows & MAPS)),
             #[cfg(feature = "shadows")]
             ("contact_on", f64::from((key.shadows & CONTACT) >> 1)),
         ];
-        // Without vertex colours or a normal map, neither colour nor
-        // tangent is fetched or interpolated (see mesh.wgsl's PlainIn).
-        let plain = key.features & (VERTEX_COLOURS | NORMAL_MAP) == 0;
-        let (vs, fs, attributes): (_, _, &[wgpu::VertexAttribute]) = if plain {
-            ("mesh_plain_vs", "mesh_plain_fs", &VERTEX_ATTRIBUTES[..3])
-        } else {
-            ("mesh_vs", "mesh_fs", &VERTEX_ATTRIBUTES)
-        };
+        // Each pipeline fetches and hands on only what its material and
+        // instances use (see mesh.wgsl's PlainIn): without vertex
+        // colours or a normal map no colour or tangent; untinted and
+        // unhighlighted, no tint; without textures no uv either.
+        let (vs, fs, attributes): (_, _, &[wgpu::VertexAttribute]) =
+            if key.features & (VERTEX_COLOURS | NORMAL_MAP) != 0 {
+                ("mesh_vs", "mesh_fs", &VERTEX_ATTRIBUTES)
+            } else if key.look {
+                ("mesh_plain_vs", "mesh_plain_fs", &VERTEX_ATTRIBUTES[..3])
+            } else if key.features & TEXTURES != 0 {
+                ("mesh_uv_vs", "mesh_uv_fs", &VERTEX_ATTRIBUTES[..3])
+            } else {
+                ("mesh_bare_vs", "mesh_bare_fs", &VERTEX_ATTRIBUTES[..2])
+            };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&label),
             layout: Some(&self.layout),
@@ -593,6 +607,7 @@ impl MeshPass {
             let pipeline = Pipeline {
                 suns_only,
                 shadows,
+                look: d.highlighted || d.tint != Color::WHITE,
                 ..mesh.pipeline
             };
             let depth = if pipeline.pass == Pass::Blend {

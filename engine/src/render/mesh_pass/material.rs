@@ -187,6 +187,7 @@ pub(super) fn pipeline_of(m: &Material, model: &Model) -> super::Pipeline {
         suns_only: false,
         shadows: 0,
         lights: 0,
+        look: false,
     }
 }
 
