@@ -662,6 +662,47 @@ fn highlight_and_tint_on_meshes() {
     }
 }
 
+/// A mirrored instance (a negative scale, as glTF files use for the other
+/// half of a symmetric model) draws its outside, lit as the unmirrored
+/// one: its triangles wind the other way, and its normals turn with it.
+#[test]
+fn mirrored_instances_draw_their_outside() {
+    let draw = |scale: Vec3| {
+        let mut s = scene();
+        let model = Model::of_parts(
+            "cube",
+            vec![zoetrope::model::MeshPart::cube(0.5)],
+            Default::default(),
+        );
+        let meshes = s.renderer.add_model(&model).unwrap();
+        meshes
+            .instantiate(&model, &mut s.file, "c", Affine3A::from_scale(scale))
+            .unwrap();
+        let (l, t) = sun(Vec3::new(-0.4, -1.0, -0.6), 3.0);
+        light(&mut s, "sun", l, t);
+        s.renderer.camera_3d = Some(Camera3d::perspective(
+            Vec3::new(1.5, 1.8, 3.0),
+            Vec3::ZERO,
+            0.9,
+        ));
+        s.render(SIZE)
+    };
+    let plain = draw(Vec3::ONE);
+    assert!(not_sky(&plain) > 1000);
+    for scale in [
+        Vec3::new(-1.0, 1.0, 1.0),
+        Vec3::new(1.0, -1.0, -1.0),
+        Vec3::NEG_ONE,
+    ] {
+        let d = support::difference(&plain, &draw(scale));
+        assert!(
+            d.differing <= 40,
+            "scale {scale}: {} pixels differ",
+            d.differing
+        );
+    }
+}
+
 /// A quad seen from behind: culled when single-sided, drawn (lit from
 /// the side seen) when double-sided.
 #[test]

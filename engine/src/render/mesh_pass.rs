@@ -133,6 +133,10 @@ pub(super) struct Pipeline {
     /// highlight are handed to its fragments (else they are constants,
     /// one varying fewer at every vertex and fragment).
     look: bool,
+    /// Its instances' transforms mirror (a negative determinant): their
+    /// triangles wind the other way round, so front faces are clockwise
+    /// (as glTF asks).
+    mirrored: bool,
 }
 
 /// The `features` bits of a material's textures (one a slot).
@@ -492,7 +496,11 @@ impl MeshPass {
             },
             primitive: wgpu::PrimitiveState {
                 topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: wgpu::FrontFace::Ccw,
+                front_face: if key.mirrored {
+                    wgpu::FrontFace::Cw
+                } else {
+                    wgpu::FrontFace::Ccw
+                },
                 cull_mode: (!key.double_sided).then_some(wgpu::Face::Back),
                 ..Default::default()
             },
@@ -608,6 +616,7 @@ impl MeshPass {
                 suns_only,
                 shadows,
                 look: d.highlighted || d.tint != Color::WHITE,
+                mirrored: d.world.matrix3.determinant() < 0.0,
                 ..mesh.pipeline
             };
             let depth = if pipeline.pass == Pass::Blend {

@@ -188,6 +188,7 @@ pub(super) fn pipeline_of(m: &Material, model: &Model) -> super::Pipeline {
         shadows: 0,
         lights: 0,
         look: false,
+        mirrored: false,
     }
 }
 
