@@ -130,7 +130,9 @@ fn cube_on_plane(contact: bool) -> (Scene, Camera3d) {
             ),
         );
     }
-    // Coarse maps (a cheap setting), where contact shadows show most.
+    // Coarse maps (a cheap setting: 256², drawn at half that since the
+    // sun's four cascades and the spot make five), where contact shadows
+    // show most.
     s.renderer.shadows_3d = Shadows3d {
         contact,
         map_size: 256,

@@ -50,7 +50,7 @@ pub use encode::{
 pub use gpu::{Gpu, RenderError, avoid_driver_faults};
 pub use images::{ATLAS_SIZE, Images};
 #[cfg(feature = "shadows")]
-pub use mesh_pass::shadow_plan::{MAX_SHADOW_MAPS, Shadows3d};
+pub use mesh_pass::shadow_plan::{FULL_SIZE_MAPS, MAX_SHADOW_MAPS, Shadows3d};
 pub use mesh_pass::{Lighting, MAX_LIGHTS};
 pub(crate) use offscreen::read_texture;
 pub use offscreen::{OFFSCREEN_FORMAT, Offscreen};

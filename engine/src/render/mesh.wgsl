@@ -54,8 +54,9 @@ override features: u32 = 0u;
 override suns_only: bool = false;
 // How many lights the tile being drawn lists (scene.tile_lights).
 override tile_lights: u32 = 0u;
-// Shadows are on: a light's shading (with its shadow lookups) runs only
-// where it reaches (see the light loops in `shade`).
+// A light's shading runs only where it reaches (see the light loops in
+// `shade`): set where a tile has several lights, some spots or point
+// lights or shadowed.
 override reach_first: bool = false;
 // The target stores display values (a linear format): the shader
 // encodes sRGB. Fixed by the target, so a constant, not a branch.
@@ -346,17 +347,20 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
             // Only those are shaded. A software rasterizer runs every
             // branch under a mask but leaves a loop once no pixel of a
             // block is still in it: a block under one spot light of
-            // eight pays for one's shadow lookups.
+            // eight pays for one's shadow lookups. (Looping instead over
+            // the lights reaching any pixel of a subgroup, whose data is
+            // then fetched once for all of them, measured the same.)
             while reach != 0u {
                 let i = firstTrailingBit(reach);
                 reach &= reach - 1u;
                 lit += light_on(surface, i);
             }
         } else {
-            // Without shadows a light costs about what the test does,
-            // and here the light is the same for every pixel (above,
-            // each pixel fetches its own: 10,000 cubes under a sun drew
-            // in 33 ms instead of 41).
+            // One light, or unshadowed suns: the test would save nothing
+            // (every loop runs at least once, under a mask if need be),
+            // and here the light is the same for every pixel (the loop
+            // above fetches each pixel's own: 10,000 cubes under a sun
+            // drew in 33 ms instead of 41, a shadowed lamp in 18 for 29).
             for (var k = 0u; k < tile_lights; k++) {
                 lit += light_on(surface, scene.tile_lights[k / 4u][k % 4u]);
             }

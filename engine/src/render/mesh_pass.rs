@@ -120,7 +120,8 @@ pub(super) struct Pipeline {
     /// arithmetic is compiled out (most outdoor scenes have only a sun).
     suns_only: bool,
     /// What the shadow code reads (only with the `shadows` feature;
-    /// without, always 0): `MAPS`, `CONTACT`. Fixed per pipeline, as
+    /// without, always 0): `MAPS`, `CONTACT`, and which kinds of maps
+    /// (`SUN_MAPS`, `SPOT_MAPS`, `POINT_MAPS`). Fixed per pipeline, as
     /// `features`: on a software rasterizer code behind a branch (or a
     /// loop of no turns) costs every pixel it is compiled for.
     shadows: u8,
@@ -150,6 +151,14 @@ const NORMAL_MAP: u32 = 4;
 const MAPS: u8 = 1;
 #[cfg(feature = "shadows")]
 const CONTACT: u8 = 2;
+/// `Pipeline::shadows` bits: the frame has cascades, spot maps, cube
+/// faces (mesh_shadow.wgsl's `map_kinds`, shifted).
+#[cfg(feature = "shadows")]
+const SUN_MAPS: u8 = 4;
+#[cfg(feature = "shadows")]
+const SPOT_MAPS: u8 = 8;
+#[cfg(feature = "shadows")]
+const POINT_MAPS: u8 = 16;
 
 /// What the 3D pass drew, for [`FrameStats`](super::FrameStats).
 #[derive(Clone, Copy, Debug, Default)]
@@ -454,11 +463,24 @@ impl MeshPass {
             ("suns_only", f64::from(u8::from(key.suns_only))),
             ("tile_lights", f64::from(key.lights)),
             ("encode", f64::from(u8::from(!self.format.is_srgb()))),
-            ("reach_first", f64::from(u8::from(key.shadows != 0))),
+            // Finding which lights reach a pixel first pays only where a
+            // tile has several, some of which may not shine there (every
+            // loop runs at least once, under a mask if need be).
+            (
+                "reach_first",
+                f64::from(u8::from(
+                    key.lights > 1 && (key.shadows != 0 || !key.suns_only),
+                )),
+            ),
             #[cfg(feature = "shadows")]
             ("shadow_maps_on", f64::from(key.shadows & MAPS)),
             #[cfg(feature = "shadows")]
             ("contact_on", f64::from((key.shadows & CONTACT) >> 1)),
+            #[cfg(feature = "shadows")]
+            (
+                "map_kinds",
+                f64::from((key.shadows & (SUN_MAPS | SPOT_MAPS | POINT_MAPS)) >> 2),
+            ),
         ];
         // Each pipeline fetches and hands on only what its material and
         // instances use (see mesh.wgsl's PlainIn): without vertex
@@ -603,7 +625,14 @@ impl MeshPass {
                 CONTACT
             } else {
                 0
-            };
+            }
+            // Kinds 1, 2, 3 (directional, spot, point) as bits 4, 8, 16.
+            | plan
+                .gpu
+                .lights
+                .iter()
+                .filter(|l| l.index[1] > 0 && l.index[2] > 0)
+                .fold(0, |k, l| k | SUN_MAPS << (l.index[1] - 1));
         #[cfg(not(feature = "shadows"))]
         let shadows = 0;
         self.shadows = shadows;

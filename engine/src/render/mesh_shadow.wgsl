@@ -45,6 +45,11 @@ struct Shadows {
 // pixel under a mask, even behind a branch no pixel takes).
 override shadow_maps_on: bool = false;
 override contact_on: bool = false;
+// Which kinds of maps the frame's lights have: 1 a directional light's
+// cascades, 2 a spot's map, 4 a point light's cube faces. What picking
+// a cascade or a face, or an orthographic depth, takes is compiled out
+// where none has them.
+override map_kinds: u32 = 7u;
 
 @group(2) @binding(0) var<uniform> shadows: Shadows;
 @group(2) @binding(1) var shadow_maps: texture_depth_2d_array;
@@ -89,13 +94,25 @@ const FILTER = array<vec2<f32>, 16>(
 // edge of a hard shadow still antialiased), at most this.
 const MAX_RADIUS: f32 = 64.0;
 
+// The layer is orthographic (a cascade): known when the frame's maps are
+// all of one sort.
+fn orthographic(layer: ShadowLayer) -> bool {
+    if map_kinds == 1u {
+        return true;
+    }
+    if (map_kinds & 1u) == 0u {
+        return false;
+    }
+    return layer.right.w > 0.5;
+}
+
 // A map's depth as a distance from the light along its view.
 fn linear_depth(z: f32, layer: ShadowLayer) -> f32 {
     let near = layer.params.z;
     let far = layer.params.w;
     let ortho = near + z * (far - near);
     let persp = near * far / max(far - z * (far - near), 1e-6);
-    return select(persp, ortho, layer.right.w > 0.5);
+    return select(persp, ortho, orthographic(layer));
 }
 
 // How much of light `i` reaches `world` (1 lit, 0 shadowed); `weight`
@@ -127,17 +144,24 @@ fn shadow_of(i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) 
 fn map_shadow(sl: ShadowLight, i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>) -> f32 {
     let kind = sl.index.y;
     // Which of the light's layers: the cascade by view depth, the cube
-    // face by the major axis of the way from the light.
-    let vd = dot(shadows.view_row, vec4<f32>(world, 1.0));
-    let cascade = min(u32(vd > shadows.splits.x) + u32(vd > shadows.splits.y) + u32(vd > shadows.splits.z), sl.index.z - 1u);
-    let d = world - scene.lights[i].position.xyz;
-    let a = abs(d);
-    let x_major = a.x >= a.y && a.x >= a.z;
-    let y_major = !x_major && a.y >= a.z;
-    let face = select(select(4u + u32(d.z < 0.0), 2u + u32(d.y < 0.0), y_major), u32(d.x < 0.0), x_major);
-    let index = select(select(0u, face, kind == 3u), cascade, kind == 1u);
+    // face by the major axis of the way from the light (a spot has one).
+    var index = 0u;
+    var beyond = false;
+    if (map_kinds & 1u) != 0u {
+        let vd = dot(shadows.view_row, vec4<f32>(world, 1.0));
+        let cascade = min(u32(vd > shadows.splits.x) + u32(vd > shadows.splits.y) + u32(vd > shadows.splits.z), sl.index.z - 1u);
+        index = select(index, cascade, kind == 1u);
+        beyond = kind == 1u && vd > shadows.splits[sl.index.z - 1u];
+    }
+    if (map_kinds & 4u) != 0u {
+        let d = world - scene.lights[i].position.xyz;
+        let a = abs(d);
+        let x_major = a.x >= a.y && a.x >= a.z;
+        let y_major = !x_major && a.y >= a.z;
+        let face = select(select(4u + u32(d.z < 0.0), 2u + u32(d.y < 0.0), y_major), u32(d.x < 0.0), x_major);
+        index = select(index, face, kind == 3u);
+    }
     let layer = shadows.layers[sl.index.x + index];
-    let beyond = kind == 1u && vd > shadows.splits[sl.index.z - 1u];
 
     // Offset along the normal by about a texel (more as the light
     // grazes) so a surface does not shadow itself.
@@ -160,7 +184,7 @@ fn map_shadow(sl: ShadowLight, i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f
     let du = dot(n, layer.right.xyz) * slope * world_per_uv;
     let dv = dot(n, layer.down.xyz) * slope * world_per_uv;
     // d(depth)/d(distance): constant for an orthographic map.
-    let z_per_world = select(layer.params.z * layer.params.w / ((layer.params.w - layer.params.z) * receiver * receiver), 1.0 / (layer.params.w - layer.params.z), layer.right.w > 0.5);
+    let z_per_world = select(layer.params.z * layer.params.w / ((layer.params.w - layer.params.z) * receiver * receiver), 1.0 / (layer.params.w - layer.params.z), orthographic(layer));
 
     // Blocker search over the region a light of this size could be
     // hidden from (assuming blockers half way), texel-clamped.
@@ -182,7 +206,7 @@ fn map_shadow(sl: ShadowLight, i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f
     // No blocker: lit; every tap a blocker: in the umbra. The filter
     // runs only in between.
     let all = f32(searches) * 4.0;
-    let penumbra = blockers > 0.0;
+    let penumbra = blockers > 0.0 && blockers < all;
     // The blockers' mean map depth, then as a distance (one conversion,
     // not one a texel).
     let blocker = linear_depth(sum / max(blockers, 1.0), layer);

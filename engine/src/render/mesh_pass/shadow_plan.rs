@@ -34,7 +34,10 @@ pub const MAX_SHADOW_MAPS: usize = 16;
 pub struct Shadows3d {
     /// Shadow maps at all (on by default).
     pub enabled: bool,
-    /// Each map's side in texels (1024 by default; 64 to 4096).
+    /// Each map's side in texels (1024 by default; 64 to 4096). A frame
+    /// of more than [`FULL_SIZE_MAPS`] maps draws them all at half this
+    /// side: sixteen maps then take the texels (and about the time) of
+    /// four.
     pub map_size: u32,
     /// A directional light's cascades (4 by default; 1 to 4).
     pub cascades: u32,
@@ -75,6 +78,13 @@ impl Shadows3d {
         }
     }
 }
+
+/// How many shadow maps a frame draws at [`Shadows3d::map_size`] (a
+/// sun's four cascades); with more, each is half as wide. Drawing and
+/// reading maps is a software rasterizer's largest shadow cost, and it
+/// grows with their texels: eight 1024² spot maps took 4.1 times one,
+/// eight 512² ones 3.1 times (where each light's lookups cost the rest).
+pub const FULL_SIZE_MAPS: usize = 4;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -129,7 +139,10 @@ pub(crate) fn plan(
     lights: &[LightDraw],
     casters: Aabb,
 ) -> ShadowPlan {
-    let s = settings.clamped();
+    let mut s = settings.clamped();
+    if layers_wanted(&s, lights) > FULL_SIZE_MAPS {
+        s.map_size = (s.map_size / 2).max(64);
+    }
     let aspect = size.x as f32 / size.y.max(1) as f32;
     let view = camera.view();
     let view_row = -view.row(2);
@@ -222,6 +235,23 @@ pub(crate) fn plan(
         gpu.splits[k] = far;
     }
     ShadowPlan { gpu, layers: used }
+}
+
+/// How many layers `lights` would take (the plan keeps to
+/// [`MAX_SHADOW_MAPS`]).
+fn layers_wanted(s: &Shadows3d, lights: &[LightDraw]) -> usize {
+    if !s.enabled {
+        return 0;
+    }
+    lights
+        .iter()
+        .take(MAX_LIGHTS)
+        .map(|l| match l.light.kind {
+            LightKind::Directional => s.cascades as usize,
+            LightKind::Spot { .. } => 1,
+            LightKind::Point => 6,
+        })
+        .sum()
 }
 
 /// The view-depth ranges of a directional light's cascades: half way
@@ -509,5 +539,38 @@ mod tests {
             plan(&off, &cam, UVec2::splat(100), &[spot], bounds()).layers,
             0
         );
+    }
+
+    /// Up to four maps are drawn at the set side; a fifth halves them all
+    /// (the sun's cascades, snapped to the texels they then have).
+    #[test]
+    fn more_than_four_maps_are_half_as_wide() {
+        let s = Shadows3d::default();
+        let cam = Camera3d::perspective(Vec3::new(0.0, 3.0, 6.0), Vec3::ZERO, 1.0);
+        let spot = |x: f32| LightDraw {
+            light: Light::new(
+                LightKind::Spot {
+                    inner: 0.3,
+                    outer: 0.5,
+                },
+                1.0,
+            ),
+            world: Affine3A::from_translation(Vec3::new(x, 4.0, 0.0))
+                * Affine3A::from_quat(Quat::from_rotation_arc(Vec3::NEG_Z, Vec3::NEG_Y)),
+        };
+        let side = |lights: &[LightDraw]| {
+            let p = plan(&s, &cam, UVec2::splat(100), lights, bounds());
+            (p.layers, p.gpu.map[0], p.gpu.map[1])
+        };
+        assert_eq!(side(&[sun(Vec3::NEG_Y)]), (4, 1024.0, 1.0 / 1024.0));
+        let four: Vec<LightDraw> = (0..4).map(|k| spot(k as f32)).collect();
+        assert_eq!(side(&four), (4, 1024.0, 1.0 / 1024.0));
+        let eight: Vec<LightDraw> = (0..8).map(|k| spot(k as f32)).collect();
+        assert_eq!(side(&eight), (8, 512.0, 1.0 / 512.0));
+        assert_eq!(side(&[sun(Vec3::NEG_Y), spot(0.0)]).1, 512.0);
+        // The smallest side stays the smallest.
+        let tiny = Shadows3d { map_size: 64, ..s };
+        let p = plan(&tiny, &cam, UVec2::splat(100), &eight, bounds());
+        assert_eq!(p.gpu.map[0], 64.0);
     }
 }
