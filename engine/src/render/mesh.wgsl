@@ -81,7 +81,7 @@ override encode: bool = true;
 // its material and instances use, and hands on only that: on a software
 // rasterizer every varying costs at each vertex and fragment, read or
 // not (10,000 small cubes drew 12% faster without colour and tangent,
-// and a quarter faster again without uv, tint and highlight).
+// and as much again without uv, tint and highlight).
 struct BareIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,

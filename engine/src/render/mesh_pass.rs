@@ -483,7 +483,7 @@ impl MeshPass {
             ),
         ];
         // Each pipeline fetches and hands on only what its material and
-        // instances use (see mesh.wgsl's PlainIn): without vertex
+        // instances use (see mesh.wgsl's BareIn): without vertex
         // colours or a normal map no colour or tangent; untinted and
         // unhighlighted, no tint; without textures no uv either.
         let (vs, fs, attributes): (_, _, &[wgpu::VertexAttribute]) =
