@@ -106,14 +106,7 @@ fn point_light_over_three_occluders() {
 #[test]
 fn spot_light() {
     let gpu = gpu();
-    let mut l = Light::new(
-        LightKind::Spot {
-            inner: 0.35,
-            outer: 0.6,
-        },
-        1.0,
-    );
-    l.radius = 6.0;
+    let l = support::lights::spot(6.0, 1.0);
     // At the top left, turned to shine down and to the right.
     let file = three_occluders(Primitive::Light(l), vec2(60.0, 10.0), -0.9);
     let (image, _) = render(&gpu, &file, Shadows2d::default());

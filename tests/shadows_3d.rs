@@ -13,6 +13,7 @@ use gltf_writer::Writer;
 use image::RgbaImage;
 use serde_json::json;
 use support::Scene;
+use support::lights::{aimed, spot, sun};
 use zoetrope::Color;
 use zoetrope::Primitive;
 use zoetrope::glam::{Affine3A, Quat, UVec2, Vec2, Vec3, Vec4};
@@ -52,31 +53,6 @@ fn add_light(s: &mut Scene, name: &str, light: Light, t: Affine3A) {
 }
 
 /// A light at `at` shining towards `to` (lights shine down their −Z).
-fn aimed(at: Vec3, to: Vec3) -> Affine3A {
-    Affine3A::from_rotation_translation(
-        Quat::from_rotation_arc(Vec3::NEG_Z, (to - at).normalize()),
-        at,
-    )
-}
-
-fn sun(radius: f32, intensity: f32) -> Light {
-    let mut l = Light::new(LightKind::Directional, intensity);
-    l.radius = radius;
-    l
-}
-
-fn spot(radius: f32, intensity: f32) -> Light {
-    let mut l = Light::new(
-        LightKind::Spot {
-            inner: 0.35,
-            outer: 0.6,
-        },
-        intensity,
-    );
-    l.radius = radius;
-    l
-}
-
 /// The test scene: a red cube resting on the ground, a sun from the
 /// upper left and a spot light from the right.
 fn cube_on_plane(contact: bool) -> (Scene, Camera3d) {

@@ -9,8 +9,9 @@
 mod support;
 
 use support::Scene;
+use support::lights::{aimed, spot, sun};
 use zoetrope::glam::{Affine3A, Quat, UVec2, Vec3, Vec4};
-use zoetrope::model::{Light, LightKind, Material, MeshPart, Model};
+use zoetrope::model::{Material, MeshPart, Model};
 use zoetrope::render::Camera3d;
 use zoetrope::{Color, Primitive};
 
@@ -18,13 +19,6 @@ fn resident_bytes() -> Option<u64> {
     let statm = std::fs::read_to_string("/proc/self/statm").ok()?;
     let pages: u64 = statm.split_whitespace().nth(1)?.parse().ok()?;
     Some(pages * 4096)
-}
-
-fn aimed(at: Vec3, to: Vec3) -> Affine3A {
-    Affine3A::from_rotation_translation(
-        Quat::from_rotation_arc(Vec3::NEG_Z, (to - at).normalize()),
-        at,
-    )
 }
 
 #[test]
@@ -52,19 +46,10 @@ fn moving_lights_and_camera_keep_memory_flat() {
     meshes
         .instantiate(&cube, &mut s.file, "ground", ground)
         .unwrap();
-    let mut sun = Light::new(LightKind::Directional, 1.2);
-    sun.radius = 0.03;
-    let mut spot = Light::new(
-        LightKind::Spot {
-            inner: 0.35,
-            outer: 0.6,
-        },
-        12.0,
-    );
-    spot.radius = 0.15;
-    spot.range = Some(10.0);
-    s.segment("sun", vec![Primitive::Light(sun)]);
-    s.segment("spot", vec![Primitive::Light(spot)]);
+    let mut lamp = spot(0.15, 12.0);
+    lamp.range = Some(10.0);
+    s.segment("sun", vec![Primitive::Light(sun(0.03, 1.2))]);
+    s.segment("spot", vec![Primitive::Light(lamp)]);
     let mut camera = Camera3d::perspective(Vec3::new(0.8, 2.6, 4.2), Vec3::ZERO, 0.8);
     let mut frame = |s: &mut Scene, k: u32| {
         let a = k as f32 * 0.02;

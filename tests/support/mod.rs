@@ -13,6 +13,8 @@
 
 #![allow(dead_code)]
 
+pub mod lights;
+
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 
