@@ -208,21 +208,25 @@ impl Aabb {
         self.min.cmpgt(self.max).any()
     }
 
-    /// The box round this one carried by `t`.
+    /// The box round this one carried by `t`: its centre carried, its
+    /// half-extent spread along each axis by the size of the matrix's
+    /// entries (the same box as round the eight corners carried, for a
+    /// quarter of the work: the 3D pass does this for every mesh, every
+    /// frame).
     pub fn transformed(&self, t: &Affine3A) -> Aabb {
         if self.is_empty() {
             return *self;
         }
-        let mut out = Aabb::EMPTY;
-        for i in 0..8 {
-            let c = Vec3::new(
-                if i & 1 == 0 { self.min.x } else { self.max.x },
-                if i & 2 == 0 { self.min.y } else { self.max.y },
-                if i & 4 == 0 { self.min.z } else { self.max.z },
-            );
-            out = out.grow(t.transform_point3(c));
+        let c = t.transform_point3(self.center());
+        let e = (self.max - self.min) * 0.5;
+        let m = t.matrix3;
+        let r = Vec3::from(m.x_axis).abs() * e.x
+            + Vec3::from(m.y_axis).abs() * e.y
+            + Vec3::from(m.z_axis).abs() * e.z;
+        Aabb {
+            min: c - r,
+            max: c + r,
         }
-        out
     }
 
     /// The centre.
@@ -392,6 +396,51 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::{Quat, Vec3A};
+
+    /// A carried box is the box round its eight corners carried (mirrored,
+    /// sheared, scaled and turned), and an empty one stays empty.
+    #[test]
+    fn carried_box_holds_its_carried_corners() {
+        let b = Aabb {
+            min: Vec3::new(-1.0, 0.5, -2.0),
+            max: Vec3::new(3.0, 1.5, 0.25),
+        };
+        let shear = Affine3A::from_cols(
+            Vec3A::new(1.0, 0.3, 0.0),
+            Vec3A::new(0.0, 1.0, 0.0),
+            Vec3A::new(0.2, 0.0, 1.0),
+            Vec3A::ZERO,
+        );
+        for t in [
+            Affine3A::IDENTITY,
+            Affine3A::from_scale_rotation_translation(
+                Vec3::new(-2.0, 0.5, 3.0),
+                Quat::from_euler(glam::EulerRot::XYZ, 0.3, -1.1, 2.0),
+                Vec3::new(5.0, -7.0, 0.5),
+            ),
+            shear * Affine3A::from_rotation_y(0.7),
+        ] {
+            let corners: Vec<Vec3> = (0..8)
+                .map(|i| {
+                    t.transform_point3(Vec3::new(
+                        if i & 1 == 0 { b.min.x } else { b.max.x },
+                        if i & 2 == 0 { b.min.y } else { b.max.y },
+                        if i & 4 == 0 { b.min.z } else { b.max.z },
+                    ))
+                })
+                .collect();
+            let want = Aabb::of(&corners);
+            let got = b.transformed(&t);
+            assert!(got.min.abs_diff_eq(want.min, 1e-5), "{got:?} {want:?}");
+            assert!(got.max.abs_diff_eq(want.max, 1e-5), "{got:?} {want:?}");
+        }
+        assert!(
+            Aabb::EMPTY
+                .transformed(&Affine3A::from_scale(Vec3::splat(2.0)))
+                .is_empty()
+        );
+    }
 
     /// Every triangle of the cube faces outwards (counter-clockwise seen
     /// from outside) and lies on the face its normals say.

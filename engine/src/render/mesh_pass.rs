@@ -584,10 +584,9 @@ impl MeshPass {
         // and the casters' (opaque and cut-out: how deep shadow maps reach).
         let (mut bounds, mut casters) = (crate::model::Aabb::EMPTY, crate::model::Aabb::EMPTY);
         for d in draws {
-            if let Some(Some(mesh)) = self.meshes.get(d.mesh.0 as usize)
-                && !mesh.bounds.is_empty()
-            {
-                let b = world_bounds(mesh.bounds, &d.world);
+            if let Some(Some(mesh)) = self.meshes.get(d.mesh.0 as usize) {
+                // An empty box stays empty (its corners infinite).
+                let b = mesh.bounds.transformed(&d.world);
                 if b.min.is_finite() && b.max.is_finite() {
                     bounds = bounds.union(b);
                     if mesh.pipeline.pass != Pass::Blend {
@@ -821,20 +820,6 @@ impl MeshPass {
             }
         }
         drawn
-    }
-}
-
-/// `b` moved by `t`: the box round the moved box.
-fn world_bounds(b: crate::model::Aabb, t: &glam::Affine3A) -> crate::model::Aabb {
-    let c = t.transform_point3((b.min + b.max) * 0.5);
-    let e = (b.max - b.min) * 0.5;
-    let m = t.matrix3;
-    let r = Vec3::from(m.x_axis).abs() * e.x
-        + Vec3::from(m.y_axis).abs() * e.y
-        + Vec3::from(m.z_axis).abs() * e.z;
-    crate::model::Aabb {
-        min: c - r,
-        max: c + r,
     }
 }
 
