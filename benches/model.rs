@@ -104,20 +104,34 @@ fn load(c: &mut Criterion) {
     // pipeline made with a cube first (llvmpipe compiles a pipeline in
     // tens of milliseconds), dropped after —
     // so uploads do not pile up in memory across iterations.
+    let timed = |iters: u64, load: &dyn Fn(&mut Renderer)| {
+        let mut total = std::time::Duration::ZERO;
+        for _ in 0..iters {
+            let mut r = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+            r.add_model(&cube).unwrap();
+            wait(&gpu);
+            let start = std::time::Instant::now();
+            load(&mut r);
+            wait(&gpu);
+            total += start.elapsed();
+        }
+        total
+    };
     group.bench_function("zoetrope_load_upload_100k", |b| {
         b.iter_custom(|iters| {
-            let mut total = std::time::Duration::ZERO;
-            for _ in 0..iters {
-                let mut r = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
-                r.add_model(&cube).unwrap();
-                wait(&gpu);
-                let start = std::time::Instant::now();
+            timed(iters, &|r| {
                 let model = Model::load(&path).unwrap();
                 r.add_model(&model).unwrap();
-                wait(&gpu);
-                total += start.elapsed();
-            }
-            total
+            })
+        })
+    });
+    // The same through `Renderer::load_model`, which uploads the meshes
+    // while the image decodes.
+    group.bench_function("zoetrope_load_model_100k", |b| {
+        b.iter_custom(|iters| {
+            timed(iters, &|r| {
+                r.load_model(&path).unwrap();
+            })
         })
     });
     group.bench_function("zoetrope_load_100k", |b| {

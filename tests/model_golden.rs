@@ -908,3 +908,111 @@ fn ranged_lights_light_all_they_reach() {
         dark.get_pixel(beyond.x as u32, beyond.y as u32)
     );
 }
+
+/// An unlit cube (its front face the whole texture) of a 64x64 checker
+/// of single black and white texels, magnified by nearest and minified
+/// through the mip chain.
+fn checker_model() -> Writer {
+    let mut w = Writer::new();
+    let mut texels = Vec::new();
+    for y in 0..64 {
+        for x in 0..64 {
+            let v = if (x + y) % 2 == 0 { 255 } else { 0 };
+            texels.extend([v, v, v, 255]);
+        }
+    }
+    let tex = w.png_texture(
+        &texels,
+        64,
+        64,
+        Some(json!({"magFilter": 9728, "minFilter": 9987})),
+    );
+    w.doc["extensionsUsed"] = json!(["KHR_materials_unlit"]);
+    let mat = w.material(
+        json!({"pbrMetallicRoughness": {"baseColorTexture": {"index": tex}},
+        "extensions": {"KHR_materials_unlit": {}}}),
+    );
+    let mesh = w.cube(0.5, Some(mat));
+    let n = w.node(json!({"name": "checker", "mesh": mesh}));
+    w.root(n);
+    w
+}
+
+/// The mip chain reaches the small levels: a checker of single texels
+/// seen from afar (about nine texels a pixel) is the grey mean of its
+/// texels, while close up (magnified, nearest) every pixel of it is
+/// black or white — level 0 intact. A chain never written would sample
+/// black far away; one written to the wrong level, the checker's
+/// aliasing.
+#[test]
+fn mip_chain_reaches_the_small_levels() {
+    let w = checker_model();
+    let model = load(&w, "checker.gltf");
+    let camera = Camera3d::perspective(Vec3::new(0.0, 0.0, 6.0), Vec3::ZERO, 0.8);
+    let frame = |at: Vec3| {
+        let mut s = scene();
+        let m = s.renderer.add_model(&model).unwrap();
+        let place = Affine3A::from_scale_rotation_translation(Vec3::ONE, Quat::IDENTITY, at);
+        m.instantiate(&model, &mut s.file, "c", place).unwrap();
+        s.renderer.camera_3d = Some(camera);
+        s.render(SIZE)
+    };
+    let far = frame(Vec3::new(0.0, 0.0, -14.0));
+    let grey = color_at(&far, &camera, Vec3::new(0.0, 0.0, -13.5));
+    for c in &grey[..3] {
+        assert!(c.abs_diff(128) <= 12, "far checker {grey:?}");
+    }
+    let near = frame(Vec3::new(0.0, 0.0, 4.5));
+    let (mut black, mut white) = (0, 0);
+    for y in 40..80 {
+        for x in 60..100 {
+            let p = near.get_pixel(x, y).0;
+            match p[0] {
+                0..=20 => black += 1,
+                235..=255 => white += 1,
+                _ => panic!("a grey pixel {p:?} at {x},{y} of the magnified checker"),
+            }
+        }
+    }
+    assert!(black > 400 && white > 400, "{black} black, {white} white");
+}
+
+/// `Renderer::load_model` (meshes uploaded while the images decode)
+/// draws what `Model::load` + `add_model` draw, pixel for pixel; a file
+/// whose image fails after its meshes were uploaded is an error naming
+/// it, and leaves nothing registered.
+#[test]
+fn load_model_draws_as_add_model_and_fails_whole() {
+    let dir = std::env::temp_dir().join(format!("zoetrope-load-model-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = checker_model().save_with_bin(&dir, "checker");
+    let camera = Camera3d::perspective(Vec3::new(1.0, 0.8, 2.0), Vec3::ZERO, 1.0);
+    let draw = |s: &mut Scene, model: &Model, m: &zoetrope::model::ModelMeshes| {
+        m.instantiate(model, &mut s.file, "c", Affine3A::IDENTITY)
+            .unwrap();
+        s.renderer.camera_3d = Some(camera);
+        s.render(SIZE)
+    };
+    let mut a = scene();
+    let model = Model::load(&path).unwrap();
+    let m = a.renderer.add_model(&model).unwrap();
+    let want = draw(&mut a, &model, &m);
+    let mut b = scene();
+    let (model, m) = b.renderer.load_model(&path).unwrap();
+    assert_eq!(m.parts.iter().flatten().count(), 1);
+    let got = draw(&mut b, &model, &m);
+    assert!(want == got, "load_model drew another picture");
+    // The same file with its PNG's pixel data overwritten (the buffer
+    // keeps its length, so the meshes read and upload first).
+    let mut w = checker_model();
+    let png_at = w.bin.windows(4).position(|b| b == b"IDAT").unwrap();
+    w.bin[png_at + 4..png_at + 44].fill(0xa5);
+    let bad = w.save_with_bin(&dir, "cut");
+    let before = b.renderer.meshes().len();
+    let e = b.renderer.load_model(&bad).unwrap_err().to_string();
+    assert!(e.contains("cut.gltf") && e.contains("image 0"), "{e}");
+    assert_eq!(b.renderer.meshes().len(), before, "nothing registered");
+    let again = b.render(SIZE);
+    assert!(again == got, "the failed load changed the frame");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -4,7 +4,9 @@
 //!
 //! Loading touches no GPU, so it is tested and fuzzed on its own like the
 //! other loaders; [`Renderer::add_model`](crate::Renderer::add_model)
-//! uploads a model, and [`ModelMeshes::instantiate`] turns its nodes into
+//! uploads a model ([`Renderer::load_model`](crate::Renderer::load_model)
+//! reads and uploads one, its meshes uploading while its images decode),
+//! and [`ModelMeshes::instantiate`] turns its nodes into
 //! segments of a [`DisplayFile`](crate::DisplayFile), one per node, so
 //! visibility, highlighting, picking and scripts work on 3D parts exactly
 //! as on 2D ones.
@@ -41,6 +43,17 @@ pub const MAX_FILE_BYTES: u64 = 512 << 20;
 pub const MAX_IMAGE_SIDE: u32 = 8192;
 /// The deepest node tree accepted (deeper is taken for a cycle).
 pub const MAX_NODE_DEPTH: usize = 256;
+
+/// What [`Model::load_with`] hands on before the images are decoded.
+#[derive(Clone, Copy, Debug)]
+pub struct MeshesRead<'a> {
+    /// The model's meshes, as [`Model::meshes`] will hold them.
+    pub meshes: &'a [Mesh],
+    /// Its materials, as [`Model::materials`] will hold them.
+    pub materials: &'a [Material],
+    /// How many images [`Model::images`] will hold.
+    pub images: usize,
+}
 
 /// A loaded model: everything a renderer needs, in CPU memory.
 #[derive(Clone, Debug, Default)]
@@ -347,7 +360,20 @@ impl Light {
 impl Model {
     /// Reads a `.gltf` or `.glb` file and everything it refers to.
     pub fn load(path: impl AsRef<std::path::Path>) -> Result<Model, ModelError> {
-        load::load(path.as_ref())
+        load::load(path.as_ref(), |_| ()).map(|(model, ())| model)
+    }
+
+    /// Reads a model as [`Model::load`] does, calling `meshes_read` with
+    /// its meshes and materials on a second thread as soon as they are
+    /// read, while the images still decode: a renderer uploads them in
+    /// that time ([`Renderer::load_model`](crate::Renderer::load_model)).
+    /// What it returns comes back with the model; when the load fails
+    /// after it was called, it is dropped.
+    pub fn load_with<R: Send>(
+        path: impl AsRef<std::path::Path>,
+        meshes_read: impl FnOnce(MeshesRead<'_>) -> R + Send,
+    ) -> Result<(Model, R), ModelError> {
+        load::load(path.as_ref(), meshes_read)
     }
 
     /// Reads a model from the bytes of a `.gltf` or `.glb` file; relative
@@ -358,7 +384,16 @@ impl Model {
         path: &str,
         dir: Option<&std::path::Path>,
     ) -> Result<Model, ModelError> {
-        load::from_bytes(bytes, path, dir)
+        load::from_bytes(bytes, path, dir, |_| ()).map(|(model, ())| model)
+    }
+
+    /// What [`Model::load_with`] hands on, for a model already loaded.
+    pub(crate) fn meshes_read(&self) -> MeshesRead<'_> {
+        MeshesRead {
+            meshes: &self.meshes,
+            materials: &self.materials,
+            images: self.images.len(),
+        }
     }
 
     /// Each node's transform from the model's space: its parents' composed

@@ -12,21 +12,33 @@ use super::{
     ModelImage, Node, Projection, geometry, material,
 };
 
-pub(super) fn load(path: &Path) -> Result<Model, ModelError> {
+pub(super) fn load<R: Send>(
+    path: &Path,
+    meshes_read: impl FnOnce(super::MeshesRead<'_>) -> R + Send,
+) -> Result<(Model, R), ModelError> {
     let name = path.display().to_string();
     let bytes =
         crate::file::read_bounded(path, MAX_FILE_BYTES).map_err(|source| ModelError::Read {
             path: name.clone(),
             source,
         })?;
-    from_bytes(&bytes, &name, Some(path.parent().unwrap_or(Path::new("."))))
+    from_bytes(
+        &bytes,
+        &name,
+        Some(path.parent().unwrap_or(Path::new("."))),
+        meshes_read,
+    )
 }
 
-pub(super) fn from_bytes(
+/// Reads a model from a file's bytes; `meshes_read` is called with the
+/// meshes and materials on a second thread as soon as they are read,
+/// while this one still decodes the images.
+pub(super) fn from_bytes<R: Send>(
     bytes: &[u8],
     path: &str,
     dir: Option<&Path>,
-) -> Result<Model, ModelError> {
+    meshes_read: impl FnOnce(super::MeshesRead<'_>) -> R + Send,
+) -> Result<(Model, R), ModelError> {
     let format = |reason: String| ModelError::Format {
         path: path.to_owned(),
         reason,
@@ -107,30 +119,44 @@ pub(super) fn from_bytes(
         .enumerate()
         .map(|(i, m)| material::read(m, i))
         .collect();
-    // Images decode on a second thread while this one reads the meshes:
-    // decoding is most of a textured model's load, and the two share
-    // nothing but the buffers.
+    // The meshes are read (and handed on) on a second thread while this
+    // one decodes the images: decoding is most of a textured model's load
+    // and the two share nothing but the buffers. The decode stays on the
+    // running thread because it is the longer: a new thread may wait a
+    // few milliseconds for a core.
+    let image_count = doc.images().len();
     let (images, meshes) = std::thread::scope(|s| {
-        let images = s.spawn(|| {
-            doc.images()
-                .map(|img| refs.image(&img, &buffers))
-                .collect::<Result<Vec<_>, _>>()
+        let meshes = s.spawn(|| {
+            let meshes = meshes(doc, &materials, &buffers, path)?;
+            let handed = meshes_read(super::MeshesRead {
+                meshes: &meshes,
+                materials: &materials,
+                images: image_count,
+            });
+            Ok((meshes, handed))
         });
-        let meshes = meshes(doc, &materials, &buffers, path);
-        // A decoder panic is a bug in a dependency: reported, not passed on.
-        let images = images
-            .join()
-            .unwrap_or_else(|_| Err(ModelError::data(path, "an image decoder failed".to_owned())));
+        let images = doc
+            .images()
+            .map(|img| refs.image(&img, &buffers))
+            .collect::<Result<Vec<_>, _>>();
+        // A panic there is a bug (a dependency's or the hook's): reported,
+        // not passed on.
+        let meshes = meshes.join().unwrap_or_else(|_| {
+            Err(ModelError::data(
+                path,
+                "reading the meshes failed".to_owned(),
+            ))
+        });
         (images, meshes)
     });
-    let (images, meshes) = (images?, meshes?);
+    let (images, (meshes, handed)) = (images?, meshes?);
     let (nodes, roots) = nodes(doc, path)?;
     let cameras = doc.cameras().map(|c| projection(&c)).collect();
     let lights = doc
         .lights()
         .map(|ls| ls.map(|l| light(&l)).collect())
         .unwrap_or_default();
-    Ok(Model {
+    let model = Model {
         path: path.to_owned(),
         meshes,
         materials,
@@ -139,7 +165,8 @@ pub(super) fn from_bytes(
         roots,
         cameras,
         lights,
-    })
+    };
+    Ok((model, handed))
 }
 
 /// Every mesh's triangle parts, in file order.

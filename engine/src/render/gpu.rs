@@ -68,6 +68,9 @@ pub enum RenderError {
         /// Why.
         reason: String,
     },
+    /// A model file could not be read ([`Renderer::load_model`](crate::Renderer::load_model)).
+    #[error(transparent)]
+    ModelFile(#[from] crate::model::ModelError),
     /// An image file could not be read or decoded.
     #[error("{path}: {source}")]
     ImageFile {

@@ -36,6 +36,13 @@ pub(crate) struct Vertex {
     position: [f32; 3],
     normal: [f32; 3],
     uv: [f32; 2],
+}
+
+/// What only pipelines with vertex colours or a normal map fetch, in a
+/// buffer of its own: other parts neither upload nor store it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+struct VertexExtra {
     color: [f32; 4],
     tangent: [f32; 4],
 }
@@ -71,9 +78,12 @@ struct SceneGpu {
 /// The scene buffer's slots, one a tile, are this far apart.
 const SCENE_SLOT: u64 = std::mem::size_of::<SceneGpu>().next_multiple_of(256) as u64;
 
-const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
-    0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4, 4 => Float32x4
-];
+const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
+const EXTRA_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+    wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4];
+/// Pipelines that read [`VertexExtra`] (vertex buffer 2).
+const EXTRA_FEATURES: u32 = VERTEX_COLOURS | NORMAL_MAP;
 const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 8] = wgpu::vertex_attr_array![
     5 => Float32x4, 6 => Float32x4, 7 => Float32x4, 8 => Float32x4,
     9 => Float32x4, 10 => Float32x4, 11 => Float32x4, 12 => Float32x4
@@ -82,6 +92,8 @@ const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 8] = wgpu::vertex_attr_array!
 /// One uploaded mesh part.
 struct GpuMesh {
     vertices: wgpu::Buffer,
+    /// Colours and tangents, where the pipeline reads them.
+    extras: Option<wgpu::Buffer>,
     indices: wgpu::Buffer,
     index_count: u32,
     material: usize,
@@ -90,6 +102,12 @@ struct GpuMesh {
     /// The material's pipeline, with the vertex-colour bit when the part
     /// has `COLOR_0`.
     pipeline: Pipeline,
+}
+
+/// A model's mesh parts on the GPU with their picking geometry, mesh by
+/// mesh, before they are registered ([`MeshPass::register`]).
+pub(crate) struct UploadedParts {
+    meshes: Vec<Vec<(crate::model::MeshGeometry, GpuMesh)>>,
 }
 
 /// Which pipeline family a material is drawn by.
@@ -339,87 +357,64 @@ impl MeshPass {
         }
     }
 
-    /// Uploads `model`'s images, materials and mesh parts; `ids` gives
-    /// each part (in order, mesh by mesh) the id the mesh store gave it.
+    /// Uploads `model`'s images, materials and mesh parts and registers
+    /// them (the parts' geometry in `store`, for picking).
     pub(crate) fn add_model(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         model: &Model,
-        ids: &[Vec<crate::primitive::MeshId>],
-    ) {
-        let first_material = self.materials.len();
-        let default = Material::default();
-        let materials: Vec<&Material> = model
-            .materials
-            .iter()
-            .chain(std::iter::once(&default))
-            .collect();
+        store: &mut crate::model::MeshStore,
+    ) -> crate::model::ModelMeshes {
         // Textures upload on a second thread while this one uploads the
         // meshes: mip chains and texel copies are half of a textured
         // model's upload, and the two share nothing.
-        let textures = std::thread::scope(|s| {
-            let worker = s.spawn(|| material::upload_textures(device, queue, model, &materials));
-            self.add_parts(device, queue, model, ids, first_material, &materials);
-            worker.join().unwrap_or_else(|_| {
+        let (parts, textures) = std::thread::scope(|s| {
+            let worker = s.spawn(|| material::upload_textures(device, queue, model));
+            let parts = self.upload_parts(device, queue, model.meshes_read());
+            let textures = worker.join().unwrap_or_else(|_| {
                 log::error!("{}: uploading its textures failed", model.path);
                 HashMap::new()
-            })
+            });
+            (parts, textures)
         });
-        for m in &materials {
-            let group = self.material(device, queue, m, &textures);
-            self.materials.push(group);
-        }
+        self.register(device, queue, model, parts, &textures, store)
     }
 
-    /// Uploads each mesh part of `model` and makes its pipeline.
-    fn add_parts(
+    /// Uploads each mesh part and makes its pipeline; nothing is
+    /// registered until [`MeshPass::register`], so a model whose images
+    /// fail after this leaves nothing behind.
+    pub(crate) fn upload_parts(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        model: &Model,
-        ids: &[Vec<crate::primitive::MeshId>],
-        first_material: usize,
-        materials: &[&Material],
-    ) {
-        for (mesh, mesh_ids) in model.meshes.iter().zip(ids) {
-            for (part, id) in mesh.parts.iter().zip(mesh_ids) {
-                let vertices: Vec<Vertex> = (0..part.positions.len())
-                    .map(|i| Vertex {
-                        position: part.positions[i].to_array(),
-                        normal: part.normals.get(i).copied().unwrap_or(Vec3::Z).to_array(),
-                        uv: part.uvs.get(i).copied().unwrap_or_default().to_array(),
-                        color: part.colors.get(i).copied().unwrap_or(Vec4::ONE).to_array(),
-                        tangent: part
-                            .tangents
-                            .get(i)
-                            .copied()
-                            .unwrap_or(Vec4::ZERO)
-                            .to_array(),
-                    })
-                    .collect();
-                let index = part.material.unwrap_or(model.materials.len());
-                let material = first_material + index;
-                let Some(m) = materials.get(index) else {
-                    continue;
-                };
+        read: crate::model::MeshesRead<'_>,
+    ) -> UploadedParts {
+        let default = Material::default();
+        let mut meshes = Vec::with_capacity(read.meshes.len());
+        for mesh in read.meshes {
+            let mut parts = Vec::with_capacity(mesh.parts.len());
+            for part in &mesh.parts {
+                // A material index past the model's is the default one,
+                // which comes after them.
+                let index = part
+                    .material
+                    .filter(|&i| i < read.materials.len())
+                    .unwrap_or(read.materials.len());
+                let m = read.materials.get(index).unwrap_or(&default);
                 let mut pipeline = Pipeline {
                     suns_only: self.suns_only,
                     shadows: self.shadows,
-                    ..material::pipeline_of(m, model)
+                    ..material::pipeline_of(m, read.images)
                 };
                 if !part.colors.is_empty() {
                     pipeline.features |= VERTEX_COLOURS;
                 }
                 self.make_pipeline(device, pipeline);
                 let gpu = GpuMesh {
-                    vertices: buffer_with(
-                        device,
-                        queue,
-                        "mesh vertices",
-                        bytemuck::cast_slice(&vertices),
-                        wgpu::BufferUsages::VERTEX,
-                    ),
+                    vertices: vertex_buffer(device, queue, part),
+                    extras: (pipeline.features & EXTRA_FEATURES != 0)
+                        .then(|| extra_buffer(device, queue, part)),
                     indices: buffer_with(
                         device,
                         queue,
@@ -428,17 +423,76 @@ impl MeshPass {
                         wgpu::BufferUsages::INDEX,
                     ),
                     index_count: part.indices.len() as u32,
-                    material,
+                    material: index,
                     bounds: part.bounds,
                     pipeline,
                 };
-                let at = id.0 as usize;
-                if self.meshes.len() <= at {
-                    self.meshes.resize_with(at + 1, || None);
-                }
-                self.meshes[at] = Some(gpu);
+                // Picking's copy, made here too: it is the rest of a
+                // part's cost.
+                let geometry = crate::model::MeshGeometry {
+                    positions: part.positions.clone(),
+                    indices: part.indices.clone(),
+                    bounds: part.bounds,
+                };
+                parts.push((geometry, gpu));
             }
+            meshes.push(parts);
         }
+        // The copies start now, while the caller goes on.
+        queue.submit([]);
+        UploadedParts { meshes }
+    }
+
+    /// Uploads `model`'s textures and registers `parts`, uploaded from
+    /// its meshes before its images were decoded.
+    pub(crate) fn add_uploaded(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        model: &Model,
+        parts: UploadedParts,
+        store: &mut crate::model::MeshStore,
+    ) -> crate::model::ModelMeshes {
+        let textures = material::upload_textures(device, queue, model);
+        self.register(device, queue, model, parts, &textures, store)
+    }
+
+    /// Registers uploaded parts with `model`'s materials (their bind
+    /// groups made over `textures`), giving each part its id in `store`.
+    fn register(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        model: &Model,
+        parts: UploadedParts,
+        textures: &HashMap<(usize, bool), wgpu::TextureView>,
+        store: &mut crate::model::MeshStore,
+    ) -> crate::model::ModelMeshes {
+        let first_material = self.materials.len();
+        let default = Material::default();
+        for m in model.materials.iter().chain(std::iter::once(&default)) {
+            let group = self.material(device, queue, m, textures);
+            self.materials.push(group);
+        }
+        let parts = parts
+            .meshes
+            .into_iter()
+            .map(|mesh| {
+                mesh.into_iter()
+                    .map(|(geometry, mut gpu)| {
+                        gpu.material += first_material;
+                        let id = store.add(geometry);
+                        let at = id.0 as usize;
+                        if self.meshes.len() <= at {
+                            self.meshes.resize_with(at + 1, || None);
+                        }
+                        self.meshes[at] = Some(gpu);
+                        id
+                    })
+                    .collect()
+            })
+            .collect();
+        crate::model::ModelMeshes { parts }
     }
 
     /// Makes the pipeline for `key` if it is not made yet.
@@ -486,16 +540,16 @@ impl MeshPass {
         // instances use (see mesh.wgsl's BareIn): without vertex
         // colours or a normal map no colour or tangent; untinted and
         // unhighlighted, no tint; without textures no uv either.
-        let (vs, fs, attributes): (_, _, &[wgpu::VertexAttribute]) =
-            if key.features & (VERTEX_COLOURS | NORMAL_MAP) != 0 {
-                ("mesh_vs", "mesh_fs", &VERTEX_ATTRIBUTES)
-            } else if key.look {
-                ("mesh_plain_vs", "mesh_plain_fs", &VERTEX_ATTRIBUTES[..3])
-            } else if key.features & TEXTURES != 0 {
-                ("mesh_uv_vs", "mesh_uv_fs", &VERTEX_ATTRIBUTES[..3])
-            } else {
-                ("mesh_bare_vs", "mesh_bare_fs", &VERTEX_ATTRIBUTES[..2])
-            };
+        let extras = key.features & EXTRA_FEATURES != 0;
+        let (vs, fs, attributes): (_, _, &[wgpu::VertexAttribute]) = if extras {
+            ("mesh_vs", "mesh_fs", &VERTEX_ATTRIBUTES)
+        } else if key.look {
+            ("mesh_plain_vs", "mesh_plain_fs", &VERTEX_ATTRIBUTES[..3])
+        } else if key.features & TEXTURES != 0 {
+            ("mesh_uv_vs", "mesh_uv_fs", &VERTEX_ATTRIBUTES[..3])
+        } else {
+            ("mesh_bare_vs", "mesh_bare_fs", &VERTEX_ATTRIBUTES[..2])
+        };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&label),
             layout: Some(&self.layout),
@@ -513,6 +567,11 @@ impl MeshPass {
                         array_stride: std::mem::size_of::<Instance>() as u64,
                         step_mode: wgpu::VertexStepMode::Instance,
                         attributes: &INSTANCE_ATTRIBUTES,
+                    }),
+                    extras.then_some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<VertexExtra>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &EXTRA_ATTRIBUTES,
                     }),
                 ],
             },
@@ -814,6 +873,9 @@ impl MeshPass {
                 pass.set_pipeline(p);
                 pass.set_bind_group(1, &self.materials[mesh.material].bind_group, &[]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                if let Some(extras) = &mesh.extras {
+                    pass.set_vertex_buffer(2, extras.slice(..));
+                }
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.index_count, 0, range.clone());
                 drawn.draw_calls += 1;
@@ -843,6 +905,88 @@ impl Default for Lighting {
 
 /// A buffer holding `bytes` (padded to a whole, non-zero number of
 /// words, as copies and bindings need), written through the queue.
+/// A part's places, normals and uvs, interleaved.
+fn vertex_buffer(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    part: &crate::model::MeshPart,
+) -> wgpu::Buffer {
+    interleaved(device, queue, "mesh vertices", part.positions.len(), |i| {
+        Vertex {
+            position: part.positions[i].to_array(),
+            normal: part.normals.get(i).copied().unwrap_or(Vec3::Z).to_array(),
+            uv: part.uvs.get(i).copied().unwrap_or_default().to_array(),
+        }
+    })
+}
+
+/// A part's colours (white where it has none) and tangents.
+fn extra_buffer(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    part: &crate::model::MeshPart,
+) -> wgpu::Buffer {
+    interleaved(
+        device,
+        queue,
+        "mesh colours and tangents",
+        part.positions.len(),
+        |i| VertexExtra {
+            color: part.colors.get(i).copied().unwrap_or(Vec4::ONE).to_array(),
+            tangent: part
+                .tangents
+                .get(i)
+                .copied()
+                .unwrap_or(Vec4::ZERO)
+                .to_array(),
+        },
+    )
+}
+
+/// A vertex buffer of `count` items of `item`, written straight into
+/// the queue's staging memory (no list of their own in between).
+fn interleaved<T: Pod>(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    label: &str,
+    count: usize,
+    item: impl Fn(usize) -> T,
+) -> wgpu::Buffer {
+    let bytes = (count * std::mem::size_of::<T>()) as u64;
+    let b = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: bytes.max(4),
+        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let Some(size) = std::num::NonZeroU64::new(bytes) else {
+        return b;
+    };
+    match queue.write_buffer_with(&b, 0, size) {
+        Some(mut view) => {
+            // In runs of a few hundred, so the staging memory is written
+            // by whole copies; the mapping is write-only.
+            const RUN: usize = 256;
+            let mut run = Vec::with_capacity(RUN);
+            let mut out = view.slice(..);
+            for start in (0..count).step_by(RUN) {
+                run.clear();
+                run.extend((start..count.min(start + RUN)).map(&item));
+                let bytes: &[u8] = bytemuck::cast_slice(&run);
+                let Some(mut slot) = out.split_off(..bytes.len()) else {
+                    break;
+                };
+                slot.copy_from_slice(bytes);
+            }
+        }
+        None => {
+            let items: Vec<T> = (0..count).map(item).collect();
+            queue.write_buffer(&b, 0, bytemuck::cast_slice(&items));
+        }
+    }
+    b
+}
+
 fn buffer_with(
     device: &wgpu::Device,
     queue: &wgpu::Queue,

@@ -21,46 +21,68 @@ impl Renderer {
         &mut self,
         model: &crate::model::Model,
     ) -> Result<crate::model::ModelMeshes, RenderError> {
+        self.fits_device(model)?;
+        let pass = self.mesh_pass.get_or_insert_with(|| {
+            mesh_pass::MeshPass::new(&self.device, &self.queue, self.format)
+        });
+        let meshes = pass.add_model(&self.device, &self.queue, model, &mut self.mesh_store);
+        // Start the copies now rather than with the next frame: the GPU
+        // works while the game goes on, and a renderer dropped before it
+        // draws does not keep its uploads alive.
+        self.queue.submit([]);
+        Ok(meshes)
+    }
+
+    /// Reads a `.gltf` or `.glb` file ([`Model::load`](crate::model::Model::load))
+    /// and uploads it ([`Renderer::add_model`]), uploading its meshes
+    /// while its images still decode: the two together take about as
+    /// long as the decode alone. Any error, in the file or in uploading
+    /// it, leaves nothing registered.
+    pub fn load_model(
+        &mut self,
+        path: impl AsRef<std::path::Path>,
+    ) -> Result<(crate::model::Model, crate::model::ModelMeshes), RenderError> {
+        let (model, parts) = {
+            let pass = self.mesh_pass.get_or_insert_with(|| {
+                mesh_pass::MeshPass::new(&self.device, &self.queue, self.format)
+            });
+            let (device, queue) = (&self.device, &self.queue);
+            crate::model::Model::load_with(path, |read| pass.upload_parts(device, queue, read))?
+        };
+        self.fits_device(&model)?;
+        let pass = self.mesh_pass.get_or_insert_with(|| {
+            mesh_pass::MeshPass::new(&self.device, &self.queue, self.format)
+        });
+        let meshes = pass.add_uploaded(
+            &self.device,
+            &self.queue,
+            &model,
+            parts,
+            &mut self.mesh_store,
+        );
+        self.queue.submit([]);
+        Ok((model, meshes))
+    }
+
+    /// An error naming the first image of `model` larger than the device
+    /// takes.
+    fn fits_device(&self, model: &crate::model::Model) -> Result<(), RenderError> {
         let max = self.device.limits().max_texture_dimension_2d;
-        if let Some((i, img)) = model
+        match model
             .images
             .iter()
             .enumerate()
             .find(|(_, img)| img.size.max_element() > max)
         {
-            return Err(RenderError::Model {
+            Some((i, img)) => Err(RenderError::Model {
                 path: model.path.clone(),
                 reason: format!(
                     "image {i} is {}x{}, more than the device's {max} a side",
                     img.size.x, img.size.y
                 ),
-            });
+            }),
+            None => Ok(()),
         }
-        let pass = self.mesh_pass.get_or_insert_with(|| {
-            mesh_pass::MeshPass::new(&self.device, &self.queue, self.format)
-        });
-        let parts: Vec<Vec<crate::primitive::MeshId>> = model
-            .meshes
-            .iter()
-            .map(|m| {
-                m.parts
-                    .iter()
-                    .map(|p| {
-                        self.mesh_store.add(crate::model::MeshGeometry {
-                            positions: p.positions.clone(),
-                            indices: p.indices.clone(),
-                            bounds: p.bounds,
-                        })
-                    })
-                    .collect()
-            })
-            .collect();
-        pass.add_model(&self.device, &self.queue, model, &parts);
-        // Start the copies now rather than with the next frame: the GPU
-        // works while the game goes on, and a renderer dropped before it
-        // draws does not keep its uploads alive.
-        self.queue.submit([]);
-        Ok(crate::model::ModelMeshes { parts })
     }
 
     /// The 3D pass, when there are meshes, a camera and the pass.

@@ -148,14 +148,13 @@ fn slots(m: &Material) -> [(Option<TextureRef>, bool); 5] {
 
 /// The textures `materials` use, uploaded once per image and colour
 /// space, by (image, sRGB).
-pub(super) fn upload_textures(
+pub(crate) fn upload_textures(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     model: &Model,
-    materials: &[&Material],
 ) -> HashMap<(usize, bool), wgpu::TextureView> {
     let mut textures = HashMap::new();
-    for m in materials {
+    for m in &model.materials {
         for (t, srgb) in slots(m) {
             let Some((t, img)) = t.and_then(|t| Some((t, model.images.get(t.image)?))) else {
                 continue;
@@ -170,11 +169,11 @@ pub(super) fn upload_textures(
 
 /// The pipeline a material is drawn by: its pass, the textures it has
 /// (an index past the model's images counts as none), unlit, sides.
-pub(super) fn pipeline_of(m: &Material, model: &Model) -> super::Pipeline {
+pub(super) fn pipeline_of(m: &Material, images: usize) -> super::Pipeline {
     let bits = slots(m)
         .iter()
         .enumerate()
-        .filter(|(_, (t, _))| t.is_some_and(|t| t.image < model.images.len()))
+        .filter(|(_, (t, _))| t.is_some_and(|t| t.image < images))
         .fold(0, |bits, (k, _)| bits | 1 << k);
     super::Pipeline {
         pass: match m.alpha {
@@ -226,18 +225,86 @@ fn upload_image(
         view_formats: &[],
     });
     if img.rgba.len() as u64 == u64::from(size.x) * u64::from(size.y) * 4 {
-        let mut level = std::borrow::Cow::Borrowed(&img.rgba[..]);
-        let mut at = size;
-        for l in 0..levels {
-            write_level(queue, &texture, l, at, &level);
-            if l + 1 < levels {
-                let next = (at / 2).max(UVec2::ONE);
-                level = std::borrow::Cow::Owned(halve(&level, at, next));
-                at = next;
+        write_level(queue, &texture, 0, size, &img.rgba);
+        let mut chain: Vec<(UVec2, Vec<u8>)> = Vec::new();
+        for _ in 1..levels {
+            let (at, above) = chain
+                .last()
+                .map_or((size, &img.rgba[..]), |(at, texels)| (*at, &texels[..]));
+            let next = (at / 2).max(UVec2::ONE);
+            let half = halve(above, at, next);
+            chain.push((next, half));
+        }
+        write_chain(device, queue, &texture, &chain);
+    }
+    texture.create_view(&Default::default())
+}
+
+/// Mip levels 1 and below through one staging buffer and one command
+/// buffer: a `write_texture` a level made a staging buffer and a copy
+/// each, and the ten small levels of a 1024² image cost more than the
+/// big one.
+fn write_chain(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    chain: &[(UVec2, Vec<u8>)],
+) {
+    let row = |at: UVec2| u64::from(at.x * 4).next_multiple_of(256);
+    let total: u64 = chain.iter().map(|(at, _)| row(*at) * u64::from(at.y)).sum();
+    if total == 0 {
+        return;
+    }
+    let staging = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("mip chain"),
+        size: total,
+        usage: wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::MAP_WRITE,
+        mapped_at_creation: true,
+    });
+    {
+        let Ok(mut view) = staging.slice(..).get_mapped_range_mut() else {
+            log::error!("a mip chain's staging buffer could not be mapped");
+            return;
+        };
+        let mut out = view.slice(..);
+        for (at, texels) in chain {
+            let (stride, width) = (row(*at) as usize, at.x as usize * 4);
+            for src in texels.chunks_exact(width) {
+                let Some(mut dst) = out.split_off(..stride) else {
+                    return;
+                };
+                dst.slice(..width).copy_from_slice(src);
             }
         }
     }
-    texture.create_view(&Default::default())
+    staging.unmap();
+    let mut encoder = device.create_command_encoder(&Default::default());
+    let mut offset = 0;
+    for (l, (at, _)) in chain.iter().enumerate() {
+        encoder.copy_buffer_to_texture(
+            wgpu::TexelCopyBufferInfo {
+                buffer: &staging,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset,
+                    bytes_per_row: Some(row(*at) as u32),
+                    rows_per_image: Some(at.y),
+                },
+            },
+            wgpu::TexelCopyTextureInfo {
+                texture,
+                mip_level: l as u32 + 1,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::Extent3d {
+                width: at.x,
+                height: at.y,
+                depth_or_array_layers: 1,
+            },
+        );
+        offset += row(*at) * u64::from(at.y);
+    }
+    queue.submit([encoder.finish()]);
 }
 
 /// A 2x2 box filter down to `to` (an odd side keeps its last texel).
