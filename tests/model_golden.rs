@@ -1016,3 +1016,60 @@ fn load_model_draws_as_add_model_and_fails_whole() {
     assert!(again == got, "the failed load changed the frame");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Public models as published (tests/models/README.md), each the test
+/// of one thing the generated ones also test: Khronos'
+/// SimpleSparseAccessor lifts three vertices of a strip by a sparse
+/// accessor (picked where only the lifted peaks reach), and
+/// BoxVertexColors colours a unit cube by its corners' places (each
+/// face's pixels ordered as its colours are).
+#[test]
+fn khronos_sparse_accessor_and_vertex_colours() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/models");
+    let model = Model::load(format!("{dir}/SimpleSparseAccessor.gltf")).unwrap();
+    // Without normals the strip is drawn flat-shaded, a vertex a
+    // corner, so the lifted ones are looked for rather than indexed.
+    let part = &model.meshes[0].parts[0];
+    for lifted in [(1.0, 2.0), (3.0, 3.0), (5.0, 4.0)] {
+        let v = Vec3::new(lifted.0, lifted.1, 0.0);
+        assert!(part.positions.contains(&v), "{v} is a vertex");
+    }
+    assert_eq!(part.bounds.max, Vec3::new(6.0, 4.0, 0.0));
+    let mut s = scene();
+    let m = s.renderer.add_model(&model).unwrap();
+    m.instantiate(&model, &mut s.file, "strip", Affine3A::IDENTITY)
+        .unwrap();
+    let camera = Camera3d::perspective(Vec3::new(3.0, 2.0, 8.0), Vec3::new(3.0, 2.0, 0.0), 1.0);
+    let pick = |p: Vec3| {
+        let (o, d) = camera.ray(pixel_of(&camera, p), SIZE);
+        s.file.pick_ray(o, d, s.renderer.meshes()).map(|h| h.0)
+    };
+    assert_eq!(pick(Vec3::new(5.0, 3.0, 0.0)), Some("strip/node0"));
+    assert_eq!(pick(Vec3::new(3.0, 2.5, 0.0)), Some("strip/node0"));
+    assert_eq!(pick(Vec3::new(2.0, 1.5, 0.0)), None, "between the peaks");
+
+    let model = Model::load(format!("{dir}/BoxVertexColors.gltf")).unwrap();
+    let mut s = scene();
+    let m = s.renderer.add_model(&model).unwrap();
+    m.instantiate(&model, &mut s.file, "box", Affine3A::IDENTITY)
+        .unwrap();
+    let (l, t) = sun(Vec3::new(-0.5, -0.7, -0.6), 3.0);
+    light(&mut s, "sun", l, t);
+    let camera = Camera3d::perspective(Vec3::new(2.6, 2.2, 3.2), Vec3::splat(0.5), 1.0);
+    s.renderer.camera_3d = Some(camera);
+    let img = s.render(SIZE);
+    // Near the +z face's (1, 0, 1) corner: magenta; near its (0, 1, 1)
+    // corner: cyan; near the +x face's (1, 1, 0) corner: yellow.
+    for (p, low) in [
+        (Vec3::new(0.85, 0.15, 1.0), 1),
+        (Vec3::new(0.15, 0.85, 1.0), 0),
+        (Vec3::new(1.0, 0.85, 0.15), 2),
+    ] {
+        let c = color_at(&img, &camera, p).map(f32::from);
+        let high = (0..3)
+            .filter(|&k| k != low)
+            .map(|k| c[k])
+            .fold(f32::MAX, f32::min);
+        assert!(c[low] < 0.6 * high && high > 60.0, "{p}: {c:?}");
+    }
+}
