@@ -21,9 +21,8 @@ fn light(kind: LightKind, radius: f32) -> Primitive {
     Primitive::Light(l)
 }
 
-/// A pale floor and three occluders (a square, a disc, a triangle), and
-/// `light` at `at`, turned by `angle`.
-fn three_occluders(light: Primitive, at: Vec2, angle: f32) -> DisplayFile {
+/// A display file of a pale floor the size of the target.
+fn floor() -> DisplayFile {
     let mut file = DisplayFile::new();
     file.put(
         "floor",
@@ -33,6 +32,13 @@ fn three_occluders(light: Primitive, at: Vec2, angle: f32) -> DisplayFile {
             Color::rgb(230, 226, 214),
         )],
     );
+    file
+}
+
+/// A pale floor and three occluders (a square, a disc, a triangle), and
+/// `light` at `at`, turned by `angle`.
+fn three_occluders(light: Primitive, at: Vec2, angle: f32) -> DisplayFile {
+    let mut file = floor();
     file.put(
         "square",
         [Primitive::rect(
@@ -209,4 +215,82 @@ fn penumbra_width_follows_the_geometry() {
             "radius {r}: penumbra {width:.1} px, geometry says {geometric:.1}"
         );
     }
+}
+
+/// Occlusion culling and 2D shadows together: culling drops sprites
+/// that opaque ones hide, which moves the instances the shadow mask
+/// draws; an occluder hidden under an opaque sprite still casts. The
+/// frame with culling on equals the frame with it off, pixel for pixel,
+/// and culling dropped sprites.
+#[test]
+fn culling_keeps_the_shadow_mask() {
+    let gpu = gpu();
+    let mut r = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+    let solid = |r: &mut Renderer, c: [u8; 4]| r.add_image(&c.repeat(16), UVec2::splat(4)).unwrap();
+    let (red, green, post) = (
+        solid(&mut r, [200, 60, 40, 255]),
+        solid(&mut r, [40, 160, 90, 255]),
+        solid(&mut r, [90, 70, 50, 255]),
+    );
+    let mut file = floor();
+    // Sprites that a wall over them hides (culled), then occluders: a
+    // post under the wall (hidden, casting) and posts in the open.
+    let sprite =
+        |image, at: Vec2, size: Vec2| Primitive::Sprite(zoetrope::Sprite::new(image, at, size));
+    let hidden: Vec<Primitive> = (0..12)
+        .map(|k| {
+            let image = if k % 2 == 0 { red } else { green };
+            let at = vec2(20.0 + (k % 4) as f32 * 10.0, 20.0 + (k / 4) as f32 * 10.0);
+            sprite(image, at, vec2(8.0, 8.0))
+        })
+        .collect();
+    file.put("hidden", hidden);
+    file.put(
+        "buried post",
+        [sprite(post, vec2(40.0, 40.0), vec2(6.0, 6.0))],
+    );
+    let posts: Vec<Primitive> = (0..6)
+        .map(|k| {
+            let at = vec2(150.0 + k as f32 * 22.0, 60.0 + (k % 3) as f32 * 30.0);
+            sprite(post, at, vec2(8.0, 14.0))
+        })
+        .collect();
+    file.put("posts", posts);
+    file.put("wall", [sprite(green, vec2(15.0, 15.0), vec2(50.0, 40.0))]);
+    // The wall itself casts nothing: what falls beyond it is the buried
+    // post's shadow.
+    for name in ["buried post", "posts"] {
+        file.set_casts_shadow(name, true).unwrap();
+    }
+    file.put("light", [light(LightKind::Point, 6.0)]);
+    file.set_transform(
+        "light",
+        Affine3A::from_translation(Vec3::new(120.0, 100.0, 0.0)),
+    )
+    .unwrap();
+    let camera = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
+    let mut shot = |cull: bool| {
+        r.occlusion_culling = cull;
+        let target = Offscreen::new(&gpu, SIZE);
+        let stats = r.render(&file, &camera, target.view(), SIZE);
+        (target.read(&gpu).unwrap(), stats)
+    };
+    let (all, _) = shot(false);
+    let (culled, stats) = shot(true);
+    assert!(stats.culled >= 12, "{stats:?}");
+    assert!(all == culled, "culling changed the lit picture");
+    // And the posts cast: just behind the last post, away from the
+    // light, the floor is darker than the open floor near the light.
+    let red_at = |x, y| i32::from(culled.get_pixel(x, y).0[0]);
+    let (shade, open) = (red_at(270, 128), red_at(100, 40));
+    assert!(
+        shade < open - 40,
+        "{shade} in the shadow, {open} in the open"
+    );
+    // The post under the wall casts past the wall's corner.
+    let buried = red_at(5, 15);
+    assert!(
+        buried < open - 40,
+        "{buried} beyond the wall, {open} in the open"
+    );
 }

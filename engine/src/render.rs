@@ -426,10 +426,6 @@ impl Renderer {
         // tried one frame in RETRY (the picture is the same either way).
         let worth_it = self.frame.has_occluders()
             && (self.fruitless < FRUITLESS || self.frames.is_multiple_of(RETRY));
-        // Culling rewrites the instance list the shadow mask's draws
-        // point into.
-        #[cfg(feature = "shadows")]
-        let worth_it = worth_it && (self.frame.shadow_batches.is_empty() || !self.shadows_active());
         if self.occlusion_culling && worth_it {
             let started = std::time::Instant::now();
             let culled = self.frame.cull_hidden(

@@ -222,6 +222,10 @@ pub struct Frame {
     tessellator: Tessellator,
     occlusion: OcclusionMask,
     keep: Vec<bool>,
+    /// Whether a sprite is drawn by a shadow batch, while culling.
+    casting: Vec<bool>,
+    /// Where culling moved each sprite, while it compacts them.
+    moved_to: Vec<u32>,
     spare_batches: Vec<Batch>,
     /// Whether the segment being encoded is in the screen layer.
     screen: bool,
@@ -409,14 +413,17 @@ impl Frame {
     pub(crate) fn shadow_key(&self) -> u64 {
         use std::hash::{Hash, Hasher};
         let mut h = std::collections::hash_map::DefaultHasher::new();
-        for e in self.retained.segments.iter().filter(|e| e.casts_shadow) {
-            let sprites = &self.sprites[e.sprites.start as usize..e.sprites.end as usize];
-            let shapes = &self.shapes[e.shapes.start as usize..e.shapes.end as usize];
-            bytemuck::cast_slice::<_, u8>(sprites).hash(&mut h);
-            bytemuck::cast_slice::<_, u8>(shapes).hash(&mut h);
-        }
+        // What the batches draw, not the segments' ranges: culling moves
+        // the instances after the segments were encoded.
+        // Where they lie in the lists does not change the mask.
         for b in &self.shadow_batches {
-            (b.kind as u8, b.range.clone()).hash(&mut h);
+            let range = b.range.start as usize..b.range.end as usize;
+            let bytes: &[u8] = if b.kind.is_sprites() {
+                self.sprites.get(range).map_or(&[], bytemuck::cast_slice)
+            } else {
+                self.shapes.get(range).map_or(&[], bytemuck::cast_slice)
+            };
+            (b.kind as u8, bytes).hash(&mut h);
         }
         h.finish()
     }
@@ -462,6 +469,17 @@ impl Frame {
         );
         keep.clear();
         keep.resize(self.sprites.len(), true);
+        // Occluders stay, hidden or not: the shadow mask draws them (a
+        // shadow falls from behind a wall too), from ranges remapped
+        // below.
+        let mut casting = std::mem::take(&mut self.casting);
+        casting.clear();
+        casting.resize(self.sprites.len(), false);
+        for b in self.shadow_batches.iter().filter(|b| b.kind.is_sprites()) {
+            for c in &mut casting[b.range.start as usize..b.range.end as usize] {
+                *c = true;
+            }
+        }
         let m = to_pixels.matrix2;
         let mut culled = 0;
         // The screen layer is drawn through another matrix and over
@@ -477,7 +495,7 @@ impl Frame {
                 let o = to_pixels.transform_point2(Vec2::from(s.origin));
                 let (ex, ey) = (m * Vec2::from(s.axis_x), m * Vec2::from(s.axis_y));
                 let (lo, hi) = span(o, ex, ey, [0.0, 0.0, 1.0, 1.0]);
-                if mask.covered(PixelRect::touched(lo, hi, clip)) {
+                if !casting[i as usize] && mask.covered(PixelRect::touched(lo, hi, clip)) {
                     keep[i as usize] = false;
                     culled += 1;
                 } else if !interior::is_empty(s.interior) && axis_aligned(ex, ey) {
@@ -488,6 +506,9 @@ impl Frame {
         }
         if culled > 0 {
             let old = std::mem::replace(&mut self.batches, std::mem::take(&mut self.spare_batches));
+            let mut moved_to = std::mem::take(&mut self.moved_to);
+            moved_to.clear();
+            moved_to.resize(self.sprites.len(), u32::MAX);
             let mut write = 0;
             for b in &old {
                 if !b.kind.is_sprites() {
@@ -497,6 +518,7 @@ impl Frame {
                 let start = write;
                 for i in b.range.clone() {
                     if keep[i as usize] {
+                        moved_to[i as usize] = write;
                         self.sprites[write as usize] = self.sprites[i as usize];
                         write += 1;
                     }
@@ -504,6 +526,25 @@ impl Frame {
                 self.extend_batch(b.kind, b.screen, start..write);
             }
             self.sprites.truncate(write as usize);
+            // Nothing of a shadow batch was dropped and the order kept,
+            // so each moves whole.
+            for b in self
+                .shadow_batches
+                .iter_mut()
+                .filter(|b| b.kind.is_sprites())
+            {
+                let start = moved_to
+                    .get(b.range.start as usize)
+                    .copied()
+                    .unwrap_or(u32::MAX);
+                b.range = if start == u32::MAX {
+                    0..0
+                } else {
+                    start..start + b.range.len() as u32
+                };
+            }
+            self.shadow_batches.retain(|b| !b.range.is_empty());
+            self.moved_to = moved_to;
             self.spare_batches = old;
             self.spare_batches.clear();
             // The instances moved: all of them go up, and the next frame
@@ -513,6 +554,7 @@ impl Frame {
         }
         self.occlusion = mask;
         self.keep = keep;
+        self.casting = casting;
         self.stats.culled = culled;
         self.count();
         culled
