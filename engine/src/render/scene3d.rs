@@ -22,9 +22,7 @@ impl Renderer {
         model: &crate::model::Model,
     ) -> Result<crate::model::ModelMeshes, RenderError> {
         self.fits_device(model)?;
-        let pass = self.mesh_pass.get_or_insert_with(|| {
-            mesh_pass::MeshPass::new(&self.device, &self.queue, self.format)
-        });
+        let pass = made(&mut self.mesh_pass, &self.device, &self.queue, self.format);
         let meshes = pass.add_model(&self.device, &self.queue, model, &mut self.mesh_store);
         // Start the copies now rather than with the next frame: the GPU
         // works while the game goes on, and a renderer dropped before it
@@ -35,24 +33,19 @@ impl Renderer {
 
     /// Reads a `.gltf` or `.glb` file ([`Model::load`](crate::model::Model::load))
     /// and uploads it ([`Renderer::add_model`]), uploading its meshes
-    /// while its images still decode: the two together take about as
-    /// long as the decode alone. Any error, in the file or in uploading
-    /// it, leaves nothing registered.
+    /// while its images still decode, so that most of the upload hides
+    /// behind the decode. Any error, in the file or in uploading it,
+    /// leaves nothing registered.
     pub fn load_model(
         &mut self,
         path: impl AsRef<std::path::Path>,
     ) -> Result<(crate::model::Model, crate::model::ModelMeshes), RenderError> {
-        let (model, parts) = {
-            let pass = self.mesh_pass.get_or_insert_with(|| {
-                mesh_pass::MeshPass::new(&self.device, &self.queue, self.format)
-            });
-            let (device, queue) = (&self.device, &self.queue);
-            crate::model::Model::load_with(path, |read| pass.upload_parts(device, queue, read))?
-        };
+        let (device, queue) = (&self.device, &self.queue);
+        let pass = made(&mut self.mesh_pass, device, queue, self.format);
+        let (model, parts) =
+            crate::model::Model::load_with(path, |read| pass.upload_parts(device, queue, read))?;
         self.fits_device(&model)?;
-        let pass = self.mesh_pass.get_or_insert_with(|| {
-            mesh_pass::MeshPass::new(&self.device, &self.queue, self.format)
-        });
+        let pass = made(&mut self.mesh_pass, &self.device, &self.queue, self.format);
         let meshes = pass.add_uploaded(
             &self.device,
             &self.queue,
@@ -112,4 +105,14 @@ impl Renderer {
             &self.shadows_3d,
         ))
     }
+}
+
+/// The 3D pass, made on first use.
+fn made<'a>(
+    slot: &'a mut Option<mesh_pass::MeshPass>,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    format: wgpu::TextureFormat,
+) -> &'a mut mesh_pass::MeshPass {
+    slot.get_or_insert_with(|| mesh_pass::MeshPass::new(device, queue, format))
 }
