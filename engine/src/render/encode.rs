@@ -413,9 +413,9 @@ impl Frame {
     pub(crate) fn shadow_key(&self) -> u64 {
         use std::hash::{Hash, Hasher};
         let mut h = std::collections::hash_map::DefaultHasher::new();
-        // What the batches draw, not the segments' ranges: culling moves
-        // the instances after the segments were encoded.
-        // Where they lie in the lists does not change the mask.
+        // What the batches draw, not where: culling moves the instances
+        // after the segments were encoded, and where they lie in the
+        // lists does not change the mask.
         for b in &self.shadow_batches {
             let range = b.range.start as usize..b.range.end as usize;
             let bytes: &[u8] = if b.kind.is_sprites() {
@@ -476,8 +476,8 @@ impl Frame {
         casting.clear();
         casting.resize(self.sprites.len(), false);
         for b in self.shadow_batches.iter().filter(|b| b.kind.is_sprites()) {
-            for c in &mut casting[b.range.start as usize..b.range.end as usize] {
-                *c = true;
+            if let Some(c) = casting.get_mut(b.range.start as usize..b.range.end as usize) {
+                c.fill(true);
             }
         }
         let m = to_pixels.matrix2;
