@@ -1,8 +1,11 @@
 //! The glTF viewer (engine/examples/view_gltf.rs) as a user runs it:
 //! headless screenshots of the crate model at tick 0, the orbit a
-//! recorded drag gives, the zoom the wheel gives, and a missing or
-//! malformed file as one line naming it.
+//! recorded drag gives, the zoom the wheel gives, the view through a
+//! file's camera, and a missing or malformed file (or camera) as one line
+//! naming it.
 
+#[path = "support/gltf.rs"]
+mod gltf_writer;
 mod support;
 
 use std::path::PathBuf;
@@ -87,4 +90,65 @@ fn bad_files_are_one_line_naming_them() {
         assert_eq!(lines.len(), 1, "{err}");
         assert!(lines[0].contains(path.to_str().unwrap()), "{err}");
     }
+}
+
+/// `--camera N` looks through the file's camera N: here a narrow
+/// perspective one straight in front of a cube, which then fills the
+/// middle of the frame edge to edge (the framed view shows sky round
+/// it); a camera the file lacks is one line naming the file.
+#[test]
+fn through_the_files_camera() {
+    let dir = std::env::temp_dir().join(format!("zoetrope-viewer-cam-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut w = gltf_writer::Writer::new();
+    let mesh = w.cube(0.5, None);
+    w.doc["cameras"] = serde_json::json!([
+        {"type": "perspective", "perspective": {"yfov": 0.12, "znear": 0.1, "zfar": 20}}
+    ]);
+    let cube = w.node(serde_json::json!({"name": "cube", "mesh": mesh}));
+    let eye = w.node(serde_json::json!({"name": "eye", "camera": 0, "translation": [0, 0, 4]}));
+    w.root(cube);
+    w.root(eye);
+    let path = dir.join("cam.gltf");
+    std::fs::write(&path, w.embedded()).unwrap();
+    let run = |extra: &[&str], png: &str| {
+        let png = dir.join(png);
+        let out = Command::new(example())
+            .arg(&path)
+            .args(["--headless", "--screenshot", png.to_str().unwrap()])
+            .args(extra)
+            .output()
+            .unwrap();
+        (out, png)
+    };
+    let (out, png) = run(&["--camera", "0"], "eye.png");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let through = image::open(&png).unwrap().to_rgba8();
+    let (out, png) = run(&[], "framed.png");
+    assert!(out.status.success());
+    let framed = image::open(png).unwrap().to_rgba8();
+    // Through 0.12 radians at 3.5 the frame is 0.42 units high and 0.75
+    // wide: the cube's 1-unit face fills it, so the middle row is all
+    // cube.
+    let sky = *framed.get_pixel(1270, 710);
+    assert!((0..1280).all(|x| *through.get_pixel(x, 360) != sky));
+    assert_eq!(
+        *framed.get_pixel(5, 360),
+        sky,
+        "the framed view has sky beside it"
+    );
+    let (out, _) = run(&["--camera", "3"], "none.png");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{err}");
+    assert!(
+        lines[0].contains("cam.gltf") && lines[0].contains("no camera 3"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -2,9 +2,10 @@
 //!
 //! Drag with the left button to orbit, the wheel to zoom; the model is
 //! framed by its bounds. `--headless --screenshot PATH [--tick N]` writes
-//! the frame at tick N. `--cubes N` draws N lit unit cubes on a grid, each
-//! turning a step a tick, one sun, a 60-degree camera: the scene other
-//! engines' 3D stress tests draw.
+//! the frame at tick N; `--camera N` looks through the file's camera N
+//! instead (orbit and zoom go on from there). `--cubes N` draws N lit
+//! unit cubes on a grid, each turning a step a tick, one sun, a 60-degree
+//! camera: the scene other engines' 3D stress tests draw.
 
 use std::path::PathBuf;
 
@@ -26,6 +27,10 @@ struct Args {
     /// Headless: the tick whose frame is written (default 0)
     #[arg(long, default_value_t = 0)]
     tick: u32,
+    /// Look through the file's camera N (the first node that holds it)
+    /// instead of framing the model
+    #[arg(long, value_name = "N")]
+    camera: Option<usize>,
     /// Instead of a file: N lit unit cubes on a grid, each turning
     #[arg(long, value_name = "N")]
     cubes: Option<u32>,
@@ -176,8 +181,19 @@ impl Game for Viewer {
     }
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> std::process::ExitCode {
     env_logger::init();
+    // Errors as one line (their Display), not as Rust prints them.
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("view_gltf: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = Args::parse();
     let model = match (&args.file, args.cubes) {
         (_, Some(_)) => {
@@ -192,6 +208,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         (Some(path), None) => Model::load(path)?,
         (None, None) => return Err("give a .gltf or .glb file, or --cubes N".into()),
     };
+    let camera = match args.camera {
+        Some(n) => Some(file_camera(&model, n)?),
+        None => None,
+    };
     if args.run.headless && args.run.frames.is_none() {
         args.run.frames = Some(match args.measure {
             Some(n) => n as u32 + 61,
@@ -205,7 +225,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         vsync: args.measure.is_none(),
         ..AppConfig::default()
     };
-    args.run
-        .run(config, Viewer::new(model, args.cubes, args.measure))?;
+    let mut viewer = Viewer::new(model, args.cubes, args.measure);
+    if let Some(c) = camera {
+        viewer.camera = c;
+    }
+    args.run.run(config, viewer)?;
     Ok(())
+}
+
+/// The camera of the first node that holds the model's camera `n`, posed
+/// by that node; an error naming the file when there is none.
+fn file_camera(model: &Model, n: usize) -> Result<Camera3d, String> {
+    let projection = model.cameras.get(n).copied();
+    let node = model.nodes.iter().position(|node| node.camera == Some(n));
+    match (projection, node) {
+        (Some(p), Some(node)) => Ok(Camera3d::from_transform(&model.world_transforms()[node], p)),
+        (Some(_), None) => Err(format!("{}: no node holds camera {n}", model.path)),
+        (None, _) => Err(format!(
+            "{}: no camera {n} (it has {})",
+            model.path,
+            model.cameras.len()
+        )),
+    }
 }
