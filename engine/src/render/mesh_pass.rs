@@ -903,8 +903,6 @@ impl Default for Lighting {
     }
 }
 
-/// A buffer holding `bytes` (padded to a whole, non-zero number of
-/// words, as copies and bindings need), written through the queue.
 /// A part's places, normals and uvs, interleaved.
 fn vertex_buffer(
     device: &wgpu::Device,
@@ -987,6 +985,8 @@ fn interleaved<T: Pod>(
     b
 }
 
+/// A buffer holding `bytes` (padded to a whole, non-zero number of
+/// words, as copies and bindings need), written through the queue.
 fn buffer_with(
     device: &wgpu::Device,
     queue: &wgpu::Queue,

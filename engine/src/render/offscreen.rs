@@ -57,6 +57,12 @@ impl Offscreen {
     }
 }
 
+/// The bytes a row of `width` 8-bit RGBA texels takes in a buffer that
+/// a texture is copied from or into (rows are aligned for copies).
+pub(crate) fn padded_row(width: u32) -> u32 {
+    (width * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+}
+
 /// Waits for the GPU and copies `texture` (8-bit RGBA or BGRA, with
 /// `COPY_SRC` usage) into an RGBA image: offscreen targets and window
 /// frames alike.
@@ -66,8 +72,7 @@ pub(crate) fn read_texture(
 ) -> Result<image::RgbaImage, RenderError> {
     let size = UVec2::new(texture.width(), texture.height());
     let row = size.x * 4;
-    let padded =
-        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded = padded_row(size.x);
     let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback"),
         size: u64::from(padded) * u64::from(size.y),

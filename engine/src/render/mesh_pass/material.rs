@@ -250,7 +250,7 @@ fn write_chain(
     texture: &wgpu::Texture,
     chain: &[(UVec2, Vec<u8>)],
 ) {
-    let row = |at: UVec2| u64::from(at.x * 4).next_multiple_of(256);
+    let row = |at: UVec2| u64::from(crate::render::offscreen::padded_row(at.x));
     let total: u64 = chain.iter().map(|(at, _)| row(*at) * u64::from(at.y)).sum();
     if total == 0 {
         return;
