@@ -47,15 +47,8 @@ fn load(w: &Writer, name: &str) -> Model {
 fn lit_textured_cube() {
     let mut s = scene();
     let mut w = Writer::new();
-    let mut checker = Vec::new();
-    for y in 0..8 {
-        for x in 0..8 {
-            let c = if (x + y) % 2 == 0 { 255 } else { 120 };
-            checker.extend([c, c, c, 255]);
-        }
-    }
     let tex = w.png_texture(
-        &checker,
+        &checker(8, 255, 120),
         8,
         8,
         Some(json!({"magFilter": 9728, "minFilter": 9728})),
@@ -96,6 +89,21 @@ fn lit_textured_cube() {
         [30, 40, 60, 255],
         "sky at the corner"
     );
+}
+
+/// A `side`x`side` opaque grey checker of single texels, `even` where
+/// x + y is even and `odd` elsewhere, as RGBA.
+fn checker(side: u32, even: u8, odd: u8) -> Vec<u8> {
+    (0..side * side)
+        .flat_map(|i| {
+            let v = if (i % side + i / side).is_multiple_of(2) {
+                even
+            } else {
+                odd
+            };
+            [v, v, v, 255]
+        })
+        .collect()
 }
 
 /// Where a world point lands on the `SIZE` target, in pixels.
@@ -914,15 +922,8 @@ fn ranged_lights_light_all_they_reach() {
 /// through the mip chain.
 fn checker_model() -> Writer {
     let mut w = Writer::new();
-    let mut texels = Vec::new();
-    for y in 0..64 {
-        for x in 0..64 {
-            let v = if (x + y) % 2 == 0 { 255 } else { 0 };
-            texels.extend([v, v, v, 255]);
-        }
-    }
     let tex = w.png_texture(
-        &texels,
+        &checker(64, 255, 0),
         64,
         64,
         Some(json!({"magFilter": 9728, "minFilter": 9987})),
@@ -1014,6 +1015,23 @@ fn load_model_draws_as_add_model_and_fails_whole() {
     assert_eq!(b.renderer.meshes().len(), before, "nothing registered");
     let again = b.render(SIZE);
     assert!(again == got, "the failed load changed the frame");
+    // An empty file and one cut off in its JSON: typed errors naming
+    // them, nothing registered.
+    std::fs::write(dir.join("empty.gltf"), b"").unwrap();
+    let text = std::fs::read(&path).unwrap();
+    std::fs::write(dir.join("half.gltf"), &text[..text.len() / 2]).unwrap();
+    for name in ["empty.gltf", "half.gltf"] {
+        let e = b.renderer.load_model(dir.join(name)).unwrap_err();
+        assert!(
+            matches!(e, zoetrope::RenderError::ModelFile(_)) && e.to_string().contains(name),
+            "{e}"
+        );
+        assert_eq!(
+            b.renderer.meshes().len(),
+            before,
+            "{name}: nothing registered"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
