@@ -21,11 +21,17 @@ struct Light {
 struct Scene {
     clip_from_world: mat4x4<f32>,
     eye: vec4<f32>,
-    // rgb ambient light; w exposure.
+    // rgb ambient light; w exposure. Both it and the lights' colours
+    // come exposed: only emission is exposed here.
     ambient: vec4<f32>,
-    lights: array<Light, 8>,
     // The lights that can reach the tile of the target being drawn (see
-    // mesh_pass/tiles.rs; how many is the pipeline's `tile_lights`).
+    // mesh_pass/tiles.rs), first to last: how many is the pipeline's
+    // `tile_lights`. Each tile's copy of the scene holds its own, so a
+    // light is found at a constant place, not through an index read
+    // from memory (which a software rasterizer fetches pixel by pixel).
+    lights: array<Light, 8>,
+    // Where each of them is in the frame's list (x of the first vec4:
+    // the first light), which its shadows are kept under.
     tile_count: vec4<u32>,
     tile_lights: array<vec4<u32>, 2>,
 };
@@ -38,6 +44,14 @@ struct Material {
     // (read by the cut-out pipelines). What textures a material has is
     // its pipeline's `features`, not data.
     params: vec4<f32>,
+    // What the shader would work out from the factors alone, worked out
+    // once (read by `fixed_surface` pipelines): rgb the specular colour
+    // at normal incidence, w roughness to the fourth (GGX's alpha²) ...
+    reflect: vec4<f32>,
+    // ... rgb the diffuse colour over pi ...
+    diffuse: vec4<f32>,
+    // ... and rgb how much ambient light it returns.
+    ambient: vec4<f32>,
     // Two rows of each texture's uv transform, in the bit order.
     uv: array<vec4<f32>, 10>,
 };
@@ -58,6 +72,17 @@ override tile_lights: u32 = 0u;
 // `shade`): set where a tile has several lights, some spots or point
 // lights or shadowed.
 override reach_first: bool = false;
+// The material is drawn from both sides (back faces are not culled):
+// a back face is lit as the other side of the surface.
+override double_sided: bool = true;
+// Some instance may be highlighted (the pipelines with tint and
+// highlight varyings): elsewhere the highlight's mix is compiled out.
+override looked: bool = true;
+// The surface's colours and roughness are the material's factors alone
+// (no base or metallic-roughness texture, vertex colours or tint), so
+// the shader takes them as worked out beforehand: a software rasterizer
+// works out a sum of uniforms again for every pixel.
+override fixed_surface: bool = false;
 // The target stores display values (a linear format): the shader
 // encodes sRGB. Fixed by the target, so a constant, not a branch.
 override encode: bool = true;
@@ -205,14 +230,12 @@ fn uv_of(k: u32, uv: vec2<f32>) -> vec2<f32> {
 
 const PI: f32 = 3.14159265;
 
-fn ggx(n_h: f32, a: f32) -> f32 {
-    let a2 = a * a;
+fn ggx(n_h: f32, a2: f32) -> f32 {
     let d = n_h * n_h * (a2 - 1.0) + 1.0;
     return a2 / (PI * d * d);
 }
 
-fn smith(n_v: f32, n_l: f32, a: f32) -> f32 {
-    let a2 = a * a;
+fn smith(n_v: f32, n_l: f32, a2: f32) -> f32 {
     let gv = n_l * sqrt(n_v * n_v * (1.0 - a2) + a2);
     let gl = n_v * sqrt(n_l * n_l * (1.0 - a2) + a2);
     return 0.5 / max(gv + gl, 1e-5);
@@ -241,9 +264,16 @@ fn tonemap(c: vec3<f32>) -> vec3<f32> {
     return clamp((c * (2.51 * c + 0.03)) / (c * (2.43 * c + 0.59) + 0.14), vec3<f32>(0.0), vec3<f32>(1.0));
 }
 
+// The sRGB curve above its linear toe, 1.055 c^(1/2.4) - 0.055, as a
+// sum of c's square, fourth and eighth roots (Taylor's fit: within 0.4
+// of a step of 255). A power is a logarithm and an exponential, each a
+// polynomial on a software rasterizer, for each channel; a square root
+// is one instruction.
 fn encode_srgb(c: vec3<f32>) -> vec3<f32> {
     let low = c * 12.92;
-    let high = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
+    let r2 = sqrt(c);
+    let r4 = sqrt(r2);
+    let high = 0.585122381 * r2 + 0.783140355 * r4 - 0.368262736 * sqrt(r4);
     return select(high, low, c <= vec3<f32>(0.0031308));
 }
 
@@ -257,23 +287,23 @@ struct Surface {
     // Towards the eye.
     v: vec3<f32>,
     n_v: f32,
-    // Roughness squared.
-    a: f32,
+    // Roughness to the fourth (GGX's alpha squared).
+    a2: f32,
     f0: vec3<f32>,
     diffuse: vec3<f32>,
 };
 
-// What light `i` reflects from surface `s` towards the eye.
-fn light_on(s: Surface, i: u32) -> vec3<f32> {
-    let light = scene.lights[i];
+// What the tile's light `k` reflects from surface `s` towards the eye.
+fn light_on(s: Surface, k: u32) -> vec3<f32> {
+    let light = scene.lights[k];
     let t = toward(light, s.world);
     let l = t.xyz;
     let n_l = max(dot(s.n, l), 0.0);
-    let fall = t.w * shadow_of(i, s.world, s.geometric, l, t.w * max(dot(s.geometric, l), 0.0));
+    let fall = t.w * shadow_of(k, s.world, s.geometric, l, t.w * max(dot(s.geometric, l), 0.0));
     let h = normalize(l + s.v);
     let v_h = max(dot(s.v, h), 0.0);
     let f = s.f0 + (1.0 - s.f0) * pow(1.0 - v_h, 5.0);
-    let spec = f * ggx(max(dot(s.n, h), 0.0), s.a) * smith(s.n_v, n_l, s.a);
+    let spec = f * ggx(max(dot(s.n, h), 0.0), s.a2) * smith(s.n_v, n_l, s.a2);
     return ((1.0 - f) * s.diffuse + spec) * light.color.rgb * (fall * n_l);
 }
 
@@ -307,7 +337,8 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
             roughness *= mr.g;
         }
         var n = normalize(in.normal);
-        if !front {
+        // Culled pipelines draw front faces only.
+        if double_sided && !front {
             n = -n;
         }
         // The surface's own normal (not the normal map's) places shadow
@@ -329,20 +360,28 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
             let o = textureSample(occlusion_tex, occlusion_s, uv_of(3u, in.uv)).r;
             ao = 1.0 + material.params.z * (o - 1.0);
         }
-        let a = max(roughness * roughness, 0.002);
+        var a2 = material.reflect.w;
+        var f0 = material.reflect.rgb;
+        var diffuse = material.diffuse.rgb;
+        var reflectance = material.ambient.rgb;
+        if !fixed_surface {
+            let a = max(roughness * roughness, 0.002);
+            a2 = a * a;
+            f0 = mix(vec3<f32>(0.04), base.rgb, metallic);
+            diffuse = base.rgb * (1.0 - metallic) / PI;
+            // Ambient: diffuse, and the specular colour as it faces the eye.
+            reflectance = base.rgb * (1.0 - metallic) + f0 * 0.25;
+        }
         let v = normalize(scene.eye.xyz - in.world);
         let n_v = max(dot(n, v), 1e-4);
-        let f0 = mix(vec3<f32>(0.04), base.rgb, metallic);
-        let diffuse = base.rgb * (1.0 - metallic) / PI;
-        let surface = Surface(in.world, n, geometric, v, n_v, a, f0, diffuse);
+        let surface = Surface(in.world, n, geometric, v, n_v, a2, f0, diffuse);
         var lit = vec3<f32>(0.0);
         if reach_first {
             // Which lights reach the fragment at all: a cheap test each.
             var reach = 0u;
             for (var k = 0u; k < tile_lights; k++) {
-                let i = scene.tile_lights[k / 4u][k % 4u];
-                let t = toward(scene.lights[i], in.world);
-                reach |= select(0u, 1u << i, t.w * dot(n, t.xyz) > 0.0);
+                let t = toward(scene.lights[k], in.world);
+                reach |= select(0u, 1u << k, t.w * dot(n, t.xyz) > 0.0);
             }
             // Only those are shaded. A software rasterizer runs every
             // branch under a mask but leaves a loop once no pixel of a
@@ -361,20 +400,28 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
             // and here the light is the same for every pixel (the loop
             // above fetches each pixel's own: 10,000 cubes under a sun
             // drew in 33 ms instead of 41, a shadowed lamp in 18 for 29).
-            for (var k = 0u; k < tile_lights; k++) {
-                lit += light_on(surface, scene.tile_lights[k / 4u][k % 4u]);
-            }
+            // Unrolled by hand: lavapipe keeps a loop over a pipeline
+            // constant a loop (a branch on a constant is gone): 1,000
+            // cubes under one sun drew in 15 ms this way, 18 looped.
+            if tile_lights > 0u { lit += light_on(surface, 0u); }
+            if tile_lights > 1u { lit += light_on(surface, 1u); }
+            if tile_lights > 2u { lit += light_on(surface, 2u); }
+            if tile_lights > 3u { lit += light_on(surface, 3u); }
+            if tile_lights > 4u { lit += light_on(surface, 4u); }
+            if tile_lights > 5u { lit += light_on(surface, 5u); }
+            if tile_lights > 6u { lit += light_on(surface, 6u); }
+            if tile_lights > 7u { lit += light_on(surface, 7u); }
         }
-        // Ambient: diffuse, and the specular colour as it faces the eye.
-        let ambient = scene.ambient.rgb * (base.rgb * (1.0 - metallic) + f0 * 0.25) * ao;
+        let ambient = scene.ambient.rgb * reflectance * ao;
         var emissive = material.emissive.rgb;
         if (bits & 16u) != 0u {
             emissive *= textureSample(emissive_tex, emissive_s, uv_of(4u, in.uv)).rgb;
         }
-        rgb = lit + ambient + emissive;
-        rgb = tonemap(rgb * scene.ambient.w);
+        rgb = tonemap(lit + ambient + emissive * scene.ambient.w);
     }
-    rgb = mix(rgb, vec3<f32>(1.0, 0.86, 0.0), in.highlight * 0.45);
+    if looked {
+        rgb = mix(rgb, vec3<f32>(1.0, 0.86, 0.0), in.highlight * 0.45);
+    }
     if encode {
         rgb = encode_srgb(rgb);
     }

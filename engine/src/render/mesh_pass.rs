@@ -160,6 +160,9 @@ pub(super) struct Pipeline {
 
 /// The `features` bits of a material's textures (one a slot).
 const TEXTURES: u32 = 31;
+/// The textures that colour the surface or set its roughness: base
+/// colour and metallic-roughness.
+const SURFACE_TEXTURES: u32 = 3;
 /// The `features` bit of a mesh with vertex colours.
 const VERTEX_COLOURS: u32 = 64;
 /// The `features` bit of a material with a normal map.
@@ -511,12 +514,21 @@ impl MeshPass {
                 ""
             }
         );
+        let extras = key.features & EXTRA_FEATURES != 0;
         let constants = [
             ("cutout", f64::from(u8::from(key.pass == Pass::Mask))),
             ("features", f64::from(key.features)),
             ("suns_only", f64::from(u8::from(key.suns_only))),
             ("tile_lights", f64::from(key.lights)),
             ("encode", f64::from(u8::from(!self.format.is_srgb()))),
+            ("double_sided", f64::from(u8::from(key.double_sided))),
+            ("looked", f64::from(u8::from(key.look || extras))),
+            (
+                "fixed_surface",
+                f64::from(u8::from(
+                    !(key.look || extras) && key.features & SURFACE_TEXTURES == 0,
+                )),
+            ),
             // Finding which lights reach a pixel first pays only where a
             // tile has several, some of which may not shine there (every
             // loop runs at least once, under a mask if need be).
@@ -540,7 +552,6 @@ impl MeshPass {
         // instances use (see mesh.wgsl's BareIn): without vertex
         // colours or a normal map no colour or tangent; untinted and
         // unhighlighted, no tint; without textures no uv either.
-        let extras = key.features & EXTRA_FEATURES != 0;
         let (vs, fs, attributes): (_, _, &[wgpu::VertexAttribute]) = if extras {
             ("mesh_vs", "mesh_fs", &VERTEX_ATTRIBUTES)
         } else if key.look {
@@ -657,8 +668,14 @@ impl MeshPass {
         #[cfg(not(feature = "shadows"))]
         let _ = casters;
         self.tiles = tiles::tiles(lights, &camera.clip_from_world(size), size, bounds);
+        let all = scene.lights;
         for (k, t) in self.tiles.iter().enumerate() {
+            // Each tile's lights first to last (see mesh.wgsl's Scene).
             scene.tile = t.gpu;
+            let count = t.gpu.count[0] as usize;
+            for (slot, &i) in scene.lights.iter_mut().zip(t.gpu.lights.iter().take(count)) {
+                *slot = all[i as usize];
+            }
             queue.write_buffer(
                 &self.scene_buffer,
                 SCENE_SLOT * k as u64,
@@ -1026,7 +1043,10 @@ fn scene(camera: &Camera3d, size: UVec2, lighting: &Lighting, lights: &[LightDra
     let mut s = SceneGpu {
         clip_from_world: camera.clip_from_world(size).to_cols_array_2d(),
         eye: camera.eye.extend(1.0).to_array(),
-        ambient: lighting.ambient.extend(lighting.exposure).to_array(),
+        // Exposed here, not per pixel (see mesh.wgsl's Scene).
+        ambient: (lighting.ambient * lighting.exposure)
+            .extend(lighting.exposure)
+            .to_array(),
         ..Default::default()
     };
     for (n, l) in lights.iter().take(MAX_LIGHTS).enumerate() {
@@ -1045,7 +1065,9 @@ fn scene(camera: &Camera3d, size: UVec2, lighting: &Lighting, lights: &[LightDra
         s.lights[n] = LightGpu {
             position: position.to_array(),
             direction: dir.extend(inv_range2).to_array(),
-            color: (l.light.color * l.light.intensity).extend(0.0).to_array(),
+            color: (l.light.color * (l.light.intensity * lighting.exposure))
+                .extend(0.0)
+                .to_array(),
             cone,
         };
     }

@@ -115,14 +115,16 @@ fn linear_depth(z: f32, layer: ShadowLayer) -> f32 {
     return select(persp, ortho, orthographic(layer));
 }
 
-// How much of light `i` reaches `world` (1 lit, 0 shadowed); `weight`
-// is the light's contribution there, so the search is skipped where it
-// gives none (a loop that no pixel of a block enters costs nothing).
-fn shadow_of(i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) -> f32 {
+// How much of the tile's light `k` reaches `world` (1 lit, 0
+// shadowed); `weight` is the light's contribution there, so the search
+// is skipped where it gives none (a loop that no pixel of a block
+// enters costs nothing).
+fn shadow_of(k: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) -> f32 {
     if !shadow_maps_on && !contact_on {
         return 1.0;
     }
-    let sl = shadows.lights[i];
+    // Shadows are kept under the light's place in the frame's list.
+    let sl = shadows.lights[scene.tile_lights[k / 4u][k % 4u]];
     let lit = weight > 0.0;
     var vis = 1.0;
     // The point is moved by j times a zero the compiler cannot see, so
@@ -130,7 +132,7 @@ fn shadow_of(i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) 
     // run for every pixel).
     if shadow_maps_on {
         for (var j = 0u; j < select(0u, knobs.x, sl.index.y != 0u && lit); j++) {
-            vis = map_shadow(sl, i, world + l * (f32(j) * shadows.contact.w), n, l);
+            vis = map_shadow(sl, k, world + l * (f32(j) * shadows.contact.w), n, l);
         }
     }
     if contact_on {
@@ -141,7 +143,7 @@ fn shadow_of(i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) 
     return vis;
 }
 
-fn map_shadow(sl: ShadowLight, i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>) -> f32 {
+fn map_shadow(sl: ShadowLight, k: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>) -> f32 {
     let kind = sl.index.y;
     // Which of the light's layers: the cascade by view depth, the cube
     // face by the major axis of the way from the light (a spot has one).
@@ -154,7 +156,7 @@ fn map_shadow(sl: ShadowLight, i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f
         beyond = kind == 1u && vd > shadows.splits[sl.index.z - 1u];
     }
     if (map_kinds & 4u) != 0u {
-        let d = world - scene.lights[i].position.xyz;
+        let d = world - scene.lights[k].position.xyz;
         let a = abs(d);
         let x_major = a.x >= a.y && a.x >= a.z;
         let y_major = !x_major && a.y >= a.z;

@@ -1,4 +1,4 @@
 // Without the `shadows` feature every light reaches every surface.
-fn shadow_of(i: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) -> f32 {
+fn shadow_of(k: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) -> f32 {
     return 1.0;
 }

@@ -5,7 +5,7 @@
 use std::collections::HashMap;
 
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat3, UVec2};
+use glam::{Mat3, UVec2, Vec3};
 
 use super::MeshPass;
 use crate::model::{AlphaMode, Material, Model, ModelImage, Sampler, TextureRef};
@@ -16,6 +16,9 @@ pub(super) struct MaterialGpu {
     base: [f32; 4],
     emissive: [f32; 4],
     params: [f32; 4],
+    reflect: [f32; 4],
+    diffuse: [f32; 4],
+    ambient: [f32; 4],
     uv: [[f32; 4]; 10],
 }
 
@@ -26,6 +29,21 @@ pub(super) struct GpuMaterial {
 /// The `features` bit of an unlit material (below it, one bit a
 /// texture slot).
 const UNLIT: u32 = 32;
+
+/// mesh.wgsl's `reflect`, `diffuse` and `ambient` of `m`'s factors,
+/// worked out as its shader would.
+fn surface(m: &Material) -> MaterialGpu {
+    let base = m.base_color.truncate();
+    let a = (m.roughness * m.roughness).max(0.002);
+    let f0 = Vec3::splat(0.04).lerp(base, m.metallic);
+    let dielectric = base * (1.0 - m.metallic);
+    MaterialGpu {
+        reflect: f0.extend(a * a).to_array(),
+        diffuse: (dielectric / std::f32::consts::PI).extend(0.0).to_array(),
+        ambient: (dielectric + f0 * 0.25).extend(0.0).to_array(),
+        ..MaterialGpu::default()
+    }
+}
 
 impl MeshPass {
     fn sampler(&mut self, device: &wgpu::Device, s: Sampler) -> &wgpu::Sampler {
@@ -101,6 +119,7 @@ impl MeshPass {
             emissive: m.emissive.extend(m.normal_scale).to_array(),
             params: [m.metallic, m.roughness, m.occlusion_strength, cutoff],
             uv,
+            ..surface(m)
         };
         let uniform = super::buffer_with(
             device,
