@@ -10,8 +10,9 @@
 //!   instanced-mesh renderer with the same lighting (`minimal_mesh/`), in
 //!   the same run. Each iteration waits for the GPU.
 //! - `mesh_encode`: the CPU's part per mesh instance at 10k: the display
-//!   file encoded to the frame's mesh list, and a whole frame into a 1x1
-//!   target (encode, sort, pack, upload, record; next to no fill).
+//!   file encoded to the frame's mesh list, still and with every
+//!   instance moved by name first, and a whole frame into a 1x1 target
+//!   (encode, sort, pack, upload, record; next to no fill).
 
 #[path = "../tests/support/gltf.rs"]
 mod gltf_writer;
@@ -259,6 +260,19 @@ fn mesh_encode(c: &mut Criterion) {
     group.throughput(Throughput::Elements(n as u64));
     group.bench_function(BenchmarkId::new("encode", n), |b| {
         b.iter(|| r.encode(&file).meshes.len())
+    });
+    // As a game moves them: every cube's transform set by name, then
+    // the file encoded (each segment changed is encoded anew).
+    let (mut moving, mut file_moving, names) = cube_scene(&gpu, n);
+    let mut angle = 0.0f32;
+    group.bench_function(BenchmarkId::new("moved_encode", n), |b| {
+        b.iter(|| {
+            angle += 0.02;
+            for (name, t) in names.iter().zip(grid(n, angle)) {
+                file_moving.set_transform(name, t).unwrap();
+            }
+            moving.encode(&file_moving).meshes.len()
+        })
     });
     let tiny = Offscreen::new(&gpu, UVec2::ONE);
     let hud = Camera2d::new(1.0, 1.0);

@@ -254,7 +254,7 @@ enum Row {
 pub struct DisplayFile {
     slots: Vec<Slot>,
     free_slots: Vec<u32>,
-    names: HashMap<Box<str>, u32>,
+    names: HashMap<Box<str>, u32, foldhash::fast::RandomState>,
     rows: Vec<Row>,
     sizes: Fenwick,
     total: usize,
