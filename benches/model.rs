@@ -197,6 +197,15 @@ fn cube_scene(gpu: &Gpu, n: usize) -> (Renderer, DisplayFile, Vec<String>) {
     (r, file, names)
 }
 
+/// Turns the grid of cube segments `names` a step further, by name as a
+/// game would.
+fn turn(file: &mut DisplayFile, names: &[String], angle: &mut f32) {
+    *angle += 0.02;
+    for (name, t) in names.iter().zip(grid(names.len(), *angle)) {
+        file.set_transform(name, t).unwrap();
+    }
+}
+
 fn sun_dir() -> Vec3 {
     Vec3::new(-0.4, -1.0, -0.6).normalize()
 }
@@ -219,10 +228,7 @@ fn meshes(c: &mut Criterion) {
         let mut angle = 0.0f32;
         group.bench_function(BenchmarkId::new("engine", n), |b| {
             b.iter(|| {
-                angle += 0.02;
-                for (name, t) in names.iter().zip(grid(n, angle)) {
-                    file.set_transform(name, t).unwrap();
-                }
+                turn(&mut file, &names, &mut angle);
                 r.render(&file, &hud, target.view(), SIZE);
                 wait(&gpu);
             })
@@ -267,10 +273,7 @@ fn mesh_encode(c: &mut Criterion) {
     let mut angle = 0.0f32;
     group.bench_function(BenchmarkId::new("moved_encode", n), |b| {
         b.iter(|| {
-            angle += 0.02;
-            for (name, t) in names.iter().zip(grid(n, angle)) {
-                file_moving.set_transform(name, t).unwrap();
-            }
+            turn(&mut file_moving, &names, &mut angle);
             moving.encode(&file_moving).meshes.len()
         })
     });
