@@ -30,8 +30,8 @@ struct Scene {
     // light is found at a constant place, not through an index read
     // from memory (which a software rasterizer fetches pixel by pixel).
     lights: array<Light, 8>,
-    // Where each of them is in the frame's list (x of the first vec4:
-    // the first light), which its shadows are kept under.
+    // How many (x), and where each is in the frame's list (four to a
+    // vec4, the first light first), which its shadows are kept under.
     tile_count: vec4<u32>,
     tile_lights: array<vec4<u32>, 2>,
 };

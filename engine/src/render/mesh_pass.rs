@@ -515,6 +515,8 @@ impl MeshPass {
             }
         );
         let extras = key.features & EXTRA_FEATURES != 0;
+        // The entry points with tint and highlight varyings.
+        let looked = key.look || extras;
         let constants = [
             ("cutout", f64::from(u8::from(key.pass == Pass::Mask))),
             ("features", f64::from(key.features)),
@@ -522,12 +524,10 @@ impl MeshPass {
             ("tile_lights", f64::from(key.lights)),
             ("encode", f64::from(u8::from(!self.format.is_srgb()))),
             ("double_sided", f64::from(u8::from(key.double_sided))),
-            ("looked", f64::from(u8::from(key.look || extras))),
+            ("looked", f64::from(u8::from(looked))),
             (
                 "fixed_surface",
-                f64::from(u8::from(
-                    !(key.look || extras) && key.features & SURFACE_TEXTURES == 0,
-                )),
+                f64::from(u8::from(!looked && key.features & SURFACE_TEXTURES == 0)),
             ),
             // Finding which lights reach a pixel first pays only where a
             // tile has several, some of which may not shine there (every
