@@ -173,7 +173,12 @@ fn uniform(has_dynamic_offset: bool) -> wgpu::BindingType {
 /// and loop on: lavapipe specialises a shader on the uniform values its
 /// control flow reads and keeps every variant it compiles, so uniforms
 /// that change each frame (a moving light) cost a compile and memory
-/// that is never given back (about 600 KB a frame, measured).
+/// that is never given back (about 600 KB a frame, measured). Storage
+/// is read lane by lane, though, so shaders copy what they read often
+/// out of it once. The lights are in a uniform buffer: read at the light
+/// loop's index, not at a fixed place, they are not specialised on
+/// (Meadow's soak: 136.6 / 136.6 / 136.7 MB at frames 1,000 / 2,000 /
+/// 3,000 with its sun moving).
 fn storage() -> wgpu::BindingType {
     wgpu::BindingType::Buffer {
         ty: wgpu::BufferBindingType::Storage { read_only: true },
@@ -217,7 +222,8 @@ impl ShadowPass {
                 "field and lights",
                 &[
                     fragment_entry(0, texture(wgpu::TextureSampleType::Uint)),
-                    fragment_entry(1, storage()),
+                    // Read at the light loop's index (see shadow.wgsl).
+                    fragment_entry(1, uniform(false)),
                 ],
             ),
             composite: layout(
@@ -356,7 +362,7 @@ impl ShadowPass {
             lights: buffer(
                 "lights",
                 (std::mem::size_of::<GpuLight>() * MAX_LIGHTS_2D) as u64,
-                storage_use,
+                uniform_use,
             ),
             composite_uniform: buffer("shadow composite", 16, uniform_use),
             params_group,

@@ -59,7 +59,10 @@ const MAX_LIGHTS: u32 = 64u;
 @group(2) @binding(0) var seeds_in: texture_2d<u32>;
 @group(2) @binding(1) var<uniform> jump_step: Step;
 @group(3) @binding(0) var field: texture_2d<u32>;
-@group(3) @binding(1) var<storage, read> lights: array<Light, 64>;
+// A uniform buffer, read at the loop's index: lavapipe specialises a
+// shader only on uniforms read at fixed places, and reads these once for
+// all lanes where a storage buffer is read lane by lane.
+@group(3) @binding(1) var<uniform> lights: array<Light, 64>;
 
 // The target stores display values (a linear format): the light is
 // encoded too, since encode(c · l) = encode(c) · encode(l) for the power
@@ -88,63 +91,71 @@ fn seed_fs(@builtin(position) at: vec4<f32>) -> @location(0) u32 {
     return select(NONE, pack(p), covered);
 }
 
+// Without storage reads or branches (a storage buffer is read lane by
+// lane, and a software rasterizer runs both sides of a branch): a tap
+// past the edge reads the edge texel, whose seed is as fair a candidate
+// as any, and a texel with no seed counts as none nearer. Meadow's eight
+// jumps: 14.3 ms before, 8.5 after.
 @fragment
 fn jump_fs(@builtin(position) at: vec4<f32>) -> @location(0) u32 {
     let p = vec2<i32>(at.xy);
     let here = vec2<f32>(p);
-    let size = vec2<i32>(params.size);
+    let last = vec2<i32>(textureDimensions(seeds_in)) - 1;
     let s = i32(jump_step.step);
-    var best = textureLoad(seeds_in, p, 0).r;
+    var best = NONE;
     var best_d = 1e30;
-    if best != NONE {
-        let d = unpack(best) - here;
-        best_d = dot(d, d);
-    }
     for (var dy = -1; dy <= 1; dy++) {
         for (var dx = -1; dx <= 1; dx++) {
-            let q = p + vec2<i32>(dx, dy) * s;
-            if any(q < vec2<i32>(0)) || any(q >= size) {
-                continue;
-            }
+            let q = clamp(p + vec2<i32>(dx, dy) * s, vec2<i32>(0), last);
             let c = textureLoad(seeds_in, q, 0).r;
-            if c == NONE {
-                continue;
-            }
             let d = unpack(c) - here;
-            let dd = dot(d, d);
-            if dd < best_d {
-                best_d = dd;
-                best = c;
-            }
+            let dd = select(1e30, dot(d, d), c != NONE);
+            best = select(best, c, dd < best_d);
+            best_d = min(best_d, dd);
         }
     }
     return best;
 }
 
-// The clearance at a point in texels: the distance to its texel's
-// nearest occluder texel, less the half texel to that texel's edge (0 on
-// occluders); at most the flood's reach where it found none; off the
-// field, nothing is known to be in the way.
+// What the march reads at every step, copied out of `params` once a
+// texel by `light_fs`: lavapipe (Mesa 22.3) reads a storage buffer lane
+// by lane at every use, and those reads inside the march cost more than
+// the rest of it (Meadow's light map: 13.6 ms, 8.8 with the copies).
+var<private> field_size: vec2<i32>;
+var<private> longest: f32;
+var<private> flood_reach: f32;
+var<private> max_steps: u32;
+
+// The clearance at a point on the field in texels: the distance to its
+// texel's nearest occluder texel, less the half texel to that texel's
+// edge (0 on occluders); at most the flood's reach, and that where it
+// found none. Branch-free: a software rasterizer runs both sides of a
+// branch anyway.
 fn clearance(p: vec2<f32>) -> f32 {
-    let q = vec2<i32>(floor(p));
-    if any(q < vec2<i32>(0)) || any(q >= vec2<i32>(params.size)) {
-        return params.extent.x;
-    }
+    let q = clamp(vec2<i32>(floor(p)), vec2<i32>(0), field_size - 1);
     let seed = textureLoad(field, q, 0).r;
-    if seed == NONE {
-        return params.extent.y;
-    }
-    return clamp(length(p - (unpack(seed) + 0.5)) - 0.5, 0.0, params.extent.y);
+    let h = clamp(length(p - (unpack(seed) + 0.5)) - 0.5, 0.0, flood_reach);
+    return select(h, flood_reach, seed == NONE);
+}
+
+// How far a ray from `p` (on the field) along `dir` stays on it: past
+// the edge nothing is known to be in the way, so the march ends there
+// (worked out once, not tested at every step).
+fn on_field(p: vec2<f32>, dir: vec2<f32>) -> f32 {
+    let ahead = select(p, vec2<f32>(field_size) - p, dir > vec2<f32>(0.0));
+    let t = ahead / max(abs(dir), vec2<f32>(1e-9));
+    return min(t.x, t.y);
 }
 
 // How much of a light of angular radius `spread` (tangent) is seen from
-// `p` looking along `dir` for `reach` texels: the least h / (t · spread)
+// `p` looking along `dir` for `distance` texels: the least h / (t · spread)
 // along the ray, 0 where it meets an occluder, 1 clear.
-fn visible(p: vec2<f32>, dir: vec2<f32>, reach: f32, spread: f32) -> f32 {
+fn visible(p: vec2<f32>, dir: vec2<f32>, distance: f32, spread: f32) -> f32 {
+    let reach = min(distance, on_field(p, dir));
     var t = 1.0;
     var seen = 1.0;
     let k = 1.0 / max(spread, 1e-6);
-    for (var i = 0u; i < params.max_steps; i++) {
+    for (var i = 0u; i < max_steps; i++) {
         if t >= reach {
             break;
         }
@@ -162,10 +173,15 @@ fn visible(p: vec2<f32>, dir: vec2<f32>, reach: f32, spread: f32) -> f32 {
 @fragment
 fn light_fs(@builtin(position) at: vec4<f32>) -> @location(0) vec4<f32> {
     let p = floor(at.xy) + 0.5;
+    field_size = vec2<i32>(params.size);
+    longest = params.extent.x;
+    flood_reach = params.extent.y;
+    max_steps = params.max_steps;
+    let count = min(params.count, MAX_LIGHTS);
     // Occluders are lit, not shadowed by themselves.
     let on_occluder = clearance(p) <= 0.0;
     var sum = params.ambient.rgb;
-    for (var i = 0u; i < min(params.count, MAX_LIGHTS); i++) {
+    for (var i = 0u; i < count; i++) {
         let l = lights[i];
         let kind = u32(l.at.w);
         var dir: vec2<f32>;
@@ -174,7 +190,7 @@ fn light_fs(@builtin(position) at: vec4<f32>) -> @location(0) vec4<f32> {
         var fall = 1.0;
         if kind == 2u {
             dir = -l.dir.xy;
-            reach = params.extent.x;
+            reach = longest;
             spread = l.at.z;
         } else {
             let to = l.at.xy - p;
