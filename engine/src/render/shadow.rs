@@ -6,8 +6,10 @@
 //! shadow.wgsl for the passes.
 //!
 //! The field's cost does not depend on how many occluders there are:
-//! one mask draw, then `floor(log2(side)) + 1` passes over the field,
-//! against per-texel-per-occluder fields (bevy_light_2d's and others').
+//! one mask draw, then a seed pass and at most `floor(log2(side))` jumps
+//! over the field (as few as know clearances as far as the march needs:
+//! [`jumps`]), against per-texel-per-occluder fields (bevy_light_2d's and
+//! others').
 
 use glam::{Affine2, UVec2, Vec2, Vec3};
 
@@ -96,6 +98,8 @@ pub(crate) struct ShadowPass {
     sized: Option<Sized>,
     /// Passes the last frame's distance field took.
     pub field_passes: u32,
+    /// Jumps the field was last flooded with.
+    jumps: u32,
     /// What the field and the light map were last made from (see
     /// [`Plan`]): equal, they are still right.
     field_key: Option<u64>,
@@ -114,9 +118,6 @@ struct Layouts {
 /// What depends on the field's size.
 struct Sized {
     size: UVec2,
-    /// The jump-flood steps for this size (their uniform slots written
-    /// once, with the textures).
-    jumps: Vec<u32>,
     mask: wgpu::TextureView,
     /// The seeds, flooded back and forth between the two.
     seeds: [wgpu::TextureView; 2],
@@ -138,10 +139,10 @@ pub(crate) struct Plan {
     relight: bool,
 }
 
-/// Which seeds texture the flood ends in: it starts in A and each jump
-/// crosses over.
-fn flooded_into(sized: &Sized) -> usize {
-    sized.jumps.len() % 2
+/// Which seeds texture a flood of `jumps` ends in: it starts in A and
+/// each jump crosses over.
+fn flooded_into(jumps: u32) -> usize {
+    jumps as usize % 2
 }
 
 /// A hash of `parts`.
@@ -369,6 +370,7 @@ impl ShadowPass {
             layouts,
             sized: None,
             field_passes: 0,
+            jumps: 0,
             field_key: None,
             light_key: None,
         }
@@ -387,12 +389,11 @@ impl ShadowPass {
         }
         // New textures hold nothing yet.
         (self.field_key, self.light_key) = (None, None);
-        // At most 12 for a side of MAX_FIELD_SIDE.
-        let mut jumps = jumps(size.max_element());
-        jumps.truncate(MAX_JUMPS);
+        // Slot k holds the step 2^k; a flood of n jumps runs slots n-1
+        // down to 0.
         let mut steps = vec![0u8; SLOT as usize * MAX_JUMPS];
-        for (i, step) in jumps.iter().enumerate() {
-            steps[i * SLOT as usize..][..4].copy_from_slice(&step.to_le_bytes());
+        for k in 0..MAX_JUMPS {
+            steps[k * SLOT as usize..][..4].copy_from_slice(&(1u32 << k).to_le_bytes());
         }
         queue.write_buffer(&self.steps, 0, &steps);
         let target = |label: &str, format| {
@@ -434,7 +435,6 @@ impl ShadowPass {
             )
         });
         self.sized = Some(Sized {
-            jumps,
             mask_group: group("occluder mask", &l.mask, &[entry(0, view(&mask))]),
             light_groups: [0, 1].map(|i| {
                 group(
@@ -507,12 +507,45 @@ pub(crate) fn field_size(viewport: Vec2, resolution: f32) -> UVec2 {
         .clamp(UVec2::ONE, UVec2::splat(MAX_FIELD_SIDE))
 }
 
-/// The jump-flood steps for a field whose longest side is `side`: powers
-/// of two halving down to 1, `floor(log2(side))` of them, reaching
-/// `2^n - 1` texels (at least half the side).
-pub(crate) fn jumps(side: u32) -> Vec<u32> {
-    let n = side.max(1).ilog2();
+/// The jump-flood steps for a field whose longest side is `side` that
+/// must know clearances up to `reach` texels: powers of two halving down
+/// to 1, as few as reach it (n of them reach `2^n - 1`), and at most
+/// `floor(log2(side))` (at least half the side). Each jump is a pass over
+/// the whole field, and the march needs no more than that.
+pub(crate) fn jumps(side: u32, reach: f32) -> Vec<u32> {
+    let most = side.max(1).ilog2().min(MAX_JUMPS as u32);
+    let reach = if reach.is_nan() {
+        f32::MAX
+    } else {
+        reach.max(1.0)
+    };
+    let n = (0..most)
+        .find(|&n| ((1u32 << n) - 1) as f32 >= reach)
+        .unwrap_or(most);
     (0..n).rev().map(|k| 1 << k).collect()
+}
+
+/// Ray-march steps a ray across the field takes at most where nothing is
+/// near it: the field's reach is at least its diagonal over this.
+const OPEN_STEPS: f32 = 16.0;
+
+/// The clearance a frame's field must know (texels): enough for a ray
+/// across open ground in [`OPEN_STEPS`] steps, and at least the least
+/// clearance that leaves each light whole in the penumbra estimate
+/// (k·h/t with k = 1/spread): a point light's or spot's radius, a
+/// directional light's spread over the longest ray. Below it, a clearance
+/// cut short would dim open ground.
+fn reach_wanted(lights: &[GpuLight], longest: f32) -> f32 {
+    lights
+        .iter()
+        .map(|l| {
+            if l.at[3] == 2.0 {
+                l.at[2] * longest
+            } else {
+                l.at[2]
+            }
+        })
+        .fold(longest / OPEN_STEPS, f32::max)
 }
 
 /// A frame's lights in field texels. Lights at no finite place are
@@ -578,21 +611,20 @@ impl Renderer {
             .shadow_pass
             .get_or_insert_with(|| ShadowPass::new(&self.device, self.format));
         pass.sized(&self.device, &self.queue, self.format, field);
-        let reach = pass
-            .sized
-            .as_ref()
-            .map_or(0, |s| (1u32 << s.jumps.len()) - 1);
         let to_field = Affine2::from_scale(field.as_vec2() / viewport.size)
             * Affine2::from_translation(-viewport.origin)
             * camera.pixels_from_world(target_size);
         let lights = gpu_lights(&self.frame.lights, &to_field);
+        let longest = field.as_vec2().length();
+        let jumps = jumps(field.max_element(), reach_wanted(&lights, longest)).len() as u32;
+        let reach = (1u32 << jumps) - 1;
         let s = &self.shadows;
         let params = Params {
             size: field.to_array(),
             count: lights.len() as u32,
             max_steps: s.max_steps.clamp(1, 1024),
             ambient: [s.ambient.x, s.ambient.y, s.ambient.z, 0.0],
-            extent: [field.as_vec2().length(), reach as f32, 0.0, 0.0],
+            extent: [longest, reach as f32, 0.0, 0.0],
         };
         // A still scene (or one whose occluders stand still while lights
         // move) skips what would come out the same.
@@ -607,6 +639,7 @@ impl Renderer {
             bytemuck::cast_slice(&to_field.to_cols_array()),
             bytemuck::cast_slice(&field.to_array()),
             bytemuck::cast_slice(&vp),
+            &jumps.to_le_bytes(),
         ]);
         let light_key = key(&[
             &field_key.to_le_bytes(),
@@ -616,6 +649,7 @@ impl Renderer {
         let build_field = pass.field_key != Some(field_key);
         let relight = pass.light_key != Some(light_key);
         (pass.field_key, pass.light_key) = (Some(field_key), Some(light_key));
+        pass.jumps = jumps;
         // What the keys cover is on the GPU already when they match (the
         // viewport is in the field's key, so in the light's).
         if relight {
@@ -669,22 +703,22 @@ impl Renderer {
                 (1, &sized.mask_group, 0),
             );
             let mut from = 0;
-            for i in 0..sized.jumps.len() {
+            for slot in (0..pass.jumps).rev() {
                 let to = 1 - from;
-                let group = (2, &sized.seeds_groups[from], i as u64);
+                let group = (2, &sized.seeds_groups[from], u64::from(slot));
                 run("shadow jump", &pass.jump, &sized.seeds[to], group);
                 from = to;
             }
-            debug_assert_eq!(from, flooded_into(sized));
+            debug_assert_eq!(from, flooded_into(pass.jumps));
         }
         if plan.build_field || plan.relight {
             let mut p = field_pass(encoder, "shadow light", &sized.light_map, None);
             p.set_pipeline(&pass.light);
             p.set_bind_group(0, &pass.params_group, &[]);
-            p.set_bind_group(3, &sized.light_groups[flooded_into(sized)], &[]);
+            p.set_bind_group(3, &sized.light_groups[flooded_into(pass.jumps)], &[]);
             p.draw(0..3, 0..1);
         }
-        let passes = sized.jumps.len() as u32 + 1;
+        let passes = pass.jumps + 1;
         if plan.build_field
             && let Some(p) = self.shadow_pass.as_mut()
         {
@@ -708,7 +742,8 @@ impl Renderer {
     }
 
     /// Passes the last shadowed frame's distance field took: the seeds,
-    /// then the jumps (`floor(log2(side)) + 1`); 0 before any.
+    /// then the jumps (at most `floor(log2(side))`, fewer where the
+    /// lights need less reach); 0 before any.
     pub fn shadow_field_passes(&self) -> u32 {
         self.shadow_pass.as_ref().map_or(0, |p| p.field_passes)
     }
@@ -719,15 +754,40 @@ mod tests {
     use super::*;
 
     #[test]
-    fn jumps_halve_to_one_and_reach_half_the_side() {
-        assert_eq!(jumps(640), [256, 128, 64, 32, 16, 8, 4, 2, 1]);
-        assert_eq!(jumps(512), [256, 128, 64, 32, 16, 8, 4, 2, 1]);
-        assert_eq!(jumps(1), Vec::<u32>::new());
+    fn jumps_halve_to_one_as_far_as_asked() {
+        let all = f32::INFINITY;
+        assert_eq!(jumps(640, all), [256, 128, 64, 32, 16, 8, 4, 2, 1]);
+        assert_eq!(jumps(512, all), [256, 128, 64, 32, 16, 8, 4, 2, 1]);
+        assert_eq!(jumps(1, all), Vec::<u32>::new());
         for side in [2u32, 3, 100, 640, 1023, 4096] {
-            let n = jumps(side).len() as u32;
+            let n = jumps(side, all).len() as u32;
             assert!(n as f32 <= (side as f32).log2());
             assert!((1u32 << n) > side / 2, "{side}");
         }
+        // The fewest whose reach, 2^n - 1, is as far as asked.
+        assert_eq!(jumps(320, 22.95), [16, 8, 4, 2, 1]);
+        assert_eq!(jumps(320, 31.0), [16, 8, 4, 2, 1]);
+        assert_eq!(jumps(320, 31.5), [32, 16, 8, 4, 2, 1]);
+        assert_eq!(jumps(320, 0.0), [1], "one jump at least");
+        assert_eq!(jumps(320, f32::NAN).len(), 8);
+    }
+
+    #[test]
+    fn reach_covers_open_ground_and_every_light() {
+        let light = |size: f32, kind: f32| GpuLight {
+            at: [0.0, 0.0, size, kind],
+            dir: [0.0; 4],
+            color: [1.0; 4],
+        };
+        // A 320x180 field: rays cross open ground in 16 steps.
+        let longest = UVec2::new(320, 180).as_vec2().length();
+        let open = longest / OPEN_STEPS;
+        assert_eq!(reach_wanted(&[], longest), open);
+        assert_eq!(reach_wanted(&[light(2.5, 0.0)], longest), open);
+        // A spot of radius 40 texels, a sun 0.2 wide (tangent).
+        assert_eq!(reach_wanted(&[light(40.0, 1.0)], longest), 40.0);
+        let sun = reach_wanted(&[light(2.5, 0.0), light(0.2, 2.0)], longest);
+        assert!((sun - 0.2 * longest).abs() < 1e-3, "{sun}");
     }
 
     #[test]

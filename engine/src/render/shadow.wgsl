@@ -128,14 +128,17 @@ var<private> max_steps: u32;
 
 // The clearance at a point on the field in texels: the distance to its
 // texel's nearest occluder texel, less the half texel to that texel's
-// edge (0 on occluders); at most the flood's reach, and that where it
+// edge (0 in occluder texels); at most the flood's reach, and that where it
 // found none. Branch-free: a software rasterizer runs both sides of a
 // branch anyway.
 fn clearance(p: vec2<f32>) -> f32 {
     let q = clamp(vec2<i32>(floor(p)), vec2<i32>(0), field_size - 1);
     let seed = textureLoad(field, q, 0).r;
     let h = clamp(length(p - (unpack(seed) + 0.5)) - 0.5, 0.0, flood_reach);
-    return select(h, flood_reach, seed == NONE);
+    // An occluder texel is solid to its corners: a ray that crosses one
+    // between texel centres is stopped too.
+    let inside = seed == pack(vec2<u32>(q));
+    return select(select(h, flood_reach, seed == NONE), 0.0, inside);
 }
 
 // How far a ray from `p` (on the field) along `dir` stays on it: past
