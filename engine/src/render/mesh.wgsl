@@ -314,6 +314,7 @@ fn mesh_fs(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
 
 // The fragment's colour: the material, lit, tonemapped, encoded.
 fn shade(in: VertexOut, front: bool) -> vec4<f32> {
+    shadow_setup();
     let bits = features;
     var base = material.base * in.tint;
     if (features & 64u) != 0u {

@@ -61,9 +61,19 @@ override map_kinds: u32 = 7u;
 // of every branch under a mask, but leaves a loop as soon as no pixel
 // of a block is still in it; with counts it could see, it would unroll
 // the loops into branches. So work a pixel may skip is a loop of
-// `select(0, knobs.x, needed)` turns (read from a storage buffer, which
+// `select(0, knob.x, needed)` turns (read from a storage buffer, which
 // the driver does not fold into the shader as it does uniforms).
 @group(2) @binding(5) var<storage, read> knobs: vec4<u32>;
+// The knobs, copied out of their buffer once a pixel by `shadow_setup`:
+// lavapipe (Mesa 22.3) reads a storage buffer lane by lane at every use,
+// and the loops below test their counts at every turn, for every light.
+var<private> knob: vec4<u32>;
+
+fn shadow_setup() {
+    if shadow_maps_on || contact_on {
+        knob = knobs;
+    }
+}
 
 // Blocker-search and filter taps: Vogel disks in the unit circle.
 const SEARCH = array<vec2<f32>, 4>(
@@ -131,12 +141,12 @@ fn shadow_of(k: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) 
     // none of the work can be hoisted out of the loops (it would then
     // run for every pixel).
     if shadow_maps_on {
-        for (var j = 0u; j < select(0u, knobs.x, sl.index.y != 0u && lit); j++) {
+        for (var j = 0u; j < select(0u, knob.x, sl.index.y != 0u && lit); j++) {
             vis = map_shadow(sl, k, world + l * (f32(j) * shadows.contact.w), n, l);
         }
     }
     if contact_on {
-        for (var j = 0u; j < select(0u, knobs.x, lit); j++) {
+        for (var j = 0u; j < select(0u, knob.x, lit); j++) {
             vis = min(vis, contact_shadow(world + l * (f32(j) * shadows.contact.w), l));
         }
     }
@@ -194,7 +204,7 @@ fn map_shadow(sl: ShadowLight, k: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f
     let min_r = 1.5 * shadows.map.y;
     let max_r = MAX_RADIUS * shadows.map.y;
     let search = clamp(receiver * 0.5 * grow / world_per_uv, min_r, max_r);
-    let searches = select(knobs.y, 0u, outside);
+    let searches = select(knob.y, 0u, outside);
     var blockers = 0.0;
     var sum = 0.0;
     for (var k = 0u; k < searches; k++) {
@@ -214,7 +224,7 @@ fn map_shadow(sl: ShadowLight, k: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f
     let blocker = linear_depth(sum / max(blockers, 1.0), layer);
     let width = max(receiver - blocker, 0.0) * (sl.size.x + sl.size.y / max(blocker, 1e-3));
     let radius = clamp(width / world_per_uv, min_r, max_r);
-    let filters = select(0u, knobs.z, penumbra);
+    let filters = select(0u, knob.z, penumbra);
     var lit = 0.0;
     for (var k = 0u; k < filters; k++) {
         let o = FILTER[k & 15u] * radius;
@@ -230,7 +240,7 @@ fn map_shadow(sl: ShadowLight, k: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f
 // camera's depth prepass: a surface in front of the ray (but not by
 // more than a thin shell) hides the light.
 fn contact_shadow(world: vec3<f32>, l: vec3<f32>) -> f32 {
-    let steps = knobs.w;
+    let steps = knob.w;
     let length = shadows.contact.x;
     let thick = shadows.contact.y;
     // Clip space and view depth are linear along the ray: both ends once,

@@ -2,3 +2,5 @@
 fn shadow_of(k: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>, weight: f32) -> f32 {
     return 1.0;
 }
+
+fn shadow_setup() {}
