@@ -3,11 +3,13 @@
 //
 // 1. seed:    every texel the occluder mask covers is its own nearest
 //             occluder texel; the rest have none yet;
-// 2. jump:    jump flooding, steps halving down to 1: each texel takes the
-//             nearest of the seeds its 8 neighbours at ±step know;
+// 2. jump:    jump flooding, steps halving down to 1 from as far as the
+//             march needs: each texel takes the nearest of the seeds its
+//             8 neighbours at ±step know;
 // 3. light:   a ray's clearance anywhere in a texel is the exact distance
 //             from its own point to the texel's seed (smooth, not stepped
-//             as texel-centre distances would be); per texel, per light, a ray marched towards the light
+//             as texel-centre distances would be), 0 in an occluder
+//             texel; per texel, per light, a ray marched towards the light
 //             through the field (sphere tracing) keeps the least k·h/t —
 //             the clearance h at distance t as a fraction of the light's
 //             angular radius — as the visible part of the light: soft
