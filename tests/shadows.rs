@@ -103,11 +103,11 @@ fn point_light_over_three_occluders() {
         Shadows2d::default(),
     );
     support::check("shadows_point_soft", &soft);
-    // 80x45 texels at a quarter of the resolution: a seed pass and the
-    // 3 jumps that know clearances to 7 texels, as far as a ray across
+    // 80x45 texels at a quarter of the resolution: the 3 jumps (the
+    // first seeding from the mask) that know clearances to 7 texels, as far as a ray across
     // open ground needs (the diagonal over 16, 5.7) and more than the
     // light's radius (0).
-    assert_eq!(passes, 1 + 3);
+    assert_eq!(passes, 3, "three jumps, the first seeding");
     assert!(passes as f32 <= 80f32.log2() + 2.0);
 }
 

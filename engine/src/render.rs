@@ -157,6 +157,10 @@ pub struct Renderer {
     pub shadows_3d: Shadows3d,
     #[cfg(feature = "shadows")]
     shadow_pass: Option<shadow::ShadowPass>,
+    /// The adapter has what the 2D shadow pass needs: storage buffers
+    /// read in vertex shaders and written in fragment shaders.
+    #[cfg(feature = "shadows")]
+    shadow_storage: bool,
 }
 
 impl Drop for Renderer {
@@ -360,6 +364,8 @@ impl Renderer {
             shadows_3d: Shadows3d::default(),
             #[cfg(feature = "shadows")]
             shadow_pass: None,
+            #[cfg(feature = "shadows")]
+            shadow_storage: shadow::storage_suffices(&gpu.adapter, &gpu.device),
         };
         let (w, h, pixels) = font::sheet();
         let font = renderer

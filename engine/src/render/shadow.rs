@@ -2,14 +2,15 @@
 //! shadows](crate::Attributes::casts_shadow) are drawn into an occluder
 //! mask, jump flooding makes it a distance field, and each light's rays
 //! are marched through the field into a light map that multiplies the
-//! world layer (the screen layer, the HUD, is drawn after, unlit). See
-//! shadow.wgsl for the passes.
+//! world layer (the screen layer, the HUD, is drawn after, unlit), in the
+//! tiles where it is below 1 (elsewhere it would leave the scene as it
+//! is). See shadow.wgsl for the passes.
 //!
 //! The field's cost does not depend on how many occluders there are:
-//! one mask draw, then a seed pass and at most `floor(log2(side))` jumps
-//! over the field (as few as know clearances as far as the march needs:
-//! [`jumps`]), against per-texel-per-occluder fields (bevy_light_2d's and
-//! others').
+//! one mask draw, then at most `floor(log2(side))` jumps over the field,
+//! the first seeding from the mask (as few as know clearances as far as
+//! the march needs: [`jumps`]), against per-texel-per-occluder fields
+//! (bevy_light_2d's and others').
 
 use glam::{Affine2, UVec2, Vec2, Vec3};
 
@@ -61,6 +62,10 @@ pub const MAX_FIELD_SIDE: u32 = 4096;
 const MAX_JUMPS: usize = 13;
 /// Uniform offsets are aligned to this.
 const SLOT: u64 = 256;
+/// A composite tile's side in target pixels, about: small enough to
+/// leave most lit ground out, large enough that the tiles' quads cost
+/// nothing beside their pixels.
+const TILE_PIXELS: f32 = 32.0;
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -72,6 +77,8 @@ struct Params {
     // x the longest ray (the field's diagonal); y the clearance known
     // where jump flooding found no occluder (its reach).
     extent: [f32; 4],
+    // x a composite tile's side in texels.
+    tile: [u32; 4],
 }
 
 #[repr(C)]
@@ -86,6 +93,8 @@ struct GpuLight {
 pub(crate) struct ShadowPass {
     seed: wgpu::RenderPipeline,
     jump: wgpu::RenderPipeline,
+    /// The first jump, which takes its seeds from the mask.
+    first_jump: wgpu::RenderPipeline,
     light: wgpu::RenderPipeline,
     composite: wgpu::RenderPipeline,
     layouts: Layouts,
@@ -96,8 +105,6 @@ pub(crate) struct ShadowPass {
     composite_uniform: wgpu::Buffer,
     params_group: wgpu::BindGroup,
     sized: Option<Sized>,
-    /// Passes the last frame's distance field took.
-    pub field_passes: u32,
     /// Jumps the field was last flooded with.
     jumps: u32,
     /// What the field and the light map were last made from (see
@@ -118,10 +125,16 @@ struct Layouts {
 /// What depends on the field's size.
 struct Sized {
     size: UVec2,
+    /// A composite tile's side in texels.
+    tile: u32,
     mask: wgpu::TextureView,
     /// The seeds, flooded back and forth between the two.
     seeds: [wgpu::TextureView; 2],
     light_map: wgpu::TextureView,
+    /// Tiles across and down the field.
+    tiles: UVec2,
+    /// A flag per tile: the light map is below 1 in it (shadow.wgsl).
+    shaded: wgpu::Buffer,
     mask_group: wgpu::BindGroup,
     /// Reading seeds A, and B.
     seeds_groups: [wgpu::BindGroup; 2],
@@ -170,7 +183,7 @@ fn uniform(has_dynamic_offset: bool) -> wgpu::BindingType {
     }
 }
 
-/// Read-only storage, not uniforms, for what the field's shaders branch
+/// Storage, not uniforms, for what the field's shaders branch
 /// and loop on: lavapipe specialises a shader on the uniform values its
 /// control flow reads and keeps every variant it compiles, so uniforms
 /// that change each frame (a moving light) cost a compile and memory
@@ -179,13 +192,24 @@ fn uniform(has_dynamic_offset: bool) -> wgpu::BindingType {
 /// out of it once. The lights are in a uniform buffer: read at the light
 /// loop's index, not at a fixed place, they are not specialised on
 /// (Meadow's soak: 136.6 / 136.6 / 136.7 MB at frames 1,000 / 2,000 /
-/// 3,000 with its sun moving).
-fn storage() -> wgpu::BindingType {
+/// 3,000 with its sun moving). Written only by the light pass, which
+/// marks the tiles it shades.
+fn storage_buffer(read_only: bool) -> wgpu::BindingType {
     wgpu::BindingType::Buffer {
-        ty: wgpu::BufferBindingType::Storage { read_only: true },
+        ty: wgpu::BufferBindingType::Storage { read_only },
         has_dynamic_offset: false,
         min_binding_size: None,
     }
+}
+
+/// Whether an adapter runs the pass: storage buffers in every stage (the
+/// settings, read in fragment shaders; the shaded tiles, written by the
+/// light pass and read by the composite's vertex shader).
+pub(crate) fn storage_suffices(adapter: &wgpu::Adapter, device: &wgpu::Device) -> bool {
+    let flags =
+        wgpu::DownlevelFlags::VERTEX_STORAGE | wgpu::DownlevelFlags::FRAGMENT_WRITABLE_STORAGE;
+    device.limits().max_storage_buffers_per_shader_stage >= 4
+        && adapter.get_downlevel_capabilities().flags.contains(flags)
 }
 
 fn texture(sample_type: wgpu::TextureSampleType) -> wgpu::BindingType {
@@ -210,7 +234,7 @@ impl ShadowPass {
         };
         let unfiltered = wgpu::TextureSampleType::Float { filterable: false };
         let layouts = Layouts {
-            params: layout("shadow params", &[fragment_entry(0, storage())]),
+            params: layout("shadow params", &[fragment_entry(0, storage_buffer(true))]),
             mask: layout("occluder mask", &[fragment_entry(0, texture(unfiltered))]),
             seeds: layout(
                 "seeds",
@@ -225,6 +249,7 @@ impl ShadowPass {
                     fragment_entry(0, texture(wgpu::TextureSampleType::Uint)),
                     // Read at the light loop's index (see shadow.wgsl).
                     fragment_entry(1, uniform(false)),
+                    fragment_entry(2, storage_buffer(false)),
                 ],
             ),
             composite: layout(
@@ -236,6 +261,7 @@ impl ShadowPass {
                         2,
                         wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                     ),
+                    super::layout_entry(3, storage_buffer(true)),
                 ],
             ),
         };
@@ -251,6 +277,7 @@ impl ShadowPass {
         let pipeline = |label: &str,
                         module: &wgpu::ShaderModule,
                         (vs, fs): (&str, &str),
+                        constants: &[(&str, f64)],
                         groups: &[Option<&wgpu::BindGroupLayout>],
                         target: wgpu::ColorTargetState| {
             let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -271,7 +298,7 @@ impl ShadowPass {
                     module,
                     entry_point: Some(fs),
                     compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: if fs == "light_fs" { &encode } else { &[] },
+                        constants,
                         ..Default::default()
                     },
                     targets: &[Some(target)],
@@ -285,22 +312,36 @@ impl ShadowPass {
         };
         let l = &layouts;
         let field_pass = |label: &str,
-                          fs: &str,
+                          (fs, constants): (&str, &[(&str, f64)]),
                           groups: &[Option<&wgpu::BindGroupLayout>],
                           f: wgpu::TextureFormat| {
-            pipeline(label, &module, ("field_vs", fs), groups, f.into())
+            pipeline(
+                label,
+                &module,
+                ("field_vs", fs),
+                constants,
+                groups,
+                f.into(),
+            )
         };
         let seed = field_pass(
             "shadow seed",
-            "seed_fs",
+            ("seed_fs", &[]),
             &[Some(&l.params), Some(&l.mask)],
             SEED_FORMAT,
         );
-        let seeds_groups = [Some(&l.params), None, Some(&l.seeds)];
-        let jump = field_pass("shadow jump", "jump_fs", &seeds_groups, SEED_FORMAT);
+        // Jumps read the mask's size; the first its seeds too.
+        let jump_groups = [Some(&l.params), Some(&l.mask), Some(&l.seeds)];
+        let jump = field_pass("shadow jump", ("jump_fs", &[]), &jump_groups, SEED_FORMAT);
+        let first_jump = field_pass(
+            "shadow first jump",
+            ("jump_fs", &[("FIRST", 1.0)]),
+            &jump_groups,
+            SEED_FORMAT,
+        );
         let light = field_pass(
             "shadow light",
-            "light_fs",
+            ("light_fs", &encode),
             &[Some(&l.params), None, None, Some(&l.light)],
             LIGHT_FORMAT,
         );
@@ -308,6 +349,7 @@ impl ShadowPass {
             "shadow composite",
             &composite_module,
             ("composite_vs", "composite_fs"),
+            &[],
             &[Some(&l.composite)],
             wgpu::ColorTargetState {
                 format,
@@ -355,6 +397,7 @@ impl ShadowPass {
         ShadowPass {
             seed,
             jump,
+            first_jump,
             light,
             composite,
             sampler,
@@ -365,11 +408,10 @@ impl ShadowPass {
                 (std::mem::size_of::<GpuLight>() * MAX_LIGHTS_2D) as u64,
                 uniform_use,
             ),
-            composite_uniform: buffer("shadow composite", 16, uniform_use),
+            composite_uniform: buffer("shadow composite", 32, uniform_use),
             params_group,
             layouts,
             sized: None,
-            field_passes: 0,
             jumps: 0,
             field_key: None,
             light_key: None,
@@ -382,9 +424,13 @@ impl ShadowPass {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         format: wgpu::TextureFormat,
-        size: UVec2,
+        (size, tile): (UVec2, u32),
     ) {
-        if self.sized.as_ref().is_some_and(|s| s.size == size) {
+        if self
+            .sized
+            .as_ref()
+            .is_some_and(|s| s.size == size && s.tile == tile)
+        {
             return;
         }
         // New textures hold nothing yet.
@@ -412,6 +458,13 @@ impl ShadowPass {
             target("seeds b", SEED_FORMAT),
         ];
         let light_map = target("light map", LIGHT_FORMAT);
+        let tiles = UVec2::new(size.x.div_ceil(tile), size.y.div_ceil(tile));
+        let shaded = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shaded tiles"),
+            size: u64::from(tiles.element_product()) * 4,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
         let group =
             |label: &str, layout: &wgpu::BindGroupLayout, entries: &[wgpu::BindGroupEntry<'_>]| {
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -443,6 +496,7 @@ impl ShadowPass {
                     &[
                         entry(0, view(&seeds[i])),
                         entry(1, self.lights.as_entire_binding()),
+                        entry(2, shaded.as_entire_binding()),
                     ],
                 )
             }),
@@ -453,10 +507,14 @@ impl ShadowPass {
                     entry(0, self.composite_uniform.as_entire_binding()),
                     entry(1, view(&light_map)),
                     entry(2, wgpu::BindingResource::Sampler(&self.sampler)),
+                    entry(3, shaded.as_entire_binding()),
                 ],
             ),
             seeds_groups,
+            tiles,
+            shaded,
             size,
+            tile,
             mask,
             seeds,
             light_map,
@@ -493,36 +551,48 @@ fn entry(binding: u32, resource: wgpu::BindingResource<'_>) -> wgpu::BindGroupEn
     wgpu::BindGroupEntry { binding, resource }
 }
 
-/// The field's size for a viewport: `resolution` of it, 1 texel at least,
-/// [`MAX_FIELD_SIDE`] at most.
-pub(crate) fn field_size(viewport: Vec2, resolution: f32) -> UVec2 {
-    let r = if resolution.is_finite() {
+/// A [`Shadows2d::resolution`] made usable: within 0.01 to 1, 0.5 for
+/// one that is not a number.
+fn usable_resolution(resolution: f32) -> f32 {
+    if resolution.is_finite() {
         resolution.clamp(0.01, 1.0)
     } else {
         0.5
-    };
-    (viewport * r)
+    }
+}
+
+/// The field's size for a viewport: `resolution` of it, 1 texel at least,
+/// [`MAX_FIELD_SIDE`] at most.
+pub(crate) fn field_size(viewport: Vec2, resolution: f32) -> UVec2 {
+    (viewport * usable_resolution(resolution))
         .ceil()
         .as_uvec2()
         .clamp(UVec2::ONE, UVec2::splat(MAX_FIELD_SIDE))
 }
 
-/// The jump-flood steps for a field whose longest side is `side` that
-/// must know clearances up to `reach` texels: powers of two halving down
-/// to 1, as few as reach it (n of them reach `2^n - 1`), and at most
-/// `floor(log2(side))` (at least half the side). Each jump is a pass over
-/// the whole field, and the march needs no more than that.
-pub(crate) fn jumps(side: u32, reach: f32) -> Vec<u32> {
+/// A composite tile's side in field texels for a field `resolution` of
+/// the viewport: about [`TILE_PIXELS`], and 2 at least (the light pass
+/// marks a texel's tiles by the corners one texel off).
+fn tile_texels(resolution: f32) -> u32 {
+    ((TILE_PIXELS * usable_resolution(resolution)).round() as u32).max(2)
+}
+
+/// How many jump-flood steps a field whose longest side is `side` takes
+/// to know clearances up to `reach` texels. The steps halve down to 1
+/// (n of them, 2^(n-1) first, reach `2^n - 1`): as few as reach that, at
+/// least one, and at most `floor(log2(side))` (the first at least half
+/// the side). Each jump is a pass over the whole field, and the march
+/// needs no more than that.
+pub(crate) fn jumps(side: u32, reach: f32) -> u32 {
     let most = side.max(1).ilog2().min(MAX_JUMPS as u32);
     let reach = if reach.is_nan() {
         f32::MAX
     } else {
         reach.max(1.0)
     };
-    let n = (0..most)
+    (0..most)
         .find(|&n| ((1u32 << n) - 1) as f32 >= reach)
-        .unwrap_or(most);
-    (0..n).rev().map(|k| 1 << k).collect()
+        .unwrap_or(most)
 }
 
 /// Ray-march steps a ray across the field takes at most where nothing is
@@ -593,7 +663,7 @@ impl Renderer {
         self.shadows.enabled
             && self.camera_3d.is_none()
             && !self.frame.lights.is_empty()
-            && self.device.limits().max_storage_buffers_per_shader_stage >= 4
+            && self.shadow_storage
     }
 
     /// Uploads the frame's lights and the field's settings; `None` when
@@ -610,13 +680,14 @@ impl Renderer {
         let pass = self
             .shadow_pass
             .get_or_insert_with(|| ShadowPass::new(&self.device, self.format));
-        pass.sized(&self.device, &self.queue, self.format, field);
+        let tile = tile_texels(self.shadows.resolution);
+        pass.sized(&self.device, &self.queue, self.format, (field, tile));
         let to_field = Affine2::from_scale(field.as_vec2() / viewport.size)
             * Affine2::from_translation(-viewport.origin)
             * camera.pixels_from_world(target_size);
         let lights = gpu_lights(&self.frame.lights, &to_field);
         let longest = field.as_vec2().length();
-        let jumps = jumps(field.max_element(), reach_wanted(&lights, longest)).len() as u32;
+        let jumps = jumps(field.max_element(), reach_wanted(&lights, longest));
         let reach = (1u32 << jumps) - 1;
         let s = &self.shadows;
         let params = Params {
@@ -625,6 +696,7 @@ impl Renderer {
             max_steps: s.max_steps.clamp(1, 1024),
             ambient: [s.ambient.x, s.ambient.y, s.ambient.z, 0.0],
             extent: [longest, reach as f32, 0.0, 0.0],
+            tile: [tile, 0, 0, 0],
         };
         // A still scene (or one whose occluders stand still while lights
         // move) skips what would come out the same.
@@ -634,6 +706,9 @@ impl Renderer {
             viewport.size.x,
             viewport.size.y,
         ];
+        let tile_uv = tile as f32 / field.as_vec2();
+        let tiles_across = field.x.div_ceil(tile) as f32;
+        let composite = [vp, [tiles_across, tile_uv.x, tile_uv.y, 0.0]];
         let field_key = key(&[
             &self.frame.shadow_key().to_le_bytes(),
             bytemuck::cast_slice(&to_field.to_cols_array()),
@@ -658,7 +733,7 @@ impl Renderer {
             self.queue
                 .write_buffer(&pass.lights, 0, bytemuck::cast_slice(&lights));
             self.queue
-                .write_buffer(&pass.composite_uniform, 0, bytemuck::cast_slice(&vp));
+                .write_buffer(&pass.composite_uniform, 0, bytemuck::cast_slice(&composite));
         }
         Some(Plan {
             viewport,
@@ -668,7 +743,7 @@ impl Renderer {
     }
 
     /// Records the occluder mask, the distance field and the light map.
-    pub(super) fn encode_shadows(&mut self, encoder: &mut wgpu::CommandEncoder, plan: &Plan) {
+    pub(super) fn encode_shadows(&self, encoder: &mut wgpu::CommandEncoder, plan: &Plan) {
         let Some(pass) = self.shadow_pass.as_ref() else {
             return;
         };
@@ -682,51 +757,49 @@ impl Renderer {
             self.draw_batches(&mut mask, &self.frame.shadow_batches);
             drop(mask);
             // Each pass draws one triangle over its target; every texel is
-            // written, so nothing needs clearing or loading.
-            let mut run = |label: &str,
-                           pipeline: &wgpu::RenderPipeline,
-                           target: &wgpu::TextureView,
-                           group: (u32, &wgpu::BindGroup, u64)| {
-                let mut p = field_pass(encoder, label, target, None);
-                p.set_pipeline(pipeline);
-                p.set_bind_group(0, &pass.params_group, &[]);
-                let offsets = [(group.2 * SLOT) as u32];
-                let dynamic = if group.0 == 2 { &offsets[..] } else { &[] };
-                p.set_bind_group(group.0, group.1, dynamic);
-                p.draw(0..3, 0..1);
-            };
-            // Seeds into A, then back and forth.
-            run(
-                "shadow seed",
-                &pass.seed,
-                &sized.seeds[0],
-                (1, &sized.mask_group, 0),
-            );
+            // written, so nothing needs clearing or loading. The first
+            // jump seeds from the mask as it reads it; a field too small
+            // to jump is only seeded. Jumps cross from seeds A to B and
+            // back; the first writes B (its A group is bound, not read).
             let mut from = 0;
+            if pass.jumps == 0 {
+                let mut p = field_pass(encoder, "shadow seed", &sized.seeds[0], None);
+                p.set_pipeline(&pass.seed);
+                p.set_bind_group(0, &pass.params_group, &[]);
+                p.set_bind_group(1, &sized.mask_group, &[]);
+                p.draw(0..3, 0..1);
+            }
             for slot in (0..pass.jumps).rev() {
                 let to = 1 - from;
-                let group = (2, &sized.seeds_groups[from], u64::from(slot));
-                run("shadow jump", &pass.jump, &sized.seeds[to], group);
+                let (label, pipeline) = if slot + 1 == pass.jumps {
+                    ("shadow first jump", &pass.first_jump)
+                } else {
+                    ("shadow jump", &pass.jump)
+                };
+                let mut p = field_pass(encoder, label, &sized.seeds[to], None);
+                p.set_pipeline(pipeline);
+                p.set_bind_group(0, &pass.params_group, &[]);
+                p.set_bind_group(1, &sized.mask_group, &[]);
+                let offset = (u64::from(slot) * SLOT) as u32;
+                p.set_bind_group(2, &sized.seeds_groups[from], &[offset]);
+                p.draw(0..3, 0..1);
                 from = to;
             }
             debug_assert_eq!(from, flooded_into(pass.jumps));
         }
         if plan.build_field || plan.relight {
+            // The light pass marks the tiles it shades.
+            encoder.clear_buffer(&sized.shaded, 0, None);
             let mut p = field_pass(encoder, "shadow light", &sized.light_map, None);
             p.set_pipeline(&pass.light);
             p.set_bind_group(0, &pass.params_group, &[]);
             p.set_bind_group(3, &sized.light_groups[flooded_into(pass.jumps)], &[]);
             p.draw(0..3, 0..1);
         }
-        let passes = pass.jumps + 1;
-        if plan.build_field
-            && let Some(p) = self.shadow_pass.as_mut()
-        {
-            p.field_passes = passes;
-        }
     }
 
-    /// Multiplies what the pass has drawn so far by the light map.
+    /// Multiplies what the pass has drawn so far by the light map, where
+    /// it is below 1.
     pub(super) fn composite_shadows(&self, pass: &mut wgpu::RenderPass<'_>, plan: &Plan) {
         let Some(shadows) = self.shadow_pass.as_ref() else {
             return;
@@ -738,14 +811,18 @@ impl Renderer {
         pass.set_viewport(vp.origin.x, vp.origin.y, vp.size.x, vp.size.y, 0.0, 1.0);
         pass.set_pipeline(&shadows.composite);
         pass.set_bind_group(0, &sized.composite_group, &[]);
-        pass.draw(0..3, 0..1);
+        pass.draw(0..6, 0..sized.tiles.element_product());
     }
 
-    /// Passes the last shadowed frame's distance field took: the seeds,
-    /// then the jumps (at most `floor(log2(side))`, fewer where the
-    /// lights need less reach); 0 before any.
+    /// Passes the last shadowed frame's distance field took: the jumps
+    /// (at most `floor(log2(side))`, fewer where the lights need less
+    /// reach), the first seeding as it goes; 1 for a field a texel
+    /// across (only seeded); 0 before any.
     pub fn shadow_field_passes(&self) -> u32 {
-        self.shadow_pass.as_ref().map_or(0, |p| p.field_passes)
+        self.shadow_pass
+            .as_ref()
+            .filter(|p| p.field_key.is_some())
+            .map_or(0, |p| p.jumps.max(1))
     }
 }
 
@@ -756,20 +833,22 @@ mod tests {
     #[test]
     fn jumps_halve_to_one_as_far_as_asked() {
         let all = f32::INFINITY;
-        assert_eq!(jumps(640, all), [256, 128, 64, 32, 16, 8, 4, 2, 1]);
-        assert_eq!(jumps(512, all), [256, 128, 64, 32, 16, 8, 4, 2, 1]);
-        assert_eq!(jumps(1, all), Vec::<u32>::new());
+        // 256 down to 1.
+        assert_eq!(jumps(640, all), 9);
+        assert_eq!(jumps(512, all), 9);
+        assert_eq!(jumps(1, all), 0);
         for side in [2u32, 3, 100, 640, 1023, 4096] {
-            let n = jumps(side, all).len() as u32;
+            let n = jumps(side, all);
             assert!(n as f32 <= (side as f32).log2());
             assert!((1u32 << n) > side / 2, "{side}");
         }
-        // The fewest whose reach, 2^n - 1, is as far as asked.
-        assert_eq!(jumps(320, 22.95), [16, 8, 4, 2, 1]);
-        assert_eq!(jumps(320, 31.0), [16, 8, 4, 2, 1]);
-        assert_eq!(jumps(320, 31.5), [32, 16, 8, 4, 2, 1]);
-        assert_eq!(jumps(320, 0.0), [1], "one jump at least");
-        assert_eq!(jumps(320, f32::NAN).len(), 8);
+        // The fewest whose reach, 2^n - 1, is as far as asked: 16 down
+        // to 1 reach 31.
+        assert_eq!(jumps(320, 22.95), 5);
+        assert_eq!(jumps(320, 31.0), 5);
+        assert_eq!(jumps(320, 31.5), 6);
+        assert_eq!(jumps(320, 0.0), 1, "one jump at least");
+        assert_eq!(jumps(320, f32::NAN), 8);
     }
 
     #[test]
@@ -831,5 +910,11 @@ mod tests {
         );
         assert_eq!(field_size(Vec2::new(1e6, 3.0), 1.0), UVec2::new(4096, 3));
         assert_eq!(field_size(Vec2::new(10.0, 10.0), 0.0), UVec2::ONE);
+        // Tiles of about 32 pixels, 2 texels at least.
+        assert_eq!(tile_texels(0.25), 8);
+        assert_eq!(tile_texels(0.125), 4);
+        assert_eq!(tile_texels(1.0), 32);
+        assert_eq!(tile_texels(0.01), 2);
+        assert_eq!(tile_texels(f32::NAN), 16);
     }
 }

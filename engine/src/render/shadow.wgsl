@@ -2,7 +2,8 @@
 // fraction of the viewport's size:
 //
 // 1. seed:    every texel the occluder mask covers is its own nearest
-//             occluder texel; the rest have none yet;
+//             occluder texel; the rest have none yet (done by the first
+//             jump as it reads the mask: a pass fewer);
 // 2. jump:    jump flooding, steps halving down to 1 from as far as the
 //             march needs: each texel takes the nearest of the seeds its
 //             8 neighbours at ±step know;
@@ -15,7 +16,8 @@
 //             angular radius — as the visible part of the light: soft
 //             shadows whose penumbra widens with the light's size and the
 //             distance from the occluder, at no extra march cost;
-// 4. the composite (shadow_composite.wgsl) multiplies the scene by the light.
+// 4. the composite (shadow_composite.wgsl) multiplies the scene by the
+//             light, only in the tiles the light pass marked as shaded.
 //
 // Each is a full-field render pass (a triangle over the target, one
 // fragment a texel), not a compute dispatch: lavapipe (Mesa 22.3) keeps
@@ -33,6 +35,8 @@ struct Params {
     // x the longest ray (the field's diagonal); y the clearance known
     // where jump flooding found no occluder (its reach).
     extent: vec4<f32>,
+    // x a composite tile's side in texels (2 at least).
+    tile: vec4<u32>,
 };
 
 struct Light {
@@ -65,6 +69,10 @@ const MAX_LIGHTS: u32 = 64u;
 // shader only on uniforms read at fixed places, and reads these once for
 // all lanes where a storage buffer is read lane by lane.
 @group(3) @binding(1) var<uniform> lights: array<Light, 64>;
+// light: a flag per TILE x TILE texels, set where the light map is below
+// 1 for a pixel the tile covers; the rest of the scene is drawn as lit,
+// so the composite leaves it (x · 1 = x, to the bit).
+@group(3) @binding(2) var<storage, read_write> shaded: array<u32>;
 
 // The target stores display values (a linear format): the light is
 // encoded too, since encode(c · l) = encode(c) · encode(l) for the power
@@ -86,11 +94,16 @@ fn unpack(s: u32) -> vec2<f32> {
     return vec2<f32>(f32(s & 0xffffu), f32(s >> 16u));
 }
 
+// The seed of texel `p` before any jump: itself where the mask covers it.
+fn seed_of(p: vec2<i32>) -> u32 {
+    let covered = textureLoad(mask, p, 0).a >= 0.5;
+    return select(NONE, pack(vec2<u32>(p)), covered);
+}
+
+// Only for a field too small to jump (one texel across).
 @fragment
 fn seed_fs(@builtin(position) at: vec4<f32>) -> @location(0) u32 {
-    let p = vec2<u32>(at.xy);
-    let covered = textureLoad(mask, vec2<i32>(p), 0).a >= 0.5;
-    return select(NONE, pack(p), covered);
+    return seed_of(vec2<i32>(at.xy));
 }
 
 // Without storage reads or branches (a storage buffer is read lane by
@@ -98,18 +111,29 @@ fn seed_fs(@builtin(position) at: vec4<f32>) -> @location(0) u32 {
 // past the edge reads the edge texel, whose seed is as fair a candidate
 // as any, and a texel with no seed counts as none nearer. Meadow's eight
 // jumps: 14.3 ms before, 8.5 after.
+// A texel's seed at `q`, before this jump: from the last jump, or, for
+// the first (`FIRST`), from the mask.
+fn seed_at(q: vec2<i32>) -> u32 {
+    if FIRST {
+        return seed_of(q);
+    }
+    return textureLoad(seeds_in, q, 0).r;
+}
+
+override FIRST: bool = false;
+
 @fragment
 fn jump_fs(@builtin(position) at: vec4<f32>) -> @location(0) u32 {
     let p = vec2<i32>(at.xy);
     let here = vec2<f32>(p);
-    let last = vec2<i32>(textureDimensions(seeds_in)) - 1;
+    let last = vec2<i32>(textureDimensions(mask)) - 1;
     let s = i32(jump_step.step);
     var best = NONE;
     var best_d = 1e30;
     for (var dy = -1; dy <= 1; dy++) {
         for (var dx = -1; dx <= 1; dx++) {
             let q = clamp(p + vec2<i32>(dx, dy) * s, vec2<i32>(0), last);
-            let c = textureLoad(seeds_in, q, 0).r;
+            let c = seed_at(q);
             let d = unpack(c) - here;
             let dd = select(1e30, dot(d, d), c != NONE);
             best = select(best, c, dd < best_d);
@@ -127,6 +151,7 @@ var<private> field_size: vec2<i32>;
 var<private> longest: f32;
 var<private> flood_reach: f32;
 var<private> max_steps: u32;
+var<private> tile: i32;
 
 // The clearance at a point on the field in texels: the distance to its
 // texel's nearest occluder texel, less the half texel to that texel's
@@ -175,6 +200,19 @@ fn visible(p: vec2<f32>, dir: vec2<f32>, distance: f32, spread: f32) -> f32 {
     return clamp(seen, 0.0, 1.0);
 }
 
+// Marks the tiles whose pixels this texel's light reaches: the composite
+// filters the light map, so a pixel takes texels up to one away. The
+// tiles are wider than 2 texels, so the four corners one texel off name
+// them all.
+fn mark_shaded(p: vec2<i32>) {
+    let across = (field_size.x + tile - 1) / tile;
+    for (var c = 0; c < 4; c++) {
+        let off = vec2<i32>(c & 1, c >> 1u) * 2 - 1;
+        let t = clamp(p + off, vec2<i32>(0), field_size - 1) / tile;
+        shaded[t.y * across + t.x] = 1u;
+    }
+}
+
 @fragment
 fn light_fs(@builtin(position) at: vec4<f32>) -> @location(0) vec4<f32> {
     let p = floor(at.xy) + 0.5;
@@ -182,6 +220,7 @@ fn light_fs(@builtin(position) at: vec4<f32>) -> @location(0) vec4<f32> {
     longest = params.extent.x;
     flood_reach = params.extent.y;
     max_steps = params.max_steps;
+    tile = i32(params.tile.x);
     let count = min(params.count, MAX_LIGHTS);
     // Occluders are lit, not shadowed by themselves.
     let on_occluder = clearance(p) <= 0.0;
@@ -221,6 +260,9 @@ fn light_fs(@builtin(position) at: vec4<f32>) -> @location(0) vec4<f32> {
     }
     // Light reveals the scene as drawn; it does not brighten it.
     var l = min(sum, vec3<f32>(1.0));
+    if any(l < vec3<f32>(1.0)) {
+        mark_shaded(vec2<i32>(p));
+    }
     if encode {
         l = pow(l, vec3<f32>(1.0 / 2.2));
     }
