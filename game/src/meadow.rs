@@ -31,6 +31,8 @@ const HERO: usize = 0;
 const FARMER: usize = 1;
 /// Ticks the closing animation lasts.
 const ENDING_TICKS: u64 = 150;
+/// The shadow pass's field and light map, a fraction of the viewport.
+const SHADOW_RESOLUTION: f32 = 0.125;
 
 /// Why Meadow could not start: the file and what is wrong, in one line.
 #[derive(Debug)]
@@ -310,6 +312,11 @@ impl Game for Meadow {
             }
         }
         renderer.clear_color = Color::rgb(20, 24, 40);
+        // The sun is large and its shadows soft: a light texel per 8x8
+        // pixels draws them nearly as a quarter's 4x4 does, at a quarter
+        // of the texels (frame with shadows ~1.8x the frame without,
+        // against ~3x; benches/README.md).
+        renderer.shadows.resolution = SHADOW_RESOLUTION;
         if let Err(e) = self.build_scene() {
             eprintln!("meadow: {e}");
         }
