@@ -1,7 +1,7 @@
 //! Soft 2D shadows (the `shadows` feature): goldens of a point light over
 //! three occluders (small and large light) and a spot light; the
 //! penumbra's width against the geometry; determinism; the field's pass
-//! count.
+//! count; the composite's tiles against the light map's filtering.
 
 #![cfg(feature = "shadows")]
 
@@ -128,6 +128,55 @@ fn the_same_scene_renders_the_same_twice() {
     let (a, _) = render(&gpu, &file, Shadows2d::default());
     let (b, _) = render(&gpu, &file, Shadows2d::default());
     assert!(a == b, "two renders of one scene differ");
+}
+
+/// The composite leaves out the tiles (8x8 texels at a quarter, 32x32
+/// pixels) where the light map is 1, but the light map is filtered: a
+/// pixel by a tile's edge takes in the texel across it. A box whose hard
+/// shadow falls straight down, its sides on tile edges: the pixels just
+/// outside it, in tiles with no shaded texel, are dimmed as filtering
+/// says, and the next ones are left as drawn.
+#[test]
+fn the_composite_reaches_past_a_shaded_tile() {
+    let gpu = gpu();
+    let mut file = DisplayFile::new();
+    file.put(
+        "floor",
+        [Primitive::rect(Vec2::ZERO, SIZE.as_vec2(), Color::WHITE)],
+    );
+    // x 128..192: field texels 32..48, tile columns 4 and 5.
+    file.put(
+        "box",
+        [Primitive::rect(
+            vec2(128.0, 40.0),
+            vec2(64.0, 20.0),
+            Color::BLACK,
+        )],
+    );
+    file.set_casts_shadow("box", true).unwrap();
+    // A directional light shines down the screen.
+    file.put("sun", [light(LightKind::Directional, 0.0)]);
+    let (image, _) = render(&gpu, &file, Shadows2d::default());
+    // The light map holds display values: 1 lit, ambient 0.4 encoded in
+    // the shadow (a white floor shows them as they are).
+    let shade = (0.4f32.powf(1.0 / 2.2) * 255.0).round() / 255.0;
+    let expect = |shaded_weight: f32| 255.0 * (1.0 - shaded_weight * (1.0 - shade));
+    for y in [100, 140, 170] {
+        let red = |x: u32| f32::from(image.get_pixel(x, y)[0]);
+        // Pixel centres x + 0.5 over 4 pixels a texel: 127.5 is 0.375 of
+        // a texel past the lit centre at 31.5 toward the shaded at 32.5.
+        for (x, w) in [(126, 0.125), (127, 0.375), (192, 0.375), (193, 0.125)] {
+            assert!(
+                (red(x) - expect(w)).abs() <= 3.0,
+                "pixel ({x}, {y}): {} where filtering gives {}",
+                red(x),
+                expect(w)
+            );
+        }
+        assert_eq!(red(124), 255.0, "lit ground is left as drawn");
+        assert_eq!(red(196), 255.0, "lit ground is left as drawn");
+        assert!((red(160) - 255.0 * shade).abs() <= 2.0, "in the shadow");
+    }
 }
 
 /// Without lights the pass does nothing: the picture is the plain one.
