@@ -1,7 +1,8 @@
 //! Soft 2D shadows (the `shadows` feature): goldens of a point light over
 //! three occluders (small and large light) and a spot light; the
 //! penumbra's width against the geometry; determinism; the field's pass
-//! count; the composite's tiles against the light map's filtering.
+//! count; the composite's tiles against the light map's filtering; a
+//! letterboxed viewport.
 
 #![cfg(feature = "shadows")]
 
@@ -177,6 +178,30 @@ fn the_composite_reaches_past_a_shaded_tile() {
         assert_eq!(red(196), 255.0, "lit ground is left as drawn");
         assert!((red(160) - 255.0 * shade).abs() <= 2.0, "in the shadow");
     }
+}
+
+/// Letterboxed into a wider target (the virtual screen 40 pixels in from
+/// each side), the lit frame is the same frame, moved: field, light map
+/// and composite tiles follow the viewport, not the target.
+#[test]
+fn shadows_follow_a_letterboxed_viewport() {
+    let gpu = gpu();
+    let file = three_occluders(light(LightKind::Point, 12.0), vec2(90.0, 70.0), 0.0);
+    let (plain, _) = render(&gpu, &file, Shadows2d::default());
+    let wide = UVec2::new(SIZE.x + 80, SIZE.y);
+    let mut r = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+    r.letterbox_color = Color::rgb(255, 0, 255);
+    let target = Offscreen::new(&gpu, wide);
+    let camera = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
+    r.render(&file, &camera, target.view(), wide);
+    let boxed = target.read(&gpu).unwrap();
+    assert_eq!(
+        boxed.get_pixel(10, 90).0,
+        [255, 0, 255, 255],
+        "the letterbox"
+    );
+    let moved = image::imageops::crop_imm(&boxed, 40, 0, SIZE.x, SIZE.y).to_image();
+    assert!(plain == moved, "the letterboxed frame is another picture");
 }
 
 /// Without lights the pass does nothing: the picture is the plain one.
