@@ -22,18 +22,19 @@ fn light(kind: LightKind, radius: f32) -> Primitive {
     Primitive::Light(l)
 }
 
-/// A display file of a pale floor the size of the target.
-fn floor() -> DisplayFile {
+/// A display file of a `color` floor the size of the target.
+fn floor_of(color: Color) -> DisplayFile {
     let mut file = DisplayFile::new();
     file.put(
         "floor",
-        [Primitive::rect(
-            Vec2::ZERO,
-            SIZE.as_vec2(),
-            Color::rgb(230, 226, 214),
-        )],
+        [Primitive::rect(Vec2::ZERO, SIZE.as_vec2(), color)],
     );
     file
+}
+
+/// A pale floor.
+fn floor() -> DisplayFile {
+    floor_of(Color::rgb(230, 226, 214))
 }
 
 /// A pale floor and three occluders (a square, a disc, a triangle), and
@@ -140,11 +141,7 @@ fn the_same_scene_renders_the_same_twice() {
 #[test]
 fn the_composite_reaches_past_a_shaded_tile() {
     let gpu = gpu();
-    let mut file = DisplayFile::new();
-    file.put(
-        "floor",
-        [Primitive::rect(Vec2::ZERO, SIZE.as_vec2(), Color::WHITE)],
-    );
+    let mut file = floor_of(Color::WHITE);
     // x 128..192: field texels 32..48, tile columns 4 and 5.
     file.put(
         "box",
@@ -228,11 +225,7 @@ fn no_light_no_pass() {
 /// pixels away; the light reaching the column 240 pixels from the light,
 /// down from the wall's shadow edge (fraction of the light, 0..1).
 fn profile_behind_a_wall(gpu: &Gpu, r: f32) -> Vec<f32> {
-    let mut file = DisplayFile::new();
-    file.put(
-        "floor",
-        [Primitive::rect(Vec2::ZERO, SIZE.as_vec2(), Color::WHITE)],
-    );
+    let mut file = floor_of(Color::WHITE);
     file.put(
         "wall",
         [Primitive::rect(

@@ -131,8 +131,6 @@ struct Sized {
     /// The seeds, flooded back and forth between the two.
     seeds: [wgpu::TextureView; 2],
     light_map: wgpu::TextureView,
-    /// Tiles across and down the field.
-    tiles: UVec2,
     /// A flag per tile: the light map is below 1 in it (shadow.wgsl).
     shaded: wgpu::Buffer,
     mask_group: wgpu::BindGroup,
@@ -458,7 +456,7 @@ impl ShadowPass {
             target("seeds b", SEED_FORMAT),
         ];
         let light_map = target("light map", LIGHT_FORMAT);
-        let tiles = UVec2::new(size.x.div_ceil(tile), size.y.div_ceil(tile));
+        let tiles = tile_grid(size, tile);
         let shaded = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("shaded tiles"),
             size: u64::from(tiles.element_product()) * 4,
@@ -511,7 +509,6 @@ impl ShadowPass {
                 ],
             ),
             seeds_groups,
-            tiles,
             shaded,
             size,
             tile,
@@ -575,6 +572,12 @@ pub(crate) fn field_size(viewport: Vec2, resolution: f32) -> UVec2 {
 /// marks a texel's tiles by the corners one texel off).
 fn tile_texels(resolution: f32) -> u32 {
     ((TILE_PIXELS * usable_resolution(resolution)).round() as u32).max(2)
+}
+
+/// Composite tiles across and down a `field` of `tile`-texel tiles (the
+/// last row and column may be cut short).
+fn tile_grid(field: UVec2, tile: u32) -> UVec2 {
+    UVec2::new(field.x.div_ceil(tile), field.y.div_ceil(tile))
 }
 
 /// How many jump-flood steps a field whose longest side is `side` takes
@@ -707,7 +710,7 @@ impl Renderer {
             viewport.size.y,
         ];
         let tile_uv = tile as f32 / field.as_vec2();
-        let tiles_across = field.x.div_ceil(tile) as f32;
+        let tiles_across = tile_grid(field, tile).x as f32;
         let composite = [vp, [tiles_across, tile_uv.x, tile_uv.y, 0.0]];
         let field_key = key(&[
             &self.frame.shadow_key().to_le_bytes(),
@@ -811,7 +814,8 @@ impl Renderer {
         pass.set_viewport(vp.origin.x, vp.origin.y, vp.size.x, vp.size.y, 0.0, 1.0);
         pass.set_pipeline(&shadows.composite);
         pass.set_bind_group(0, &sized.composite_group, &[]);
-        pass.draw(0..6, 0..sized.tiles.element_product());
+        let tiles = tile_grid(sized.size, sized.tile);
+        pass.draw(0..6, 0..tiles.element_product());
     }
 
     /// Passes the last shadowed frame's distance field took: the jumps

@@ -106,11 +106,6 @@ fn seed_fs(@builtin(position) at: vec4<f32>) -> @location(0) u32 {
     return seed_of(vec2<i32>(at.xy));
 }
 
-// Without storage reads or branches (a storage buffer is read lane by
-// lane, and a software rasterizer runs both sides of a branch): a tap
-// past the edge reads the edge texel, whose seed is as fair a candidate
-// as any, and a texel with no seed counts as none nearer. Meadow's eight
-// jumps: 14.3 ms before, 8.5 after.
 // A texel's seed at `q`, before this jump: from the last jump, or, for
 // the first (`FIRST`), from the mask.
 fn seed_at(q: vec2<i32>) -> u32 {
@@ -122,6 +117,11 @@ fn seed_at(q: vec2<i32>) -> u32 {
 
 override FIRST: bool = false;
 
+// Without storage reads or branches (a storage buffer is read lane by
+// lane, and a software rasterizer runs both sides of a branch): a tap
+// past the edge reads the edge texel, whose seed is as fair a candidate
+// as any, and a texel with no seed counts as none nearer. Meadow's eight
+// jumps: 14.3 ms before, 8.5 after.
 @fragment
 fn jump_fs(@builtin(position) at: vec4<f32>) -> @location(0) u32 {
     let p = vec2<i32>(at.xy);
@@ -201,8 +201,9 @@ fn visible(p: vec2<f32>, dir: vec2<f32>, distance: f32, spread: f32) -> f32 {
 }
 
 // Marks the tiles whose pixels this texel's light reaches: the composite
-// filters the light map, so a pixel takes texels up to one away. The
-// tiles are wider than 2 texels, so the four corners one texel off name
+// filters the light map, so a pixel takes texels up to one away. A tile
+// is 2 texels wide at least, so the three texels from one before to one
+// after span two tiles at most, and the four corners one texel off name
 // them all.
 fn mark_shaded(p: vec2<i32>) {
     let across = (field_size.x + tile - 1) / tile;
