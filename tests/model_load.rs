@@ -536,3 +536,64 @@ fn morphs_skins_animations_at_rest() {
     );
     assert_eq!(model.nodes[body].mesh, Some(0));
 }
+
+/// A small file can describe far more than it holds: an accessor with no
+/// buffer view (sparse, the rest zeros) of a billion elements, one
+/// accessor read by thousands of primitives, one highly compressible
+/// image named by dozens of images. Each is refused before it is read,
+/// naming the file, instead of asking for gigabytes.
+#[test]
+fn amplifying_files_are_refused() {
+    // A billion positions, all zero but one, in a few hundred bytes.
+    let mut w = cube_writer();
+    let one = w.view(bytemuck::cast_slice(&[0u32]));
+    let value = w.view(bytemuck::cast_slice(&[1.0f32, 2.0, 3.0]));
+    w.doc["accessors"][0] = json!({
+        "componentType": 5126, "count": 1_000_000_000u64, "type": "VEC3",
+        "min": [0.0, 0.0, 0.0], "max": [1.0, 2.0, 3.0],
+        "sparse": {"count": 1,
+            "indices": {"bufferView": one, "componentType": 5125},
+            "values": {"bufferView": value}},
+    });
+    // The cube's other attributes have 24 elements: only POSITION stays.
+    w.doc["meshes"][0]["primitives"][0]["attributes"] = json!({"POSITION": 0});
+    w.doc["meshes"][0]["primitives"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("indices");
+    let e = error_of(&w.embedded(), "sparse-billion.gltf", None);
+    assert!(e.starts_with("sparse-billion.gltf"), "{e}");
+    assert!(e.contains("vertices"), "{e}");
+
+    // 100,000 vertices read by 2,000 primitives: 200 million vertices.
+    let mut w = Writer::new();
+    let grid: Vec<f32> = (0..100_000)
+        .flat_map(|i| [(i % 300) as f32, (i / 300) as f32, 0.0])
+        .collect();
+    let p = w.floats(&grid, "VEC3");
+    let prims: Vec<_> = (0..2_000)
+        .map(|_| json!({"attributes": {"POSITION": p}}))
+        .collect();
+    w.doc["meshes"] = json!([{"primitives": prims}]);
+    let n = w.node(json!({"mesh": 0}));
+    w.root(n);
+    let e = error_of(&w.embedded(), "shared-accessor.gltf", None);
+    assert!(e.starts_with("shared-accessor.gltf"), "{e}");
+    assert!(e.contains("vertices"), "{e}");
+
+    // One 8192x8192 PNG of one colour (a few hundred KB) named by 64
+    // images: 16 GiB of texels.
+    let mut w = cube_writer();
+    let mut png = Vec::new();
+    image::RgbaImage::from_pixel(8192, 8192, image::Rgba([9, 9, 9, 255]))
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .unwrap();
+    let view = w.view(&png);
+    w.doc["images"] = json!(vec![
+        json!({"bufferView": view, "mimeType": "image/png"});
+        64
+    ]);
+    let e = error_of(&w.glb(), "many-images.glb", None);
+    assert!(e.starts_with("many-images.glb"), "{e}");
+    assert!(e.contains("texels"), "{e}");
+}

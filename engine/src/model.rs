@@ -13,7 +13,10 @@
 //!
 //! Every size read from a file is bounded before anything is allocated:
 //! files up to [`MAX_FILE_BYTES`], images up to [`MAX_IMAGE_SIDE`] texels
-//! a side, and every accessor must lie inside its buffer. A malformed file
+//! a side, every accessor must lie inside its buffer, and what a whole
+//! model may ask to be read is capped ([`MAX_MODEL_VERTICES`],
+//! [`MAX_MODEL_INDICES`], [`MAX_MODEL_TEXELS`]): a small file can name
+//! far more than it holds. A malformed file
 //! is a [`ModelError`] naming it and what is wrong.
 //!
 //! ```no_run
@@ -43,6 +46,19 @@ pub const MAX_FILE_BYTES: u64 = 512 << 20;
 pub const MAX_IMAGE_SIDE: u32 = 8192;
 /// The deepest node tree accepted (deeper is taken for a cycle).
 pub const MAX_NODE_DEPTH: usize = 256;
+/// The most vertices one model's meshes may read, morph targets included
+/// (32 Mi: up to 2 GiB of vertex data). Counted before reading, since
+/// a small file can describe far more than it holds: a sparse accessor
+/// without a buffer view is zeros but for its few changes, and any
+/// number of primitives may read the same accessor.
+pub const MAX_MODEL_VERTICES: u64 = 1 << 25;
+/// The most triangle indices one model's meshes may read (128 Mi).
+pub const MAX_MODEL_INDICES: u64 = 1 << 27;
+/// The most texels one model's images may decode to (512 Mi, 2 GiB of
+/// RGBA: eight images of the largest side), summed from their headers
+/// before any is decoded. Any number of images may name the same
+/// bytes, and an image of one colour compresses a thousandfold.
+pub const MAX_MODEL_TEXELS: u64 = 1 << 29;
 
 /// What [`Model::load_with`] hands on before the images are decoded.
 #[derive(Clone, Copy, Debug)]

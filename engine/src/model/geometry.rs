@@ -6,7 +6,7 @@
 use glam::{Vec2, Vec3, Vec4};
 use gltf::accessor::{DataType, Dimensions};
 
-use super::{Aabb, MeshPart};
+use super::{Aabb, MAX_MODEL_INDICES, MAX_MODEL_VERTICES, MeshPart};
 
 /// Why an accessor cannot be read, for the message.
 type Why = String;
@@ -113,13 +113,48 @@ const INDEX: &[(DataType, Dimensions)] = &[
     (DataType::U32, Dimensions::Scalar),
 ];
 
+/// What a model's meshes may still read: vertices (morph targets'
+/// included) and triangle indices, taken before each primitive is read.
+pub(super) struct Budget {
+    vertices: u64,
+    indices: u64,
+}
+
+impl Budget {
+    /// A whole model's: [`MAX_MODEL_VERTICES`], [`MAX_MODEL_INDICES`].
+    pub(super) fn new() -> Budget {
+        Budget {
+            vertices: MAX_MODEL_VERTICES,
+            indices: MAX_MODEL_INDICES,
+        }
+    }
+
+    fn take(&mut self, vertices: u64, indices: u64) -> Result<(), Why> {
+        if vertices > self.vertices {
+            return Err(format!(
+                "it would read {vertices} vertices, past the {MAX_MODEL_VERTICES} a model may read in all"
+            ));
+        }
+        if indices > self.indices {
+            return Err(format!(
+                "it would read {indices} indices, past the {MAX_MODEL_INDICES} a model may read in all"
+            ));
+        }
+        self.vertices -= vertices;
+        self.indices -= indices;
+        Ok(())
+    }
+}
+
 /// Reads one triangle-list primitive of a mesh, with the mesh's default
-/// morph `weights`. `Ok(None)` for points and lines (not drawn).
+/// morph `weights`, out of `budget`. `Ok(None)` for points and lines
+/// (not drawn).
 pub(super) fn read(
     prim: &gltf::Primitive<'_>,
     weights: &[f32],
     buffers: &[Vec<u8>],
     needs_tangents: bool,
+    budget: &mut Budget,
 ) -> Result<Option<MeshPart>, Why> {
     use gltf::Semantic;
     use gltf::mesh::Mode;
@@ -167,6 +202,23 @@ pub(super) fn read(
     same_length(prim.get(&Semantic::Tangents), "TANGENT")?;
     same_length(prim.get(&Semantic::TexCoords(0)), "TEXCOORD_0")?;
     same_length(prim.get(&Semantic::Colors(0)), "COLOR_0")?;
+    // What this primitive reads, counted before any of it is: the
+    // morph targets applied (non-zero weights), and the triangles'
+    // indices (a list is kept as read; a strip or fan of k indices is
+    // also made into k - 2 triangles).
+    let applied = |i: usize| weights.get(i).is_some_and(|w| *w != 0.0 && w.is_finite());
+    let target_reads: u64 = prim
+        .morph_targets()
+        .enumerate()
+        .filter(|(i, _)| applied(*i))
+        .map(|(_, t)| u64::from(t.positions().is_some()) + u64::from(t.normals().is_some()))
+        .sum();
+    let index_count = prim.indices().map_or(n, |i| i.count()) as u64;
+    let index_reads = match prim.mode() {
+        gltf::mesh::Mode::Triangles => index_count,
+        _ => index_count + 3 * index_count.saturating_sub(2),
+    };
+    budget.take(n as u64 * (1 + target_reads), index_reads)?;
 
     let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
     let mut positions: Vec<Vec3> = reader
@@ -179,10 +231,10 @@ pub(super) fn read(
         .map(|it| it.map(Vec3::from).collect())
         .unwrap_or_default();
     for (i, (p, nrm, _)) in reader.read_morph_targets().enumerate() {
-        let w = weights.get(i).copied().unwrap_or(0.0);
-        if w == 0.0 || !w.is_finite() {
+        if !applied(i) {
             continue;
         }
+        let w = weights[i];
         if let Some(d) = p {
             for (v, d) in positions.iter_mut().zip(d) {
                 *v += Vec3::from(d) * w;

@@ -8,8 +8,8 @@ use base64::Engine;
 use glam::{Affine3A, Mat4, UVec2, Vec3};
 
 use super::{
-    Light, LightKind, MAX_FILE_BYTES, MAX_IMAGE_SIDE, MAX_NODE_DEPTH, Mesh, Model, ModelError,
-    ModelImage, Node, Projection, geometry, material,
+    Light, LightKind, MAX_FILE_BYTES, MAX_IMAGE_SIDE, MAX_MODEL_TEXELS, MAX_NODE_DEPTH, Mesh,
+    Model, ModelError, ModelImage, Node, Projection, geometry, material,
 };
 
 pub(super) fn load<R: Send>(
@@ -135,10 +135,7 @@ pub(super) fn from_bytes<R: Send>(
             });
             Ok((meshes, handed))
         });
-        let images = doc
-            .images()
-            .map(|img| refs.image(&img, &buffers))
-            .collect::<Result<Vec<_>, _>>();
+        let images = refs.images(doc, &buffers);
         // A panic there is a bug (a dependency's or the hook's): reported,
         // not passed on.
         let meshes = meshes.join().unwrap_or_else(|_| {
@@ -177,6 +174,7 @@ fn meshes(
     path: &str,
 ) -> Result<Vec<Mesh>, ModelError> {
     let mut meshes = Vec::new();
+    let mut budget = geometry::Budget::new();
     for m in doc.meshes() {
         let weights = m.weights().unwrap_or(&[]);
         let mut parts = Vec::new();
@@ -186,9 +184,10 @@ fn meshes(
                 .index()
                 .and_then(|i| materials.get(i))
                 .is_some_and(|m| m.normal_texture.is_some());
-            let part = geometry::read(&prim, weights, buffers, needs_tangents).map_err(|w| {
-                ModelError::data(path, format!("mesh {} primitive {k}: {w}", m.index()))
-            })?;
+            let part = geometry::read(&prim, weights, buffers, needs_tangents, &mut budget)
+                .map_err(|w| {
+                    ModelError::data(path, format!("mesh {} primitive {k}: {w}", m.index()))
+                })?;
             parts.extend(part);
         }
         meshes.push(Mesh {
@@ -246,50 +245,101 @@ impl Refs<'_> {
         Ok(dir.join(percent_decode(uri)))
     }
 
-    /// Decodes image `img`, its size bounded before its texels are.
-    fn image(&self, img: &gltf::Image<'_>, buffers: &[Vec<u8>]) -> Result<ModelImage, ModelError> {
-        let index = img.index();
-        let fail = |reason: String| ModelError::Image {
-            path: self.path.to_owned(),
-            index,
-            reason,
-        };
-        let bytes = match img.source() {
+    /// The encoded bytes of image `img`: a buffer view's or a URI's.
+    fn image_bytes<'b>(
+        &self,
+        img: &gltf::Image<'_>,
+        buffers: &'b [Vec<u8>],
+    ) -> Result<std::borrow::Cow<'b, [u8]>, ModelError> {
+        match img.source() {
             gltf::image::Source::View { view, .. } => {
                 let (start, len) = (view.offset(), view.length());
                 buffers
                     .get(view.buffer().index())
                     .and_then(|b| b.get(start..start.checked_add(len)?))
-                    .ok_or_else(|| {
-                        fail(format!(
-                            "buffer view {} passes its buffer's end",
-                            view.index()
-                        ))
+                    .map(std::borrow::Cow::Borrowed)
+                    .ok_or_else(|| ModelError::Image {
+                        path: self.path.to_owned(),
+                        index: img.index(),
+                        reason: format!("buffer view {} passes its buffer's end", view.index()),
                     })
-                    .map(std::borrow::Cow::Borrowed)?
             }
-            gltf::image::Source::Uri { uri, .. } => {
-                std::borrow::Cow::Owned(self.read(uri, &format!("image {index}"))?)
-            }
-        };
-        let mut reader = image::ImageReader::new(std::io::Cursor::new(&*bytes))
-            .with_guessed_format()
-            .map_err(|e| fail(e.to_string()))?;
-        let mut limits = image::Limits::default();
-        limits.max_image_width = Some(MAX_IMAGE_SIDE);
-        limits.max_image_height = Some(MAX_IMAGE_SIDE);
-        limits.max_alloc = Some(u64::from(MAX_IMAGE_SIDE).pow(2) * 4 * 2);
-        reader.limits(limits);
-        // into_rgba8: no copy when the image is RGBA8 already.
-        let decoded = reader
-            .decode()
-            .map_err(|e| fail(e.to_string()))?
-            .into_rgba8();
-        Ok(ModelImage {
-            size: UVec2::new(decoded.width(), decoded.height()),
-            rgba: decoded.into_raw(),
-        })
+            gltf::image::Source::Uri { uri, .. } => Ok(std::borrow::Cow::Owned(
+                self.read(uri, &format!("image {}", img.index()))?,
+            )),
+        }
     }
+
+    /// Every image's bytes, their sizes (from their headers) summed
+    /// against [`MAX_MODEL_TEXELS`] before any is decoded, then decoded.
+    fn images(
+        &self,
+        doc: &gltf::Document,
+        buffers: &[Vec<u8>],
+    ) -> Result<Vec<ModelImage>, ModelError> {
+        let mut encoded = Vec::new();
+        let mut texels = 0u64;
+        for img in doc.images() {
+            let bytes = self.image_bytes(&img, buffers)?;
+            let (w, h) = reader(&bytes)
+                .and_then(|r| r.into_dimensions().map_err(|e| e.to_string()))
+                .map_err(|reason| self.image_error(img.index(), reason))?;
+            if w.max(h) > MAX_IMAGE_SIDE {
+                return Err(self.image_error(
+                    img.index(),
+                    format!(
+                        "it is {w}x{h}, past the {MAX_IMAGE_SIDE} texels a side an image may have"
+                    ),
+                ));
+            }
+            texels += u64::from(w) * u64::from(h);
+            if texels > MAX_MODEL_TEXELS {
+                return Err(self.image_error(
+                    img.index(),
+                    format!(
+                        "with it the model's images hold {texels} texels, past the {MAX_MODEL_TEXELS} a model may decode"
+                    ),
+                ));
+            }
+            encoded.push(bytes);
+        }
+        encoded
+            .iter()
+            .enumerate()
+            .map(|(index, bytes)| decode(bytes).map_err(|reason| self.image_error(index, reason)))
+            .collect()
+    }
+
+    fn image_error(&self, index: usize, reason: String) -> ModelError {
+        ModelError::Image {
+            path: self.path.to_owned(),
+            index,
+            reason,
+        }
+    }
+}
+
+/// A reader of an encoded image, its format found from its bytes.
+fn reader(bytes: &[u8]) -> Result<image::ImageReader<std::io::Cursor<&[u8]>>, String> {
+    image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| e.to_string())
+}
+
+/// Decodes an image into RGBA8, its size bounded before its texels are.
+fn decode(bytes: &[u8]) -> Result<ModelImage, String> {
+    let mut reader = reader(bytes)?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(MAX_IMAGE_SIDE);
+    limits.max_image_height = Some(MAX_IMAGE_SIDE);
+    limits.max_alloc = Some(u64::from(MAX_IMAGE_SIDE).pow(2) * 4 * 2);
+    reader.limits(limits);
+    // into_rgba8: no copy when the image is RGBA8 already.
+    let decoded = reader.decode().map_err(|e| e.to_string())?.into_rgba8();
+    Ok(ModelImage {
+        size: UVec2::new(decoded.width(), decoded.height()),
+        rgba: decoded.into_raw(),
+    })
 }
 
 /// `%20` and friends as the bytes they stand for.
