@@ -153,6 +153,11 @@ fn hostile_sounds_are_errors_naming_the_file() {
         (hostile("sound-rate-0.wav"), "sample rate of 0"),
         (hostile("sound-empty.wav"), "empty"),
         (hostile("sound-wrong-magic.ogg"), "not a WAV"),
+        // 85 KB of Vorbis that would decode to 21 minutes: past the cap.
+        (
+            hostile("sound-silence-21-minutes.ogg"),
+            "more than 9600000 frames (20 minutes at 8000 Hz)",
+        ),
         (dir, ""),
         (PathBuf::from("/nonexistent/zoetrope.wav"), ""),
     ];

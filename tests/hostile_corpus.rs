@@ -11,7 +11,8 @@
 //! of range; for images, indexed PNGs and sounds empty, random, truncated,
 //! wrong-magic, huge-header and bad-checksum files, and sound headers with
 //! 65535 channels, rate 0 or 4 GHz, 12-bit samples, a data chunk claiming
-//! 4 GB, Ogg streams that are not Vorbis; ILBM files with short or
+//! 4 GB, Ogg streams that are not Vorbis, 85 KB of Vorbis that decode to
+//! 21 minutes (past the longest sound); ILBM files with short or
 //! overlong CRNG chunks; glTF files empty, random, truncated, with a
 //! buffer shorter than its accessor, an index out of range, a data URI
 //! that is not base64, NaN positions, a node cycle, a 50,000x50,000 image

@@ -14,7 +14,10 @@ use kira::sound::static_sound::{StaticSoundData, StaticSoundHandle};
 use kira::{AudioManager, AudioManagerSettings, Decibels, Tween};
 use thiserror::Error;
 
+mod decode;
 pub mod header;
+
+pub use decode::{MAX_SOUND_FRAMES, MAX_SOUND_SECONDS};
 
 /// Why a sound could not be loaded.
 #[derive(Debug, Error)]
@@ -159,7 +162,8 @@ impl<B: Backend> Audio<B> {
 
     /// Loads a WAV or OGG file as sound `name`. Its header is checked
     /// first ([`header`]): at most [`header::MAX_SOUND_BYTES`], 1 to 8
-    /// channels, 8 to 384 kHz.
+    /// channels (played as mono or stereo), 8 to 384 kHz; it may decode
+    /// to at most [`MAX_SOUND_SECONDS`] (and [`MAX_SOUND_FRAMES`]).
     pub fn load(&mut self, name: &str, path: impl AsRef<Path>) -> Result<(), AudioError> {
         let path = path.as_ref();
         let label = path.display().to_string();
@@ -185,8 +189,7 @@ impl<B: Backend> Audio<B> {
             message,
         };
         header::check(&bytes).map_err(fail)?;
-        let data = StaticSoundData::from_cursor(std::io::Cursor::new(bytes))
-            .map_err(|e| fail(e.to_string()))?;
+        let data = decode::decode(bytes).map_err(fail)?;
         self.sounds.insert(name.to_owned(), data);
         Ok(())
     }
