@@ -153,8 +153,9 @@ fn materials() {
         "emissiveFactor": [0.1, 0.2, 0.3],
         "alphaMode": "MASK", "alphaCutoff": 0.3, "doubleSided": true,
     }));
-    let glass =
-        w.material(json!({"alphaMode": "BLEND", "extensions": {"KHR_materials_unlit": {}}}));
+    let glass = w.material(json!({"alphaMode": "BLEND", "emissiveFactor": [1, 0.5, 0],
+        "extensions": {"KHR_materials_unlit": {},
+            "KHR_materials_emissive_strength": {"emissiveStrength": 4.0}}}));
     for m in [Some(plain), Some(glass), None] {
         let mesh = w.cube(0.5, m);
         let n = w.node(json!({"mesh": mesh}));
@@ -183,6 +184,11 @@ fn materials() {
     let g = &model.materials[1];
     assert_eq!(g.alpha, AlphaMode::Blend);
     assert!(g.unlit);
+    assert_eq!(
+        g.emissive,
+        Vec3::new(4.0, 2.0, 0.0),
+        "factor times strength"
+    );
     assert_eq!(model.meshes[2].parts[0].material, None);
 }
 

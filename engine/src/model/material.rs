@@ -129,7 +129,8 @@ pub struct Material {
     pub occlusion_texture: Option<TextureRef>,
     /// How much occlusion applies, 0..1.
     pub occlusion_strength: f32,
-    /// Emitted light, linear RGB, multiplied into the texture.
+    /// Emitted light, linear RGB, multiplied into the texture: the
+    /// emissive factor times `KHR_materials_emissive_strength`'s strength.
     pub emissive: Vec3,
     /// Emissive texture (sRGB).
     pub emissive_texture: Option<TextureRef>,
@@ -236,7 +237,13 @@ pub(super) fn read(m: gltf::Material<'_>, index: usize) -> Material {
     } else {
         Vec4::ONE
     };
-    let emissive = Vec3::from(m.emissive_factor());
+    // KHR_materials_emissive_strength scales the factor past 1 (what
+    // Blender writes for bright emission); a bad strength is ignored.
+    let strength = m
+        .emissive_strength()
+        .filter(|s| s.is_finite() && *s >= 0.0)
+        .unwrap_or(1.0);
+    let emissive = Vec3::from(m.emissive_factor()) * strength;
     let alpha = match m.alpha_mode() {
         gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
         gltf::material::AlphaMode::Mask => {
