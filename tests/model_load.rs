@@ -603,3 +603,68 @@ fn amplifying_files_are_refused() {
     assert!(e.starts_with("many-images.glb"), "{e}");
     assert!(e.contains("texels"), "{e}");
 }
+
+/// `KHR_mesh_quantization` (what gltfpack writes by default): positions
+/// as plain i16, normals as normalised i8, uvs as normalised u16, in a
+/// file that requires the extension, read as the float cube reads.
+#[test]
+fn quantized_attributes_read_as_floats() {
+    let (p, n, uv, idx) = gltf_writer::cube(0.5);
+    let mut w = Writer::new();
+    let ints = |v: &[f32], scale: f32| -> Vec<f32> { v.iter().map(|x| x * scale).collect() };
+    let positions: Vec<i16> = ints(&p, 100.0).iter().map(|&x| x as i16).collect();
+    // i8 normals padded to 4 bytes a vertex, as the spec's alignment asks.
+    let normals: Vec<i8> = n
+        .chunks(3)
+        .flat_map(|c| {
+            [
+                (c[0] * 127.0) as i8,
+                (c[1] * 127.0) as i8,
+                (c[2] * 127.0) as i8,
+                0,
+            ]
+        })
+        .collect();
+    let uvs: Vec<u16> = uv.iter().map(|&x| (x * 65535.0) as u16).collect();
+    let pv = w.view(bytemuck::cast_slice(&positions));
+    let nv = w.view(bytemuck::cast_slice(&normals));
+    w.doc["bufferViews"][nv]["byteStride"] = json!(4);
+    let uvv = w.view(bytemuck::cast_slice(&uvs));
+    let count = positions.len() / 3;
+    w.doc["accessors"] = json!([
+        {"bufferView": pv, "componentType": 5122, "count": count, "type": "VEC3",
+            "min": [-50, -50, -50], "max": [50, 50, 50]},
+        {"bufferView": nv, "componentType": 5120, "normalized": true, "count": count,
+            "type": "VEC3"},
+        {"bufferView": uvv, "componentType": 5123, "normalized": true, "count": count,
+            "type": "VEC2"},
+    ]);
+    let i = w.indices(&idx);
+    let m = w.mesh(
+        json!({"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}),
+        Some(i),
+        None,
+    );
+    let node = w.node(json!({"mesh": m, "scale": [0.01, 0.01, 0.01]}));
+    w.root(node);
+    w.doc["extensionsUsed"] = json!(["KHR_mesh_quantization"]);
+    w.doc["extensionsRequired"] = json!(["KHR_mesh_quantization"]);
+    let model = Model::from_bytes(&w.glb(), "quantized.glb", None).unwrap();
+    let part = &model.meshes[0].parts[0];
+    let float = Model::from_bytes(&cube_writer().embedded(), "cube.gltf", None).unwrap();
+    let want = &float.meshes[0].parts[0];
+    let scaled: Vec<Vec3> = want.positions.iter().map(|v| *v * 100.0).collect();
+    assert_eq!(part.positions, scaled);
+    assert_eq!(part.normals, want.normals, "127 as i8 normalised is 1");
+    assert_eq!(part.uvs, want.uvs, "65535 as u16 normalised is 1");
+    assert_eq!(part.bounds.max, Vec3::splat(50.0));
+    assert_eq!(part.indices, want.indices);
+    // The most negative normalised i8 is -1, not past it.
+    let at = w.doc["bufferViews"][nv]["byteOffset"].as_u64().unwrap() as usize;
+    w.bin[at] = (-128i8) as u8;
+    let model = Model::from_bytes(&w.glb(), "quantized.glb", None).unwrap();
+    assert_eq!(
+        model.meshes[0].parts[0].normals[0],
+        Vec3::new(-1.0, 0.0, 0.0)
+    );
+}

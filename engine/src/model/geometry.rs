@@ -4,7 +4,7 @@
 //! tangents made where the file has none.
 
 use glam::{Vec2, Vec3, Vec4};
-use gltf::accessor::{DataType, Dimensions};
+use gltf::accessor::{DataType, Dimensions, Item};
 
 use super::{Aabb, MAX_MODEL_INDICES, MAX_MODEL_VERTICES, MeshPart};
 
@@ -92,13 +92,24 @@ fn span(
 }
 
 const F32: DataType = DataType::F32;
-const VEC2: &[(DataType, Dimensions)] = &[
-    (F32, Dimensions::Vec2),
-    (DataType::U8, Dimensions::Vec2),
-    (DataType::U16, Dimensions::Vec2),
-];
-const VEC3: &[(DataType, Dimensions)] = &[(F32, Dimensions::Vec3)];
-const VEC4: &[(DataType, Dimensions)] = &[(F32, Dimensions::Vec4)];
+/// A vertex attribute of `$dims`: floats, or any integer type that
+/// `KHR_mesh_quantization` allows, normalised or not (read by
+/// [`floats`]). Read whether or not the file names the extension: the
+/// integers mean one thing either way.
+macro_rules! quantized {
+    ($dims:expr) => {
+        &[
+            (F32, $dims),
+            (DataType::I8, $dims),
+            (DataType::U8, $dims),
+            (DataType::I16, $dims),
+            (DataType::U16, $dims),
+        ]
+    };
+}
+const VEC2: &[(DataType, Dimensions)] = quantized!(Dimensions::Vec2);
+const VEC3: &[(DataType, Dimensions)] = quantized!(Dimensions::Vec3);
+const VEC4: &[(DataType, Dimensions)] = quantized!(Dimensions::Vec4);
 const COLOR: &[(DataType, Dimensions)] = &[
     (F32, Dimensions::Vec3),
     (F32, Dimensions::Vec4),
@@ -221,26 +232,27 @@ pub(super) fn read(
     budget.take(n as u64 * (1 + target_reads), index_reads)?;
 
     let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
-    let mut positions: Vec<Vec3> = reader
-        .read_positions()
+    let attribute = |s: &Semantic| prim.get(s).and_then(|a| floats::<3>(&a, buffers));
+    let mut positions: Vec<Vec3> = attribute(&Semantic::Positions)
         .ok_or("POSITION cannot be read")?
+        .into_iter()
         .map(Vec3::from)
         .collect();
-    let mut normals: Vec<Vec3> = reader
-        .read_normals()
-        .map(|it| it.map(Vec3::from).collect())
+    let mut normals: Vec<Vec3> = attribute(&Semantic::Normals)
+        .map(|v| v.into_iter().map(Vec3::from).collect())
         .unwrap_or_default();
-    for (i, (p, nrm, _)) in reader.read_morph_targets().enumerate() {
+    for (i, t) in prim.morph_targets().enumerate() {
         if !applied(i) {
             continue;
         }
         let w = weights[i];
-        if let Some(d) = p {
+        let deltas = |a: Option<gltf::Accessor<'_>>| a.and_then(|a| floats::<3>(&a, buffers));
+        if let Some(d) = deltas(t.positions()) {
             for (v, d) in positions.iter_mut().zip(d) {
                 *v += Vec3::from(d) * w;
             }
         }
-        if let Some(d) = nrm {
+        if let Some(d) = deltas(t.normals()) {
             for (v, d) in normals.iter_mut().zip(d) {
                 *v += Vec3::from(d) * w;
             }
@@ -249,13 +261,15 @@ pub(super) fn read(
     if positions.len() != n || positions.iter().any(|p| !p.is_finite()) {
         return Err("POSITION holds a value that is not a finite number".into());
     }
-    let tangents: Vec<Vec4> = reader
-        .read_tangents()
-        .map(|it| it.map(Vec4::from).collect())
+    let tangents: Vec<Vec4> = prim
+        .get(&Semantic::Tangents)
+        .and_then(|a| floats::<4>(&a, buffers))
+        .map(|v| v.into_iter().map(Vec4::from).collect())
         .unwrap_or_default();
-    let uvs: Vec<Vec2> = reader
-        .read_tex_coords(0)
-        .map(|it| it.into_f32().map(Vec2::from).collect())
+    let uvs: Vec<Vec2> = prim
+        .get(&Semantic::TexCoords(0))
+        .and_then(|a| floats::<2>(&a, buffers))
+        .map(|v| v.into_iter().map(Vec2::from).collect())
         .unwrap_or_default();
     let colors: Vec<Vec4> = reader
         .read_colors(0)
@@ -295,6 +309,50 @@ pub(super) fn read(
         part.tangents = tangents_from_uvs(&part);
     }
     Ok(Some(part))
+}
+
+/// The elements of `acc` (checked) as floats: floats as they are;
+/// integers (`KHR_mesh_quantization`) as they are, or where normalised
+/// mapped onto -1..1 (signed, the most negative clamped) or 0..1.
+fn floats<const N: usize>(acc: &gltf::Accessor<'_>, buffers: &[Vec<u8>]) -> Option<Vec<[f32; N]>>
+where
+    [f32; N]: Item,
+    [i8; N]: Item,
+    [u8; N]: Item,
+    [i16; N]: Item,
+    [u16; N]: Item,
+{
+    let normalized = acc.normalized();
+    match acc.data_type() {
+        F32 => convert(acc, buffers, |x: f32| x),
+        DataType::I8 if normalized => {
+            convert(acc, buffers, |x: i8| (f32::from(x) / 127.0).max(-1.0))
+        }
+        DataType::U8 if normalized => convert(acc, buffers, |x: u8| f32::from(x) / 255.0),
+        DataType::I16 if normalized => {
+            convert(acc, buffers, |x: i16| (f32::from(x) / 32767.0).max(-1.0))
+        }
+        DataType::U16 if normalized => convert(acc, buffers, |x: u16| f32::from(x) / 65535.0),
+        DataType::I8 => convert(acc, buffers, |x: i8| f32::from(x)),
+        DataType::U8 => convert(acc, buffers, |x: u8| f32::from(x)),
+        DataType::I16 => convert(acc, buffers, |x: i16| f32::from(x)),
+        DataType::U16 => convert(acc, buffers, |x: u16| f32::from(x)),
+        _ => None,
+    }
+}
+
+/// `acc`'s elements, arrays of `N` components of `T`, each mapped by `f`.
+fn convert<T: Copy, const N: usize>(
+    acc: &gltf::Accessor<'_>,
+    buffers: &[Vec<u8>],
+    f: impl Fn(T) -> f32,
+) -> Option<Vec<[f32; N]>>
+where
+    [T; N]: Item,
+{
+    let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(Vec::as_slice);
+    let elements = gltf::accessor::Iter::<[T; N]>::new(acc.clone(), data)?;
+    Some(elements.map(|e| e.map(&f)).collect())
 }
 
 /// Strips and fans as lists of three indices a triangle.

@@ -86,8 +86,13 @@ pub(super) fn from_bytes<R: Send>(
             )));
         }
     }
-    let document =
-        gltf::Document::from_json(document.into_json()).map_err(|e| format(e.to_string()))?;
+    // KHR_mesh_quantization only widens the types an attribute's accessor
+    // may have, and those are read here (geometry.rs); the gltf crate
+    // would refuse a file that requires it.
+    let mut root = document.into_json();
+    root.extensions_required
+        .retain(|e| e != "KHR_mesh_quantization");
+    let document = gltf::Document::from_json(root).map_err(|e| format(e.to_string()))?;
     let doc = &document;
     let refs = Refs { path, dir };
     let mut buffers = Vec::new();
