@@ -83,6 +83,10 @@ override looked: bool = true;
 // the shader takes them as worked out beforehand: a software rasterizer
 // works out a sum of uniforms again for every pixel.
 override fixed_surface: bool = false;
+// The material's metallic factor is 0: its specular colour at normal
+// incidence is the dielectric's grey 0.04, so the Fresnel term is one
+// number for all three channels (folded, not worked out per channel).
+override dielectric: bool = false;
 // The target stores display values (a linear format): the shader
 // encodes sRGB. Fixed by the target, so a constant, not a branch.
 override encode: bool = true;
@@ -302,7 +306,12 @@ fn light_on(s: Surface, k: u32) -> vec3<f32> {
     let fall = t.w * shadow_of(k, s.world, s.geometric, l, t.w * max(dot(s.geometric, l), 0.0));
     let h = normalize(l + s.v);
     let v_h = max(dot(s.v, h), 0.0);
-    let f = s.f0 + (1.0 - s.f0) * pow(1.0 - v_h, 5.0);
+    var f: vec3<f32>;
+    if dielectric {
+        f = vec3<f32>(0.04 + (1.0 - 0.04) * pow(1.0 - v_h, 5.0));
+    } else {
+        f = s.f0 + (1.0 - s.f0) * pow(1.0 - v_h, 5.0);
+    }
     let spec = f * ggx(max(dot(s.n, h), 0.0), s.a2) * smith(s.n_v, n_l, s.a2);
     return ((1.0 - f) * s.diffuse + spec) * light.color.rgb * (fall * n_l);
 }

@@ -156,6 +156,11 @@ pub(super) struct Pipeline {
     /// triangles wind the other way round, so front faces are clockwise
     /// (as glTF asks).
     mirrored: bool,
+    /// The material's metallic factor is 0, so its specular colour is
+    /// the same grey 0.04 for every pixel: the Fresnel term is worked out
+    /// once, not per channel (a constant the compiler folds, as a
+    /// hand-written shader for one material would).
+    dielectric: bool,
 }
 
 /// The `features` bits of a material's textures (one a slot).
@@ -524,6 +529,7 @@ impl MeshPass {
             ("tile_lights", f64::from(key.lights)),
             ("encode", f64::from(u8::from(!self.format.is_srgb()))),
             ("double_sided", f64::from(u8::from(key.double_sided))),
+            ("dielectric", f64::from(u8::from(key.dielectric))),
             ("looked", f64::from(u8::from(looked))),
             (
                 "fixed_surface",

@@ -207,6 +207,8 @@ pub(super) fn pipeline_of(m: &Material, images: usize) -> super::Pipeline {
         lights: 0,
         look: false,
         mirrored: false,
+        // A metallic-roughness texture only scales the factor.
+        dielectric: m.metallic == 0.0,
     }
 }
 
