@@ -347,6 +347,11 @@ fn malformed_files() {
         "cycle",
     ));
     cases.push((
+        "twice.gltf",
+        edit(&|w| w.doc["scenes"][0]["nodes"] = json!([0, 0])),
+        "listed twice",
+    ));
+    cases.push((
         "type.gltf",
         edit(&|w| w.doc["accessors"][0]["type"] = json!("SCALAR")),
         "not what the attribute needs",

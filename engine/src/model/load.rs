@@ -445,6 +445,19 @@ fn nodes(doc: &gltf::Document, path: &str) -> Result<(Vec<Node>, Vec<usize>), Mo
             format!("node {r} is a root of the scene and has a parent"),
         ));
     }
+    // A root listed twice would be instantiated twice, its whole tree
+    // each time: a short list of one big tree's root, repeated, would
+    // ask for millions of segments.
+    let mut listed = vec![false; nodes.len()];
+    if let Some(&r) = roots
+        .iter()
+        .find(|&&r| std::mem::replace(&mut listed[r], true))
+    {
+        return Err(ModelError::data(
+            path,
+            format!("node {r} is listed twice among the scene's roots"),
+        ));
+    }
     Ok((nodes, roots))
 }
 
