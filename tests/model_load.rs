@@ -513,6 +513,52 @@ proptest::proptest! {
     }
 }
 
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+    /// Each of the cube's attribute accessors given any component type,
+    /// normalised or not, any count, offset and stride (the forms
+    /// `KHR_mesh_quantization` opens, and the lies around them): read or
+    /// refused, never a panic, every error naming the file.
+    #[test]
+    fn attribute_types_and_strides_fail_cleanly(
+        edits in proptest::collection::vec((
+            0..3usize,
+            proptest::sample::select(vec![5120u32, 5121, 5122, 5123, 5125, 5126]),
+            proptest::prelude::any::<bool>(),
+            proptest::option::of(0..40usize),
+            proptest::option::of(0..16usize),
+            proptest::option::of(0..64usize),
+        ), 1..4),
+    ) {
+        let mut w = cube_writer();
+        for (acc, kind, normalized, count, offset, stride) in edits {
+            let a = &mut w.doc["accessors"][acc];
+            a["componentType"] = json!(kind);
+            a["normalized"] = json!(normalized);
+            if let Some(c) = count {
+                a["count"] = json!(c);
+            }
+            if let Some(o) = offset {
+                a["byteOffset"] = json!(o);
+            }
+            if let Some(s) = stride {
+                let view = a["bufferView"].as_u64().unwrap() as usize;
+                w.doc["bufferViews"][view]["byteStride"] = json!(s);
+            }
+        }
+        match Model::from_bytes(&w.glb(), "typed.glb", None) {
+            Ok(m) => {
+                let p = &m.meshes[0].parts[0];
+                proptest::prop_assert!(p.positions.iter().all(|v| v.is_finite()));
+            }
+            Err(e) => {
+                let e = e.to_string();
+                proptest::prop_assert!(e.starts_with("typed.glb"), "{}", e);
+            }
+        }
+    }
+}
+
 /// Files with morph targets, skins and animations load and stand at
 /// rest: the mesh's default weights applied, the skin and the animation
 /// read past.
