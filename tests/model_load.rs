@@ -710,6 +710,21 @@ fn quantized_attributes_read_as_floats() {
     assert_eq!(part.uvs, want.uvs, "65535 as u16 normalised is 1");
     assert_eq!(part.bounds.max, Vec3::splat(50.0));
     assert_eq!(part.indices, want.indices);
+    // Integer uvs not marked normalised: as integers under the
+    // extension, normalised without it (the core spec's only kind).
+    w.doc["accessors"][2]["normalized"] = json!(false);
+    let raw = Model::from_bytes(&w.glb(), "quantized.glb", None).unwrap();
+    assert_eq!(raw.meshes[0].parts[0].uvs[0], Vec2::new(0.0, 65535.0));
+    let mut core = Writer {
+        doc: w.doc.clone(),
+        bin: w.bin.clone(),
+    };
+    for key in ["extensionsUsed", "extensionsRequired"] {
+        core.doc.as_object_mut().unwrap().remove(key);
+    }
+    let core = Model::from_bytes(&core.glb(), "core.glb", None).unwrap();
+    assert_eq!(core.meshes[0].parts[0].uvs, want.uvs);
+    w.doc["accessors"][2]["normalized"] = json!(true);
     // The most negative normalised i8 is -1, not past it.
     let at = w.doc["bufferViews"][nv]["byteOffset"].as_u64().unwrap() as usize;
     w.bin[at] = (-128i8) as u8;

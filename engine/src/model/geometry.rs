@@ -158,13 +158,15 @@ impl Budget {
 }
 
 /// Reads one triangle-list primitive of a mesh, with the mesh's default
-/// morph `weights`, out of `budget`. `Ok(None)` for points and lines
-/// (not drawn).
+/// morph `weights`, out of `budget`; `quantized` when the file uses
+/// `KHR_mesh_quantization` (else integer attributes count as
+/// normalised). `Ok(None)` for points and lines (not drawn).
 pub(super) fn read(
     prim: &gltf::Primitive<'_>,
     weights: &[f32],
     buffers: &[Vec<u8>],
     needs_tangents: bool,
+    quantized: bool,
     budget: &mut Budget,
 ) -> Result<Option<MeshPart>, Why> {
     use gltf::Semantic;
@@ -232,7 +234,10 @@ pub(super) fn read(
     budget.take(n as u64 * (1 + target_reads), index_reads)?;
 
     let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
-    let attribute = |s: &Semantic| prim.get(s).and_then(|a| floats::<3>(&a, buffers));
+    let attribute = |s: &Semantic| {
+        prim.get(s)
+            .and_then(|a| floats::<3>(&a, buffers, quantized))
+    };
     let mut positions: Vec<Vec3> = attribute(&Semantic::Positions)
         .ok_or("POSITION cannot be read")?
         .into_iter()
@@ -246,7 +251,8 @@ pub(super) fn read(
             continue;
         }
         let w = weights[i];
-        let deltas = |a: Option<gltf::Accessor<'_>>| a.and_then(|a| floats::<3>(&a, buffers));
+        let deltas =
+            |a: Option<gltf::Accessor<'_>>| a.and_then(|a| floats::<3>(&a, buffers, quantized));
         if let Some(d) = deltas(t.positions()) {
             for (v, d) in positions.iter_mut().zip(d) {
                 *v += Vec3::from(d) * w;
@@ -263,12 +269,12 @@ pub(super) fn read(
     }
     let tangents: Vec<Vec4> = prim
         .get(&Semantic::Tangents)
-        .and_then(|a| floats::<4>(&a, buffers))
+        .and_then(|a| floats::<4>(&a, buffers, quantized))
         .map(|v| v.into_iter().map(Vec4::from).collect())
         .unwrap_or_default();
     let uvs: Vec<Vec2> = prim
         .get(&Semantic::TexCoords(0))
-        .and_then(|a| floats::<2>(&a, buffers))
+        .and_then(|a| floats::<2>(&a, buffers, quantized))
         .map(|v| v.into_iter().map(Vec2::from).collect())
         .unwrap_or_default();
     let colors: Vec<Vec4> = reader
@@ -312,9 +318,15 @@ pub(super) fn read(
 }
 
 /// The elements of `acc` (checked) as floats: floats as they are;
-/// integers (`KHR_mesh_quantization`) as they are, or where normalised
-/// mapped onto -1..1 (signed, the most negative clamped) or 0..1.
-fn floats<const N: usize>(acc: &gltf::Accessor<'_>, buffers: &[Vec<u8>]) -> Option<Vec<[f32; N]>>
+/// integers (`KHR_mesh_quantization`, when `quantized`) as they are, or
+/// where normalised (always, when not `quantized`: the core spec's only
+/// integer attributes, uvs, are) mapped onto -1..1 (signed, the most
+/// negative clamped) or 0..1.
+fn floats<const N: usize>(
+    acc: &gltf::Accessor<'_>,
+    buffers: &[Vec<u8>],
+    quantized: bool,
+) -> Option<Vec<[f32; N]>>
 where
     [f32; N]: Item,
     [i8; N]: Item,
@@ -322,7 +334,7 @@ where
     [i16; N]: Item,
     [u16; N]: Item,
 {
-    let normalized = acc.normalized();
+    let normalized = acc.normalized() || !quantized;
     match acc.data_type() {
         F32 => convert(acc, buffers, |x: f32| x),
         DataType::I8 if normalized => {

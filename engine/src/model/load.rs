@@ -180,6 +180,9 @@ fn meshes(
 ) -> Result<Vec<Mesh>, ModelError> {
     let mut meshes = Vec::new();
     let mut budget = geometry::Budget::new();
+    // Without KHR_mesh_quantization, integer uvs are normalised whether
+    // or not the file says so (the core spec allows no other kind).
+    let quantized = doc.extensions_used().any(|e| e == "KHR_mesh_quantization");
     for m in doc.meshes() {
         let weights = m.weights().unwrap_or(&[]);
         let mut parts = Vec::new();
@@ -189,10 +192,17 @@ fn meshes(
                 .index()
                 .and_then(|i| materials.get(i))
                 .is_some_and(|m| m.normal_texture.is_some());
-            let part = geometry::read(&prim, weights, buffers, needs_tangents, &mut budget)
-                .map_err(|w| {
-                    ModelError::data(path, format!("mesh {} primitive {k}: {w}", m.index()))
-                })?;
+            let part = geometry::read(
+                &prim,
+                weights,
+                buffers,
+                needs_tangents,
+                quantized,
+                &mut budget,
+            )
+            .map_err(|w| {
+                ModelError::data(path, format!("mesh {} primitive {k}: {w}", m.index()))
+            })?;
             parts.extend(part);
         }
         meshes.push(Mesh {
