@@ -236,46 +236,39 @@ pub(super) fn read(
     let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
     let attribute = |s: &Semantic| {
         prim.get(s)
-            .and_then(|a| floats::<3>(&a, buffers, quantized))
+            .and_then(|a| floats::<3, Vec3>(&a, buffers, quantized))
     };
-    let mut positions: Vec<Vec3> = attribute(&Semantic::Positions)
-        .ok_or("POSITION cannot be read")?
-        .into_iter()
-        .map(Vec3::from)
-        .collect();
-    let mut normals: Vec<Vec3> = attribute(&Semantic::Normals)
-        .map(|v| v.into_iter().map(Vec3::from).collect())
-        .unwrap_or_default();
+    let mut positions = attribute(&Semantic::Positions).ok_or("POSITION cannot be read")?;
+    let mut normals = attribute(&Semantic::Normals).unwrap_or_default();
     for (i, t) in prim.morph_targets().enumerate() {
         if !applied(i) {
             continue;
         }
         let w = weights[i];
-        let deltas =
-            |a: Option<gltf::Accessor<'_>>| a.and_then(|a| floats::<3>(&a, buffers, quantized));
+        let deltas = |a: Option<gltf::Accessor<'_>>| {
+            a.and_then(|a| floats::<3, Vec3>(&a, buffers, quantized))
+        };
         if let Some(d) = deltas(t.positions()) {
             for (v, d) in positions.iter_mut().zip(d) {
-                *v += Vec3::from(d) * w;
+                *v += d * w;
             }
         }
         if let Some(d) = deltas(t.normals()) {
             for (v, d) in normals.iter_mut().zip(d) {
-                *v += Vec3::from(d) * w;
+                *v += d * w;
             }
         }
     }
     if positions.len() != n || positions.iter().any(|p| !p.is_finite()) {
         return Err("POSITION holds a value that is not a finite number".into());
     }
-    let tangents: Vec<Vec4> = prim
+    let tangents = prim
         .get(&Semantic::Tangents)
-        .and_then(|a| floats::<4>(&a, buffers, quantized))
-        .map(|v| v.into_iter().map(Vec4::from).collect())
+        .and_then(|a| floats::<4, Vec4>(&a, buffers, quantized))
         .unwrap_or_default();
-    let uvs: Vec<Vec2> = prim
+    let uvs = prim
         .get(&Semantic::TexCoords(0))
-        .and_then(|a| floats::<2>(&a, buffers, quantized))
-        .map(|v| v.into_iter().map(Vec2::from).collect())
+        .and_then(|a| floats::<2, Vec2>(&a, buffers, quantized))
         .unwrap_or_default();
     let colors: Vec<Vec4> = reader
         .read_colors(0)
@@ -321,12 +314,13 @@ pub(super) fn read(
 /// integers (`KHR_mesh_quantization`, when `quantized`) as they are, or
 /// where normalised (always, when not `quantized`: the core spec's only
 /// integer attributes, uvs, are) mapped onto -1..1 (signed, the most
-/// negative clamped) or 0..1.
-fn floats<const N: usize>(
+/// negative clamped) or 0..1. Collected straight into `O` (a glam
+/// vector): a model's attributes are most of its load.
+fn floats<const N: usize, O: From<[f32; N]>>(
     acc: &gltf::Accessor<'_>,
     buffers: &[Vec<u8>],
     quantized: bool,
-) -> Option<Vec<[f32; N]>>
+) -> Option<Vec<O>>
 where
     [f32; N]: Item,
     [i8; N]: Item,
@@ -353,18 +347,19 @@ where
     }
 }
 
-/// `acc`'s elements, arrays of `N` components of `T`, each mapped by `f`.
-fn convert<T: Copy, const N: usize>(
+/// `acc`'s elements, arrays of `N` components of `T`, each component
+/// mapped by `f`.
+fn convert<T: Copy, const N: usize, O: From<[f32; N]>>(
     acc: &gltf::Accessor<'_>,
     buffers: &[Vec<u8>],
     f: impl Fn(T) -> f32,
-) -> Option<Vec<[f32; N]>>
+) -> Option<Vec<O>>
 where
     [T; N]: Item,
 {
     let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(Vec::as_slice);
     let elements = gltf::accessor::Iter::<[T; N]>::new(acc.clone(), data)?;
-    Some(elements.map(|e| e.map(&f)).collect())
+    Some(elements.map(|e| O::from(e.map(&f))).collect())
 }
 
 /// Strips and fans as lists of three indices a triangle.
