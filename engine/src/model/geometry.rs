@@ -234,26 +234,21 @@ pub(super) fn read(
     budget.take(n as u64 * (1 + target_reads), index_reads)?;
 
     let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
-    let attribute = |s: &Semantic| {
-        prim.get(s)
-            .and_then(|a| floats::<3, Vec3>(&a, buffers, quantized))
-    };
-    let mut positions = attribute(&Semantic::Positions).ok_or("POSITION cannot be read")?;
-    let mut normals = attribute(&Semantic::Normals).unwrap_or_default();
+    let vec3s =
+        |a: Option<gltf::Accessor<'_>>| a.and_then(|a| floats::<3, Vec3>(&a, buffers, quantized));
+    let mut positions = vec3s(prim.get(&Semantic::Positions)).ok_or("POSITION cannot be read")?;
+    let mut normals = vec3s(prim.get(&Semantic::Normals)).unwrap_or_default();
     for (i, t) in prim.morph_targets().enumerate() {
         if !applied(i) {
             continue;
         }
         let w = weights[i];
-        let deltas = |a: Option<gltf::Accessor<'_>>| {
-            a.and_then(|a| floats::<3, Vec3>(&a, buffers, quantized))
-        };
-        if let Some(d) = deltas(t.positions()) {
+        if let Some(d) = vec3s(t.positions()) {
             for (v, d) in positions.iter_mut().zip(d) {
                 *v += d * w;
             }
         }
-        if let Some(d) = deltas(t.normals()) {
+        if let Some(d) = vec3s(t.normals()) {
             for (v, d) in normals.iter_mut().zip(d) {
                 *v += d * w;
             }

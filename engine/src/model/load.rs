@@ -12,6 +12,9 @@ use super::{
     Model, ModelError, ModelImage, Node, Projection, geometry, material,
 };
 
+/// The extension whose integer attributes geometry.rs reads.
+const QUANTIZATION: &str = "KHR_mesh_quantization";
+
 pub(super) fn load<R: Send>(
     path: &Path,
     meshes_read: impl FnOnce(super::MeshesRead<'_>) -> R + Send,
@@ -90,8 +93,7 @@ pub(super) fn from_bytes<R: Send>(
     // may have, and those are read here (geometry.rs); the gltf crate
     // would refuse a file that requires it.
     let mut root = document.into_json();
-    root.extensions_required
-        .retain(|e| e != "KHR_mesh_quantization");
+    root.extensions_required.retain(|e| e != QUANTIZATION);
     let document = gltf::Document::from_json(root).map_err(|e| format(e.to_string()))?;
     let doc = &document;
     let refs = Refs { path, dir };
@@ -182,7 +184,7 @@ fn meshes(
     let mut budget = geometry::Budget::new();
     // Without KHR_mesh_quantization, integer uvs are normalised whether
     // or not the file says so (the core spec allows no other kind).
-    let quantized = doc.extensions_used().any(|e| e == "KHR_mesh_quantization");
+    let quantized = doc.extensions_used().any(|e| e == QUANTIZATION);
     for m in doc.meshes() {
         let weights = m.weights().unwrap_or(&[]);
         let mut parts = Vec::new();
@@ -273,10 +275,11 @@ impl Refs<'_> {
                     .get(view.buffer().index())
                     .and_then(|b| b.get(start..start.checked_add(len)?))
                     .map(std::borrow::Cow::Borrowed)
-                    .ok_or_else(|| ModelError::Image {
-                        path: self.path.to_owned(),
-                        index: img.index(),
-                        reason: format!("buffer view {} passes its buffer's end", view.index()),
+                    .ok_or_else(|| {
+                        self.image_error(
+                            img.index(),
+                            format!("buffer view {} passes its buffer's end", view.index()),
+                        )
                     })
             }
             gltf::image::Source::Uri { uri, .. } => Ok(std::borrow::Cow::Owned(
