@@ -1091,3 +1091,78 @@ fn khronos_sparse_accessor_and_vertex_colours() {
         assert!(c[low] < 0.6 * high && high > 60.0, "{p}: {c:?}");
     }
 }
+
+/// An untextured lit cube of `rgba` (linear) glowing `emissive`, as
+/// `name` at `t`.
+fn add_lit_cube(s: &mut Scene, name: &str, rgba: [f32; 4], emissive: [f32; 3], t: Affine3A) {
+    let mut w = Writer::new();
+    let mat = w.material(json!({
+        "pbrMetallicRoughness": {"baseColorFactor": rgba, "metallicFactor": 0, "roughnessFactor": 0.5},
+        "emissiveFactor": emissive}));
+    let mesh = w.cube(0.5, Some(mat));
+    let n = w.node(json!({"name": "cube", "mesh": mesh}));
+    w.root(n);
+    let model = load(&w, "cube.gltf");
+    let meshes = s.renderer.add_model(&model).unwrap();
+    meshes.instantiate(&model, &mut s.file, name, t).unwrap();
+}
+
+/// The ambient light and emission of an untextured material are worked
+/// out per material when the lighting changes, not per pixel: a frame
+/// drawn after the lighting changed, or after a model was added, is the
+/// frame a renderer lit that way from the start draws. Opaque surfaces
+/// are written fully opaque whatever their colour's alpha.
+#[test]
+fn lighting_changes_reach_untextured_materials() {
+    use zoetrope::render::Lighting;
+    let left = Affine3A::from_translation(Vec3::new(-0.8, 0.0, 0.0));
+    let right = Affine3A::from_translation(Vec3::new(0.8, 0.0, 0.0));
+    let camera = Camera3d::perspective(Vec3::new(0.0, 1.5, 4.0), Vec3::ZERO, 50f32.to_radians());
+    let dim = Lighting::default();
+    let bright = Lighting {
+        ambient: Vec3::new(0.5, 0.3, 0.1),
+        exposure: 1.6,
+    };
+    let setup = |s: &mut Scene| {
+        add_lit_cube(s, "a", [0.2, 0.6, 0.3, 0.4], [0.0, 0.0, 0.2], left);
+        let (l, t) = sun(Vec3::new(-0.3, -1.0, -0.5), 2.0);
+        light(s, "sun", l, t);
+        s.renderer.camera_3d = Some(camera);
+    };
+    // Drawn dim, then bright, then with a second model added.
+    let mut s = scene();
+    setup(&mut s);
+    let first = s.render(SIZE);
+    s.renderer.lighting = bright;
+    let changed = s.render(SIZE);
+    add_lit_cube(&mut s, "b", [0.7, 0.2, 0.2, 1.0], [0.3, 0.1, 0.0], right);
+    let added = s.render(SIZE);
+
+    let fresh = |lighting: Lighting, both: bool| {
+        let mut s = scene();
+        s.renderer.lighting = lighting;
+        setup(&mut s);
+        if both {
+            add_lit_cube(&mut s, "b", [0.7, 0.2, 0.2, 1.0], [0.3, 0.1, 0.0], right);
+        }
+        s.render(SIZE)
+    };
+    assert_eq!(first, fresh(dim, false), "the first frame");
+    assert_eq!(changed, fresh(bright, false), "after the lighting changed");
+    assert_eq!(added, fresh(bright, true), "after a model was added");
+
+    let at = |img: &image::RgbaImage, p: Vec3| color_at(img, &camera, p);
+    let front = Vec3::new(-0.8, 0.0, 0.5);
+    let (d, b) = (at(&first, front), at(&changed, front));
+    println!("front face dim {d:?} bright {b:?}");
+    assert!(
+        b[0] > d[0] + 40 && b[1] > d[1] + 20,
+        "more ambient light and exposure: {d:?} to {b:?}"
+    );
+    assert_eq!(
+        d[3], 255,
+        "an opaque surface of alpha 0.4 is written opaque"
+    );
+    let other = at(&added, Vec3::new(0.8, 0.0, 0.5));
+    assert!(other[0] > other[2] + 60, "the added red cube: {other:?}");
+}

@@ -52,10 +52,19 @@ struct Material {
     diffuse: vec4<f32>,
     // ... and rgb how much ambient light it returns.
     ambient: vec4<f32>,
+    // rgb that ambient light plus the emission, both exposed, under the
+    // frame's lighting (written again when it changes): read where no
+    // texture varies them. llvmpipe fetches each uniform a fragment
+    // shader reads lane by lane, bounds-checked: about 25 instructions a
+    // number, far more than the arithmetic it saves.
+    glow: vec4<f32>,
     // Two rows of each texture's uv transform, in the bit order.
     uv: array<vec4<f32>, 10>,
 };
 
+// True only in the blended pipelines: elsewhere the colour's alpha is
+// not written (so not read).
+override blended: bool = true;
 // True only in the cut-out pipelines: elsewhere the discard is compiled
 // out, keeping the early depth test.
 override cutout: bool = false;
@@ -126,7 +135,7 @@ struct BareIn {
 // Everything: vertex colours and a normal map's tangent frame.
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
-    @location(0) world: vec3<f32>,
+    @location(0) to_eye: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) uv: vec2<f32>,
     @location(3) color: vec4<f32>,
@@ -139,7 +148,7 @@ struct VertexOut {
 // or a normal map.
 struct PlainOut {
     @builtin(position) clip: vec4<f32>,
-    @location(0) world: vec3<f32>,
+    @location(0) to_eye: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) uv: vec2<f32>,
     @location(5) @interpolate(flat) highlight: f32,
@@ -149,7 +158,7 @@ struct PlainOut {
 // Untinted, unhighlighted instances of a textured material ...
 struct UvOut {
     @builtin(position) clip: vec4<f32>,
-    @location(0) world: vec3<f32>,
+    @location(0) to_eye: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) uv: vec2<f32>,
 };
@@ -157,7 +166,7 @@ struct UvOut {
 // ... and of one without textures: the least.
 struct BareOut {
     @builtin(position) clip: vec4<f32>,
-    @location(0) world: vec3<f32>,
+    @location(0) to_eye: vec3<f32>,
     @location(1) normal: vec3<f32>,
 };
 
@@ -168,14 +177,18 @@ fn place(v: BareIn) -> BareOut {
     let world = model * vec4<f32>(v.position, 1.0);
     var out: BareOut;
     out.clip = scene.clip_from_world * world;
-    out.world = world.xyz;
+    // The way to the eye rather than the place: a fragment lit by suns
+    // alone then reads no eye from the uniforms (see Material's glow:
+    // each number read there costs a fetch per lane), and the place is
+    // the eye less it where a light or shadow needs it.
+    out.to_eye = scene.eye.xyz - world.xyz;
     out.normal = normal_m * v.normal;
     return out;
 }
 
 // A fragment of a pipeline that hands on less, with what it lacks.
-fn unlooked(clip: vec4<f32>, world: vec3<f32>, normal: vec3<f32>, uv: vec2<f32>) -> VertexOut {
-    return VertexOut(clip, world, normal, uv, vec4<f32>(1.0), vec4<f32>(0.0), 0.0, vec4<f32>(1.0));
+fn unlooked(clip: vec4<f32>, to_eye: vec3<f32>, normal: vec3<f32>, uv: vec2<f32>) -> VertexOut {
+    return VertexOut(clip, to_eye, normal, uv, vec4<f32>(1.0), vec4<f32>(0.0), 0.0, vec4<f32>(1.0));
 }
 
 @vertex
@@ -185,29 +198,29 @@ fn mesh_bare_vs(v: BareIn) -> BareOut {
 
 @fragment
 fn mesh_bare_fs(in: BareOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    return shade(unlooked(in.clip, in.world, in.normal, vec2<f32>(0.0)), front);
+    return shade(unlooked(in.clip, in.to_eye, in.normal, vec2<f32>(0.0)), front);
 }
 
 @vertex
 fn mesh_uv_vs(v: BareIn, @location(2) uv: vec2<f32>) -> UvOut {
     let p = place(v);
-    return UvOut(p.clip, p.world, p.normal, uv);
+    return UvOut(p.clip, p.to_eye, p.normal, uv);
 }
 
 @fragment
 fn mesh_uv_fs(in: UvOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    return shade(unlooked(in.clip, in.world, in.normal, in.uv), front);
+    return shade(unlooked(in.clip, in.to_eye, in.normal, in.uv), front);
 }
 
 @vertex
 fn mesh_plain_vs(v: BareIn, @location(2) uv: vec2<f32>, @location(12) tint: vec4<f32>) -> PlainOut {
     let p = place(v);
-    return PlainOut(p.clip, p.world, p.normal, uv, v.n0.w, tint);
+    return PlainOut(p.clip, p.to_eye, p.normal, uv, v.n0.w, tint);
 }
 
 @fragment
 fn mesh_plain_fs(in: PlainOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    var full = unlooked(in.clip, in.world, in.normal, in.uv);
+    var full = unlooked(in.clip, in.to_eye, in.normal, in.uv);
     full.highlight = in.highlight;
     full.tint = in.tint;
     return shade(full, front);
@@ -224,7 +237,7 @@ fn mesh_vs(
     let p = place(v);
     let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
     let t = vec4<f32>((model * vec4<f32>(tangent.xyz, 0.0)).xyz, tangent.w);
-    return VertexOut(p.clip, p.world, p.normal, uv, color, t, v.n0.w, tint);
+    return VertexOut(p.clip, p.to_eye, p.normal, uv, color, t, v.n0.w, tint);
 }
 
 fn uv_of(k: u32, uv: vec2<f32>) -> vec2<f32> {
@@ -382,15 +395,16 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
             // Ambient: diffuse, and the specular colour as it faces the eye.
             reflectance = base.rgb * (1.0 - metallic) + f0 * 0.25;
         }
-        let v = normalize(scene.eye.xyz - in.world);
+        let world = scene.eye.xyz - in.to_eye;
+        let v = normalize(in.to_eye);
         let n_v = max(dot(n, v), 1e-4);
-        let surface = Surface(in.world, n, geometric, v, n_v, a2, f0, diffuse);
+        let surface = Surface(world, n, geometric, v, n_v, a2, f0, diffuse);
         var lit = vec3<f32>(0.0);
         if reach_first {
             // Which lights reach the fragment at all: a cheap test each.
             var reach = 0u;
             for (var k = 0u; k < tile_lights; k++) {
-                let t = toward(scene.lights[k], in.world);
+                let t = toward(scene.lights[k], world);
                 reach |= select(0u, 1u << k, t.w * dot(n, t.xyz) > 0.0);
             }
             // Only those are shaded. A software rasterizer runs every
@@ -422,12 +436,15 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
             if tile_lights > 6u { lit += light_on(surface, 6u); }
             if tile_lights > 7u { lit += light_on(surface, 7u); }
         }
-        let ambient = scene.ambient.rgb * reflectance * ao;
-        var emissive = material.emissive.rgb;
-        if (bits & 16u) != 0u {
-            emissive *= textureSample(emissive_tex, emissive_s, uv_of(4u, in.uv)).rgb;
+        var glow = material.glow.rgb;
+        if !fixed_surface || (bits & 24u) != 0u {
+            var emissive = material.emissive.rgb;
+            if (bits & 16u) != 0u {
+                emissive *= textureSample(emissive_tex, emissive_s, uv_of(4u, in.uv)).rgb;
+            }
+            glow = scene.ambient.rgb * reflectance * ao + emissive * scene.ambient.w;
         }
-        rgb = tonemap(lit + ambient + emissive * scene.ambient.w);
+        rgb = tonemap(lit + glow);
     }
     if looked {
         rgb = mix(rgb, vec3<f32>(1.0, 0.86, 0.0), in.highlight * 0.45);
@@ -435,5 +452,11 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     if encode {
         rgb = encode_srgb(rgb);
     }
-    return vec4<f32>(rgb, base.a);
+    // Opaque and cut-out surfaces are drawn fully opaque, whatever their
+    // colour's alpha (as glTF has it), which then need not be read.
+    var alpha = 1.0;
+    if blended {
+        alpha = base.a;
+    }
+    return vec4<f32>(rgb, alpha);
 }

@@ -212,6 +212,9 @@ pub(crate) struct MeshPass {
     /// without GPU data.
     meshes: Vec<Option<GpuMesh>>,
     materials: Vec<GpuMaterial>,
+    /// The lighting every material's glow was last written for (`None`
+    /// once a material is added).
+    glows_for: Option<Lighting>,
     white: wgpu::TextureView,
     flat_normal: wgpu::TextureView,
     samplers: HashMap<Sampler, wgpu::Sampler>,
@@ -352,6 +355,7 @@ impl MeshPass {
             depth: None,
             meshes: Vec::new(),
             materials: Vec::new(),
+            glows_for: None,
             samplers: HashMap::new(),
             scratch: Vec::new(),
             runs: Vec::new(),
@@ -482,6 +486,7 @@ impl MeshPass {
             let group = self.material(device, queue, m, textures);
             self.materials.push(group);
         }
+        self.glows_for = None;
         let parts = parts
             .meshes
             .into_iter()
@@ -524,6 +529,7 @@ impl MeshPass {
         let looked = key.look || extras;
         let constants = [
             ("cutout", f64::from(u8::from(key.pass == Pass::Mask))),
+            ("blended", f64::from(u8::from(key.pass == Pass::Blend))),
             ("features", f64::from(key.features)),
             ("suns_only", f64::from(u8::from(key.suns_only))),
             ("tile_lights", f64::from(key.lights)),
@@ -655,6 +661,12 @@ impl MeshPass {
         #[cfg(feature = "shadows")] shadows: &shadow_plan::Shadows3d,
     ) -> Drawn {
         let mut drawn = Drawn::default();
+        if self.glows_for != Some(*lighting) {
+            for m in &self.materials {
+                m.light(queue, lighting);
+            }
+            self.glows_for = Some(*lighting);
+        }
         let mut scene = scene(camera, size, lighting, lights);
         // Every mesh's world bounds (the lights' tiles are cut to them),
         // and the casters' (opaque and cut-out: how deep shadow maps reach).

@@ -19,11 +19,38 @@ pub(super) struct MaterialGpu {
     reflect: [f32; 4],
     diffuse: [f32; 4],
     ambient: [f32; 4],
+    glow: [f32; 4],
     uv: [[f32; 4]; 10],
 }
 
+/// Where `glow` lies in [`MaterialGpu`] (bytes).
+const GLOW_OFFSET: u64 = std::mem::offset_of!(MaterialGpu, glow) as u64;
+
 pub(super) struct GpuMaterial {
     pub(super) bind_group: wgpu::BindGroup,
+    uniform: wgpu::Buffer,
+    /// How much ambient light the surface returns, and its emission
+    /// (linear RGB): what its `glow` is made of (read by the shader only
+    /// where no texture varies them across the surface).
+    reflectance: Vec3,
+    emissive: Vec3,
+}
+
+impl GpuMaterial {
+    /// Writes the material's `glow` for `lighting`: the ambient light
+    /// it returns plus its emission, both exposed. The shader reads it
+    /// instead of multiplying four uniforms together at every pixel:
+    /// llvmpipe fetches each uniform a fragment shader reads lane by
+    /// lane (bounds-checked, about 25 instructions a number), so a
+    /// number worked out here saves more than its arithmetic.
+    pub(super) fn light(&self, queue: &wgpu::Queue, lighting: &super::Lighting) {
+        let glow = (lighting.ambient * self.reflectance + self.emissive) * lighting.exposure;
+        queue.write_buffer(
+            &self.uniform,
+            GLOW_OFFSET,
+            bytemuck::bytes_of(&glow.extend(0.0).to_array()),
+        );
+    }
 }
 
 /// The `features` bit of an unlit material (below it, one bit a
@@ -149,7 +176,12 @@ impl MeshPass {
             layout: &self.material_layout,
             entries: &entries,
         });
-        GpuMaterial { bind_group }
+        GpuMaterial {
+            bind_group,
+            uniform,
+            reflectance: Vec3::from_slice(&gpu.ambient[..3]),
+            emissive: m.emissive,
+        }
     }
 }
 
