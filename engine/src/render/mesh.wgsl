@@ -11,8 +11,9 @@ struct Light {
     position: vec4<f32>,
     // xyz the direction light travels; w 1 / range² (0: no range).
     direction: vec4<f32>,
-    // rgb colour times intensity.
-    color: vec4<f32>,
+    // rgb colour times intensity, as half floats: x r and g, y b (see
+    // Material's `colors`).
+    color: vec4<u32>,
     // Spot factor clamp((cos - x) * y + z): spots x cos(outer), y
     // 1 / (cos(inner) - cos(outer)), z 0; other lights 0, 0, 1.
     cone: vec4<f32>,
@@ -48,16 +49,17 @@ struct Material {
     // once (read by `fixed_surface` pipelines): rgb the specular colour
     // at normal incidence, w roughness to the fourth (GGX's alpha²) ...
     reflect: vec4<f32>,
-    // ... rgb the diffuse colour over pi ...
-    diffuse: vec4<f32>,
     // ... and rgb how much ambient light it returns.
     ambient: vec4<f32>,
-    // rgb that ambient light plus the emission, both exposed, under the
-    // frame's lighting (written again when it changes): read where no
-    // texture varies them. llvmpipe fetches each uniform a fragment
-    // shader reads lane by lane, bounds-checked: about 25 instructions a
-    // number, far more than the arithmetic it saves.
-    glow: vec4<f32>,
+    // The diffuse colour over pi, then the glow: the ambient light it
+    // returns plus its emission, both exposed, under the frame's
+    // lighting (written again when that changes), read where no texture
+    // varies them. As half floats, two to a word (x r and g of the
+    // first; y its b and the glow's r; z the glow's g and b): llvmpipe
+    // fetches each word of a uniform that a fragment shader reads lane
+    // by lane, bounds-checked, about 25 instructions a word, where
+    // unpacking two halves is one.
+    colors: vec4<u32>,
     // Two rows of each texture's uv transform, in the bit order.
     uv: array<vec4<f32>, 10>,
 };
@@ -178,8 +180,8 @@ fn place(v: BareIn) -> BareOut {
     var out: BareOut;
     out.clip = scene.clip_from_world * world;
     // The way to the eye rather than the place: a fragment lit by suns
-    // alone then reads no eye from the uniforms (see Material's glow:
-    // each number read there costs a fetch per lane), and the place is
+    // alone then reads no eye from the uniforms (see Material's colors:
+    // each word read there costs a fetch per lane), and the place is
     // the eye less it where a light or shadow needs it.
     out.to_eye = scene.eye.xyz - world.xyz;
     out.normal = normal_m * v.normal;
@@ -326,7 +328,8 @@ fn light_on(s: Surface, k: u32) -> vec3<f32> {
         f = s.f0 + (1.0 - s.f0) * pow(1.0 - v_h, 5.0);
     }
     let spec = f * ggx(max(dot(s.n, h), 0.0), s.a2) * smith(s.n_v, n_l, s.a2);
-    return ((1.0 - f) * s.diffuse + spec) * light.color.rgb * (fall * n_l);
+    let color = vec3<f32>(unpack2x16float(light.color.x), unpack2x16float(light.color.y).x);
+    return ((1.0 - f) * s.diffuse + spec) * color * (fall * n_l);
 }
 
 @fragment
@@ -385,7 +388,9 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         }
         var a2 = material.reflect.w;
         var f0 = material.reflect.rgb;
-        var diffuse = material.diffuse.rgb;
+        let first = unpack2x16float(material.colors.x);
+        let mid = unpack2x16float(material.colors.y);
+        var diffuse = vec3<f32>(first, mid.x);
         var reflectance = material.ambient.rgb;
         if !fixed_surface {
             let a = max(roughness * roughness, 0.002);
@@ -436,7 +441,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
             if tile_lights > 6u { lit += light_on(surface, 6u); }
             if tile_lights > 7u { lit += light_on(surface, 7u); }
         }
-        var glow = material.glow.rgb;
+        var glow = vec3<f32>(mid.y, unpack2x16float(material.colors.z));
         if !fixed_surface || (bits & 24u) != 0u {
             var emissive = material.emissive.rgb;
             if (bits & 16u) != 0u {

@@ -60,8 +60,20 @@ struct Instance {
 struct LightGpu {
     position: [f32; 4],
     direction: [f32; 4],
-    color: [f32; 4],
+    /// Half floats (see `half_words`).
+    color: [u32; 4],
     cone: [f32; 4],
+}
+
+/// `a` then `b` as six half floats two to a word, as mesh.wgsl's
+/// `unpack2x16float` reads them (the first in the low half), clamped to
+/// what a half holds; the last word 0. A fragment shader on llvmpipe
+/// fetches each word of a uniform lane by lane: two numbers a word
+/// halve that cost.
+fn half_words(a: Vec3, b: Vec3) -> [u32; 4] {
+    let half = |v: f32| u32::from(half::f16::from_f32(v.clamp(-65504.0, 65504.0)).to_bits());
+    let pair = |lo: f32, hi: f32| half(lo) | half(hi) << 16;
+    [pair(a.x, a.y), pair(a.z, b.x), pair(b.y, b.z), 0]
 }
 
 #[repr(C)]
@@ -1083,9 +1095,10 @@ fn scene(camera: &Camera3d, size: UVec2, lighting: &Lighting, lights: &[LightDra
         s.lights[n] = LightGpu {
             position: position.to_array(),
             direction: dir.extend(inv_range2).to_array(),
-            color: (l.light.color * (l.light.intensity * lighting.exposure))
-                .extend(0.0)
-                .to_array(),
+            color: half_words(
+                l.light.color * (l.light.intensity * lighting.exposure),
+                Vec3::ZERO,
+            ),
             cone,
         };
     }

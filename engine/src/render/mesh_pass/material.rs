@@ -17,38 +17,39 @@ pub(super) struct MaterialGpu {
     emissive: [f32; 4],
     params: [f32; 4],
     reflect: [f32; 4],
-    diffuse: [f32; 4],
     ambient: [f32; 4],
-    glow: [f32; 4],
+    colors: [u32; 4],
     uv: [[f32; 4]; 10],
 }
 
-/// Where `glow` lies in [`MaterialGpu`] (bytes).
-const GLOW_OFFSET: u64 = std::mem::offset_of!(MaterialGpu, glow) as u64;
+/// Where `colors` lies in [`MaterialGpu`] (bytes).
+const COLORS_OFFSET: u64 = std::mem::offset_of!(MaterialGpu, colors) as u64;
 
 pub(super) struct GpuMaterial {
     pub(super) bind_group: wgpu::BindGroup,
     uniform: wgpu::Buffer,
-    /// How much ambient light the surface returns, and its emission
-    /// (linear RGB): what its `glow` is made of (read by the shader only
-    /// where no texture varies them across the surface).
+    /// The diffuse colour over pi, how much ambient light the surface
+    /// returns, and its emission (linear RGB): what its `colors` are
+    /// made of (read by the shader only where no texture varies them).
+    diffuse: Vec3,
     reflectance: Vec3,
     emissive: Vec3,
 }
 
 impl GpuMaterial {
-    /// Writes the material's `glow` for `lighting`: the ambient light
-    /// it returns plus its emission, both exposed. The shader reads it
-    /// instead of multiplying four uniforms together at every pixel:
-    /// llvmpipe fetches each uniform a fragment shader reads lane by
-    /// lane (bounds-checked, about 25 instructions a number), so a
-    /// number worked out here saves more than its arithmetic.
+    /// Writes the material's `colors` for `lighting`: the diffuse colour
+    /// and the glow, the ambient light it returns plus its emission,
+    /// both exposed. The shader reads the glow instead of multiplying
+    /// four uniforms together at every pixel: llvmpipe fetches each word
+    /// of a uniform a fragment shader reads lane by lane (bounds-checked,
+    /// about 25 instructions a word), so a number worked out here saves
+    /// more than its arithmetic, and half floats halve the fetches.
     pub(super) fn light(&self, queue: &wgpu::Queue, lighting: &super::Lighting) {
         let glow = (lighting.ambient * self.reflectance + self.emissive) * lighting.exposure;
         queue.write_buffer(
             &self.uniform,
-            GLOW_OFFSET,
-            bytemuck::bytes_of(&glow.extend(0.0).to_array()),
+            COLORS_OFFSET,
+            bytemuck::bytes_of(&super::half_words(self.diffuse, glow)),
         );
     }
 }
@@ -57,19 +58,19 @@ impl GpuMaterial {
 /// texture slot).
 const UNLIT: u32 = 32;
 
-/// mesh.wgsl's `reflect`, `diffuse` and `ambient` of `m`'s factors,
-/// worked out as its shader would.
-fn surface(m: &Material) -> MaterialGpu {
+/// mesh.wgsl's `reflect` and `ambient` of `m`'s factors, worked out as
+/// its shader would, and the diffuse colour over pi.
+fn surface(m: &Material) -> (MaterialGpu, Vec3) {
     let base = m.base_color.truncate();
     let a = (m.roughness * m.roughness).max(0.002);
     let f0 = Vec3::splat(0.04).lerp(base, m.metallic);
     let dielectric = base * (1.0 - m.metallic);
-    MaterialGpu {
+    let gpu = MaterialGpu {
         reflect: f0.extend(a * a).to_array(),
-        diffuse: (dielectric / std::f32::consts::PI).extend(0.0).to_array(),
         ambient: (dielectric + f0 * 0.25).extend(0.0).to_array(),
         ..MaterialGpu::default()
-    }
+    };
+    (gpu, dielectric / std::f32::consts::PI)
 }
 
 impl MeshPass {
@@ -141,12 +142,13 @@ impl MeshPass {
             AlphaMode::Mask(c) => c,
             _ => -1.0,
         };
+        let (surface, diffuse) = surface(m);
         let gpu = MaterialGpu {
             base: m.base_color.to_array(),
             emissive: m.emissive.extend(m.normal_scale).to_array(),
             params: [m.metallic, m.roughness, m.occlusion_strength, cutoff],
             uv,
-            ..surface(m)
+            ..surface
         };
         let uniform = super::buffer_with(
             device,
@@ -179,6 +181,7 @@ impl MeshPass {
         GpuMaterial {
             bind_group,
             uniform,
+            diffuse,
             reflectance: Vec3::from_slice(&gpu.ambient[..3]),
             emissive: m.emissive,
         }
