@@ -11,8 +11,9 @@ struct Light {
     position: vec4<f32>,
     // xyz the direction light travels; w 1 / range² (0: no range).
     direction: vec4<f32>,
-    // rgb colour times intensity, as half floats: x r and g, y b (see
-    // Material's `colors`).
+    // Half floats (see Material's `colors`): rgb colour times intensity
+    // (x r and g, y b), then the way to the light (y's second half its
+    // x, z its y and z), which is all a sun needs of its place.
     color: vec4<u32>,
     // Spot factor clamp((cos - x) * y + z): spots x cos(outer), y
     // 1 / (cos(inner) - cos(outer)), z 0; other lights 0, 0, 1.
@@ -265,7 +266,8 @@ fn smith(n_v: f32, n_l: f32, a2: f32) -> f32 {
 // the sun), cut smoothly to nothing at the range, and the spot's cone.
 fn toward(light: Light, world: vec3<f32>) -> vec4<f32> {
     if suns_only {
-        return vec4<f32>(light.position.xyz, 1.0);
+        let to = vec3<f32>(unpack2x16float(light.color.y).y, unpack2x16float(light.color.z));
+        return vec4<f32>(to, 1.0);
     }
     let positional = light.position.w;
     let to = light.position.xyz - world * positional;

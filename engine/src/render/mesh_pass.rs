@@ -60,20 +60,18 @@ struct Instance {
 struct LightGpu {
     position: [f32; 4],
     direction: [f32; 4],
-    /// Half floats (see `half_words`).
+    /// Half floats (see `half_words`): the colour, then the way to it.
     color: [u32; 4],
     cone: [f32; 4],
 }
 
-/// `a` then `b` as six half floats two to a word, as mesh.wgsl's
-/// `unpack2x16float` reads them (the first in the low half), clamped to
-/// what a half holds; the last word 0. A fragment shader on llvmpipe
-/// fetches each word of a uniform lane by lane: two numbers a word
-/// halve that cost.
-fn half_words(a: Vec3, b: Vec3) -> [u32; 4] {
+/// Eight numbers as half floats two to a word, as mesh.wgsl's
+/// `unpack2x16float` reads them (the first of a pair in the low half),
+/// clamped to what a half holds. A fragment shader on llvmpipe fetches
+/// each word of a uniform lane by lane: two numbers a word halve that.
+fn half_words(v: [f32; 8]) -> [u32; 4] {
     let half = |v: f32| u32::from(half::f16::from_f32(v.clamp(-65504.0, 65504.0)).to_bits());
-    let pair = |lo: f32, hi: f32| half(lo) | half(hi) << 16;
-    [pair(a.x, a.y), pair(a.z, b.x), pair(b.y, b.z), 0]
+    std::array::from_fn(|k| half(v[2 * k]) | half(v[2 * k + 1]) << 16)
 }
 
 #[repr(C)]
@@ -1095,12 +1093,29 @@ fn scene(camera: &Camera3d, size: UVec2, lighting: &Lighting, lights: &[LightDra
         s.lights[n] = LightGpu {
             position: position.to_array(),
             direction: dir.extend(inv_range2).to_array(),
-            color: half_words(
-                l.light.color * (l.light.intensity * lighting.exposure),
-                Vec3::ZERO,
-            ),
+            color: {
+                let c = l.light.color * (l.light.intensity * lighting.exposure);
+                let to = -dir;
+                half_words([c.x, c.y, c.z, to.x, to.y, to.z, 0.0, 0.0])
+            },
             cone,
         };
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::half_words;
+
+    /// Pairs go low half first, as WGSL's `unpack2x16float` reads them;
+    /// what a half cannot hold is clamped, not made infinite.
+    #[test]
+    fn half_words_pack_pairs_low_first() {
+        let w = half_words([1.0, -2.0, 0.5, 70000.0, -1e9, 0.0, 0.25, 65504.0]);
+        assert_eq!(w[0], 0x3c00 | 0xc000 << 16);
+        assert_eq!(w[1], 0x3800 | 0x7bff << 16);
+        assert_eq!(w[2], 0xfbff);
+        assert_eq!(w[3], 0x3400 | 0x7bff << 16);
+    }
 }

@@ -49,7 +49,16 @@ impl GpuMaterial {
         queue.write_buffer(
             &self.uniform,
             COLORS_OFFSET,
-            bytemuck::bytes_of(&super::half_words(self.diffuse, glow)),
+            bytemuck::bytes_of(&super::half_words([
+                self.diffuse.x,
+                self.diffuse.y,
+                self.diffuse.z,
+                glow.x,
+                glow.y,
+                glow.z,
+                0.0,
+                0.0,
+            ])),
         );
     }
 }
