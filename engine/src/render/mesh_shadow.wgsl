@@ -15,13 +15,12 @@ struct ShadowLight {
 };
 
 struct ShadowLayer {
+    // A symmetric projection of the light's view, so its first two rows
+    // point along the map's +u and -v in the world.
     clip_from_world: mat4x4<f32>,
-    // World units one uv unit covers at light-view depth d: x + y * d;
-    // z near, w far.
+    // World units one uv unit covers at light-view depth d: x + y * d
+    // (y 0: orthographic); z near, w far.
     params: vec4<f32>,
-    // The world directions of +u and +v (w of `right`: 1 orthographic).
-    right: vec4<f32>,
-    down: vec4<f32>,
 };
 
 struct Shadows {
@@ -113,7 +112,7 @@ fn orthographic(layer: ShadowLayer) -> bool {
     if (map_kinds & 1u) == 0u {
         return false;
     }
-    return layer.right.w > 0.5;
+    return layer.params.y == 0.0;
 }
 
 // A map's depth as a distance from the light along its view.
@@ -193,8 +192,11 @@ fn map_shadow(sl: ShadowLight, k: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f
     // across the map, so a wide filter on a sloping surface compares
     // each tap with the surface there, not at the centre.
     let slope = 1.0 / max(n_l, 0.1);
-    let du = dot(n, layer.right.xyz) * slope * world_per_uv;
-    let dv = dot(n, layer.down.xyz) * slope * world_per_uv;
+    let m = layer.clip_from_world;
+    let right = normalize(vec3<f32>(m[0].x, m[1].x, m[2].x));
+    let down = -normalize(vec3<f32>(m[0].y, m[1].y, m[2].y));
+    let du = dot(n, right) * slope * world_per_uv;
+    let dv = dot(n, down) * slope * world_per_uv;
     // d(depth)/d(distance): constant for an orthographic map.
     let z_per_world = select(layer.params.z * layer.params.w / ((layer.params.w - layer.params.z) * receiver * receiver), 1.0 / (layer.params.w - layer.params.z), orthographic(layer));
 

@@ -12,7 +12,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::camera::rh::proj::directx;
 use glam::camera::rh::view::look_to_mat4;
-use glam::{Mat4, UVec2, Vec3, Vec4};
+use glam::{Mat4, UVec2, Vec3};
 
 use super::MAX_LIGHTS;
 use crate::model::{Aabb, LightKind, Projection};
@@ -100,12 +100,9 @@ pub(crate) struct ShadowLightGpu {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub(crate) struct LayerGpu {
     pub clip_from_world: [[f32; 4]; 4],
-    /// World units a uv unit covers at depth d: x + y·d; near, far.
+    /// World units a uv unit covers at depth d: x + y·d (y 0 for an
+    /// orthographic map); near, far.
     pub params: [f32; 4],
-    /// +u in the world; w 1 for an orthographic map.
-    pub right: [f32; 4],
-    /// +v in the world.
-    pub down: [f32; 4],
 }
 
 /// What mesh_shadow.wgsl's `Shadows` holds.
@@ -327,7 +324,7 @@ fn cascade(
     let view = look_to_mat4(eye, dir, up_for(dir));
     let depth = back + radius;
     let proj = directx::orthographic(-radius, radius, -radius, radius, 0.0, depth);
-    layer(proj * view, &view, [2.0 * radius, 0.0, 0.0, depth], true)
+    layer(proj * view, [2.0 * radius, 0.0, 0.0, depth])
 }
 
 /// A perspective map from `pos` down `dir` with a half-angle of
@@ -335,7 +332,7 @@ fn cascade(
 fn perspective(pos: Vec3, dir: Vec3, tan_half: f32, near: f32, far: f32) -> LayerGpu {
     let view = look_to_mat4(pos, dir, up_for(dir));
     let proj = directx::perspective(2.0 * tan_half.atan(), 1.0, near, far);
-    layer(proj * view, &view, [0.0, 2.0 * tan_half, near, far], false)
+    layer(proj * view, [0.0, 2.0 * tan_half, near, far])
 }
 
 /// A positional light's map depths: from near it to past the farthest
@@ -354,14 +351,14 @@ fn positional_range(pos: Vec3, range: Option<f32>, casters: Aabb) -> (f32, f32) 
     (near, far.max(near * 4.0))
 }
 
-fn layer(clip: Mat4, view: &Mat4, params: [f32; 4], ortho: bool) -> LayerGpu {
-    let right = view.row(0).truncate();
-    let down = -view.row(1).truncate();
+/// A map's layer. Its projection is symmetric, so the shader finds the
+/// light view's axes in the clip matrix's first two rows (each word a
+/// fragment shader reads from a uniform costs a fetch per lane on
+/// llvmpipe: see mesh.wgsl's Material).
+fn layer(clip: Mat4, params: [f32; 4]) -> LayerGpu {
     LayerGpu {
         clip_from_world: clip.to_cols_array_2d(),
         params,
-        right: right.extend(if ortho { 1.0 } else { 0.0 }).to_array(),
-        down: Vec4::from((down, 0.0)).to_array(),
     }
 }
 
