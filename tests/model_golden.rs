@@ -142,11 +142,23 @@ fn flat(w: &mut Writer, rgba: [f32; 4], mode: &str) -> usize {
         "alphaMode": mode, "extensions": {"KHR_materials_unlit": {}}}))
 }
 
-/// A model of one cube of side `2h` and material `mat`, added to the
-/// renderer and instantiated as `name` at `t`.
+/// A model of one unlit cube of side `2h` and colour `rgba`, added to
+/// the renderer and instantiated as `name` at `t`.
 fn add_cube(s: &mut Scene, name: &str, h: f32, rgba: [f32; 4], mode: &str, t: Affine3A) {
+    add_cube_of(s, name, h, |w| flat(w, rgba, mode), t);
+}
+
+/// A model of one cube of side `2h` and the material `material` writes,
+/// added to the renderer and instantiated as `name` at `t`.
+fn add_cube_of(
+    s: &mut Scene,
+    name: &str,
+    h: f32,
+    material: impl FnOnce(&mut Writer) -> usize,
+    t: Affine3A,
+) {
     let mut w = Writer::new();
-    let mat = flat(&mut w, rgba, mode);
+    let mat = material(&mut w);
     let mesh = w.cube(h, Some(mat));
     let n = w.node(json!({"name": "cube", "mesh": mesh}));
     w.root(n);
@@ -1095,16 +1107,12 @@ fn khronos_sparse_accessor_and_vertex_colours() {
 /// An untextured lit cube of `rgba` (linear) glowing `emissive`, as
 /// `name` at `t`.
 fn add_lit_cube(s: &mut Scene, name: &str, rgba: [f32; 4], emissive: [f32; 3], t: Affine3A) {
-    let mut w = Writer::new();
-    let mat = w.material(json!({
-        "pbrMetallicRoughness": {"baseColorFactor": rgba, "metallicFactor": 0, "roughnessFactor": 0.5},
-        "emissiveFactor": emissive}));
-    let mesh = w.cube(0.5, Some(mat));
-    let n = w.node(json!({"name": "cube", "mesh": mesh}));
-    w.root(n);
-    let model = load(&w, "cube.gltf");
-    let meshes = s.renderer.add_model(&model).unwrap();
-    meshes.instantiate(&model, &mut s.file, name, t).unwrap();
+    let material = |w: &mut Writer| {
+        w.material(json!({
+            "pbrMetallicRoughness": {"baseColorFactor": rgba, "metallicFactor": 0, "roughnessFactor": 0.5},
+            "emissiveFactor": emissive}))
+    };
+    add_cube_of(s, name, 0.5, material, t);
 }
 
 /// The ambient light and emission of an untextured material are worked
