@@ -220,3 +220,30 @@ fn uploads_follow_changes() {
     assert_eq!(frame(&mut rig, &file), 41 * instance + view, "b grew");
     assert_eq!(frame(&mut rig, &file), view);
 }
+
+/// Children of a parent changed last all carry its revision: one hidden,
+/// the next takes its place in the order with the same revision and
+/// transform, and must still be drawn as itself, not as the one before.
+#[test]
+fn a_sibling_in_a_hidden_siblings_place_is_drawn_as_itself() {
+    let mut rig = Rig::new();
+    let image = rig.image;
+    let mut file = DisplayFile::new();
+    file.put("parent", []);
+    file.put("a", content(image, 3, 0, 1));
+    file.put("b", content(image, 3, 0, 4));
+    file.set_parent("a", Some("parent")).unwrap();
+    file.set_parent("b", Some("parent")).unwrap();
+    rig.draw(false, &file);
+    file.set_transform(
+        "parent",
+        Affine3A::from_translation(Vec3::new(5.0, 3.0, 0.0)),
+    )
+    .unwrap();
+    rig.draw(false, &file);
+    file.set_visibility("a", false).unwrap();
+    let kept = rig.draw(false, &file);
+    let (mut fresh, _) = renderer(&rig.gpu, 1.0);
+    assert_eq!(rig.kept.encode(&file).sprites, fresh.encode(&file).sprites);
+    assert!(kept == rig.draw(true, &file), "pixels differ");
+}

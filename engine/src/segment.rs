@@ -184,6 +184,10 @@ pub struct SegmentRow<'a> {
 pub struct SegmentView<'a> {
     /// Segment name.
     pub name: &'a str,
+    /// Unique to the segment among all the file ever held: kept through
+    /// rename and replace, never given to another. A renderer keys what
+    /// it keeps of a segment by it (cheaper than comparing names).
+    pub id: u64,
     /// Its primitives, in local space.
     pub primitives: &'a [Primitive],
     /// Local-to-world transform: the parent chain's transforms composed
@@ -1028,6 +1032,7 @@ impl DisplayFile {
         let seg = self.seg(slot);
         Some(SegmentView {
             name: &seg.name,
+            id: seg.born,
             primitives: &seg.primitives,
             transform,
             highlighted: seg.attributes.highlighted,

@@ -262,14 +262,7 @@ impl Frame {
             let before = segments.get(i).filter(|_| aligned);
             if !before.is_some_and(|e| e.matches(&seg)) {
                 let sizes = before.map(|e| (e.sprites.len(), e.shapes.len()));
-                // What was there is most often this segment, changed (a
-                // moving mesh is encoded anew every frame): its name's
-                // allocation serves again.
-                let name = segments
-                    .get_mut(i)
-                    .filter(|e| *e.name == *seg.name)
-                    .map(|e| std::mem::take(&mut e.name));
-                let entry = self.encode_segment(&seg, images, s_at, v_at, sizes, name);
+                let entry = self.encode_segment(&seg, images, s_at, v_at, sizes);
                 if sizes != Some((entry.sprites.len(), entry.shapes.len())) {
                     // Everything after moved: it is encoded anew.
                     aligned = false;
@@ -313,7 +306,7 @@ impl Frame {
     /// Encodes `seg` to start at instance `s_at` and vertex `v_at`: in
     /// place of the segment that was there, of `before` instances and
     /// vertices, when it encodes to as many; else in place of everything
-    /// from there on. `name`, where given, holds `seg`'s name already.
+    /// from there on.
     fn encode_segment(
         &mut self,
         seg: &SegmentView<'_>,
@@ -321,7 +314,6 @@ impl Frame {
         s_at: u32,
         v_at: u32,
         before: Option<(usize, usize)>,
-        name: Option<Box<str>>,
     ) -> Encoded {
         // Encoded past the end first, then moved into place.
         let (s_end, v_end) = (self.sprites.len() as u32, self.shapes.len() as u32);
@@ -375,7 +367,7 @@ impl Frame {
             })
             .collect();
         Encoded {
-            name: name.unwrap_or_else(|| seg.name.into()),
+            id: seg.id,
             revision: seg.revision,
             transform: seg.transform,
             tint: seg.tint,

@@ -22,7 +22,8 @@ use super::encode::Batch;
 /// One segment as it was encoded.
 #[derive(Clone, Debug)]
 pub(crate) struct Encoded {
-    pub name: Box<str>,
+    /// The segment's [`SegmentView::id`].
+    pub id: u64,
     pub revision: u64,
     pub transform: Affine3A,
     pub tint: Color,
@@ -42,11 +43,13 @@ pub(crate) struct Encoded {
 impl Encoded {
     /// True when `seg` would encode to exactly this.
     pub fn matches(&self, seg: &SegmentView<'_>) -> bool {
-        self.revision == seg.revision
+        // The id, not only the revision: siblings under a parent changed
+        // last share its revision as their views' revision.
+        self.id == seg.id
+            && self.revision == seg.revision
             && self.transform == seg.transform
             && self.tint == seg.tint
             && self.casts_shadow == seg.casts_shadow
-            && *self.name == *seg.name
     }
 }
 
