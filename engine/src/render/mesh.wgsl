@@ -117,8 +117,8 @@ override encode: bool = true;
 @group(1) @binding(10) var emissive_s: sampler;
 
 // What every pipeline fetches: the vertex's place and normal, and the
-// instance (model matrix columns; normal matrix columns, the w of the
-// first the highlight). Each entry point below fetches only what else
+// instance's world transform (its first three rows; the normal matrix
+// is worked out from them). Each entry point below fetches only what else
 // its material and instances use, and hands on only that: on a software
 // rasterizer every varying costs at each vertex and fragment, read or
 // not (10,000 small cubes drew 12% faster without colour and tangent,
@@ -126,13 +126,9 @@ override encode: bool = true;
 struct BareIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(5) m0: vec4<f32>,
-    @location(6) m1: vec4<f32>,
-    @location(7) m2: vec4<f32>,
-    @location(8) m3: vec4<f32>,
-    @location(9) n0: vec4<f32>,
-    @location(10) n1: vec4<f32>,
-    @location(11) n2: vec4<f32>,
+    @location(5) r0: vec4<f32>,
+    @location(6) r1: vec4<f32>,
+    @location(7) r2: vec4<f32>,
 };
 
 // Everything: vertex colours and a normal map's tangent frame.
@@ -175,9 +171,8 @@ struct BareOut {
 
 // Where a vertex lands and its normal, for every pipeline.
 fn place(v: BareIn) -> BareOut {
-    let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
-    let normal_m = mat3x3<f32>(v.n0.xyz, v.n1.xyz, v.n2.xyz);
-    let world = model * vec4<f32>(v.position, 1.0);
+    let p = vec4<f32>(v.position, 1.0);
+    let world = vec4<f32>(dot(v.r0, p), dot(v.r1, p), dot(v.r2, p), 1.0);
     var out: BareOut;
     out.clip = scene.clip_from_world * world;
     // The way to the eye rather than the place: a fragment lit by suns
@@ -185,7 +180,17 @@ fn place(v: BareIn) -> BareOut {
     // each word read there costs a fetch per lane), and the place is
     // the eye less it where a light or shadow needs it.
     out.to_eye = scene.eye.xyz - world.xyz;
-    out.normal = normal_m * v.normal;
+    // The inverse transpose of the rows' 3x3, times its determinant: the
+    // rows' pairwise cross products (the fragment normalizes, so only
+    // the determinant's sign matters: a mirroring transform's).
+    let a = v.r0.xyz;
+    let b = v.r1.xyz;
+    let c = v.r2.xyz;
+    let bc = cross(b, c);
+    let turned = vec3<f32>(dot(bc, v.normal), dot(cross(c, a), v.normal), dot(cross(a, b), v.normal));
+    let n = select(turned, -turned, dot(a, bc) < 0.0);
+    // A transform flat along the normal leaves nothing to normalize.
+    out.normal = select(v.normal, n, dot(n, n) > 0.0);
     return out;
 }
 
@@ -216,9 +221,14 @@ fn mesh_uv_fs(in: UvOut, @builtin(front_facing) front: bool) -> @location(0) vec
 }
 
 @vertex
-fn mesh_plain_vs(v: BareIn, @location(2) uv: vec2<f32>, @location(12) tint: vec4<f32>) -> PlainOut {
+fn mesh_plain_vs(
+    v: BareIn,
+    @location(2) uv: vec2<f32>,
+    @location(8) tint: vec4<f32>,
+    @location(9) highlight: f32,
+) -> PlainOut {
     let p = place(v);
-    return PlainOut(p.clip, p.to_eye, p.normal, uv, v.n0.w, tint);
+    return PlainOut(p.clip, p.to_eye, p.normal, uv, highlight, tint);
 }
 
 @fragment
@@ -235,12 +245,13 @@ fn mesh_vs(
     @location(2) uv: vec2<f32>,
     @location(3) color: vec4<f32>,
     @location(4) tangent: vec4<f32>,
-    @location(12) tint: vec4<f32>,
+    @location(8) tint: vec4<f32>,
+    @location(9) highlight: f32,
 ) -> VertexOut {
     let p = place(v);
-    let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
-    let t = vec4<f32>((model * vec4<f32>(tangent.xyz, 0.0)).xyz, tangent.w);
-    return VertexOut(p.clip, p.to_eye, p.normal, uv, color, t, v.n0.w, tint);
+    let d = tangent.xyz;
+    let t = vec4<f32>(dot(v.r0.xyz, d), dot(v.r1.xyz, d), dot(v.r2.xyz, d), tangent.w);
+    return VertexOut(p.clip, p.to_eye, p.normal, uv, color, t, highlight, tint);
 }
 
 fn uv_of(k: u32, uv: vec2<f32>) -> vec2<f32> {

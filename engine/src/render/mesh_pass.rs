@@ -9,7 +9,7 @@
 use std::collections::HashMap;
 
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat3, UVec2, Vec3, Vec4};
+use glam::{UVec2, Vec3, Vec4};
 
 mod material;
 #[cfg(feature = "shadows")]
@@ -50,9 +50,14 @@ struct VertexExtra {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 struct Instance {
-    model: [[f32; 4]; 4],
-    normal: [[f32; 4]; 3],
-    tint: [f32; 4],
+    /// The world transform's first three rows (the fourth is 0, 0, 0, 1):
+    /// the normal matrix is worked out from them in the vertex stage,
+    /// where three cross products cost less than fetching it (and the
+    /// bytes uploaded are fewer: 56 an instance instead of 128).
+    rows: [[f32; 4]; 3],
+    tint: [u8; 4],
+    /// 1 when highlighted.
+    highlight: f32,
 }
 
 #[repr(C)]
@@ -94,9 +99,8 @@ const EXTRA_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
     wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4];
 /// Pipelines that read [`VertexExtra`] (vertex buffer 2).
 const EXTRA_FEATURES: u32 = VERTEX_COLOURS | NORMAL_MAP;
-const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 8] = wgpu::vertex_attr_array![
-    5 => Float32x4, 6 => Float32x4, 7 => Float32x4, 8 => Float32x4,
-    9 => Float32x4, 10 => Float32x4, 11 => Float32x4, 12 => Float32x4
+const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
+    5 => Float32x4, 6 => Float32x4, 7 => Float32x4, 8 => Unorm8x4, 9 => Float32
 ];
 
 /// One uploaded mesh part.
@@ -574,6 +578,7 @@ impl MeshPass {
         // instances use (see mesh.wgsl's BareIn): without vertex
         // colours or a normal map no colour or tangent; untinted and
         // unhighlighted, no tint; without textures no uv either.
+        // A declared attribute is fetched, read or not.
         let (vs, fs, attributes): (_, _, &[wgpu::VertexAttribute]) = if extras {
             ("mesh_vs", "mesh_fs", &VERTEX_ATTRIBUTES)
         } else if key.look {
@@ -583,6 +588,8 @@ impl MeshPass {
         } else {
             ("mesh_bare_vs", "mesh_bare_fs", &VERTEX_ATTRIBUTES[..2])
         };
+        // The rows, and the tint and highlight where they are read.
+        let per_instance = &INSTANCE_ATTRIBUTES[..if looked { 5 } else { 3 }];
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&label),
             layout: Some(&self.layout),
@@ -599,7 +606,7 @@ impl MeshPass {
                     Some(wgpu::VertexBufferLayout {
                         array_stride: std::mem::size_of::<Instance>() as u64,
                         step_mode: wgpu::VertexStepMode::Instance,
-                        attributes: &INSTANCE_ATTRIBUTES,
+                        attributes: per_instance,
                     }),
                     extras.then_some(wgpu::VertexBufferLayout {
                         array_stride: std::mem::size_of::<VertexExtra>() as u64,
@@ -1050,20 +1057,12 @@ fn buffer_with(
 }
 
 fn instance(d: &MeshDraw) -> Instance {
-    let m = glam::Mat4::from(d.world);
-    let n = Mat3::from(d.world.matrix3).inverse().transpose();
-    let n = if n.is_finite() { n } else { Mat3::IDENTITY };
-    let c = d.tint.to_array().map(|v| f32::from(v) / 255.0);
+    let (m, t) = (d.world.matrix3, d.world.translation);
+    let row = |i: usize| [m.x_axis[i], m.y_axis[i], m.z_axis[i], t[i]];
     Instance {
-        model: m.to_cols_array_2d(),
-        normal: [
-            n.x_axis
-                .extend(if d.highlighted { 1.0 } else { 0.0 })
-                .to_array(),
-            n.y_axis.extend(0.0).to_array(),
-            n.z_axis.extend(0.0).to_array(),
-        ],
-        tint: c,
+        rows: [row(0), row(1), row(2)],
+        tint: d.tint.to_array(),
+        highlight: if d.highlighted { 1.0 } else { 0.0 },
     }
 }
 

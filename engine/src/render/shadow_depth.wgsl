@@ -6,14 +6,14 @@
 
 struct DepthIn {
     @location(0) position: vec3<f32>,
-    @location(5) m0: vec4<f32>,
-    @location(6) m1: vec4<f32>,
-    @location(7) m2: vec4<f32>,
-    @location(8) m3: vec4<f32>,
+    // The world transform's first three rows.
+    @location(5) r0: vec4<f32>,
+    @location(6) r1: vec4<f32>,
+    @location(7) r2: vec4<f32>,
 };
 
 @vertex
 fn depth_vs(v: DepthIn) -> @builtin(position) vec4<f32> {
-    let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
-    return clip_from_world * (model * vec4<f32>(v.position, 1.0));
+    let p = vec4<f32>(v.position, 1.0);
+    return clip_from_world * vec4<f32>(dot(v.r0, p), dot(v.r1, p), dot(v.r2, p), 1.0);
 }

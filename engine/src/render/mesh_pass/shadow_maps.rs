@@ -162,7 +162,7 @@ impl ShadowMaps {
                         Some(wgpu::VertexBufferLayout {
                             array_stride: std::mem::size_of::<Instance>() as u64,
                             step_mode: wgpu::VertexStepMode::Instance,
-                            attributes: &INSTANCE_ATTRIBUTES[..4],
+                            attributes: &INSTANCE_ATTRIBUTES[..3],
                         }),
                     ],
                 },
