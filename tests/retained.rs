@@ -14,8 +14,9 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use support::{H, W};
 use zoetrope::glam::{Affine3A, UVec2, Vec2, Vec3};
+use zoetrope::model::{Light, LightKind};
 use zoetrope::{
-    Camera2d, Color, DisplayFile, Gpu, ImageId, Offscreen, Primitive, Renderer, Sprite,
+    Camera2d, Color, DisplayFile, Gpu, ImageId, MeshId, Offscreen, Primitive, Renderer, Sprite,
 };
 
 const NAMES: [&str; 5] = ["a", "b", "c", "d", "e"];
@@ -67,6 +68,18 @@ fn content(image: ImageId, sprites: u8, polygons: u8, seed: usize) -> Vec<Primit
             Color::rgba(200, 80 + k as u8 * 40, 60, if k == 1 { 160 } else { 255 }),
         )
     }));
+    // Meshes and lights too: the 3D pass's lists are retained as well
+    // (no 3D camera here, so they are gathered, not drawn).
+    if sprites.is_multiple_of(2) {
+        prims.push(Primitive::Mesh {
+            mesh: MeshId(seed as u32 % 3),
+            transform: Affine3A::from_translation(Vec3::new(seed as f32, 1.0, 0.0)),
+            tint: Color::rgba(255, 200, 255, 255),
+        });
+    }
+    if polygons > 1 {
+        prims.push(Primitive::Light(Light::new(LightKind::Point, seed as f32)));
+    }
     prims
 }
 
@@ -177,9 +190,11 @@ fn retained_frames_equal_fresh_ones() {
                 let fresh_frame = {
                     let (mut fresh, _) = renderer(&rig.gpu, rig.alpha);
                     let f = fresh.encode(&file).clone();
-                    (f.sprites, f.shapes, f.batches, f.stats)
+                    (f.sprites, f.shapes, f.batches, f.stats, f.meshes, f.lights)
                 };
                 let k = rig.kept.encode(&file);
+                prop_assert_eq!(&k.meshes, &fresh_frame.4, "step {}: {:?}", step, e);
+                prop_assert_eq!(&k.lights, &fresh_frame.5, "step {}", step);
                 prop_assert_eq!(&k.sprites, &fresh_frame.0, "step {}: {:?}", step, e);
                 prop_assert_eq!(&k.shapes, &fresh_frame.1, "step {}", step);
                 prop_assert_eq!(&k.batches, &fresh_frame.2, "step {}", step);

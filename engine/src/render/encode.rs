@@ -208,6 +208,9 @@ pub struct Frame {
     pub meshes: Vec<MeshDraw>,
     /// Lights, in drawing order.
     pub lights: Vec<LightDraw>,
+    /// The last encoding's meshes and lights (see `encode_at`).
+    last_meshes: Vec<MeshDraw>,
+    last_lights: Vec<LightDraw>,
     /// Counts for this frame.
     pub stats: FrameStats,
     /// The instances written since the renderer last uploaded them (the
@@ -255,12 +258,32 @@ impl Frame {
         self.stats = FrameStats::default();
         let (mut s_at, mut v_at) = (0u32, 0u32);
         let mut i = 0;
+        // Last frame's meshes and lights: a segment kept copies its own
+        // from there rather than reading its primitives again (scattered
+        // in memory: most of a still 3D frame's encoding was that).
+        std::mem::swap(&mut self.meshes, &mut self.last_meshes);
+        std::mem::swap(&mut self.lights, &mut self.last_lights);
         self.meshes.clear();
         self.lights.clear();
+        // The frame's draws, gathered as each segment is settled (a pass
+        // over the entries afterwards would walk them all again);
+        // `self.batches` is each segment's scratch meanwhile.
+        let mut batches = std::mem::take(&mut self.spare_batches);
+        self.shadow_batches.clear();
         for seg in file.visible_at(alpha) {
-            self.collect_3d(&seg);
             let before = segments.get(i).filter(|_| aligned);
-            if !before.is_some_and(|e| e.matches(&seg)) {
+            let kept = before.filter(|e| e.matches(&seg));
+            let (m_at, l_at) = (self.meshes.len() as u32, self.lights.len() as u32);
+            match kept {
+                Some(e) => {
+                    let (m, l) = (&e.meshes, &e.lights);
+                    let range = |r: &Range<u32>| r.start as usize..r.end as usize;
+                    self.meshes.extend_from_slice(&self.last_meshes[range(m)]);
+                    self.lights.extend_from_slice(&self.last_lights[range(l)]);
+                }
+                None => self.collect_3d(&seg),
+            }
+            if kept.is_none() {
                 let sizes = before.map(|e| (e.sprites.len(), e.shapes.len()));
                 let entry = self.encode_segment(&seg, images, s_at, v_at, sizes);
                 if sizes != Some((entry.sprites.len(), entry.shapes.len())) {
@@ -273,7 +296,15 @@ impl Frame {
                     None => segments.push(entry),
                 }
             }
-            let e = &segments[i];
+            let e = &mut segments[i];
+            e.meshes = m_at..self.meshes.len() as u32;
+            e.lights = l_at..self.lights.len() as u32;
+            for b in &e.batches {
+                extend(&mut batches, b.kind, b.screen, b.range.clone());
+                if e.casts_shadow {
+                    extend(&mut self.shadow_batches, b.kind, b.screen, b.range.clone());
+                }
+            }
             s_at = e.sprites.end;
             v_at = e.shapes.end;
             self.stats.primitives += e.primitives;
@@ -285,20 +316,8 @@ impl Frame {
         segments.truncate(i);
         self.sprites.truncate(s_at as usize);
         self.shapes.truncate(v_at as usize);
-        self.batches.clear();
-        for e in &segments {
-            for b in &e.batches {
-                self.extend_batch(b.kind, b.screen, b.range.clone());
-            }
-        }
-        self.shadow_batches.clear();
-        for b in segments
-            .iter()
-            .filter(|e| e.casts_shadow)
-            .flat_map(|e| &e.batches)
-        {
-            extend(&mut self.shadow_batches, b.kind, b.screen, b.range.clone());
-        }
+        self.spare_batches = std::mem::replace(&mut self.batches, batches);
+        self.spare_batches.clear();
         self.retained.segments = segments;
         self.count();
     }
@@ -374,6 +393,9 @@ impl Frame {
             casts_shadow: seg.casts_shadow && !seg.screen,
             sprites: s_at..s_at + sn,
             shapes: v_at..v_at + vn,
+            // Set by the caller, which gathers them.
+            meshes: 0..0,
+            lights: 0..0,
             batches,
             primitives,
             skipped,

@@ -33,6 +33,10 @@ pub(crate) struct Encoded {
     pub sprites: Range<u32>,
     /// Its vertices in [`Frame::shapes`](super::Frame::shapes).
     pub shapes: Range<u32>,
+    /// Its meshes in [`Frame::meshes`](super::Frame::meshes).
+    pub meshes: Range<u32>,
+    /// Its lights in [`Frame::lights`](super::Frame::lights).
+    pub lights: Range<u32>,
     /// Its batches, ranges absolute.
     pub batches: Vec<Batch>,
     /// Primitives drawn and skipped.
