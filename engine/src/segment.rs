@@ -258,7 +258,7 @@ enum Row {
 pub struct DisplayFile {
     slots: Vec<Slot>,
     free_slots: Vec<u32>,
-    names: HashMap<Box<str>, u32, foldhash::fast::RandomState>,
+    names: HashMap<compact_str::CompactString, u32, foldhash::fast::RandomState>,
     rows: Vec<Row>,
     sizes: Fenwick,
     total: usize,
@@ -897,7 +897,7 @@ impl DisplayFile {
         let revision = self.bump();
         let t = self.free_slot(temp);
         debug_assert_eq!(t.row + 1, self.rows.len());
-        self.names.remove(&t.name);
+        self.names.remove(&*t.name);
         self.order.remove(&order_key(&t.attributes, t.born));
         self.rows.pop();
         self.sizes.pop_zero();
@@ -918,7 +918,7 @@ impl DisplayFile {
     fn remove_segment(&mut self, slot: u32) {
         self.bump();
         let seg = self.free_slot(slot);
-        self.names.remove(&seg.name);
+        self.names.remove(&*seg.name);
         self.order.remove(&order_key(&seg.attributes, seg.born));
         let size = seg.primitives.len();
         self.sizes.add(seg.row, -(size as isize));
