@@ -23,6 +23,7 @@ use super::camera3d::Camera3d;
 use super::encode::{LightDraw, MeshDraw};
 use crate::Color;
 use crate::model::{LightKind, Material, Model, Sampler};
+use crate::primitive::MeshId;
 use material::{GpuMaterial, write_level};
 
 /// The most lights a frame is lit by; further ones are left out (the
@@ -125,9 +126,10 @@ pub(crate) struct UploadedParts {
 }
 
 /// Which pipeline family a material is drawn by.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub(super) enum Pass {
     /// Depth-tested and written, no discard (early depth test).
+    #[default]
     Opaque = 0,
     /// As opaque, cutting out below the material's alpha cutoff.
     Mask = 1,
@@ -140,7 +142,7 @@ pub(super) enum Pass {
 /// would still be sampled, and a shader that may discard loses the early
 /// depth test: each material's pipeline is compiled with exactly what it
 /// uses (override constants), so the driver drops the rest.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub(super) struct Pipeline {
     /// Blended ones sort last.
     pass: Pass,
@@ -234,7 +236,7 @@ pub(crate) struct MeshPass {
     samplers: HashMap<Sampler, wgpu::Sampler>,
     scratch: Vec<(Pipeline, f32, usize)>,
     /// The frame's instanced draws: instance range, pipeline, mesh.
-    runs: Vec<(std::ops::Range<u32>, Pipeline, crate::primitive::MeshId)>,
+    runs: Vec<(std::ops::Range<u32>, Pipeline, MeshId)>,
     staged: Vec<Instance>,
     /// Whether the last frame's lights were all directional: the
     /// pipelines a new model's parts are made with first.
@@ -758,25 +760,10 @@ impl MeshPass {
                 mirrored: d.world.matrix3.determinant() < 0.0,
                 ..mesh.pipeline
             };
-            let depth = if pipeline.pass == Pass::Blend {
-                view.transform_point3(d.world.translation.into()).z
-            } else {
-                0.0
-            };
+            let depth = view.transform_point3(d.world.translation.into()).z;
             self.scratch.push((pipeline, depth, i));
         }
-        let blended = |p: &Pipeline| p.pass == Pass::Blend;
-        self.scratch.sort_by(|a, b| {
-            let (pa, pb) = (blended(&a.0), blended(&b.0));
-            pa.cmp(&pb).then_with(|| {
-                if !pa {
-                    (a.0, draws[a.2].mesh).cmp(&(b.0, draws[b.2].mesh))
-                } else {
-                    // View space looks down -z: more negative is farther.
-                    a.1.total_cmp(&b.1)
-                }
-            })
-        });
+        order_draws(&mut self.scratch, |i| draws[i].mesh);
         // A change of lights may need pipelines not made yet (once).
         let mut counts: Vec<u8> = self.tiles.iter().map(|t| t.gpu.count[0] as u8).collect();
         counts.sort_unstable();
@@ -1056,6 +1043,39 @@ fn buffer_with(
     b
 }
 
+/// Puts a frame's draws in the order they are drawn. Each is its
+/// pipeline, the view-space z of its origin (looking down -z: more
+/// negative is farther) and its index, whose mesh `mesh_of` gives.
+/// Opaque and cut-out draws first, grouped by pipeline and mesh (one
+/// instanced draw each) and nearest first within a group: the depth test
+/// then turns away what they hide before it is shaded (on a software
+/// rasterizer whole blocks of pixels; 1,000 cubes drawn far to near took
+/// 8% more rasterizer time). Blended draws last, farthest first.
+fn order_draws(scratch: &mut [(Pipeline, f32, usize)], mesh_of: impl Fn(usize) -> MeshId) {
+    let blended = |p: &Pipeline| p.pass == Pass::Blend;
+    scratch.sort_by(|a, b| {
+        let (pa, pb) = (blended(&a.0), blended(&b.0));
+        pa.cmp(&pb).then_with(|| {
+            if pa {
+                a.1.total_cmp(&b.1)
+            } else {
+                (a.0, mesh_of(a.2)).cmp(&(b.0, mesh_of(b.2)))
+            }
+        })
+    });
+    // Depth sorted group by group, on depth alone: cheap, and from one
+    // frame to the next the order barely changes, which the stable sort
+    // takes in one pass.
+    let same = |a: &(Pipeline, f32, usize), b: &(Pipeline, f32, usize)| {
+        !blended(&a.0) && (a.0, mesh_of(a.2)) == (b.0, mesh_of(b.2))
+    };
+    for group in scratch.chunk_by_mut(same) {
+        if !blended(&group[0].0) {
+            group.sort_by(|a, b| b.1.total_cmp(&a.1));
+        }
+    }
+}
+
 fn instance(d: &MeshDraw) -> Instance {
     let (m, t) = (d.world.matrix3, d.world.translation);
     let row = |i: usize| [m.x_axis[i], m.y_axis[i], m.z_axis[i], t[i]];
@@ -1105,7 +1125,36 @@ fn scene(camera: &Camera3d, size: UVec2, lighting: &Lighting, lights: &[LightDra
 
 #[cfg(test)]
 mod tests {
-    use super::half_words;
+    use super::{MeshId, Pass, Pipeline, half_words, order_draws};
+
+    /// Opaque draws grouped by pipeline and mesh, nearest first in each
+    /// group; blended ones after them all, farthest first.
+    #[test]
+    fn draws_go_nearest_first_and_blended_farthest_first() {
+        let opaque = Pipeline::default();
+        let textured = Pipeline {
+            features: 1,
+            ..opaque
+        };
+        let blend = Pipeline {
+            pass: Pass::Blend,
+            ..opaque
+        };
+        // (pipeline, view z, index); the index's mesh is index / 10.
+        let mut draws = vec![
+            (blend, -2.0, 30),
+            (opaque, -5.0, 10),
+            (textured, -9.0, 0),
+            (opaque, -1.0, 11),
+            (blend, -4.0, 31),
+            (opaque, -3.0, 12),
+            (opaque, -0.5, 20),
+            (textured, -2.0, 1),
+        ];
+        order_draws(&mut draws, |i| MeshId(i as u32 / 10));
+        let order: Vec<usize> = draws.iter().map(|d| d.2).collect();
+        assert_eq!(order, [11, 12, 10, 20, 1, 0, 31, 30]);
+    }
 
     /// Pairs go low half first, as WGSL's `unpack2x16float` reads them;
     /// what a half cannot hold is clamped, not made infinite.
