@@ -71,6 +71,7 @@ pub use interpolation::lerp_transform;
 use std::collections::{BTreeMap, HashMap};
 
 use glam::{Affine3A, Vec2};
+use smallvec::SmallVec;
 
 use crate::primitive::{Color, Primitive, Rect, to_affine2};
 use fenwick::Fenwick;
@@ -227,7 +228,11 @@ struct Segment {
     name: Box<str>,
     row: usize,
     born: u64,
-    primitives: Vec<Primitive>,
+    /// Inline when one (a model's node, an actor's cel): a frame that
+    /// encodes a moved segment then finds its primitive beside its
+    /// attributes, not in a heap block of its own (a cache miss each, over
+    /// thousands of segments).
+    primitives: SmallVec<[Primitive; 1]>,
     bounds: Option<Rect>,
     attributes: Attributes,
     parent: Option<SlotRef>,
@@ -861,7 +866,7 @@ impl DisplayFile {
             name: name.into(),
             row: self.rows.len(),
             born,
-            primitives: Vec::new(),
+            primitives: SmallVec::new(),
             bounds: None,
             attributes,
             parent: None,
