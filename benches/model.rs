@@ -88,6 +88,7 @@ fn load(c: &mut Criterion) {
     let textured = Material {
         base_color_texture: Some(zoetrope::model::TextureRef {
             image: 0,
+            tex_coord: 0,
             sampler: Default::default(),
             transform: Default::default(),
         }),

@@ -1174,3 +1174,67 @@ fn lighting_changes_reach_untextured_materials() {
     let other = at(&added, Vec3::new(0.8, 0.0, 0.5));
     assert!(other[0] > other[2] + 60, "the added red cube: {other:?}");
 }
+
+/// Textures read the coordinate set their material names: `texCoord`
+/// 1 samples `TEXCOORD_1`, and `KHR_texture_transform`'s `texCoord`
+/// overrides the texture's own; a part without `TEXCOORD_1` samples set
+/// 0. Here set 0 points every vertex at the red texel of a red | blue
+/// texture and set 1 at the blue one, unlit, so the cube's colour says
+/// which set was read.
+#[test]
+fn textures_read_the_coordinate_set_they_name() {
+    let draw = |info: serde_json::Value, second_set: bool| {
+        let mut w = Writer::new();
+        w.doc["extensionsUsed"] = json!(["KHR_materials_unlit", "KHR_texture_transform"]);
+        let tex = w.png_texture(
+            &[255, 0, 0, 255, 0, 0, 255, 255],
+            2,
+            1,
+            Some(json!({"magFilter": 9728, "minFilter": 9728})),
+        );
+        let mut info = info;
+        info["index"] = json!(tex);
+        let mat = w.material(json!({"pbrMetallicRoughness": {"baseColorTexture": info},
+            "extensions": {"KHR_materials_unlit": {}}}));
+        let (p, n, _, idx) = gltf_writer::cube(0.5);
+        let set = |u: f32| -> Vec<f32> { (0..p.len() / 3).flat_map(|_| [u, 0.5]).collect() };
+        let mut attributes = json!({
+            "POSITION": w.floats(&p, "VEC3"),
+            "NORMAL": w.floats(&n, "VEC3"),
+            "TEXCOORD_0": w.floats(&set(0.25), "VEC2"),
+        });
+        if second_set {
+            attributes["TEXCOORD_1"] = json!(w.floats(&set(0.75), "VEC2"));
+        }
+        let i = w.indices(&idx);
+        let mesh = w.mesh(attributes, Some(i), Some(mat));
+        let node = w.node(json!({"name": "cube", "mesh": mesh}));
+        w.root(node);
+        let model = load(&w, "sets.gltf");
+        let mut s = scene();
+        let m = s.renderer.add_model(&model).unwrap();
+        m.instantiate(&model, &mut s.file, "c", Affine3A::IDENTITY)
+            .unwrap();
+        let camera = Camera3d::perspective(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, 0.8);
+        s.renderer.camera_3d = Some(camera);
+        let img = s.render(SIZE);
+        (model, color_at(&img, &camera, Vec3::new(0.0, 0.0, 0.5)))
+    };
+    let red = |c: [u8; 4]| c[0] > 200 && c[2] < 40;
+    let blue = |c: [u8; 4]| c[2] > 200 && c[0] < 40;
+
+    let (model, c) = draw(json!({}), true);
+    assert_eq!(model.meshes[0].parts[0].uvs1.len(), 24);
+    assert_eq!(model.materials[0].base_color_texture.unwrap().tex_coord, 0);
+    assert!(red(c), "texCoord 0: {c:?}");
+    let (model, c) = draw(json!({"texCoord": 1}), true);
+    assert_eq!(model.materials[0].base_color_texture.unwrap().tex_coord, 1);
+    assert!(blue(c), "texCoord 1: {c:?}");
+    let (_, c) = draw(
+        json!({"extensions": {"KHR_texture_transform": {"texCoord": 1}}}),
+        true,
+    );
+    assert!(blue(c), "the transform's texCoord 1: {c:?}");
+    let (_, c) = draw(json!({"texCoord": 1}), false);
+    assert!(red(c), "texCoord 1 without TEXCOORD_1: {c:?}");
+}

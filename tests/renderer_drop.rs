@@ -23,6 +23,7 @@ fn dropped_renderers_free_their_uploads() {
     let material = Material {
         base_color_texture: Some(TextureRef {
             image: 0,
+            tex_coord: 0,
             sampler: Default::default(),
             transform: Default::default(),
         }),

@@ -117,6 +117,10 @@ pub struct MeshPart {
     pub tangents: Vec<Vec4>,
     /// Texture coordinates set 0 (empty when absent).
     pub uvs: Vec<Vec2>,
+    /// Texture coordinates set 1 (empty when absent): what a texture
+    /// whose [`tex_coord`](crate::model::TextureRef::tex_coord) is 1
+    /// samples (set 0 where the part has none).
+    pub uvs1: Vec<Vec2>,
     /// Vertex colours, linear RGBA (empty when absent).
     pub colors: Vec<Vec4>,
     /// Three vertex indices a triangle.

@@ -186,6 +186,7 @@ pub(super) fn read(
     attr(&Semantic::Normals, VEC3)?;
     attr(&Semantic::Tangents, VEC4)?;
     attr(&Semantic::TexCoords(0), VEC2)?;
+    attr(&Semantic::TexCoords(1), VEC2)?;
     attr(&Semantic::Colors(0), COLOR)?;
     if let Some(i) = prim.indices() {
         check(&i, INDEX, buffers)?;
@@ -214,6 +215,7 @@ pub(super) fn read(
     same_length(prim.get(&Semantic::Normals), "NORMAL")?;
     same_length(prim.get(&Semantic::Tangents), "TANGENT")?;
     same_length(prim.get(&Semantic::TexCoords(0)), "TEXCOORD_0")?;
+    same_length(prim.get(&Semantic::TexCoords(1)), "TEXCOORD_1")?;
     same_length(prim.get(&Semantic::Colors(0)), "COLOR_0")?;
     // What this primitive reads, counted before any of it is: the
     // morph targets applied (non-zero weights), and the triangles'
@@ -261,10 +263,12 @@ pub(super) fn read(
         .get(&Semantic::Tangents)
         .and_then(|a| floats::<4, Vec4>(&a, buffers, quantized))
         .unwrap_or_default();
-    let uvs = prim
-        .get(&Semantic::TexCoords(0))
-        .and_then(|a| floats::<2, Vec2>(&a, buffers, quantized))
-        .unwrap_or_default();
+    let uv_set = |set: u32| {
+        prim.get(&Semantic::TexCoords(set))
+            .and_then(|a| floats::<2, Vec2>(&a, buffers, quantized))
+            .unwrap_or_default()
+    };
+    let (uvs, uvs1) = (uv_set(0), uv_set(1));
     let colors: Vec<Vec4> = reader
         .read_colors(0)
         .map(|it| it.into_rgba_f32().map(Vec4::from).collect())
@@ -291,6 +295,7 @@ pub(super) fn read(
         normals,
         tangents,
         uvs,
+        uvs1,
         colors,
         indices,
         material: prim.material().index(),
@@ -387,7 +392,7 @@ fn clean(part: &mut MeshPart) {
             *t = Vec4::new(1.0, 0.0, 0.0, 1.0);
         }
     }
-    for uv in &mut part.uvs {
+    for uv in part.uvs.iter_mut().chain(&mut part.uvs1) {
         if !uv.is_finite() {
             *uv = Vec2::ZERO;
         }
@@ -413,6 +418,9 @@ fn flat_normals(part: &mut MeshPart) {
             part.normals.push(n);
             if let Some(uv) = pick(&old.uvs, i) {
                 part.uvs.push(uv);
+            }
+            if let Some(uv) = pick(&old.uvs1, i) {
+                part.uvs1.push(uv);
             }
             if let Some(c) = old.colors.get(i as usize) {
                 part.colors.push(*c);

@@ -100,6 +100,12 @@ impl UvTransform {
 pub struct TextureRef {
     /// Index into [`Model::images`](super::Model::images).
     pub image: usize,
+    /// The texture coordinate set it samples: 0 ([`MeshPart::uvs`]) or 1
+    /// ([`MeshPart::uvs1`]), glTF's `texCoord`.
+    ///
+    /// [`MeshPart::uvs`]: super::MeshPart::uvs
+    /// [`MeshPart::uvs1`]: super::MeshPart::uvs1
+    pub tex_coord: u32,
     /// How it is sampled.
     pub sampler: Sampler,
     /// Its uv transform.
@@ -197,14 +203,27 @@ fn sampler(s: gltf::texture::Sampler<'_>) -> Sampler {
     }
 }
 
-/// A texture reference. Only texture coordinate set 0 is read, so every
-/// texture samples it.
+/// A texture reference reading texture coordinate set `set`, or the one
+/// its transform names in its place (`KHR_texture_transform`). Sets 0
+/// and 1 are read; a texture asking for a later one samples set 0.
 fn texture(
     texture: gltf::Texture<'_>,
+    set: u32,
     transform: Option<gltf::texture::TextureTransform<'_>>,
 ) -> TextureRef {
+    let set = transform
+        .as_ref()
+        .and_then(|t| t.tex_coord())
+        .unwrap_or(set);
+    if set > 1 {
+        log::warn!(
+            "zoetrope: texture {} reads TEXCOORD_{set}; only sets 0 and 1 are read, so it samples set 0",
+            texture.index()
+        );
+    }
     TextureRef {
         image: texture.source().index(),
+        tex_coord: u32::from(set == 1),
         sampler: sampler(texture.sampler()),
         transform: transform.map_or_else(UvTransform::default, |t| UvTransform {
             offset: Vec2::from(t.offset()),
@@ -215,7 +234,7 @@ fn texture(
 }
 
 fn info(i: gltf::texture::Info<'_>) -> TextureRef {
-    texture(i.texture(), i.texture_transform())
+    texture(i.texture(), i.tex_coord(), i.texture_transform())
 }
 
 /// A finite value clamped to `lo..=hi`, else `default`.
@@ -260,11 +279,15 @@ pub(super) fn read(m: gltf::Material<'_>, index: usize) -> Material {
         metallic: unit(pbr.metallic_factor(), 0.0, 1.0, 1.0),
         roughness: unit(pbr.roughness_factor(), 0.0, 1.0, 1.0),
         metallic_roughness_texture: pbr.metallic_roughness_texture().map(info),
-        normal_texture: m.normal_texture().map(|n| texture(n.texture(), None)),
+        normal_texture: m
+            .normal_texture()
+            .map(|n| texture(n.texture(), n.tex_coord(), None)),
         normal_scale: m
             .normal_texture()
             .map_or(1.0, |n| unit(n.scale(), -16.0, 16.0, 1.0)),
-        occlusion_texture: m.occlusion_texture().map(|o| texture(o.texture(), None)),
+        occlusion_texture: m
+            .occlusion_texture()
+            .map(|o| texture(o.texture(), o.tex_coord(), None)),
         occlusion_strength: m
             .occlusion_texture()
             .map_or(1.0, |o| unit(o.strength(), 0.0, 1.0, 1.0)),

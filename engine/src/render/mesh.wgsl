@@ -141,6 +141,8 @@ struct VertexOut {
     @location(4) tangent: vec4<f32>,
     @location(5) @interpolate(flat) highlight: f32,
     @location(6) @interpolate(flat) tint: vec4<f32>,
+    // Texture coordinates set 1, for textures that read it.
+    @location(7) uv1: vec2<f32>,
 };
 
 // Tinted or highlighted instances of a material without vertex colours
@@ -196,7 +198,7 @@ fn place(v: BareIn) -> BareOut {
 
 // A fragment of a pipeline that hands on less, with what it lacks.
 fn unlooked(clip: vec4<f32>, to_eye: vec3<f32>, normal: vec3<f32>, uv: vec2<f32>) -> VertexOut {
-    return VertexOut(clip, to_eye, normal, uv, vec4<f32>(1.0), vec4<f32>(0.0), 0.0, vec4<f32>(1.0));
+    return VertexOut(clip, to_eye, normal, uv, vec4<f32>(1.0), vec4<f32>(0.0), 0.0, vec4<f32>(1.0), uv);
 }
 
 @vertex
@@ -247,15 +249,19 @@ fn mesh_vs(
     @location(4) tangent: vec4<f32>,
     @location(8) tint: vec4<f32>,
     @location(9) highlight: f32,
+    @location(10) uv1: vec2<f32>,
 ) -> VertexOut {
     let p = place(v);
     let d = tangent.xyz;
     let t = vec4<f32>(dot(v.r0.xyz, d), dot(v.r1.xyz, d), dot(v.r2.xyz, d), tangent.w);
-    return VertexOut(p.clip, p.to_eye, p.normal, uv, color, t, highlight, tint);
+    return VertexOut(p.clip, p.to_eye, p.normal, uv, color, t, highlight, tint, uv1);
 }
 
-fn uv_of(k: u32, uv: vec2<f32>) -> vec2<f32> {
-    let p = vec3<f32>(uv, 1.0);
+// Texture slot k's coordinates: set 0 or 1 as its material has it (the
+// features bit 8 + k; a pipeline constant, so the choice folds away),
+// through its transform.
+fn uv_of(k: u32, uv0: vec2<f32>, uv1: vec2<f32>) -> vec2<f32> {
+    let p = vec3<f32>(select(uv0, uv1, ((features >> (8u + k)) & 1u) != 0u), 1.0);
     return vec2<f32>(dot(material.uv[2u * k].xyz, p), dot(material.uv[2u * k + 1u].xyz, p));
 }
 
@@ -359,7 +365,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         base *= in.color;
     }
     if (bits & 1u) != 0u {
-        base *= textureSample(base_tex, base_s, uv_of(0u, in.uv));
+        base *= textureSample(base_tex, base_s, uv_of(0u, in.uv, in.uv1));
     }
     if cutout && base.a < material.params.w {
         discard;
@@ -371,7 +377,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         var metallic = material.params.x;
         var roughness = material.params.y;
         if (bits & 2u) != 0u {
-            let mr = textureSample(mr_tex, mr_s, uv_of(1u, in.uv));
+            let mr = textureSample(mr_tex, mr_s, uv_of(1u, in.uv, in.uv1));
             metallic *= mr.b;
             roughness *= mr.g;
         }
@@ -386,7 +392,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         if (bits & 4u) != 0u {
             // Sampled in uniform control flow; used where there is a
             // tangent frame.
-            var m = textureSample(normal_tex, normal_s, uv_of(2u, in.uv)).xyz * 2.0 - 1.0;
+            var m = textureSample(normal_tex, normal_s, uv_of(2u, in.uv, in.uv1)).xyz * 2.0 - 1.0;
             if dot(in.tangent.xyz, in.tangent.xyz) > 1e-8 {
                 let t = normalize(in.tangent.xyz - n * dot(n, in.tangent.xyz));
                 let b = cross(n, t) * in.tangent.w;
@@ -396,7 +402,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         }
         var ao = 1.0;
         if (bits & 8u) != 0u {
-            let o = textureSample(occlusion_tex, occlusion_s, uv_of(3u, in.uv)).r;
+            let o = textureSample(occlusion_tex, occlusion_s, uv_of(3u, in.uv, in.uv1)).r;
             ao = 1.0 + material.params.z * (o - 1.0);
         }
         var a2 = material.reflect.w;
@@ -458,7 +464,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         if !fixed_surface || (bits & 24u) != 0u {
             var emissive = material.emissive.rgb;
             if (bits & 16u) != 0u {
-                emissive *= textureSample(emissive_tex, emissive_s, uv_of(4u, in.uv)).rgb;
+                emissive *= textureSample(emissive_tex, emissive_s, uv_of(4u, in.uv, in.uv1)).rgb;
             }
             glow = scene.ambient.rgb * reflectance * ao + emissive * scene.ambient.w;
         }

@@ -39,13 +39,15 @@ pub(crate) struct Vertex {
     uv: [f32; 2],
 }
 
-/// What only pipelines with vertex colours or a normal map fetch, in a
-/// buffer of its own: other parts neither upload nor store it.
+/// What only pipelines with vertex colours, a normal map or a texture
+/// on the second coordinate set fetch, in a buffer of its own: other
+/// parts neither upload nor store it.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 struct VertexExtra {
     color: [f32; 4],
     tangent: [f32; 4],
+    uv1: [f32; 2],
 }
 
 #[repr(C)]
@@ -96,10 +98,10 @@ const SCENE_SLOT: u64 = std::mem::size_of::<SceneGpu>().next_multiple_of(256) as
 
 const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
-const EXTRA_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
-    wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4];
+const EXTRA_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4, 10 => Float32x2];
 /// Pipelines that read [`VertexExtra`] (vertex buffer 2).
-const EXTRA_FEATURES: u32 = VERTEX_COLOURS | NORMAL_MAP;
+const EXTRA_FEATURES: u32 = VERTEX_COLOURS | NORMAL_MAP | SECOND_UV;
 const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
     5 => Float32x4, 6 => Float32x4, 7 => Float32x4, 8 => Unorm8x4, 9 => Float32
 ];
@@ -188,6 +190,9 @@ const SURFACE_TEXTURES: u32 = 3;
 const VERTEX_COLOURS: u32 = 64;
 /// The `features` bit of a material with a normal map.
 const NORMAL_MAP: u32 = 4;
+/// The `features` bit of a material with a texture on coordinate set 1;
+/// bit 8 + k says texture slot k is one.
+const SECOND_UV: u32 = 128;
 /// `Pipeline::shadows` bits: shadow maps read; contact shadows marched.
 #[cfg(feature = "shadows")]
 const MAPS: u8 = 1;
@@ -966,7 +971,7 @@ fn extra_buffer(
     interleaved(
         device,
         queue,
-        "mesh colours and tangents",
+        "mesh colours, tangents and second uvs",
         part.positions.len(),
         |i| VertexExtra {
             color: part.colors.get(i).copied().unwrap_or(Vec4::ONE).to_array(),
@@ -975,6 +980,14 @@ fn extra_buffer(
                 .get(i)
                 .copied()
                 .unwrap_or(Vec4::ZERO)
+                .to_array(),
+            // Set 0 where the part has no set 1.
+            uv1: part
+                .uvs1
+                .get(i)
+                .or(part.uvs.get(i))
+                .copied()
+                .unwrap_or_default()
                 .to_array(),
         },
     )

@@ -236,8 +236,15 @@ pub(super) fn pipeline_of(m: &Material, images: usize) -> super::Pipeline {
     let bits = slots(m)
         .iter()
         .enumerate()
-        .filter(|(_, (t, _))| t.is_some_and(|t| t.image < images))
-        .fold(0, |bits, (k, _)| bits | 1 << k);
+        .filter_map(|(k, (t, _))| t.filter(|t| t.image < images).map(|t| (k, t)))
+        .fold(0, |bits, (k, t)| {
+            let second = if t.tex_coord == 1 {
+                super::SECOND_UV | 1 << (8 + k)
+            } else {
+                0
+            };
+            bits | 1 << k | second
+        });
     super::Pipeline {
         pass: match m.alpha {
             AlphaMode::Opaque => super::Pass::Opaque,
