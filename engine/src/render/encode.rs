@@ -274,14 +274,22 @@ impl Frame {
             let before = segments.get(i).filter(|_| aligned);
             let kept = before.filter(|e| e.matches(&seg));
             let (m_at, l_at) = (self.meshes.len() as u32, self.lights.len() as u32);
-            match kept {
-                Some(e) => {
-                    let (m, l) = (&e.meshes, &e.lights);
-                    let range = |r: &Range<u32>| r.start as usize..r.end as usize;
-                    self.meshes.extend_from_slice(&self.last_meshes[range(m)]);
-                    self.lights.extend_from_slice(&self.last_lights[range(l)]);
-                }
-                None => self.collect_3d(&seg),
+            let range = |r: &Range<u32>| r.start as usize..r.end as usize;
+            let copied = kept.is_some_and(|e| {
+                let last = (
+                    self.last_meshes.get(range(&e.meshes)),
+                    self.last_lights.get(range(&e.lights)),
+                );
+                // (Always there, unless the lists were edited from outside.)
+                let (Some(m), Some(l)) = last else {
+                    return false;
+                };
+                self.meshes.extend_from_slice(m);
+                self.lights.extend_from_slice(l);
+                true
+            });
+            if !copied {
+                self.collect_3d(&seg);
             }
             if kept.is_none() {
                 let sizes = before.map(|e| (e.sprites.len(), e.shapes.len()));
