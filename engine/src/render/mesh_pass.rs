@@ -583,9 +583,10 @@ impl MeshPass {
         ];
         // Each pipeline fetches and hands on only what its material and
         // instances use (see mesh.wgsl's BareIn): without vertex
-        // colours or a normal map no colour or tangent; untinted and
-        // unhighlighted, no tint; without textures no uv either.
-        // A declared attribute is fetched, read or not.
+        // colours, a normal map or a second uv set no colour, tangent or
+        // second uv; untinted and unhighlighted, no tint or highlight;
+        // without textures no uv either. A declared attribute is fetched,
+        // read or not.
         let (vs, fs, attributes): (_, _, &[wgpu::VertexAttribute]) = if extras {
             ("mesh_vs", "mesh_fs", &VERTEX_ATTRIBUTES)
         } else if key.look {
