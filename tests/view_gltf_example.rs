@@ -152,3 +152,46 @@ fn through_the_files_camera() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A file's first animation plays: the Khronos sample triangle has made
+/// a quarter turn at tick 15 (a quarter second at 60 ticks a second),
+/// and `--still` holds it as it stands; an animation the file lacks is
+/// one line naming the file.
+#[test]
+fn the_files_animation_plays() {
+    let dir = std::env::temp_dir().join(format!("zoetrope-viewer-anim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/models/AnimatedTriangle.gltf"
+    );
+    let run = |extra: &[&str], name: &str| {
+        let png = dir.join(name);
+        let out = Command::new(example())
+            .arg(file)
+            .args(["--headless", "--screenshot", png.to_str().unwrap()])
+            .args(extra)
+            .output()
+            .unwrap();
+        let img = out
+            .status
+            .success()
+            .then(|| image::open(&png).unwrap().to_rgba8());
+        (out, img)
+    };
+    let (_, rest) = run(&["--tick", "0"], "t0.png");
+    let (_, turned) = run(&["--tick", "15"], "t15.png");
+    let (_, still) = run(&["--tick", "15", "--still"], "still.png");
+    let (rest, turned, still) = (rest.unwrap(), turned.unwrap(), still.unwrap());
+    assert!(differing(&rest, &turned) > 10_000, "the triangle turned");
+    assert_eq!(differing(&rest, &still), 0, "held still");
+    let (out, img) = run(&["--animation", "3"], "none.png");
+    assert!(img.is_none());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("AnimatedTriangle.gltf: no animation 3"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -5,7 +5,9 @@
 //! the frame at tick N; `--camera N` looks through the file's camera N
 //! instead (orbit and zoom go on from there). `--cubes N` draws N lit
 //! unit cubes on a grid, each turning a step a tick, one sun, a 60-degree
-//! camera: the scene other engines' 3D stress tests draw.
+//! camera: the scene other engines' 3D stress tests draw. A file's first
+//! animation plays in a loop (`--animation N` picks another, `--still`
+//! none).
 
 use std::path::PathBuf;
 
@@ -31,6 +33,12 @@ struct Args {
     /// instead of framing the model
     #[arg(long, value_name = "N")]
     camera: Option<usize>,
+    /// Play the file's animation N in a loop (default: its first)
+    #[arg(long, value_name = "N", conflicts_with = "still")]
+    animation: Option<usize>,
+    /// Play no animation: the model as it stands in the file
+    #[arg(long)]
+    still: bool,
     /// Instead of a file: N lit unit cubes on a grid, each turning
     #[arg(long, value_name = "N")]
     cubes: Option<u32>,
@@ -51,13 +59,20 @@ struct Viewer {
     /// Segments that turn a step a tick (the cubes).
     turning: Vec<(String, Affine3A)>,
     cubes: Option<u32>,
+    /// The animation playing, an index into the model's.
+    animation: Option<usize>,
     last_cursor: Vec2,
     times: FrameTimes,
     measure: Option<usize>,
 }
 
 impl Viewer {
-    fn new(model: Model, cubes: Option<u32>, measure: Option<usize>) -> Viewer {
+    fn new(
+        model: Model,
+        cubes: Option<u32>,
+        animation: Option<usize>,
+        measure: Option<usize>,
+    ) -> Viewer {
         let mut camera =
             Camera3d::perspective(Vec3::new(1.0, 0.8, 2.0), Vec3::ZERO, 60f32.to_radians());
         camera.frame(&model.bounds());
@@ -69,6 +84,7 @@ impl Viewer {
             camera,
             turning: Vec::new(),
             cubes,
+            animation,
             last_cursor: Vec2::ZERO,
             times: FrameTimes::new(60),
             measure,
@@ -148,6 +164,17 @@ impl Game for Viewer {
         if wheel != 0.0 {
             self.camera.zoom(0.9f32.powf(wheel));
         }
+        if let Some(a) = self.animation.and_then(|a| self.model.animations.get(a)) {
+            let time = tick.index as f32 * tick.dt_secs();
+            let looped = time % a.duration().max(tick.dt_secs());
+            let _ = a.apply(
+                &self.model,
+                &mut self.file,
+                "model",
+                Affine3A::IDENTITY,
+                looped,
+            );
+        }
         let angle = tick.index as f32 * 0.02;
         for (name, at) in &self.turning {
             let t = *at * Affine3A::from_rotation_y(angle);
@@ -225,7 +252,20 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         vsync: args.measure.is_none(),
         ..AppConfig::default()
     };
-    let mut viewer = Viewer::new(model, args.cubes, args.measure);
+    let animation = match (args.still, args.animation) {
+        (true, _) => None,
+        (false, Some(n)) if n >= model.animations.len() => {
+            return Err(format!(
+                "{}: no animation {n} (the file has {})",
+                model.path,
+                model.animations.len()
+            )
+            .into());
+        }
+        (false, Some(n)) => Some(n),
+        (false, None) => (!model.animations.is_empty()).then_some(0),
+    };
+    let mut viewer = Viewer::new(model, args.cubes, animation, args.measure);
     if let Some(c) = camera {
         viewer.camera = c;
     }

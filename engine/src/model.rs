@@ -1,5 +1,5 @@
 //! glTF 2.0 models as plain data: meshes, materials, images, the node
-//! tree, cameras and lights, read from `.gltf` (embedded or beside its
+//! tree, cameras, lights and animations, read from `.gltf` (embedded or beside its
 //! `.bin` and images) and `.glb` files.
 //!
 //! Loading touches no GPU, so it is tested and fuzzed on its own like the
@@ -25,6 +25,7 @@
 //! # Ok::<(), zoetrope::model::ModelError>(())
 //! ```
 
+mod animation;
 mod error;
 mod geometry;
 mod instance;
@@ -34,6 +35,7 @@ mod store;
 
 use glam::{Affine3A, Vec2, Vec3, Vec4};
 
+pub use animation::{Animation, Channel, Interpolation, Keyed, Keys, Property};
 pub use error::ModelError;
 pub use instance::ModelMeshes;
 pub use material::{AlphaMode, Filter, Material, Sampler, TextureRef, UvTransform, Wrap};
@@ -59,6 +61,11 @@ pub const MAX_MODEL_INDICES: u64 = 1 << 27;
 /// before any is decoded. Any number of images may name the same
 /// bytes, and an image of one colour compresses a thousandfold.
 pub const MAX_MODEL_TEXELS: u64 = 1 << 29;
+/// The most animation keys one model may read, times and values counted
+/// alike (8 Mi: a hundred bones keyed at 60 Hz for over twenty minutes).
+/// Counted before reading, as any number of channels may read the same
+/// accessor.
+pub const MAX_ANIMATION_KEYS: u64 = 1 << 23;
 
 /// What [`Model::load_with`] hands on before the images are decoded.
 #[derive(Clone, Copy, Debug)]
@@ -92,6 +99,9 @@ pub struct Model {
     pub cameras: Vec<Projection>,
     /// Lights (`KHR_lights_punctual`), in the file's order.
     pub lights: Vec<Light>,
+    /// Animations of the nodes' translation, rotation and scale, in the
+    /// file's order ([`Animation::apply`] poses an instance).
+    pub animations: Vec<Animation>,
 }
 
 /// A glTF mesh: parts that each have their own material.

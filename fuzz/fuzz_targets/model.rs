@@ -1,5 +1,6 @@
 //! Any bytes, as a .gltf or .glb file with no folder beside it, load to
-//! a model or to an error naming the file — never a panic or a hang.
+//! a model or to an error naming the file — never a panic or a hang; a
+//! model's animations sample at any time without one.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -8,6 +9,12 @@ fuzz_target!(|data: &[u8]| {
     match zoetrope::model::Model::from_bytes(data, "fuzz.gltf", None) {
         Ok(model) => {
             let _ = model.bounds();
+            // Sampled before, inside and after the keys.
+            for a in &model.animations {
+                for t in [-1.0, 0.3, a.duration() * 0.5, a.duration() + 1.0, f32::NAN] {
+                    let _ = a.pose(&model, t);
+                }
+            }
         }
         Err(e) => assert!(e.to_string().starts_with("fuzz.gltf"), "{e}"),
     }

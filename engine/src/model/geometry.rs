@@ -108,8 +108,8 @@ macro_rules! quantized {
     };
 }
 const VEC2: &[(DataType, Dimensions)] = quantized!(Dimensions::Vec2);
-const VEC3: &[(DataType, Dimensions)] = quantized!(Dimensions::Vec3);
-const VEC4: &[(DataType, Dimensions)] = quantized!(Dimensions::Vec4);
+pub(super) const VEC3: &[(DataType, Dimensions)] = quantized!(Dimensions::Vec3);
+pub(super) const VEC4: &[(DataType, Dimensions)] = quantized!(Dimensions::Vec4);
 const COLOR: &[(DataType, Dimensions)] = &[
     (F32, Dimensions::Vec3),
     (F32, Dimensions::Vec4),
@@ -316,7 +316,7 @@ pub(super) fn read(
 /// integer attributes, uvs, are) mapped onto -1..1 (signed, the most
 /// negative clamped) or 0..1. Collected straight into `O` (a glam
 /// vector): a model's attributes are most of its load.
-fn floats<const N: usize, O: From<[f32; N]>>(
+pub(super) fn floats<const N: usize, O: From<[f32; N]>>(
     acc: &gltf::Accessor<'_>,
     buffers: &[Vec<u8>],
     quantized: bool,
@@ -360,6 +360,12 @@ where
     let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(Vec::as_slice);
     let elements = gltf::accessor::Iter::<[T; N]>::new(acc.clone(), data)?;
     Some(elements.map(|e| O::from(e.map(&f))).collect())
+}
+
+/// A float scalar accessor's elements (animation times).
+pub(super) fn scalars(acc: &gltf::Accessor<'_>, buffers: &[Vec<u8>]) -> Option<Vec<f32>> {
+    let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(Vec::as_slice);
+    Some(gltf::accessor::Iter::<f32>::new(acc.clone(), data)?.collect())
 }
 
 /// Strips and fans as lists of three indices a triangle.

@@ -155,6 +155,8 @@ pub(super) fn from_bytes<R: Send>(
     });
     let (images, (meshes, handed)) = (images?, meshes?);
     let (nodes, roots) = nodes(doc, path)?;
+    let quantized = doc.extensions_used().any(|e| e == QUANTIZATION);
+    let animations = super::animation::read(doc, &buffers, quantized, path)?;
     let cameras = doc.cameras().map(|c| projection(&c)).collect();
     let lights = doc
         .lights()
@@ -169,6 +171,7 @@ pub(super) fn from_bytes<R: Send>(
         roots,
         cameras,
         lights,
+        animations,
     };
     Ok((model, handed))
 }

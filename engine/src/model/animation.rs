@@ -1,0 +1,419 @@
+//! glTF animations: key frames of nodes' translation, rotation and scale,
+//! sampled at a time in seconds and set on an instance's segments.
+
+use glam::{Affine3A, Quat, Vec3, Vec4};
+use gltf::accessor::{DataType, Dimensions};
+
+// Outputs are floats or, for rotations (and with `KHR_mesh_quantization`
+// any property), integers: the types a vertex attribute may have.
+use super::geometry::{self, VEC3 as VEC3_OUT, VEC4 as VEC4_OUT};
+use super::{MAX_ANIMATION_KEYS, Model, ModelError};
+use crate::segment::{DisplayFile, SegmentError};
+
+/// How a [`Keys`] track goes from one key to the next (glTF's sampler
+/// interpolation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Straight (rotations by the shorter arc).
+    Linear,
+    /// Holds each key until the next.
+    Step,
+    /// A cubic Hermite spline through the keys, with the tangents the
+    /// file gives (three values a key: in-tangent, value, out-tangent).
+    CubicSpline,
+}
+
+/// One property's key frames: times in seconds, strictly increasing, and
+/// the values at them (for [`Interpolation::CubicSpline`], three a key).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Keys<T> {
+    /// When, in seconds.
+    pub times: Vec<f32>,
+    /// What: one a time, or an in-tangent, value and out-tangent a time.
+    pub values: Vec<T>,
+    /// How the in-betweens are made.
+    pub interpolation: Interpolation,
+}
+
+/// What a channel moves.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Property {
+    /// The node's translation.
+    Translation(Keys<Vec3>),
+    /// The node's rotation.
+    Rotation(Keys<Quat>),
+    /// The node's scale.
+    Scale(Keys<Vec3>),
+}
+
+/// One node's property over time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Channel {
+    /// The node's index in [`Model::nodes`].
+    pub node: usize,
+    /// What moves, and its keys.
+    pub property: Property,
+}
+
+/// A named set of channels played together (a walk, a door opening).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Animation {
+    /// Its name, or `animation{index}`.
+    pub name: String,
+    /// The channels, in file order.
+    pub channels: Vec<Channel>,
+}
+
+/// Values that key frames in-between: translations and scales
+/// ([`Vec3`]) and rotations ([`Quat`]).
+pub trait Keyed: Copy {
+    /// The value `t` of the way from `a` to `b`.
+    fn linear(a: Self, b: Self, t: f32) -> Self;
+    /// A tangent times a number (the key interval).
+    fn times(self, by: f32) -> Self;
+    /// The cubic Hermite blend at `s` of `v0` (leaving along `out0`) and
+    /// `v1` (arriving along `in1`), the tangents already scaled by the
+    /// key interval.
+    fn cubic(v0: Self, out0: Self, in1: Self, v1: Self, s: f32) -> Self;
+}
+
+impl Keyed for Vec3 {
+    fn linear(a: Self, b: Self, t: f32) -> Self {
+        a.lerp(b, t)
+    }
+    fn times(self, by: f32) -> Self {
+        self * by
+    }
+    fn cubic(v0: Self, out0: Self, in1: Self, v1: Self, s: f32) -> Self {
+        let [a, b, c, d] = hermite(s);
+        v0 * a + out0 * b + v1 * c + in1 * d
+    }
+}
+
+impl Keyed for Quat {
+    fn linear(a: Self, b: Self, t: f32) -> Self {
+        a.slerp(b, t)
+    }
+    // A rotation's tangent is a plain 4-vector, not a rotation.
+    fn times(self, by: f32) -> Self {
+        Quat::from_vec4(Vec4::from(self) * by)
+    }
+    fn cubic(v0: Self, out0: Self, in1: Self, v1: Self, s: f32) -> Self {
+        let [a, b, c, d] = hermite(s);
+        let v =
+            Vec4::from(v0) * a + Vec4::from(out0) * b + Vec4::from(v1) * c + Vec4::from(in1) * d;
+        // The spline leaves the unit sphere between keys: back onto it.
+        Quat::from_vec4(v.normalize_or(Vec4::W))
+    }
+}
+
+/// The cubic Hermite basis at `s` in 0..1: weights of the first value,
+/// its out-tangent, the second value and its in-tangent.
+fn hermite(s: f32) -> [f32; 4] {
+    let (s2, s3) = (s * s, s * s * s);
+    [
+        2.0 * s3 - 3.0 * s2 + 1.0,
+        s3 - 2.0 * s2 + s,
+        -2.0 * s3 + 3.0 * s2,
+        s3 - s2,
+    ]
+}
+
+impl<T: Keyed> Keys<T> {
+    /// The value at `time` seconds: the first key's before it, the last
+    /// key's after it. `None` when there are no keys, or too few values
+    /// for them (keys read from a file always have enough).
+    pub fn sample(&self, time: f32) -> Option<T> {
+        let cubic = self.interpolation == Interpolation::CubicSpline;
+        // The value of key k (the middle of its three for a spline), and
+        // a spline's in- and out-tangent.
+        let value = |k: usize| self.values.get(if cubic { 3 * k + 1 } else { k }).copied();
+        let tangent = |i: usize| self.values.get(i).copied();
+        let (first, last) = (*self.times.first()?, self.times.len() - 1);
+        // Before the first key, or not a number: the first key.
+        if time.partial_cmp(&first) != Some(std::cmp::Ordering::Greater) {
+            return value(0);
+        }
+        if time >= self.times[last] {
+            return value(last);
+        }
+        // The key at or before `time`; the next is after it.
+        let k = self.times.partition_point(|&t| t <= time).checked_sub(1)?;
+        let (t0, t1) = (self.times[k], *self.times.get(k + 1)?);
+        let s = (time - t0) / (t1 - t0);
+        Some(match self.interpolation {
+            Interpolation::Step => value(k)?,
+            Interpolation::Linear => T::linear(value(k)?, value(k + 1)?, s),
+            Interpolation::CubicSpline => {
+                let dt = t1 - t0;
+                let out0 = tangent(3 * k + 2)?.times(dt);
+                let in1 = tangent(3 * (k + 1))?.times(dt);
+                T::cubic(value(k)?, out0, in1, value(k + 1)?, s)
+            }
+        })
+    }
+}
+
+impl Property {
+    /// Its keys' times.
+    fn times(&self) -> &[f32] {
+        match self {
+            Property::Translation(k) | Property::Scale(k) => &k.times,
+            Property::Rotation(k) => &k.times,
+        }
+    }
+}
+
+impl Animation {
+    /// Its length in seconds: the last key of any channel.
+    pub fn duration(&self) -> f32 {
+        self.channels
+            .iter()
+            .filter_map(|c| c.property.times().last().copied())
+            .fold(0.0, f32::max)
+    }
+
+    /// The local transform at `time` seconds of every node it moves, by
+    /// node index: the animated properties at `time`, the rest as the
+    /// node stands in the file.
+    pub fn pose(&self, model: &Model, time: f32) -> Vec<(usize, Affine3A)> {
+        // Each moved node's translation, rotation and scale, from rest,
+        // and where in `poses` each node's is (a lookup a channel: files
+        // may hold millions of channels over thousands of nodes).
+        let mut poses: Vec<(usize, Vec3, Quat, Vec3)> = Vec::new();
+        let mut slot: Vec<Option<usize>> = vec![None; model.nodes.len()];
+        for c in &self.channels {
+            let (Some(node), Some(at)) = (model.nodes.get(c.node), slot.get_mut(c.node)) else {
+                continue;
+            };
+            let at = *at.get_or_insert_with(|| {
+                let (s, r, t) = node.transform.to_scale_rotation_translation();
+                poses.push((c.node, t, r, s));
+                poses.len() - 1
+            });
+            let pose = &mut poses[at];
+            match &c.property {
+                Property::Translation(k) => pose.1 = k.sample(time).unwrap_or(pose.1),
+                Property::Rotation(k) => pose.2 = k.sample(time).unwrap_or(pose.2),
+                Property::Scale(k) => pose.3 = k.sample(time).unwrap_or(pose.3),
+            }
+        }
+        poses
+            .into_iter()
+            .map(|(i, t, r, s)| (i, Affine3A::from_scale_rotation_translation(s, r, t)))
+            .collect()
+    }
+
+    /// Poses the instance of `model` named `prefix` (made by
+    /// [`ModelMeshes::instantiate`](super::ModelMeshes::instantiate) with
+    /// the same `root`) at `time` seconds: each moved node's segment gets
+    /// its transform then. Nodes outside the scene have no segment and
+    /// are passed over. For a loop, pass `time % duration()`.
+    pub fn apply(
+        &self,
+        model: &Model,
+        file: &mut DisplayFile,
+        prefix: &str,
+        root: Affine3A,
+        time: f32,
+    ) -> Result<(), SegmentError> {
+        let mut name = String::new();
+        for (i, local) in self.pose(model, time) {
+            let node = &model.nodes[i];
+            name.clear();
+            name.push_str(prefix);
+            name.push('/');
+            name.push_str(&node.name);
+            if file.row(&name).is_none() {
+                continue;
+            }
+            let t = match node.parent {
+                Some(_) => local,
+                None => root * local,
+            };
+            file.set_transform(&name, t)?;
+        }
+        Ok(())
+    }
+}
+
+const TIMES: &[(DataType, Dimensions)] = &[(DataType::F32, Dimensions::Scalar)];
+
+/// Every animation of `doc`, its accessors checked and its keys counted
+/// against [`MAX_ANIMATION_KEYS`] before they are read. Channels that
+/// move morph-target weights are left out (the weights are fixed at
+/// load), with a warning.
+pub(super) fn read(
+    doc: &gltf::Document,
+    buffers: &[Vec<u8>],
+    quantized: bool,
+    path: &str,
+) -> Result<Vec<Animation>, ModelError> {
+    check_targets(doc.as_json()).map_err(|w| ModelError::data(path, w))?;
+    let mut keys_left = MAX_ANIMATION_KEYS;
+    let mut out = Vec::new();
+    for a in doc.animations() {
+        let mut channels = Vec::new();
+        for (j, c) in a.channels().enumerate() {
+            let what = |w: String| {
+                ModelError::data(path, format!("animation {} channel {j}: {w}", a.index()))
+            };
+            let target = c.target();
+            let sampler = c.sampler();
+            let (input, output) = (sampler.input(), sampler.output());
+            let property = target.property();
+            if property == gltf::animation::Property::MorphTargetWeights {
+                log::warn!(
+                    "{path}: animation {} channel {j} moves morph target weights, which are \
+                     fixed at load: left out",
+                    a.index()
+                );
+                continue;
+            }
+            let want = match property {
+                gltf::animation::Property::Rotation => VEC4_OUT,
+                _ => VEC3_OUT,
+            };
+            geometry::check(&input, TIMES, buffers).map_err(what)?;
+            geometry::check(&output, want, buffers).map_err(what)?;
+            let count = (input.count() as u64).saturating_add(output.count() as u64);
+            if count > keys_left {
+                return Err(what(format!(
+                    "the model's animations read more than {MAX_ANIMATION_KEYS} keys"
+                )));
+            }
+            keys_left -= count;
+            let interpolation = match sampler.interpolation() {
+                gltf::animation::Interpolation::Linear => Interpolation::Linear,
+                gltf::animation::Interpolation::Step => Interpolation::Step,
+                gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
+            };
+            let times = geometry::scalars(&input, buffers)
+                .ok_or_else(|| what("its times cannot be read".to_owned()))?;
+            if let Some(k) = (1..times.len())
+                .find(|&k| times[k].partial_cmp(&times[k - 1]) != Some(std::cmp::Ordering::Greater))
+            {
+                return Err(what(format!(
+                    "key {k}'s time {} does not come after key {}'s {}",
+                    times[k],
+                    k - 1,
+                    times[k - 1]
+                )));
+            }
+            if !times[0].is_finite() || !times[times.len() - 1].is_finite() {
+                return Err(what("a key's time is not a finite number".to_owned()));
+            }
+            let per_key = if interpolation == Interpolation::CubicSpline {
+                3
+            } else {
+                1
+            };
+            if output.count() != times.len() * per_key {
+                return Err(what(format!(
+                    "{} values for {} keys ({per_key} a key)",
+                    output.count(),
+                    times.len()
+                )));
+            }
+            let node = target.node().index();
+            let property = match property {
+                gltf::animation::Property::Rotation => {
+                    // Rotations are normalised integers in the core spec.
+                    let values: Vec<Vec4> = geometry::floats(&output, buffers, false)
+                        .ok_or_else(|| what("its rotations cannot be read".to_owned()))?;
+                    if values.iter().any(|v| !v.is_finite()) {
+                        return Err(what("a rotation is not finite".to_owned()));
+                    }
+                    // Values are rotations; a spline's tangents are not.
+                    let unit = |(i, v): (usize, &Vec4)| {
+                        let value = per_key == 1 || i % 3 == 1;
+                        Quat::from_vec4(if value { v.normalize_or(Vec4::W) } else { *v })
+                    };
+                    Property::Rotation(Keys {
+                        times,
+                        values: values.iter().enumerate().map(unit).collect(),
+                        interpolation,
+                    })
+                }
+                p => {
+                    let values: Vec<Vec3> = geometry::floats(&output, buffers, quantized)
+                        .ok_or_else(|| what("its values cannot be read".to_owned()))?;
+                    if values.iter().any(|v| !v.is_finite()) {
+                        return Err(what("a value is not finite".to_owned()));
+                    }
+                    let keys = Keys {
+                        times,
+                        values,
+                        interpolation,
+                    };
+                    if p == gltf::animation::Property::Translation {
+                        Property::Translation(keys)
+                    } else {
+                        Property::Scale(keys)
+                    }
+                }
+            };
+            channels.push(Channel { node, property });
+        }
+        out.push(Animation {
+            name: a
+                .name()
+                .map_or_else(|| format!("animation{}", a.index()), str::to_owned),
+            channels,
+        });
+    }
+    Ok(out)
+}
+
+/// What the `gltf` crate unwraps when it walks an animation and its
+/// validation lets through (it checks the samplers' indices and names,
+/// not the channels' targets): each channel's node, and its property's
+/// name.
+fn check_targets(root: &gltf::json::Root) -> Result<(), String> {
+    use gltf::json::validation::Checked;
+    for (i, a) in root.animations.iter().enumerate() {
+        for (j, c) in a.channels.iter().enumerate() {
+            let node = c.target.node.value();
+            if node >= root.nodes.len() {
+                return Err(format!(
+                    "animation {i} channel {j}: node {node} of {}",
+                    root.nodes.len()
+                ));
+            }
+            if matches!(c.target.path, Checked::Invalid) {
+                return Err(format!(
+                    "animation {i} channel {j}: a path that is not a glTF property"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Keys built by hand may be empty, short of values or out of order:
+    /// sampling them gives `None` or some key's value, never a panic.
+    #[test]
+    fn inconsistent_keys_sample_without_panicking() {
+        let keys = |times: Vec<f32>, values: Vec<Vec3>, interpolation| Keys {
+            times,
+            values,
+            interpolation,
+        };
+        let empty = keys(vec![], vec![], Interpolation::Linear);
+        assert_eq!(empty.sample(0.5), None);
+        let short = keys(vec![0.0, 1.0], vec![Vec3::X], Interpolation::Linear);
+        assert_eq!(short.sample(0.0), Some(Vec3::X));
+        assert_eq!(short.sample(0.5), None);
+        let spline = keys(vec![0.0, 1.0], vec![Vec3::X; 4], Interpolation::CubicSpline);
+        assert_eq!(spline.sample(0.5), None);
+        let unsorted = vec![0.0, 5.0, 1.0, 2.0, 9.0];
+        let messy = keys(unsorted, vec![Vec3::Y; 5], Interpolation::Step);
+        for t in [-1.0, 0.5, 1.5, 3.0, 8.0, 10.0, f32::NAN] {
+            assert!(messy.sample(t).is_none_or(|v| v == Vec3::Y), "{t}");
+        }
+    }
+}
