@@ -177,6 +177,38 @@ fn the_composite_reaches_past_a_shaded_tile() {
     }
 }
 
+/// Where most tiles are shaded (a lamp of short range in the dark), the
+/// composite goes over the whole viewport at once from the frame after
+/// the share is read back; where most are lit, tile by tile. Either way
+/// the frame is the same to the bit: a lit pixel is multiplied by 1.
+#[test]
+fn a_mostly_shaded_frame_is_composited_whole() {
+    let gpu = gpu();
+    let target = Offscreen::new(&gpu, SIZE);
+    let camera = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
+    let mut lamp = Light::new(LightKind::Point, 1.0);
+    lamp.radius = 4.0;
+    lamp.range = Some(70.0);
+    for (light, whole) in [
+        (Primitive::Light(lamp), true),
+        (light(LightKind::Point, 4.0), false),
+    ] {
+        let file = three_occluders(light, vec2(90.0, 70.0), 0.0);
+        let mut r = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+        r.render(&file, &camera, target.view(), SIZE);
+        let tiled = target.read(&gpu).unwrap();
+        assert_eq!(r.shadow_shaded_share(), None, "nothing read back yet");
+        // Read back by now (reading the target waited for the GPU).
+        r.render(&file, &camera, target.view(), SIZE);
+        let share = r.shadow_shaded_share().expect("the share is read back");
+        assert_eq!(share >= 2.0 / 3.0, whole, "share {share}");
+        assert!(
+            target.read(&gpu).unwrap() == tiled,
+            "share {share}: frames differ"
+        );
+    }
+}
+
 /// Letterboxed into a wider target (the virtual screen 40 pixels in from
 /// each side), the lit frame is the same frame, moved: field, light map
 /// and composite tiles follow the viewport, not the target.

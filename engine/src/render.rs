@@ -570,6 +570,8 @@ impl Renderer {
             t.resolve(&mut encoder);
         }
         self.queue.submit([encoder.finish()]);
+        #[cfg(feature = "shadows")]
+        self.read_shaded_after_submit();
         if timed && let Some(t) = &mut self.timer {
             t.start_read();
         }

@@ -4,13 +4,17 @@
 //! are marched through the field into a light map that multiplies the
 //! world layer (the screen layer, the HUD, is drawn after, unlit), in the
 //! tiles where it is below 1 (elsewhere it would leave the scene as it
-//! is). See shadow.wgsl for the passes.
+//! is), or all at once where most tiles are. See shadow.wgsl for the
+//! passes.
 //!
 //! The field's cost does not depend on how many occluders there are:
 //! one mask draw, then at most `floor(log2(side))` jumps over the field,
 //! the first seeding from the mask (as few as know clearances as far as
 //! the march needs: [`jumps`]), against per-texel-per-occluder fields
 //! (bevy_light_2d's and others').
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU8, Ordering};
 
 use glam::{Affine2, UVec2, Vec2, Vec3};
 
@@ -66,6 +70,22 @@ const SLOT: u64 = 256;
 /// leave most lit ground out, large enough that the tiles' quads cost
 /// nothing beside their pixels.
 const TILE_PIXELS: f32 = 32.0;
+/// The share of shaded tiles from which the composite multiplies the
+/// whole viewport at once: a tile's quad costs more than its pixels (its
+/// diagonal is shaded twice, and each is set up), so when most are
+/// shaded, one triangle over them all is cheaper. At 1280x720 on
+/// lavapipe the quads cost about 1 ms with next to none shaded and 6
+/// with all, the whole viewport 4.3: even at about two thirds. The
+/// pixels it adds are multiplied by exactly 1.
+const WHOLE_SHARE: f32 = 2.0 / 3.0;
+
+/// Where the copy of the shaded flags stands: nothing asked; copied by a
+/// frame's commands, to be mapped once they are submitted; being mapped;
+/// mapped, to be read.
+const READ_IDLE: u8 = 0;
+const READ_COPIED: u8 = 1;
+const READ_MAPPING: u8 = 2;
+const READ_MAPPED: u8 = 3;
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -97,6 +117,12 @@ pub(crate) struct ShadowPass {
     first_jump: wgpu::RenderPipeline,
     light: wgpu::RenderPipeline,
     composite: wgpu::RenderPipeline,
+    /// The composite over the whole viewport at once, for frames whose
+    /// tiles are mostly shaded.
+    composite_whole: wgpu::RenderPipeline,
+    /// The share of the composite's tiles the light map shaded, as last
+    /// read back (a frame or more late).
+    shaded_share: Option<f32>,
     layouts: Layouts,
     sampler: wgpu::Sampler,
     params: wgpu::Buffer,
@@ -133,6 +159,10 @@ struct Sized {
     light_map: wgpu::TextureView,
     /// A flag per tile: the light map is below 1 in it (shadow.wgsl).
     shaded: wgpu::Buffer,
+    /// The flags, copied out to be read on the CPU.
+    shaded_read: wgpu::Buffer,
+    /// Where that copy stands: [`READ_IDLE`] and on.
+    read_state: Arc<AtomicU8>,
     mask_group: wgpu::BindGroup,
     /// Reading seeds A, and B.
     seeds_groups: [wgpu::BindGroup; 2],
@@ -343,30 +373,35 @@ impl ShadowPass {
             &[Some(&l.params), None, None, Some(&l.light)],
             LIGHT_FORMAT,
         );
-        let composite = pipeline(
-            "shadow composite",
-            &composite_module,
-            ("composite_vs", "composite_fs"),
-            &[],
-            &[Some(&l.composite)],
-            wgpu::ColorTargetState {
-                format,
-                // The scene times the light; its alpha kept.
-                blend: Some(wgpu::BlendState {
-                    color: wgpu::BlendComponent {
-                        src_factor: wgpu::BlendFactor::Zero,
-                        dst_factor: wgpu::BlendFactor::Src,
-                        operation: wgpu::BlendOperation::Add,
-                    },
-                    alpha: wgpu::BlendComponent {
-                        src_factor: wgpu::BlendFactor::Zero,
-                        dst_factor: wgpu::BlendFactor::One,
-                        operation: wgpu::BlendOperation::Add,
-                    },
-                }),
-                write_mask: wgpu::ColorWrites::ALL,
-            },
-        );
+        let multiply = wgpu::ColorTargetState {
+            format,
+            // The scene times the light; its alpha kept.
+            blend: Some(wgpu::BlendState {
+                color: wgpu::BlendComponent {
+                    src_factor: wgpu::BlendFactor::Zero,
+                    dst_factor: wgpu::BlendFactor::Src,
+                    operation: wgpu::BlendOperation::Add,
+                },
+                alpha: wgpu::BlendComponent {
+                    src_factor: wgpu::BlendFactor::Zero,
+                    dst_factor: wgpu::BlendFactor::One,
+                    operation: wgpu::BlendOperation::Add,
+                },
+            }),
+            write_mask: wgpu::ColorWrites::ALL,
+        };
+        let composite_with = |label: &str, vs: &str| {
+            pipeline(
+                label,
+                &composite_module,
+                (vs, "composite_fs"),
+                &[],
+                &[Some(&l.composite)],
+                multiply.clone(),
+            )
+        };
+        let composite = composite_with("shadow composite", "composite_vs");
+        let composite_whole = composite_with("shadow composite, whole", "composite_whole_vs");
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("light map"),
             mag_filter: wgpu::FilterMode::Linear,
@@ -398,6 +433,8 @@ impl ShadowPass {
             first_jump,
             light,
             composite,
+            composite_whole,
+            shaded_share: None,
             sampler,
             params,
             steps: buffer("jump steps", SLOT * MAX_JUMPS as u64, uniform_use),
@@ -414,6 +451,24 @@ impl ShadowPass {
             field_key: None,
             light_key: None,
         }
+    }
+
+    /// Reads the shaded flags' copy if it has mapped: the share of tiles
+    /// shaded then.
+    fn take_shaded_share(&mut self) {
+        let Some(sized) = self.sized.as_ref() else {
+            return;
+        };
+        if sized.read_state.load(Ordering::Acquire) != READ_MAPPED {
+            return;
+        }
+        if let Ok(flags) = sized.shaded_read.slice(..).get_mapped_range() {
+            let flags: &[u32] = bytemuck::cast_slice(&flags);
+            let shaded = flags.iter().filter(|&&f| f != 0).count();
+            self.shaded_share = Some(shaded as f32 / flags.len().max(1) as f32);
+        }
+        sized.shaded_read.unmap();
+        sized.read_state.store(READ_IDLE, Ordering::Release);
     }
 
     /// The field's textures and jump steps for a `size` field.
@@ -457,12 +512,22 @@ impl ShadowPass {
         ];
         let light_map = target("light map", LIGHT_FORMAT);
         let tiles = tile_grid(size, tile);
+        let flag_bytes = u64::from(tiles.element_product()) * 4;
         let shaded = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("shaded tiles"),
-            size: u64::from(tiles.element_product()) * 4,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            size: flag_bytes,
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_DST
+                | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
+        let shaded_read = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shaded tiles, read back"),
+            size: flag_bytes,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        self.shaded_share = None;
         let group =
             |label: &str, layout: &wgpu::BindGroupLayout, entries: &[wgpu::BindGroupEntry<'_>]| {
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -510,6 +575,8 @@ impl ShadowPass {
             ),
             seeds_groups,
             shaded,
+            shaded_read,
+            read_state: Arc::new(AtomicU8::new(READ_IDLE)),
             size,
             tile,
             mask,
@@ -685,6 +752,7 @@ impl Renderer {
             .get_or_insert_with(|| ShadowPass::new(&self.device, self.format));
         let tile = tile_texels(self.shadows.resolution);
         pass.sized(&self.device, &self.queue, self.format, (field, tile));
+        pass.take_shaded_share();
         let to_field = Affine2::from_scale(field.as_vec2() / viewport.size)
             * Affine2::from_translation(-viewport.origin)
             * camera.pixels_from_world(target_size);
@@ -798,6 +866,44 @@ impl Renderer {
             p.set_bind_group(0, &pass.params_group, &[]);
             p.set_bind_group(3, &sized.light_groups[flooded_into(pass.jumps)], &[]);
             p.draw(0..3, 0..1);
+            drop(p);
+            // How much it shaded, read back when the frame is done (one
+            // copy in flight at a time): the next frames' composite is
+            // drawn by it.
+            let idle = sized.read_state.compare_exchange(
+                READ_IDLE,
+                READ_COPIED,
+                Ordering::AcqRel,
+                Ordering::Acquire,
+            );
+            if idle.is_ok() {
+                encoder.copy_buffer_to_buffer(&sized.shaded, 0, &sized.shaded_read, 0, None);
+            }
+        }
+    }
+
+    /// After the frame's commands are submitted: starts mapping the
+    /// shaded flags they copy, if they copy them.
+    pub(super) fn read_shaded_after_submit(&self) {
+        let Some(sized) = self.shadow_pass.as_ref().and_then(|p| p.sized.as_ref()) else {
+            return;
+        };
+        let state = &sized.read_state;
+        let copied = state.compare_exchange(
+            READ_COPIED,
+            READ_MAPPING,
+            Ordering::AcqRel,
+            Ordering::Acquire,
+        );
+        if copied.is_ok() {
+            let state = state.clone();
+            sized
+                .shaded_read
+                .slice(..)
+                .map_async(wgpu::MapMode::Read, move |r| {
+                    let next = if r.is_ok() { READ_MAPPED } else { READ_IDLE };
+                    state.store(next, Ordering::Release);
+                });
         }
     }
 
@@ -812,10 +918,24 @@ impl Renderer {
         };
         let vp = plan.viewport;
         pass.set_viewport(vp.origin.x, vp.origin.y, vp.size.x, vp.size.y, 0.0, 1.0);
-        pass.set_pipeline(&shadows.composite);
         pass.set_bind_group(0, &sized.composite_group, &[]);
-        let tiles = tile_grid(sized.size, sized.tile);
-        pass.draw(0..6, 0..tiles.element_product());
+        if shadows.shaded_share.is_some_and(|s| s >= WHOLE_SHARE) {
+            pass.set_pipeline(&shadows.composite_whole);
+            pass.draw(0..3, 0..1);
+        } else {
+            pass.set_pipeline(&shadows.composite);
+            let tiles = tile_grid(sized.size, sized.tile);
+            pass.draw(0..6, 0..tiles.element_product());
+        }
+    }
+
+    /// The share of the composite's tiles (about 32 pixels a side) that
+    /// the light map shaded, as last read back from the GPU (a frame or
+    /// more late, never waited for); `None` before any. From two thirds
+    /// on, the composite multiplies the whole viewport in one triangle
+    /// instead of tile by tile: the same pixels, for less.
+    pub fn shadow_shaded_share(&self) -> Option<f32> {
+        self.shadow_pass.as_ref().and_then(|p| p.shaded_share)
     }
 
     /// Passes the last shadowed frame's distance field took: the jumps

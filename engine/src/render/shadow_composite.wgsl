@@ -1,6 +1,6 @@
 // Zoetrope's 2D shadow composite: the scene, drawn, times the light map
 // of the shadow pass (shadow.wgsl), by multiplying blending, in the tiles
-// the light pass marked as shaded. Elsewhere the light is 1 and the
+// the light pass marked as shaded (or, where most are, everywhere). Elsewhere the light is 1 and the
 // scene stays as drawn, so those tiles are not drawn at all: most of a
 // sunlit scene, where a full-screen multiply was a fifth of the frame.
 
@@ -29,6 +29,15 @@ fn composite_vs(
     let uv = min((cell + corner) * composite.tiles.yz, vec2<f32>(1.0));
     let at = vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 0.0, 1.0);
     return select(vec4<f32>(0.0, 0.0, 0.0, 1.0), at, shaded[tile] != 0u);
+}
+
+// The whole viewport at once (one triangle over it), for a frame whose
+// tiles are mostly shaded: the quads would cost more (shadow.rs says how
+// much). Unshaded pixels are multiplied by exactly 1.
+@vertex
+fn composite_whole_vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
 }
 
 @fragment
