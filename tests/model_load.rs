@@ -734,3 +734,32 @@ fn quantized_attributes_read_as_floats() {
         Vec3::new(-1.0, 0.0, 0.0)
     );
 }
+
+/// Tangents made for a normal map follow the uv set the map samples: a
+/// quad facing +Z whose first set runs u along +X and whose second runs
+/// u along +Y gets tangents along +Y when the map reads set 1, along +X
+/// when it reads set 0.
+#[test]
+fn made_tangents_follow_the_normal_maps_uv_set() {
+    for (set, want) in [(1, Vec3::Y), (0, Vec3::X)] {
+        let mut w = Writer::new();
+        let p = w.floats(&[0., 0., 0., 1., 0., 0., 1., 1., 0., 0., 1., 0.], "VEC3");
+        let n = w.floats(&[0., 0., 1., 0., 0., 1., 0., 0., 1., 0., 0., 1.], "VEC3");
+        let uv0 = w.floats(&[0., 1., 1., 1., 1., 0., 0., 0.], "VEC2");
+        // The first set turned a quarter: u grows up the quad.
+        let uv1 = w.floats(&[0., 0., 0., 1., 1., 1., 1., 0.], "VEC2");
+        let idx = w.indices(&[0, 1, 2, 0, 2, 3]);
+        let flat = w.png_texture(&[128, 128, 255, 255], 1, 1, None);
+        let mat = w.material(json!({"normalTexture": {"index": flat, "texCoord": set}}));
+        let attributes = json!({"POSITION": p, "NORMAL": n, "TEXCOORD_0": uv0, "TEXCOORD_1": uv1});
+        let mesh = w.mesh(attributes, Some(idx), Some(mat));
+        let node = w.node(json!({"mesh": mesh}));
+        w.root(node);
+        let model = Model::from_bytes(&w.glb(), "quad.glb", None).unwrap();
+        let part = &model.meshes[0].parts[0];
+        assert_eq!(part.tangents.len(), 4);
+        for t in &part.tangents {
+            assert!((t.truncate() - want).length() < 1e-5, "set {set}: {t}");
+        }
+    }
+}

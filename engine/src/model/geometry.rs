@@ -158,14 +158,16 @@ impl Budget {
 }
 
 /// Reads one triangle-list primitive of a mesh, with the mesh's default
-/// morph `weights`, out of `budget`; `quantized` when the file uses
+/// morph `weights`, out of `budget`; tangents made from the uv set
+/// `tangent_set` where the file has none (its normal map's, when it has
+/// one); `quantized` when the file uses
 /// `KHR_mesh_quantization` (else integer attributes count as
 /// normalised). `Ok(None)` for points and lines (not drawn).
 pub(super) fn read(
     prim: &gltf::Primitive<'_>,
     weights: &[f32],
     buffers: &[Vec<u8>],
-    needs_tangents: bool,
+    tangent_set: Option<u32>,
     quantized: bool,
     budget: &mut Budget,
 ) -> Result<Option<MeshPart>, Why> {
@@ -304,8 +306,19 @@ pub(super) fn read(
     if part.normals.is_empty() {
         flat_normals(&mut part);
     }
-    if needs_tangents && part.tangents.is_empty() && !part.uvs.is_empty() {
-        part.tangents = tangents_from_uvs(&part);
+    if let Some(set) = tangent_set
+        && part.tangents.is_empty()
+    {
+        // The set the normal map samples: the second where it names it
+        // and the part has it (else the map samples the first too).
+        let uvs = if set == 1 && !part.uvs1.is_empty() {
+            &part.uvs1
+        } else {
+            &part.uvs
+        };
+        if !uvs.is_empty() {
+            part.tangents = tangents_from_uvs(&part, uvs);
+        }
     }
     Ok(Some(part))
 }
@@ -440,11 +453,12 @@ fn flat_normals(part: &mut MeshPart) {
     part.bounds = old.bounds;
 }
 
-/// Per-vertex tangents from the texture coordinates' directions across
-/// each triangle, averaged and made perpendicular to the normal, with the
-/// handedness in `w`: `normal × tangent · w` points up the image (where v
-/// decreases), which is +Y of a glTF normal map.
-fn tangents_from_uvs(part: &MeshPart) -> Vec<Vec4> {
+/// Per-vertex tangents from the directions of the texture coordinates
+/// `uvs` (one a vertex of `part`) across each triangle, averaged and made
+/// perpendicular to the normal, with the handedness in `w`: `normal ×
+/// tangent · w` points up the image (where v decreases), which is +Y of a
+/// glTF normal map.
+fn tangents_from_uvs(part: &MeshPart, uvs: &[Vec2]) -> Vec<Vec4> {
     let n = part.positions.len();
     let (mut tan, mut bit) = (vec![Vec3::ZERO; n], vec![Vec3::ZERO; n]);
     for tri in part.indices.chunks_exact(3) {
@@ -453,7 +467,8 @@ fn tangents_from_uvs(part: &MeshPart) -> Vec<Vec4> {
             part.positions[b] - part.positions[a],
             part.positions[c] - part.positions[a],
         );
-        let (d1, d2) = (part.uvs[b] - part.uvs[a], part.uvs[c] - part.uvs[a]);
+        let uv = |i: usize| uvs.get(i).copied().unwrap_or(Vec2::ZERO);
+        let (d1, d2) = (uv(b) - uv(a), uv(c) - uv(a));
         let det = d1.x * d2.y - d2.x * d1.y;
         if det.abs() < 1e-12 {
             continue;
@@ -524,7 +539,7 @@ mod tests {
         flat_normals(&mut part);
         assert_eq!(part.positions.len(), 6);
         assert!(part.normals.iter().all(|n| (*n - Vec3::Z).length() < 1e-6));
-        let t = tangents_from_uvs(&part);
+        let t = tangents_from_uvs(&part, &part.uvs);
         for t in t {
             assert!((t.truncate() - Vec3::X).length() < 1e-5, "{t}");
             // Up the image is +y, and z × x = +y.

@@ -192,22 +192,16 @@ fn meshes(
         let weights = m.weights().unwrap_or(&[]);
         let mut parts = Vec::new();
         for (k, prim) in m.primitives().enumerate() {
-            let needs_tangents = prim
+            let tangent_set = prim
                 .material()
                 .index()
                 .and_then(|i| materials.get(i))
-                .is_some_and(|m| m.normal_texture.is_some());
-            let part = geometry::read(
-                &prim,
-                weights,
-                buffers,
-                needs_tangents,
-                quantized,
-                &mut budget,
-            )
-            .map_err(|w| {
-                ModelError::data(path, format!("mesh {} primitive {k}: {w}", m.index()))
-            })?;
+                .and_then(|m| m.normal_texture.as_ref())
+                .map(|t| t.tex_coord);
+            let part = geometry::read(&prim, weights, buffers, tangent_set, quantized, &mut budget)
+                .map_err(|w| {
+                    ModelError::data(path, format!("mesh {} primitive {k}: {w}", m.index()))
+                })?;
             parts.extend(part);
         }
         meshes.push(Mesh {
