@@ -209,6 +209,25 @@ impl Animation {
     /// the same `root`) at `time` seconds: each moved node's segment gets
     /// its transform then. Nodes outside the scene have no segment and
     /// are passed over. For a loop, pass `time % duration()`.
+    ///
+    /// ```
+    /// use zoetrope::DisplayFile;
+    /// use zoetrope::glam::{Affine3A, Vec3};
+    /// use zoetrope::model::{Model, ModelMeshes};
+    ///
+    /// // A triangle that turns once about +Z in a second.
+    /// let model = Model::load("tests/models/AnimatedTriangle.gltf")?;
+    /// let mut file = DisplayFile::new();
+    /// let root = Affine3A::IDENTITY;
+    /// // (A game takes the meshes from `Renderer::add_model`.)
+    /// ModelMeshes::default().instantiate(&model, &mut file, "tri", root)?;
+    /// let spin = &model.animations[0];
+    /// // A quarter of a second in: a quarter turn.
+    /// spin.apply(&model, &mut file, "tri", root, 0.25 % spin.duration())?;
+    /// let t = file.row("tri/node0").unwrap().attributes.transform;
+    /// assert!((t.transform_vector3(Vec3::X) - Vec3::Y).length() < 1e-4);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn apply(
         &self,
         model: &Model,
