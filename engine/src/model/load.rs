@@ -126,6 +126,13 @@ pub(super) fn from_bytes<R: Send>(
         .enumerate()
         .map(|(i, m)| material::read(m, i))
         .collect();
+    // Without KHR_mesh_quantization, integer attributes and keys are
+    // normalised whether or not the file says so (the core spec allows
+    // no other kind).
+    let quantized = doc.extensions_used().any(|e| e == QUANTIZATION);
+    // Animations are read first: cheap beside the meshes and images, and
+    // a file refused for them has then uploaded and decoded nothing.
+    let animations = super::animation::read(doc, &buffers, quantized, path)?;
     // The meshes are read (and handed on) on a second thread while this
     // one decodes the images: decoding is most of a textured model's load
     // and the two share nothing but the buffers. The decode stays on the
@@ -134,7 +141,7 @@ pub(super) fn from_bytes<R: Send>(
     let image_count = doc.images().len();
     let (images, meshes) = std::thread::scope(|s| {
         let meshes = s.spawn(|| {
-            let meshes = meshes(doc, &materials, &buffers, path)?;
+            let meshes = meshes(doc, &materials, &buffers, quantized, path)?;
             let handed = meshes_read(super::MeshesRead {
                 meshes: &meshes,
                 materials: &materials,
@@ -155,8 +162,6 @@ pub(super) fn from_bytes<R: Send>(
     });
     let (images, (meshes, handed)) = (images?, meshes?);
     let (nodes, roots) = nodes(doc, path)?;
-    let quantized = doc.extensions_used().any(|e| e == QUANTIZATION);
-    let animations = super::animation::read(doc, &buffers, quantized, path)?;
     let cameras = doc.cameras().map(|c| projection(&c)).collect();
     let lights = doc
         .lights()
@@ -176,18 +181,17 @@ pub(super) fn from_bytes<R: Send>(
     Ok((model, handed))
 }
 
-/// Every mesh's triangle parts, in file order.
+/// Every mesh's triangle parts, in file order; `quantized` when the file
+/// uses `KHR_mesh_quantization`.
 fn meshes(
     doc: &gltf::Document,
     materials: &[super::Material],
     buffers: &[Vec<u8>],
+    quantized: bool,
     path: &str,
 ) -> Result<Vec<Mesh>, ModelError> {
     let mut meshes = Vec::new();
     let mut budget = geometry::Budget::new();
-    // Without KHR_mesh_quantization, integer uvs are normalised whether
-    // or not the file says so (the core spec allows no other kind).
-    let quantized = doc.extensions_used().any(|e| e == QUANTIZATION);
     for m in doc.meshes() {
         let weights = m.weights().unwrap_or(&[]);
         let mut parts = Vec::new();
