@@ -5,7 +5,11 @@
 //!   light; every iteration moves the light and one occluder, so the
 //!   mask, the jump-flooded field and the light map are all made anew
 //!   (the worst case: nothing kept). `off` is the same frame with the
-//!   pass off; the pass costs the difference.
+//!   pass off; the pass costs the difference. `dim` is `on` under a
+//!   light too dim to light anything fully, so every pixel is shaded
+//!   and composited whatever the occluders: it parts what the occluders
+//!   cost from what the shade they cast costs (the composite skips lit
+//!   ground, which one occluder leaves nearly all of).
 //! - `spots_3d/{ring,lamps}/{off,on}/N`: a 3D scene of 64 cubes turning
 //!   on a ground slab, lit by N spot lights (1 or 8), ringed over the
 //!   middle or hung as lamps each over its own patch; `on` draws each
@@ -42,7 +46,7 @@ fn spot(i: usize, n: usize) -> Vec2 {
     ) * cell
 }
 
-fn scene(n: usize) -> DisplayFile {
+fn scene(n: usize, intensity: f32) -> DisplayFile {
     let mut file = DisplayFile::new();
     file.put(
         "floor",
@@ -64,11 +68,15 @@ fn scene(n: usize) -> DisplayFile {
         );
         file.set_casts_shadow(&name, true).unwrap();
     }
-    let mut l = Light::new(LightKind::Point, 1.0);
+    let mut l = Light::new(LightKind::Point, intensity);
     l.radius = 10.0;
     file.put("light", [Primitive::Light(l)]);
     file
 }
+
+/// A light that leaves every pixel below full light over the default
+/// ambient (0.4 + 0.5 < 1).
+const DIM: f32 = 0.5;
 
 fn shadow_pass(c: &mut Criterion) {
     let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
@@ -77,15 +85,15 @@ fn shadow_pass(c: &mut Criterion) {
     let camera = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
     let target = Offscreen::new(&gpu, SIZE);
     for n in [1usize, 1000] {
-        for on in [false, true] {
-            let mut file = scene(n);
+        for (name, on, intensity) in [("off", false, 1.0), ("on", true, 1.0), ("dim", true, DIM)] {
+            let mut file = scene(n, intensity);
             let mut r = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
             r.shadows = Shadows2d {
                 enabled: on,
                 ..Default::default()
             };
             let mut k = 0u32;
-            let id = BenchmarkId::new(if on { "on" } else { "off" }, n);
+            let id = BenchmarkId::new(name, n);
             group.bench_function(id, |b| {
                 b.iter(|| {
                     k += 1;
