@@ -560,8 +560,8 @@ proptest::proptest! {
 }
 
 /// Files with morph targets, skins and animations load and stand at
-/// rest: the mesh's default weights applied, the skin and the animation
-/// read past.
+/// rest: the mesh's default weights applied, the skin read (its mesh
+/// binds no vertex to it), the weights animation left out.
 #[test]
 fn morphs_skins_animations_at_rest() {
     let mut w = Writer::new();

@@ -153,6 +153,46 @@ fn through_the_files_camera() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The viewer run headless on `file` with `extra` arguments, its
+/// screenshot written to `png`: what it said, and the image where it
+/// succeeded.
+fn screenshot(
+    file: &str,
+    png: &std::path::Path,
+    extra: &[&str],
+) -> (std::process::Output, Option<image::RgbaImage>) {
+    let out = Command::new(example())
+        .arg(file)
+        .args(["--headless", "--screenshot", png.to_str().unwrap()])
+        .args(extra)
+        .output()
+        .unwrap();
+    let img = out
+        .status
+        .success()
+        .then(|| image::open(png).unwrap().to_rgba8());
+    (out, img)
+}
+
+/// The Khronos SimpleSkin: its animation swings the upper joint, and the
+/// viewer bends the strip with it (a quarter turn one second in).
+#[test]
+fn a_skinned_file_bends_as_it_plays() {
+    let dir = std::env::temp_dir().join(format!("zoetrope-viewer-skin-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/models/SimpleSkin.gltf");
+    let run = |extra: &[&str], name: &str| {
+        let (out, img) = screenshot(file, &dir.join(name), extra);
+        img.unwrap_or_else(|| panic!("{}", String::from_utf8_lossy(&out.stderr)))
+    };
+    let straight = run(&["--tick", "60", "--still"], "still.png");
+    let bent = run(&["--tick", "60"], "bent.png");
+    let again = run(&["--tick", "0"], "t0.png");
+    assert!(differing(&straight, &bent) > 5_000, "the strip bent");
+    assert_eq!(differing(&straight, &again), 0, "at rest at the start");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A file's first animation plays: the Khronos sample triangle has made
 /// a quarter turn at tick 15 (a quarter second at 60 ticks a second),
 /// and `--still` holds it as it stands; an animation the file lacks is
@@ -165,20 +205,7 @@ fn the_files_animation_plays() {
         env!("CARGO_MANIFEST_DIR"),
         "/tests/models/AnimatedTriangle.gltf"
     );
-    let run = |extra: &[&str], name: &str| {
-        let png = dir.join(name);
-        let out = Command::new(example())
-            .arg(file)
-            .args(["--headless", "--screenshot", png.to_str().unwrap()])
-            .args(extra)
-            .output()
-            .unwrap();
-        let img = out
-            .status
-            .success()
-            .then(|| image::open(&png).unwrap().to_rgba8());
-        (out, img)
-    };
+    let run = |extra: &[&str], name: &str| screenshot(file, &dir.join(name), extra);
     let (_, rest) = run(&["--tick", "0"], "t0.png");
     let (_, turned) = run(&["--tick", "15"], "t15.png");
     let (_, still) = run(&["--tick", "15", "--still"], "still.png");

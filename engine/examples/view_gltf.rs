@@ -7,7 +7,7 @@
 //! unit cubes on a grid, each turning a step a tick, one sun, a 60-degree
 //! camera: the scene other engines' 3D stress tests draw. A file's first
 //! animation plays in a loop (`--animation N` picks another, `--still`
-//! none).
+//! none), its skinned meshes bending with their joints.
 
 use std::path::PathBuf;
 
@@ -184,6 +184,12 @@ impl Game for Viewer {
 
     fn prepare(&mut self, renderer: &mut Renderer) {
         renderer.camera_3d = Some(self.camera);
+        if !self.model.skins.is_empty() {
+            // The joints have moved: the skinned meshes follow.
+            if let Err(e) = renderer.pose_skins(&self.model, &self.meshes, &self.file, "model") {
+                log::warn!("{e}");
+            }
+        }
         self.times.frame();
     }
 

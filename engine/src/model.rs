@@ -31,6 +31,7 @@ mod geometry;
 mod instance;
 mod load;
 mod material;
+mod skin;
 mod store;
 
 use glam::{Affine3A, Vec2, Vec3, Vec4};
@@ -39,6 +40,8 @@ pub use animation::{Animation, Channel, Interpolation, Keyed, Keys, Property};
 pub use error::ModelError;
 pub use instance::ModelMeshes;
 pub use material::{AlphaMode, Filter, Material, Sampler, TextureRef, UvTransform, Wrap};
+pub(crate) use skin::posed_parts;
+pub use skin::{MAX_SKIN_JOINTS, Skin};
 pub(crate) use store::ray_mesh;
 pub use store::{MeshGeometry, MeshStore};
 
@@ -102,6 +105,10 @@ pub struct Model {
     /// Animations of the nodes' translation, rotation and scale, in the
     /// file's order ([`Animation::apply`] poses an instance).
     pub animations: Vec<Animation>,
+    /// Skins, in the file's order: the joints that bend the meshes of
+    /// the nodes that name them
+    /// ([`Renderer::pose_skins`](crate::Renderer::pose_skins)).
+    pub skins: Vec<Skin>,
 }
 
 /// A glTF mesh: parts that each have their own material.
@@ -133,6 +140,13 @@ pub struct MeshPart {
     pub uvs1: Vec<Vec2>,
     /// Vertex colours, linear RGBA (empty when absent).
     pub colors: Vec<Vec4>,
+    /// The four joints that move each vertex (`JOINTS_0`), as indices
+    /// into the [`Skin::joints`] of the node showing the part (empty when
+    /// the part is not skinned; see [`MeshPart::skinned`]).
+    pub joints: Vec<[u16; 4]>,
+    /// How much each of those joints moves it (`WEIGHTS_0`), summing to 1
+    /// (made so on load; all zero leaves the vertex unbent).
+    pub weights: Vec<Vec4>,
     /// Three vertex indices a triangle.
     pub indices: Vec<u32>,
     /// Index into [`Model::materials`], `None` for the default material.
@@ -196,6 +210,7 @@ impl Model {
                 mesh: Some(0),
                 camera: None,
                 light: None,
+                skin: None,
             }],
             roots: vec![0],
             ..Model::default()
@@ -305,6 +320,8 @@ pub struct Node {
     pub camera: Option<usize>,
     /// The light it carries (shining down its −Z).
     pub light: Option<usize>,
+    /// The skin that bends its mesh (an index into [`Model::skins`]).
+    pub skin: Option<usize>,
 }
 
 /// A camera's lens.

@@ -118,6 +118,17 @@ const COLOR: &[(DataType, Dimensions)] = &[
     (DataType::U16, Dimensions::Vec3),
     (DataType::U16, Dimensions::Vec4),
 ];
+/// Which joints move a vertex: unsigned integers, never normalised.
+const JOINTS: &[(DataType, Dimensions)] = &[
+    (DataType::U8, Dimensions::Vec4),
+    (DataType::U16, Dimensions::Vec4),
+];
+/// How much each joint moves it: floats, or normalised unsigned integers.
+const WEIGHTS: &[(DataType, Dimensions)] = &[
+    (F32, Dimensions::Vec4),
+    (DataType::U8, Dimensions::Vec4),
+    (DataType::U16, Dimensions::Vec4),
+];
 const INDEX: &[(DataType, Dimensions)] = &[
     (DataType::U8, Dimensions::Scalar),
     (DataType::U16, Dimensions::Scalar),
@@ -190,6 +201,8 @@ pub(super) fn read(
     attr(&Semantic::TexCoords(0), VEC2)?;
     attr(&Semantic::TexCoords(1), VEC2)?;
     attr(&Semantic::Colors(0), COLOR)?;
+    attr(&Semantic::Joints(0), JOINTS)?;
+    attr(&Semantic::Weights(0), WEIGHTS)?;
     if let Some(i) = prim.indices() {
         check(&i, INDEX, buffers)?;
     }
@@ -219,6 +232,8 @@ pub(super) fn read(
     same_length(prim.get(&Semantic::TexCoords(0)), "TEXCOORD_0")?;
     same_length(prim.get(&Semantic::TexCoords(1)), "TEXCOORD_1")?;
     same_length(prim.get(&Semantic::Colors(0)), "COLOR_0")?;
+    same_length(prim.get(&Semantic::Joints(0)), "JOINTS_0")?;
+    same_length(prim.get(&Semantic::Weights(0)), "WEIGHTS_0")?;
     // What this primitive reads, counted before any of it is: the
     // morph targets applied (non-zero weights), and the triangles'
     // indices (a list is kept as read; a strip or fan of k indices is
@@ -275,6 +290,17 @@ pub(super) fn read(
         .read_colors(0)
         .map(|it| it.into_rgba_f32().map(Vec4::from).collect())
         .unwrap_or_default();
+    // Joints and weights come as a pair: one without the other binds
+    // nothing.
+    let (joints, weights) = match (reader.read_joints(0), reader.read_weights(0)) {
+        (Some(j), Some(w)) => (
+            j.into_u16().collect(),
+            w.into_f32()
+                .map(|w| super::skin::normalised(Vec4::from(w)))
+                .collect(),
+        ),
+        _ => (Vec::new(), Vec::new()),
+    };
     let listed: Vec<u32> = match reader.read_indices() {
         Some(i) => i.into_u32().collect(),
         None => (0..n as u32).collect(),
@@ -299,6 +325,8 @@ pub(super) fn read(
         uvs,
         uvs1,
         colors,
+        joints,
+        weights,
         indices,
         material: prim.material().index(),
     };
@@ -446,6 +474,10 @@ fn flat_normals(part: &mut MeshPart) {
             }
             if let Some(t) = old.tangents.get(i as usize) {
                 part.tangents.push(*t);
+            }
+            if let (Some(j), Some(w)) = (old.joints.get(i as usize), old.weights.get(i as usize)) {
+                part.joints.push(*j);
+                part.weights.push(*w);
             }
         }
     }

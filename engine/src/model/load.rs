@@ -133,6 +133,7 @@ pub(super) fn from_bytes<R: Send>(
     // Animations are read first: cheap beside the meshes and images, and
     // a file refused for them has then uploaded and decoded nothing.
     let animations = super::animation::read(doc, &buffers, quantized, path)?;
+    let (skins, node_skins) = super::skin::read(doc, &buffers, path)?;
     // The meshes are read (and handed on) on a second thread while this
     // one decodes the images: decoding is most of a textured model's load
     // and the two share nothing but the buffers. The decode stays on the
@@ -161,7 +162,10 @@ pub(super) fn from_bytes<R: Send>(
         (images, meshes)
     });
     let (images, (meshes, handed)) = (images?, meshes?);
-    let (nodes, roots) = nodes(doc, path)?;
+    let (mut nodes, roots) = nodes(doc, path)?;
+    for (node, skin) in nodes.iter_mut().zip(node_skins) {
+        node.skin = skin;
+    }
     let cameras = doc.cameras().map(|c| projection(&c)).collect();
     let lights = doc
         .lights()
@@ -177,7 +181,9 @@ pub(super) fn from_bytes<R: Send>(
         cameras,
         lights,
         animations,
+        skins,
     };
+    super::skin::check_joints(&model).map_err(|w| ModelError::data(path, w))?;
     Ok((model, handed))
 }
 
@@ -418,6 +424,7 @@ fn nodes(doc: &gltf::Document, path: &str) -> Result<(Vec<Node>, Vec<usize>), Mo
             mesh: n.mesh().map(|m| m.index()),
             camera: n.camera().map(|c| c.index()),
             light: n.light().map(|l| l.index()),
+            skin: None,
         });
     }
     for i in 0..nodes.len() {

@@ -38,6 +38,12 @@ impl MeshStore {
         self.meshes.get(id.0 as usize)
     }
 
+    /// A mesh's geometry, to change (its shape, kept in step with the
+    /// GPU's copy by [`Renderer::reshape_mesh`](crate::Renderer::reshape_mesh)).
+    pub(crate) fn get_mut(&mut self, id: MeshId) -> Option<&mut MeshGeometry> {
+        self.meshes.get_mut(id.0 as usize)
+    }
+
     /// How many are registered.
     pub fn len(&self) -> usize {
         self.meshes.len()

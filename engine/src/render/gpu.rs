@@ -68,6 +68,14 @@ pub enum RenderError {
         /// Why.
         reason: String,
     },
+    /// A mesh could not take a new shape ([`Renderer::reshape_mesh`](crate::Renderer::reshape_mesh)).
+    #[error("mesh {id} cannot be reshaped: {reason}")]
+    Reshape {
+        /// The mesh's id.
+        id: u32,
+        /// Why.
+        reason: String,
+    },
     /// A model file could not be read ([`Renderer::load_model`](crate::Renderer::load_model)).
     #[error(transparent)]
     ModelFile(#[from] crate::model::ModelError),

@@ -253,6 +253,10 @@ pub(crate) struct MeshPass {
     shadow_key: Vec<u8>,
     /// What the last frame's shadows read (as `suns_only`).
     shadows: u8,
+    /// Meshes given a new shape so far ([`MeshPass::reshape`]): in the
+    /// shadow maps' key, as the draws alone do not show it.
+    #[cfg(feature = "shadows")]
+    reshapes: u64,
 }
 
 impl MeshPass {
@@ -387,6 +391,8 @@ impl MeshPass {
             #[cfg(feature = "shadows")]
             shadow_key: Vec::new(),
             shadows: 0,
+            #[cfg(feature = "shadows")]
+            reshapes: 0,
         }
     }
 
@@ -445,9 +451,23 @@ impl MeshPass {
                 }
                 self.make_pipeline(device, pipeline);
                 let gpu = GpuMesh {
-                    vertices: vertex_buffer(device, queue, part),
-                    extras: (pipeline.features & EXTRA_FEATURES != 0)
-                        .then(|| extra_buffer(device, queue, part)),
+                    vertices: interleaved(
+                        device,
+                        queue,
+                        "mesh vertices",
+                        part.positions.len(),
+                        vertex_of(part),
+                    ),
+                    // Colours (white where it has none) and tangents.
+                    extras: (pipeline.features & EXTRA_FEATURES != 0).then(|| {
+                        interleaved(
+                            device,
+                            queue,
+                            "mesh colours, tangents and second uvs",
+                            part.positions.len(),
+                            extra_of(part),
+                        )
+                    }),
                     indices: buffer_with(
                         device,
                         queue,
@@ -488,6 +508,39 @@ impl MeshPass {
     ) -> crate::model::ModelMeshes {
         let textures = material::upload_textures(device, queue, model);
         self.register(device, queue, model, parts, &textures, store)
+    }
+
+    /// Rewrites mesh `id`'s vertices (and bounds) with `part`'s, which
+    /// must have as many; its triangles, material and pipeline stay.
+    pub(crate) fn reshape(
+        &mut self,
+        queue: &wgpu::Queue,
+        id: MeshId,
+        part: &crate::model::MeshPart,
+    ) -> Result<(), String> {
+        let mesh = self
+            .meshes
+            .get_mut(id.0 as usize)
+            .and_then(Option::as_mut)
+            .ok_or("no such mesh is registered")?;
+        let had = mesh.vertices.size() as usize / std::mem::size_of::<Vertex>();
+        let n = part.positions.len();
+        if n != had {
+            return Err(format!("it has {had} vertices, the new shape {n}"));
+        }
+        let vertices: Vec<Vertex> = (0..n).map(vertex_of(part)).collect();
+        queue.write_buffer(&mesh.vertices, 0, bytemuck::cast_slice(&vertices));
+        if let Some(extras) = &mesh.extras {
+            let extra: Vec<VertexExtra> = (0..n).map(extra_of(part)).collect();
+            queue.write_buffer(extras, 0, bytemuck::cast_slice(&extra));
+        }
+        mesh.bounds = part.bounds;
+        // Shadow maps drawn from the old shape are stale.
+        #[cfg(feature = "shadows")]
+        {
+            self.reshapes += 1;
+        }
+        Ok(())
     }
 
     /// Registers uploaded parts with `model`'s materials (their bind
@@ -817,6 +870,7 @@ impl MeshPass {
             let key = &mut self.shadow_key;
             key.clear();
             key.extend_from_slice(bytemuck::cast_slice(&self.staged));
+            key.extend_from_slice(&self.reshapes.to_le_bytes());
             for (range, p, id) in &self.runs {
                 let caster = u32::from(p.pass != Pass::Blend);
                 key.extend_from_slice(bytemuck::cast_slice(&[
@@ -948,50 +1002,36 @@ impl Default for Lighting {
     }
 }
 
-/// A part's places, normals and uvs, interleaved.
-fn vertex_buffer(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    part: &crate::model::MeshPart,
-) -> wgpu::Buffer {
-    interleaved(device, queue, "mesh vertices", part.positions.len(), |i| {
-        Vertex {
-            position: part.positions[i].to_array(),
-            normal: part.normals.get(i).copied().unwrap_or(Vec3::Z).to_array(),
-            uv: part.uvs.get(i).copied().unwrap_or_default().to_array(),
-        }
-    })
+/// Vertex `i` of `part` as the vertex buffer holds it: its place,
+/// normal and uvs.
+fn vertex_of(part: &crate::model::MeshPart) -> impl Fn(usize) -> Vertex + '_ {
+    |i| Vertex {
+        position: part.positions[i].to_array(),
+        normal: part.normals.get(i).copied().unwrap_or(Vec3::Z).to_array(),
+        uv: part.uvs.get(i).copied().unwrap_or_default().to_array(),
+    }
 }
 
-/// A part's colours (white where it has none) and tangents.
-fn extra_buffer(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    part: &crate::model::MeshPart,
-) -> wgpu::Buffer {
-    interleaved(
-        device,
-        queue,
-        "mesh colours, tangents and second uvs",
-        part.positions.len(),
-        |i| VertexExtra {
-            color: part.colors.get(i).copied().unwrap_or(Vec4::ONE).to_array(),
-            tangent: part
-                .tangents
-                .get(i)
-                .copied()
-                .unwrap_or(Vec4::ZERO)
-                .to_array(),
-            // Set 0 where the part has no set 1.
-            uv1: part
-                .uvs1
-                .get(i)
-                .or(part.uvs.get(i))
-                .copied()
-                .unwrap_or_default()
-                .to_array(),
-        },
-    )
+/// Vertex `i`'s colour, tangent and second uvs as the extra buffer
+/// holds them.
+fn extra_of(part: &crate::model::MeshPart) -> impl Fn(usize) -> VertexExtra + '_ {
+    |i| VertexExtra {
+        color: part.colors.get(i).copied().unwrap_or(Vec4::ONE).to_array(),
+        tangent: part
+            .tangents
+            .get(i)
+            .copied()
+            .unwrap_or(Vec4::ZERO)
+            .to_array(),
+        // Set 0 where the part has no set 1.
+        uv1: part
+            .uvs1
+            .get(i)
+            .or(part.uvs.get(i))
+            .copied()
+            .unwrap_or_default()
+            .to_array(),
+    }
 }
 
 /// A vertex buffer of `count` items of `item`, written straight into

@@ -57,6 +57,49 @@ impl Renderer {
         Ok((model, meshes))
     }
 
+    /// Gives mesh part `id` a new shape: `part`'s vertices (positions,
+    /// normals, uvs, colours, tangents), as many as it had; its triangles
+    /// and material stay. For meshes bent on the CPU (skins, morphs):
+    /// drawing, shadows, culling and picking all take the new shape.
+    pub fn reshape_mesh(
+        &mut self,
+        id: crate::MeshId,
+        part: &crate::model::MeshPart,
+    ) -> Result<(), RenderError> {
+        let reshaped = match (self.mesh_pass.as_mut(), self.mesh_store.get_mut(id)) {
+            (Some(pass), Some(geometry)) => pass.reshape(&self.queue, id, part).map(|()| {
+                geometry.positions.clone_from(&part.positions);
+                geometry.bounds = part.bounds;
+            }),
+            _ => Err("no such mesh is registered".to_owned()),
+        };
+        reshaped.map_err(|reason| RenderError::Reshape { id: id.0, reason })
+    }
+
+    /// Bends an instance's skinned meshes as its joints' segments stand in
+    /// `file` now (after [`Animation::apply`](crate::model::Animation::apply)
+    /// has moved them, say): every node of `model` with a skin and a mesh,
+    /// instantiated under `prefix` with `meshes`, has its parts reshaped
+    /// ([`Renderer::reshape_mesh`]). Instances that share `meshes` share
+    /// the shape, so give each posed instance its own
+    /// ([`Renderer::add_model`] once each). Nodes whose segments are gone
+    /// are passed over.
+    pub fn pose_skins(
+        &mut self,
+        model: &crate::model::Model,
+        meshes: &crate::model::ModelMeshes,
+        file: &crate::DisplayFile,
+        prefix: &str,
+    ) -> Result<(), RenderError> {
+        for (mesh, parts) in crate::model::posed_parts(model, file, prefix) {
+            let ids = meshes.parts.get(mesh).map_or(&[][..], Vec::as_slice);
+            for (&id, part) in ids.iter().zip(&parts) {
+                self.reshape_mesh(id, part)?;
+            }
+        }
+        Ok(())
+    }
+
     /// An error naming the first image of `model` larger than the device
     /// takes.
     fn fits_device(&self, model: &crate::model::Model) -> Result<(), RenderError> {

@@ -1,0 +1,276 @@
+//! Skins (glTF skinning): the joints that bend a mesh, their inverse
+//! bind matrices, and mesh parts posed by them on the CPU.
+//!
+//! A skin's joints are nodes, so once instantiated they are segments
+//! like any other: an [`Animation`](super::Animation) (or a script) moves
+//! them, and [`Renderer::pose_skins`](crate::Renderer::pose_skins) bends
+//! the meshes to follow. Posing on the CPU keeps the mesh pass one kind
+//! of draw; a small game's characters have a few thousand vertices.
+
+use glam::{Affine3A, Mat4, Vec4};
+use gltf::accessor::{DataType, Dimensions};
+
+use super::{Aabb, MeshPart, Model, ModelError, geometry};
+use crate::segment::DisplayFile;
+
+/// The most joints one skin may name.
+pub const MAX_SKIN_JOINTS: usize = 1024;
+
+/// A glTF skin.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Skin {
+    /// Its name, or `skin{index}`.
+    pub name: String,
+    /// The joints' nodes (indices into [`Model::nodes`]); a vertex's
+    /// [`MeshPart::joints`] index this list.
+    pub joints: Vec<usize>,
+    /// Per joint, from the mesh's space into the joint's at the bind pose
+    /// (identity where the file gives none).
+    pub inverse_binds: Vec<Affine3A>,
+}
+
+impl Skin {
+    /// The matrices that carry a vertex of a mesh this skin binds into
+    /// the space of the node showing it, whose world transform is
+    /// `mesh_world`, given each joint node's world transform (`None`
+    /// leaves that joint where it was bound). glTF ignores the showing
+    /// node's own transform for a skinned mesh: the joints place it, and
+    /// this undoes the transform the node's segment is drawn with.
+    pub fn joint_matrices(
+        &self,
+        mesh_world: Affine3A,
+        joint_world: impl Fn(usize) -> Option<Affine3A>,
+    ) -> Vec<Affine3A> {
+        // A node scaled to nothing draws nothing: any matrices will do.
+        let to_mesh = Some(mesh_world.inverse())
+            .filter(|m| m.is_finite())
+            .unwrap_or(Affine3A::IDENTITY);
+        self.joints
+            .iter()
+            .zip(&self.inverse_binds)
+            .map(|(&node, bind)| match joint_world(node) {
+                Some(world) => to_mesh * world * *bind,
+                None => to_mesh * mesh_world,
+            })
+            .collect()
+    }
+}
+
+impl MeshPart {
+    /// This part bent by its joints: each vertex moved by the weighted sum
+    /// of the `matrices` its [`joints`](MeshPart::joints) name (from
+    /// [`Skin::joint_matrices`]), its normal and tangent turned alike,
+    /// and the bounds made anew. A vertex with no weight, or naming a
+    /// joint past `matrices`, and a part without joints stay as they are.
+    pub fn skinned(&self, matrices: &[Affine3A]) -> MeshPart {
+        let mut out = self.clone();
+        if self.joints.len() != self.positions.len() || self.weights.len() != self.positions.len() {
+            return out;
+        }
+        for (i, (joints, weights)) in self.joints.iter().zip(&self.weights).enumerate() {
+            let Some(m) = blend(matrices, joints, *weights) else {
+                continue;
+            };
+            let p = m.transform_point3(self.positions[i]);
+            if !p.is_finite() {
+                continue;
+            }
+            out.positions[i] = p;
+            if let Some(n) = self.normals.get(i) {
+                // Joints in a skin turn and scale evenly in practice; an
+                // uneven scale bends normals a little, not enough to
+                // warrant the inverse transpose per vertex.
+                out.normals[i] = m.transform_vector3(*n).try_normalize().unwrap_or(*n);
+            }
+            if let Some(t) = self.tangents.get(i) {
+                let turned = m.transform_vector3(t.truncate()).try_normalize();
+                out.tangents[i] = turned.map_or(*t, |v| v.extend(t.w));
+            }
+        }
+        out.bounds = Aabb::of(&out.positions);
+        out
+    }
+}
+
+/// The weighted sum of a vertex's joint matrices; `None` where its
+/// weights are nothing or a weighted joint is past `matrices`.
+fn blend(matrices: &[Affine3A], joints: &[u16; 4], weights: Vec4) -> Option<Affine3A> {
+    let mut sum = Mat4::ZERO;
+    let mut total = 0.0;
+    for (&j, w) in joints.iter().zip(weights.to_array()) {
+        if w == 0.0 {
+            continue;
+        }
+        sum += Mat4::from(*matrices.get(usize::from(j))?) * w;
+        total += w;
+    }
+    (total > 0.0).then(|| Affine3A::from_mat4(sum * total.recip()))
+}
+
+/// A segment's transform composed with its ancestors' as they stand this
+/// tick (hidden or not), `None` when there is no such segment.
+fn world_of(file: &DisplayFile, name: &str) -> Option<Affine3A> {
+    let mut row = file.row(name)?;
+    let mut world = row.attributes.transform;
+    // Parents form no cycle; the bound only guards that.
+    for _ in 0..file.len() {
+        let Some(parent) = row.parent else {
+            return Some(world);
+        };
+        row = file.row(parent)?;
+        world = row.attributes.transform * world;
+    }
+    Some(world)
+}
+
+/// The parts of an instance's skinned meshes, bent as its joints'
+/// segments stand in `file`: per node with a skin and a mesh, its mesh's
+/// index and each part posed. For
+/// [`Renderer::pose_skins`](crate::Renderer::pose_skins).
+pub(crate) fn posed_parts(
+    model: &Model,
+    file: &DisplayFile,
+    prefix: &str,
+) -> Vec<(usize, Vec<MeshPart>)> {
+    let segment = |node: usize| format!("{prefix}/{}", model.nodes[node].name);
+    let mut posed = Vec::new();
+    for (i, node) in model.nodes.iter().enumerate() {
+        let (Some(skin), Some(mesh)) = (
+            node.skin.and_then(|s| model.skins.get(s)),
+            node.mesh
+                .and_then(|m| model.meshes.get(m).map(|mesh| (m, mesh))),
+        ) else {
+            continue;
+        };
+        let Some(mesh_world) = world_of(file, &segment(i)) else {
+            continue;
+        };
+        let matrices = skin.joint_matrices(mesh_world, |j| {
+            model.nodes.get(j).and_then(|_| world_of(file, &segment(j)))
+        });
+        let parts = mesh.1.parts.iter().map(|p| p.skinned(&matrices)).collect();
+        posed.push((mesh.0, parts));
+    }
+    posed
+}
+
+/// Every skin of `doc`, its joints and inverse bind matrices checked,
+/// and each node's skin.
+pub(super) fn read(
+    doc: &gltf::Document,
+    buffers: &[Vec<u8>],
+    path: &str,
+) -> Result<(Vec<Skin>, Vec<Option<usize>>), ModelError> {
+    let root = doc.as_json();
+    let bad = |what: String| ModelError::data(path, what);
+    let mut skins = Vec::new();
+    for (i, s) in root.skins.iter().enumerate() {
+        if s.joints.is_empty() || s.joints.len() > MAX_SKIN_JOINTS {
+            return Err(bad(format!(
+                "skin {i} has {} joints (1 to {MAX_SKIN_JOINTS})",
+                s.joints.len()
+            )));
+        }
+        let joints: Vec<usize> = s.joints.iter().map(|j| j.value()).collect();
+        if let Some(j) = joints.iter().find(|&&j| j >= root.nodes.len()) {
+            return Err(bad(format!(
+                "skin {i} names node {j} of {} as a joint",
+                root.nodes.len()
+            )));
+        }
+        let inverse_binds = match s.inverse_bind_matrices {
+            None => vec![Affine3A::IDENTITY; joints.len()],
+            Some(a) => {
+                let acc = doc.accessors().nth(a.value()).ok_or_else(|| {
+                    bad(format!(
+                        "skin {i}: inverse bind matrices accessor {a} of none such"
+                    ))
+                })?;
+                inverse_binds(&acc, buffers, joints.len())
+                    .map_err(|w| bad(format!("skin {i}: {w}")))?
+            }
+        };
+        skins.push(Skin {
+            name: s.name.clone().unwrap_or_else(|| format!("skin{i}")),
+            joints,
+            inverse_binds,
+        });
+    }
+    let mut of_node = Vec::with_capacity(root.nodes.len());
+    for (i, n) in root.nodes.iter().enumerate() {
+        let skin = n.skin.map(|s| s.value());
+        if let Some(s) = skin.filter(|&s| s >= skins.len()) {
+            return Err(bad(format!("node {i} has skin {s} of {}", skins.len())));
+        }
+        of_node.push(skin);
+    }
+    Ok((skins, of_node))
+}
+
+/// A skin's inverse bind matrices: `joints` of them at least, finite.
+fn inverse_binds(
+    acc: &gltf::Accessor<'_>,
+    buffers: &[Vec<u8>],
+    joints: usize,
+) -> Result<Vec<Affine3A>, String> {
+    geometry::check(acc, &[(DataType::F32, Dimensions::Mat4)], buffers)?;
+    if acc.count() < joints {
+        return Err(format!(
+            "{} inverse bind matrices for {joints} joints",
+            acc.count()
+        ));
+    }
+    let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(Vec::as_slice);
+    let mats: Vec<Affine3A> = gltf::accessor::Iter::<[[f32; 4]; 4]>::new(acc.clone(), data)
+        .ok_or("its inverse bind matrices cannot be read")?
+        .take(joints)
+        .map(|m| Affine3A::from_mat4(Mat4::from_cols_array_2d(&m)))
+        .collect();
+    if mats.iter().any(|m| !m.is_finite()) {
+        return Err("an inverse bind matrix is not finite".into());
+    }
+    Ok(mats)
+}
+
+/// Checks that every weighted joint of every part a skinned node shows
+/// is one of its skin's.
+pub(super) fn check_joints(model: &Model) -> Result<(), String> {
+    for (i, node) in model.nodes.iter().enumerate() {
+        let (Some(s), Some(m)) = (node.skin, node.mesh) else {
+            continue;
+        };
+        let (Some(skin), Some(mesh)) = (model.skins.get(s), model.meshes.get(m)) else {
+            continue;
+        };
+        for (k, part) in mesh.parts.iter().enumerate() {
+            let used = part.joints.iter().zip(&part.weights).flat_map(|(j, w)| {
+                j.iter()
+                    .zip(w.to_array())
+                    .filter(|(_, w)| *w != 0.0)
+                    .map(|(j, _)| usize::from(*j))
+            });
+            if let Some(j) = used.into_iter().find(|&j| j >= skin.joints.len()) {
+                return Err(format!(
+                    "node {i}: mesh {m} part {k} is bound to joint {j}, but skin {s} has {}",
+                    skin.joints.len()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A vertex's weights made to sum to 1: a weight that is negative or not
+/// a number is none, and a vertex with none stays unbent (all zero).
+pub(super) fn normalised(w: Vec4) -> Vec4 {
+    let w = Vec4::from_array(
+        w.to_array()
+            .map(|x| if x.is_finite() { x.max(0.0) } else { 0.0 }),
+    );
+    let sum = w.element_sum();
+    if sum > 0.0 && sum.is_finite() {
+        w / sum
+    } else {
+        Vec4::ZERO
+    }
+}

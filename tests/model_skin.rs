@@ -1,0 +1,378 @@
+//! glTF skins: joints and weights read, a mesh bent by its joints'
+//! segments (positions worked out by hand, picked and drawn where they
+//! went), and files whose skins lie refused naming the file and the skin.
+
+#[path = "support/gltf.rs"]
+mod gltf_writer;
+mod support;
+
+use gltf_writer::Writer;
+use serde_json::json;
+use support::Scene;
+use zoetrope::Color;
+use zoetrope::glam::{Affine3A, UVec2, Vec3, Vec4};
+use zoetrope::model::{Model, ModelError};
+use zoetrope::render::Camera3d;
+
+fn close(a: Vec3, b: Vec3) -> bool {
+    (a - b).abs().max_element() < 1e-5
+}
+
+/// An arm two units long up +Y, half a unit wide: rows of two vertices
+/// at y = 0, 1 and 2. The shoulder (joint 0, at the origin) holds the
+/// bottom row, the elbow (joint 1, at y = 1, its child) the top, and the
+/// middle row is half each (weights given as 2 and 2, made 0.5 on load).
+/// The mesh hangs on its own node, placed 10 along +X: glTF ignores a
+/// skinned mesh's node transform, and so must the posing.
+fn arm() -> Writer {
+    let mut w = Writer::new();
+    #[rustfmt::skip]
+    let pos = w.floats(&[
+        -0.5, 0.0, 0.0,  0.5, 0.0, 0.0,
+        -0.5, 1.0, 0.0,  0.5, 1.0, 0.0,
+        -0.5, 2.0, 0.0,  0.5, 2.0, 0.0,
+    ], "VEC3");
+    // Normals given, so the vertices stay shared (without them each
+    // triangle gets its own, flat).
+    let normals = w.floats(&[0.0, 0.0, 1.0].repeat(6), "VEC3");
+    let joints: [[u8; 4]; 6] = [
+        [0, 0, 0, 0],
+        [0, 0, 0, 0],
+        [0, 1, 0, 0],
+        [0, 1, 0, 0],
+        [1, 0, 0, 0],
+        [1, 0, 0, 0],
+    ];
+    let view = w.view(bytemuck::cast_slice(&joints));
+    let joints = accessor(
+        &mut w,
+        json!({"bufferView": view, "componentType": 5121, "count": 6, "type": "VEC4"}),
+    );
+    #[rustfmt::skip]
+    let weights = w.floats(&[
+        1.0, 0.0, 0.0, 0.0,  1.0, 0.0, 0.0, 0.0,
+        2.0, 2.0, 0.0, 0.0,  2.0, 2.0, 0.0, 0.0,
+        1.0, 0.0, 0.0, 0.0,  1.0, 0.0, 0.0, 0.0,
+    ], "VEC4");
+    let tris = w.indices(&[0, 1, 3, 0, 3, 2, 2, 3, 5, 2, 5, 4]);
+    let mat = w.material(
+        json!({"pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1]},
+        "emissiveFactor": [1, 1, 1]}),
+    );
+    let mesh = w.mesh(
+        json!({"POSITION": pos, "NORMAL": normals, "JOINTS_0": joints, "WEIGHTS_0": weights}),
+        Some(tris),
+        Some(mat),
+    );
+    #[rustfmt::skip]
+    let ibm = w.floats(&[
+        1.0, 0.0, 0.0, 0.0,  0.0, 1.0, 0.0, 0.0,  0.0, 0.0, 1.0, 0.0,  0.0, 0.0, 0.0, 1.0,
+        1.0, 0.0, 0.0, 0.0,  0.0, 1.0, 0.0, 0.0,  0.0, 0.0, 1.0, 0.0,  0.0, -1.0, 0.0, 1.0,
+    ], "MAT4");
+    let shoulder = w.node(json!({"name": "shoulder"}));
+    let elbow = w.node(json!({"name": "elbow", "translation": [0.0, 1.0, 0.0]}));
+    w.doc["nodes"][shoulder]["children"] = json!([elbow]);
+    let body =
+        w.node(json!({"name": "body", "mesh": mesh, "skin": 0, "translation": [10.0, 0.0, 0.0]}));
+    w.doc["skins"] =
+        json!([{"name": "arm", "joints": [shoulder, elbow], "inverseBindMatrices": ibm}]);
+    w.root(shoulder);
+    w.root(body);
+    w
+}
+
+fn accessor(w: &mut Writer, a: serde_json::Value) -> usize {
+    let list = w.doc["accessors"].as_array_mut().unwrap();
+    list.push(a);
+    list.len() - 1
+}
+
+fn load(w: &Writer) -> Result<Model, ModelError> {
+    Model::from_bytes(&w.glb(), "arm.glb", None)
+}
+
+#[test]
+fn joints_weights_and_binds_are_read() {
+    let model = load(&arm()).unwrap();
+    assert_eq!(model.skins.len(), 1);
+    let skin = &model.skins[0];
+    assert_eq!(
+        (skin.name.as_str(), skin.joints.as_slice()),
+        ("arm", &[0, 1][..])
+    );
+    assert_eq!(
+        skin.inverse_binds[1].translation,
+        Vec3::new(0.0, -1.0, 0.0).into()
+    );
+    assert_eq!(model.nodes[2].skin, Some(0));
+    assert_eq!(model.nodes[0].skin, None);
+    let part = &model.meshes[0].parts[0];
+    assert_eq!(part.joints[2], [0, 1, 0, 0]);
+    assert_eq!(part.weights[2], Vec4::new(0.5, 0.5, 0.0, 0.0));
+    assert_eq!(part.weights[4], Vec4::new(1.0, 0.0, 0.0, 0.0));
+}
+
+/// The elbow turned a quarter about +Z: the top row swings to x = -1,
+/// the middle row goes half way (linear blend skinning), the bottom row
+/// stays; all in the body segment's space, which the renderer then
+/// places (10 along +X, then the instance's 5 along +Z).
+#[test]
+fn a_bent_elbow_moves_the_mesh_where_it_is_drawn_and_picked() {
+    let model = load(&arm()).unwrap();
+    let mut s = Scene::new(Color::BLACK);
+    let meshes = s.renderer.add_model(&model).unwrap();
+    let root = Affine3A::from_translation(Vec3::new(0.0, 0.0, 5.0));
+    meshes
+        .instantiate(&model, &mut s.file, "arm", root)
+        .unwrap();
+    let turn = Affine3A::from_translation(Vec3::Y)
+        * Affine3A::from_rotation_z(std::f32::consts::FRAC_PI_2);
+    s.file.set_transform("arm/elbow", turn).unwrap();
+    let id = meshes.parts[0][0];
+    let before = s.renderer.meshes().get(id).unwrap().positions.clone();
+    assert_eq!(before[4], Vec3::new(-0.5, 2.0, 0.0), "unposed: as bound");
+    // A ray down -Z through where the bent forearm goes (x = -0.75,
+    // y = 1, in the world) meets nothing before posing.
+    let (o, d) = (Vec3::new(-0.75, 1.0, 10.0), Vec3::NEG_Z);
+    assert_eq!(s.file.pick_ray(o, d, s.renderer.meshes()), None);
+
+    s.renderer
+        .pose_skins(&model, &meshes, &s.file, "arm")
+        .unwrap();
+    let p = &s.renderer.meshes().get(id).unwrap().positions;
+    let body = |x: f32, y: f32| Vec3::new(x - 10.0, y, 0.0);
+    let want = [
+        body(-0.5, 0.0),
+        body(0.5, 0.0),
+        // Half of (-0.5, 1) and half of it turned about the elbow, (0, 0.5).
+        body(-0.25, 0.75),
+        body(0.25, 1.25),
+        body(-1.0, 0.5),
+        body(-1.0, 1.5),
+    ];
+    for (i, (got, want)) in p.iter().zip(want).enumerate() {
+        assert!(close(*got, want), "vertex {i}: {got} for {want}");
+    }
+    let (name, t) = s
+        .file
+        .pick_ray(o, d, s.renderer.meshes())
+        .expect("the forearm is hit");
+    assert_eq!(name, "arm/body");
+    assert!((t - 5.0).abs() < 1e-4, "{t}");
+
+    // Drawn there: looking down -Z from in front of the arm, the bent tip
+    // is lit to the left of the elbow, where the straight arm is not.
+    let size = UVec2::new(64, 64);
+    s.renderer.camera_3d = Some(Camera3d::perspective(
+        Vec3::new(0.0, 1.0, 12.0),
+        Vec3::new(0.0, 1.0, 5.0),
+        40f32.to_radians(),
+    ));
+    let img = s.render(size);
+    let clip = s.renderer.camera_3d.unwrap().clip_from_world(size);
+    let at = |x: f32, y: f32| {
+        let c = clip * Vec3::new(x, y, 5.0).extend(1.0);
+        let ndc = c.truncate() / c.w;
+        let px = ((ndc.x + 1.0) * 0.5 * size.x as f32) as u32;
+        let py = ((1.0 - ndc.y) * 0.5 * size.y as f32) as u32;
+        *img.get_pixel(px, py)
+    };
+    assert!(
+        at(-0.75, 1.0)[0] > 128,
+        "the bent forearm is drawn: {:?}",
+        at(-0.75, 1.0)
+    );
+    assert_eq!(
+        at(0.0, 1.9)[0],
+        0,
+        "where the straight forearm was is clear"
+    );
+    assert!(at(0.0, 0.25)[0] > 128, "the upper arm stays");
+}
+
+/// The Khronos SimpleSkin sample: a strip two units tall whose upper
+/// joint (at y = 1) swings about +Z, keyed every half second; a vertex
+/// at height y is bound y/2 to that joint and the rest to the lower one,
+/// whose bind it never leaves. One second in, the swing is a quarter
+/// turn: every vertex goes to the blend of where it was and where the
+/// quarter turn about (0, 1) takes it.
+#[test]
+fn the_public_simple_skin_bends_with_its_animation() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/models/SimpleSkin.gltf");
+    let model = Model::load(path).unwrap();
+    assert_eq!(model.skins[0].joints, [1, 2]);
+    assert_eq!(model.nodes[0].skin, Some(0));
+    let mut s = Scene::new(Color::BLACK);
+    let meshes = s.renderer.add_model(&model).unwrap();
+    meshes
+        .instantiate(&model, &mut s.file, "skin", Affine3A::IDENTITY)
+        .unwrap();
+    model.animations[0]
+        .apply(&model, &mut s.file, "skin", Affine3A::IDENTITY, 1.0)
+        .unwrap();
+    s.renderer
+        .pose_skins(&model, &meshes, &s.file, "skin")
+        .unwrap();
+    let bind = &model.meshes[0].parts[0].positions;
+    let bent = &s
+        .renderer
+        .meshes()
+        .get(meshes.parts[0][0])
+        .unwrap()
+        .positions;
+    assert_eq!(bind.len(), bent.len());
+    for (v, got) in bind.iter().zip(bent) {
+        let turned = Vec3::new(1.0 - v.y, 1.0 + v.x, v.z);
+        let w = v.y / 2.0;
+        let want = *v * (1.0 - w) + turned * w;
+        assert!(close(*got, want), "{v} went to {got}, not {want}");
+    }
+    // The top row went all the way: (±0.5, 2) to (-1, 1.5) and (-1, 0.5).
+    assert!(bent.iter().any(|p| close(*p, Vec3::new(-1.0, 1.5, 0.0))));
+    assert!(bent.iter().any(|p| close(*p, Vec3::new(-1.0, 0.5, 0.0))));
+}
+
+fn error(w: &Writer) -> String {
+    load(w).expect_err("refused").to_string()
+}
+
+#[test]
+fn lying_skins_are_refused_naming_the_file_and_skin() {
+    // A vertex bound to a third joint of two.
+    let mut w = arm();
+    let joints: [[u8; 4]; 6] = [[2, 0, 0, 0]; 6];
+    let view = w.view(bytemuck::cast_slice(&joints));
+    let bad = accessor(
+        &mut w,
+        json!({"bufferView": view, "componentType": 5121, "count": 6, "type": "VEC4"}),
+    );
+    w.doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = json!(bad);
+    let e = error(&w);
+    assert!(
+        e.contains("arm.glb") && e.contains("bound to joint 2, but skin 0 has 2"),
+        "{e}"
+    );
+
+    // A joint that is no node.
+    let mut w = arm();
+    w.doc["skins"][0]["joints"] = json!([0, 9]);
+    let e = error(&w);
+    assert!(
+        e.contains("arm.glb") && e.contains("skins[0].joints[1]"),
+        "{e}"
+    );
+
+    // Fewer inverse bind matrices than joints.
+    let mut w = arm();
+    let one = w.floats(&zoetrope::glam::Mat4::IDENTITY.to_cols_array(), "MAT4");
+    w.doc["skins"][0]["inverseBindMatrices"] = json!(one);
+    let e = error(&w);
+    assert!(
+        e.contains("skin 0: 1 inverse bind matrices for 2 joints"),
+        "{e}"
+    );
+
+    // A matrix that is not finite.
+    let mut w = arm();
+    let mut m = [0.0f32; 32];
+    m[0] = f32::NAN;
+    let nan = w.floats(&m, "MAT4");
+    w.doc["skins"][0]["inverseBindMatrices"] = json!(nan);
+    let e = error(&w);
+    assert!(
+        e.contains("skin 0: an inverse bind matrix is not finite"),
+        "{e}"
+    );
+
+    // Joints given as floats.
+    let mut w = arm();
+    let f = w.floats(&[0.0; 24], "VEC4");
+    w.doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = json!(f);
+    let e = error(&w);
+    assert!(
+        e.contains("arm.glb") && e.contains("not what the attribute needs"),
+        "{e}"
+    );
+
+    // Weights shorter than the positions.
+    let mut w = arm();
+    let f = w.floats(&[1.0; 8], "VEC4");
+    w.doc["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = json!(f);
+    let e = error(&w);
+    assert!(e.contains("WEIGHTS_0 has 2 elements, POSITION 6"), "{e}");
+
+    // A skin of no joints, and a node naming a skin past the list.
+    let mut w = arm();
+    w.doc["skins"][0]["joints"] = json!([]);
+    assert!(error(&w).contains("arm.glb"));
+    let mut w = arm();
+    w.doc["nodes"][2]["skin"] = json!(3);
+    assert!(error(&w).contains("arm.glb"));
+}
+
+/// Weights that are negative, not numbers or nothing at all bend
+/// nothing: those vertices stay where they were bound.
+#[test]
+fn vertices_without_weight_stay_put() {
+    let mut w = arm();
+    #[rustfmt::skip]
+    let weights = w.floats(&[
+        0.0, 0.0, 0.0, 0.0,  -1.0, 0.0, 0.0, 0.0,
+        f32::NAN, 0.0, 0.0, 0.0,  0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 0.0,  f32::INFINITY, 0.0, 0.0, 0.0,
+    ], "VEC4");
+    w.doc["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = json!(weights);
+    let model = load(&w).unwrap();
+    let part = &model.meshes[0].parts[0];
+    assert!(
+        part.weights.iter().all(|w| *w == Vec4::ZERO),
+        "{:?}",
+        part.weights
+    );
+    let bent = part.skinned(&[Affine3A::from_translation(Vec3::X); 2]);
+    assert_eq!(bent.positions, part.positions);
+}
+
+/// A new shape must have as many vertices as the old, for a mesh that
+/// is registered; otherwise the error says which and why, and the mesh
+/// keeps its shape.
+#[test]
+fn reshaping_checks_the_mesh_and_its_size() {
+    let model = load(&arm()).unwrap();
+    let mut s = Scene::new(Color::BLACK);
+    let meshes = s.renderer.add_model(&model).unwrap();
+    let id = meshes.parts[0][0];
+    let part = &model.meshes[0].parts[0];
+    let mut short = part.clone();
+    short.positions.truncate(3);
+    let e = s.renderer.reshape_mesh(id, &short).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        format!(
+            "mesh {} cannot be reshaped: it has 6 vertices, the new shape 3",
+            id.0
+        )
+    );
+    assert_eq!(
+        s.renderer.meshes().get(id).unwrap().positions,
+        part.positions
+    );
+    let e = s
+        .renderer
+        .reshape_mesh(zoetrope::MeshId(99), part)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(e, "mesh 99 cannot be reshaped: no such mesh is registered");
+    // The same count: taken, bounds and all.
+    let mut moved = part.clone();
+    for p in &mut moved.positions {
+        *p += Vec3::Z;
+    }
+    moved.bounds = zoetrope::model::Aabb::of(&moved.positions);
+    s.renderer.reshape_mesh(id, &moved).unwrap();
+    let g = s.renderer.meshes().get(id).unwrap();
+    assert_eq!(
+        (g.positions.clone(), g.bounds),
+        (moved.positions, moved.bounds)
+    );
+}
