@@ -13,6 +13,11 @@
 //!   file encoded to the frame's mesh list, still and with every
 //!   instance moved by name first, and a whole frame into a 1x1 target
 //!   (encode, sort, pack, upload, record; next to no fill).
+//! - `skin`: a skinned strip of N vertices on a chain of 32 joints, every
+//!   joint turned a step an iteration: `pose` bends it on the CPU and
+//!   uploads it (`Renderer::pose_skins`); `reshape` only uploads a shape
+//!   of the same size (`Renderer::reshape_mesh`), the part of `pose`
+//!   that is not the bending.
 
 #[path = "../tests/support/gltf.rs"]
 mod gltf_writer;
@@ -289,5 +294,108 @@ fn mesh_encode(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, load, meshes, mesh_encode);
+/// A strip of `n` vertices (two columns) rising up a chain of `joints`
+/// joints a unit apart, each vertex bound to the two joints nearest it;
+/// the mesh on its own node. Returns the model.
+fn skinned_strip(n: usize, joints: usize) -> Model {
+    use zoetrope::glam::Vec4;
+    use zoetrope::model::{Aabb, Mesh, Node, Skin};
+    let rows = n / 2;
+    let mut part = MeshPart::default();
+    for r in 0..rows {
+        let y = r as f32 / rows as f32 * joints as f32;
+        let j = (y.floor() as usize).min(joints - 1);
+        let next = (j + 1).min(joints - 1);
+        let f = y - j as f32;
+        for x in [-0.5, 0.5] {
+            part.positions.push(Vec3::new(x, y, 0.0));
+            part.normals.push(Vec3::Z);
+            part.joints.push([j as u16, next as u16, 0, 0]);
+            part.weights.push(Vec4::new(1.0 - f, f, 0.0, 0.0));
+        }
+        if r + 1 < rows {
+            let a = (2 * r) as u32;
+            part.indices.extend([a, a + 1, a + 3, a, a + 3, a + 2]);
+        }
+    }
+    part.bounds = Aabb::of(&part.positions);
+    let node = |name: String, transform: Affine3A, children: Vec<usize>| Node {
+        name,
+        parent: None,
+        children,
+        transform,
+        mesh: None,
+        camera: None,
+        light: None,
+        skin: None,
+    };
+    let mut nodes: Vec<Node> = (0..joints)
+        .map(|i| {
+            let up = if i == 0 { Vec3::ZERO } else { Vec3::Y };
+            let children = if i + 1 < joints { vec![i + 1] } else { vec![] };
+            Node {
+                parent: i.checked_sub(1),
+                ..node(format!("j{i}"), Affine3A::from_translation(up), children)
+            }
+        })
+        .collect();
+    let mut body = node("body".into(), Affine3A::IDENTITY, vec![]);
+    (body.mesh, body.skin) = (Some(0), Some(0));
+    nodes.push(body);
+    Model {
+        path: "strip".into(),
+        meshes: vec![Mesh {
+            name: "strip".into(),
+            parts: vec![part],
+        }],
+        roots: vec![0, joints],
+        skins: vec![Skin {
+            name: "chain".into(),
+            joints: (0..joints).collect(),
+            inverse_binds: (0..joints)
+                .map(|i| Affine3A::from_translation(Vec3::new(0.0, -(i as f32), 0.0)))
+                .collect(),
+        }],
+        nodes,
+        ..Model::default()
+    }
+}
+
+fn skin(c: &mut Criterion) {
+    let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+    let mut group = c.benchmark_group("skin");
+    group.sample_size(20);
+    for n in [1_000usize, 10_000] {
+        let model = skinned_strip(n, 32);
+        let mut r = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+        let meshes = r.add_model(&model).unwrap();
+        let mut file = DisplayFile::new();
+        meshes
+            .instantiate(&model, &mut file, "s", Affine3A::IDENTITY)
+            .unwrap();
+        group.throughput(Throughput::Elements(n as u64));
+        let mut angle = 0.0f32;
+        group.bench_function(BenchmarkId::new("pose", n), |b| {
+            b.iter(|| {
+                angle += 0.01;
+                for i in 1..32 {
+                    let t = Affine3A::from_translation(Vec3::Y) * Affine3A::from_rotation_z(angle);
+                    file.set_transform(&format!("s/j{i}"), t).unwrap();
+                }
+                r.pose_skins(&model, &meshes, &file, "s").unwrap();
+                wait(&gpu);
+            })
+        });
+        let part = &model.meshes[0].parts[0];
+        group.bench_function(BenchmarkId::new("reshape", n), |b| {
+            b.iter(|| {
+                r.reshape_mesh(meshes.parts[0][0], part).unwrap();
+                wait(&gpu);
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, load, meshes, mesh_encode, skin);
 criterion_main!(benches);

@@ -489,6 +489,50 @@ fn still_scenes_keep_their_maps() {
     assert!(f == fresh.render(SIZE), "kept spot map against a fresh one");
 }
 
+/// A mesh given a new shape (`Renderer::reshape_mesh`, as skinning does)
+/// has its shadows drawn anew, though no segment changed: the frame is
+/// a fresh renderer's with the same shape, not last frame's maps.
+#[test]
+fn a_reshaped_mesh_redraws_its_shadows() {
+    // The box stretched to twice its height, in both renderers.
+    let stretch = |s: &mut Scene| {
+        let Some(&[Primitive::Mesh { mesh, .. }]) = s.file.primitives("box/cube") else {
+            panic!("the box is one mesh");
+        };
+        let positions: Vec<Vec3> = s
+            .renderer
+            .meshes()
+            .get(mesh)
+            .unwrap()
+            .positions
+            .iter()
+            .map(|p| *p * Vec3::new(1.0, 2.0, 1.0))
+            .collect();
+        let part = MeshPart {
+            bounds: zoetrope::model::Aabb::of(&positions),
+            positions,
+            ..MeshPart::default()
+        };
+        s.renderer.reshape_mesh(mesh, &part).unwrap();
+    };
+    let (mut s, _) = cube_on_plane(true);
+    let target = zoetrope::Offscreen::new(&s.gpu, SIZE);
+    let frame = |s: &mut Scene| {
+        let stats = s.renderer.render(&s.file, &s.camera, target.view(), SIZE);
+        (stats.draw_calls, target.read(&s.gpu).unwrap())
+    };
+    let (first, _) = frame(&mut s);
+    let (kept, before) = frame(&mut s);
+    assert!(kept < first, "{kept} draw calls, then {first}");
+    stretch(&mut s);
+    let (redrawn, after) = frame(&mut s);
+    assert!(redrawn > kept, "{redrawn} draw calls after {kept}");
+    assert!(after != before, "the taller box casts a longer shadow");
+    let (mut fresh, _) = cube_on_plane(true);
+    stretch(&mut fresh);
+    assert!(after == fresh.render(SIZE), "against a fresh renderer's");
+}
+
 /// A UV sphere of radius `r`: `rings` x `segments` quads, smooth normals,
 /// counter-clockwise seen from outside.
 fn sphere(r: f32, rings: u32, segments: u32) -> MeshPart {

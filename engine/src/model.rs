@@ -1,6 +1,6 @@
 //! glTF 2.0 models as plain data: meshes, materials, images, the node
-//! tree, cameras, lights and animations, read from `.gltf` (embedded or beside its
-//! `.bin` and images) and `.glb` files.
+//! tree, cameras, lights, animations and skins, read from `.gltf`
+//! (embedded or beside its `.bin` and images) and `.glb` files.
 //!
 //! Loading touches no GPU, so it is tested and fuzzed on its own like the
 //! other loaders; [`Renderer::add_model`](crate::Renderer::add_model)
