@@ -125,7 +125,9 @@ fn world_of(file: &DisplayFile, name: &str) -> Option<Affine3A> {
 
 /// The parts of an instance's skinned meshes, bent as its joints'
 /// segments stand in `file`: per node with a skin and a mesh, its mesh's
-/// index and each part posed. For
+/// index and each part posed. A mesh that several skinned nodes show is
+/// posed by the first (their segments share it): bending it for each
+/// would cost a node's worth of vertices for every node. For
 /// [`Renderer::pose_skins`](crate::Renderer::pose_skins).
 pub(crate) fn posed_parts(
     model: &Model,
@@ -134,6 +136,7 @@ pub(crate) fn posed_parts(
 ) -> Vec<(usize, Vec<MeshPart>)> {
     let segment = |node: usize| format!("{prefix}/{}", model.nodes[node].name);
     let mut posed = Vec::new();
+    let mut done = vec![false; model.meshes.len()];
     for (i, node) in model.nodes.iter().enumerate() {
         let (Some(skin), Some(mesh)) = (
             node.skin.and_then(|s| model.skins.get(s)),
@@ -145,6 +148,9 @@ pub(crate) fn posed_parts(
         let Some(mesh_world) = world_of(file, &segment(i)) else {
             continue;
         };
+        if std::mem::replace(&mut done[mesh.0], true) {
+            continue;
+        }
         let matrices = skin.joint_matrices(mesh_world, |j| {
             model.nodes.get(j).and_then(|_| world_of(file, &segment(j)))
         });
@@ -233,8 +239,11 @@ fn inverse_binds(
 }
 
 /// Checks that every weighted joint of every part a skinned node shows
-/// is one of its skin's.
+/// is one of its skin's. Each mesh's highest weighted joint is found
+/// once: any number of nodes may show one mesh, and walking its vertices
+/// for each would let a small file ask for billions of steps.
 pub(super) fn check_joints(model: &Model) -> Result<(), String> {
+    let mut highest: Vec<Option<Option<(usize, usize)>>> = vec![None; model.meshes.len()];
     for (i, node) in model.nodes.iter().enumerate() {
         let (Some(s), Some(m)) = (node.skin, node.mesh) else {
             continue;
@@ -242,22 +251,31 @@ pub(super) fn check_joints(model: &Model) -> Result<(), String> {
         let (Some(skin), Some(mesh)) = (model.skins.get(s), model.meshes.get(m)) else {
             continue;
         };
-        for (k, part) in mesh.parts.iter().enumerate() {
-            let used = part.joints.iter().zip(&part.weights).flat_map(|(j, w)| {
-                j.iter()
-                    .zip(w.to_array())
-                    .filter(|(_, w)| *w != 0.0)
-                    .map(|(j, _)| usize::from(*j))
-            });
-            if let Some(j) = used.into_iter().find(|&j| j >= skin.joints.len()) {
-                return Err(format!(
-                    "node {i}: mesh {m} part {k} is bound to joint {j}, but skin {s} has {}",
-                    skin.joints.len()
-                ));
-            }
+        let top = *highest[m].get_or_insert_with(|| highest_joint(mesh));
+        if let Some((k, j)) = top.filter(|&(_, j)| j >= skin.joints.len()) {
+            return Err(format!(
+                "node {i}: mesh {m} part {k} is bound to joint {j}, but skin {s} has {}",
+                skin.joints.len()
+            ));
         }
     }
     Ok(())
+}
+
+/// The highest joint any vertex of `mesh` gives weight to, and the part
+/// it is in.
+fn highest_joint(mesh: &super::Mesh) -> Option<(usize, usize)> {
+    let mut top: Option<(usize, usize)> = None;
+    for (k, part) in mesh.parts.iter().enumerate() {
+        for (joints, weights) in part.joints.iter().zip(&part.weights) {
+            for (&j, w) in joints.iter().zip(weights.to_array()) {
+                if w != 0.0 && top.is_none_or(|(_, t)| usize::from(j) > t) {
+                    top = Some((k, usize::from(j)));
+                }
+            }
+        }
+    }
+    top
 }
 
 /// A vertex's weights made to sum to 1: a weight that is negative or not
@@ -272,5 +290,70 @@ pub(super) fn normalised(w: Vec4) -> Vec4 {
         w / sum
     } else {
         Vec4::ZERO
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Mesh, ModelMeshes, Node};
+    use glam::Vec3;
+
+    /// One mesh of two vertices bound to joint `bound`, shown by `shows`
+    /// nodes that all name the skin of one joint (node 0).
+    fn shared(shows: usize, bound: u16) -> Model {
+        let part = MeshPart {
+            positions: vec![Vec3::ZERO, Vec3::X],
+            joints: vec![[0, 0, 0, 0], [bound, 0, 0, 0]],
+            weights: vec![Vec4::X; 2],
+            ..MeshPart::default()
+        };
+        let node = |name: String, mesh, skin| Node {
+            name,
+            parent: None,
+            children: Vec::new(),
+            transform: Affine3A::IDENTITY,
+            mesh,
+            camera: None,
+            light: None,
+            skin,
+        };
+        let mut nodes = vec![node("joint".into(), None, None)];
+        nodes.extend((0..shows).map(|i| node(format!("body{i}"), Some(0), Some(0))));
+        Model {
+            meshes: vec![Mesh {
+                name: "m".into(),
+                parts: vec![part],
+            }],
+            roots: (0..nodes.len()).collect(),
+            nodes,
+            skins: vec![Skin {
+                name: "s".into(),
+                joints: vec![0],
+                inverse_binds: vec![Affine3A::IDENTITY],
+            }],
+            ..Model::default()
+        }
+    }
+
+    #[test]
+    fn a_shared_mesh_is_checked_and_posed_once() {
+        let model = shared(3, 0);
+        assert_eq!(check_joints(&model), Ok(()));
+        let mut file = DisplayFile::new();
+        ModelMeshes::default()
+            .instantiate(&model, &mut file, "m", Affine3A::IDENTITY)
+            .unwrap();
+        let posed = posed_parts(&model, &file, "m");
+        assert_eq!(posed.len(), 1, "three nodes, one mesh");
+        assert_eq!(posed[0].0, 0);
+        // The first body's segment gone, the next poses it.
+        file.delete("m/body0").unwrap();
+        assert_eq!(posed_parts(&model, &file, "m").len(), 1);
+        let bad = shared(3, 4);
+        assert_eq!(
+            check_joints(&bad),
+            Err("node 1: mesh 0 part 0 is bound to joint 4, but skin 0 has 1".into())
+        );
     }
 }
