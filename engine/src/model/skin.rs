@@ -33,7 +33,9 @@ impl Skin {
     /// The matrices that carry a vertex of a mesh this skin binds into
     /// the space of the node showing it, whose world transform is
     /// `mesh_world`, given each joint node's world transform (`None`
-    /// leaves that joint where it was bound). glTF ignores the showing
+    /// leaves what that joint moves unbent, as the file gives it). One
+    /// matrix a joint (fewer where `inverse_binds` is short). glTF
+    /// ignores the showing
     /// node's own transform for a skinned mesh: the joints place it, and
     /// this undoes the transform the node's segment is drawn with.
     pub fn joint_matrices(
