@@ -363,16 +363,15 @@ fn reshaping_checks_the_mesh_and_its_size() {
         .unwrap_err()
         .to_string();
     assert_eq!(e, "mesh 99 cannot be reshaped: no such mesh is registered");
-    // The same count: taken, bounds and all.
+    // The same count: taken, its bounds made from its positions (the
+    // part's own, left as they were, are not trusted).
     let mut moved = part.clone();
     for p in &mut moved.positions {
         *p += Vec3::Z;
     }
-    moved.bounds = zoetrope::model::Aabb::of(&moved.positions);
     s.renderer.reshape_mesh(id, &moved).unwrap();
     let g = s.renderer.meshes().get(id).unwrap();
-    assert_eq!(
-        (g.positions.clone(), g.bounds),
-        (moved.positions, moved.bounds)
-    );
+    let bounds = zoetrope::model::Aabb::of(&moved.positions);
+    assert_ne!(bounds, part.bounds);
+    assert_eq!((g.positions.clone(), g.bounds), (moved.positions, bounds));
 }

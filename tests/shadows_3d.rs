@@ -509,7 +509,6 @@ fn a_reshaped_mesh_redraws_its_shadows() {
             .map(|p| *p * Vec3::new(1.0, 2.0, 1.0))
             .collect();
         let part = MeshPart {
-            bounds: zoetrope::model::Aabb::of(&positions),
             positions,
             ..MeshPart::default()
         };

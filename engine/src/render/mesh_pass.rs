@@ -510,13 +510,15 @@ impl MeshPass {
         self.register(device, queue, model, parts, &textures, store)
     }
 
-    /// Rewrites mesh `id`'s vertices (and bounds) with `part`'s, which
-    /// must have as many; its triangles, material and pipeline stay.
+    /// Rewrites mesh `id`'s vertices with `part`'s, which must have as
+    /// many, and its bounds with `bounds`; its triangles, material and
+    /// pipeline stay.
     pub(crate) fn reshape(
         &mut self,
         queue: &wgpu::Queue,
         id: MeshId,
         part: &crate::model::MeshPart,
+        bounds: crate::model::Aabb,
     ) -> Result<(), String> {
         let mesh = self
             .meshes
@@ -534,7 +536,7 @@ impl MeshPass {
             let extra: Vec<VertexExtra> = (0..n).map(extra_of(part)).collect();
             queue.write_buffer(extras, 0, bytemuck::cast_slice(&extra));
         }
-        mesh.bounds = part.bounds;
+        mesh.bounds = bounds;
         // Shadow maps drawn from the old shape are stale.
         #[cfg(feature = "shadows")]
         {

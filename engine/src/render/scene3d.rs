@@ -59,17 +59,20 @@ impl Renderer {
 
     /// Gives mesh part `id` a new shape: `part`'s vertices (positions,
     /// normals, uvs, colours, tangents), as many as it had; its triangles
-    /// and material stay. For meshes bent on the CPU (skins, morphs):
-    /// drawing, shadows, culling and picking all take the new shape.
+    /// and material stay, and its bounds are made from the positions
+    /// (`part.bounds` is not read). For meshes bent on the CPU (skins,
+    /// morphs): drawing, shadows, culling and picking all take the new
+    /// shape.
     pub fn reshape_mesh(
         &mut self,
         id: crate::MeshId,
         part: &crate::model::MeshPart,
     ) -> Result<(), RenderError> {
+        let bounds = crate::model::Aabb::of(&part.positions);
         let reshaped = match (self.mesh_pass.as_mut(), self.mesh_store.get_mut(id)) {
-            (Some(pass), Some(geometry)) => pass.reshape(&self.queue, id, part).map(|()| {
+            (Some(pass), Some(geometry)) => pass.reshape(&self.queue, id, part, bounds).map(|()| {
                 geometry.positions.clone_from(&part.positions);
-                geometry.bounds = part.bounds;
+                geometry.bounds = bounds;
             }),
             _ => Err("no such mesh is registered".to_owned()),
         };
