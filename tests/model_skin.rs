@@ -232,82 +232,84 @@ fn the_public_simple_skin_bends_with_its_animation() {
     assert!(bent.iter().any(|p| close(*p, Vec3::new(-1.0, 0.5, 0.0))));
 }
 
-fn error(w: &Writer) -> String {
-    load(w).expect_err("refused").to_string()
+/// The arm as `edit` leaves it, loaded: the error it is refused with.
+fn refused(edit: impl FnOnce(&mut Writer)) -> String {
+    let mut w = arm();
+    edit(&mut w);
+    load(&w).expect_err("refused").to_string()
+}
+
+/// Points the arm's attribute `name` at accessor `acc`.
+fn set_attribute(w: &mut Writer, name: &str, acc: usize) {
+    w.doc["meshes"][0]["primitives"][0]["attributes"][name] = json!(acc);
 }
 
 #[test]
 fn lying_skins_are_refused_naming_the_file_and_skin() {
     // A vertex bound to a third joint of two.
-    let mut w = arm();
-    let joints: [[u8; 4]; 6] = [[2, 0, 0, 0]; 6];
-    let view = w.view(bytemuck::cast_slice(&joints));
-    let bad = accessor(
-        &mut w,
-        json!({"bufferView": view, "componentType": 5121, "count": 6, "type": "VEC4"}),
-    );
-    w.doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = json!(bad);
-    let e = error(&w);
+    let e = refused(|w| {
+        let joints: [[u8; 4]; 6] = [[2, 0, 0, 0]; 6];
+        let view = w.view(bytemuck::cast_slice(&joints));
+        let bad = accessor(
+            w,
+            json!({"bufferView": view, "componentType": 5121, "count": 6, "type": "VEC4"}),
+        );
+        set_attribute(w, "JOINTS_0", bad);
+    });
     assert!(
         e.contains("arm.glb") && e.contains("bound to joint 2, but skin 0 has 2"),
         "{e}"
     );
 
     // A joint that is no node.
-    let mut w = arm();
-    w.doc["skins"][0]["joints"] = json!([0, 9]);
-    let e = error(&w);
+    let e = refused(|w| w.doc["skins"][0]["joints"] = json!([0, 9]));
     assert!(
         e.contains("arm.glb") && e.contains("skins[0].joints[1]"),
         "{e}"
     );
 
     // Fewer inverse bind matrices than joints.
-    let mut w = arm();
-    let one = w.floats(&zoetrope::glam::Mat4::IDENTITY.to_cols_array(), "MAT4");
-    w.doc["skins"][0]["inverseBindMatrices"] = json!(one);
-    let e = error(&w);
+    let e = refused(|w| {
+        let one = w.floats(&zoetrope::glam::Mat4::IDENTITY.to_cols_array(), "MAT4");
+        w.doc["skins"][0]["inverseBindMatrices"] = json!(one);
+    });
     assert!(
         e.contains("skin 0: 1 inverse bind matrices for 2 joints"),
         "{e}"
     );
 
     // A matrix that is not finite.
-    let mut w = arm();
-    let mut m = [0.0f32; 32];
-    m[0] = f32::NAN;
-    let nan = w.floats(&m, "MAT4");
-    w.doc["skins"][0]["inverseBindMatrices"] = json!(nan);
-    let e = error(&w);
+    let e = refused(|w| {
+        let mut m = [0.0f32; 32];
+        m[0] = f32::NAN;
+        let nan = w.floats(&m, "MAT4");
+        w.doc["skins"][0]["inverseBindMatrices"] = json!(nan);
+    });
     assert!(
         e.contains("skin 0: an inverse bind matrix is not finite"),
         "{e}"
     );
 
     // Joints given as floats.
-    let mut w = arm();
-    let f = w.floats(&[0.0; 24], "VEC4");
-    w.doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = json!(f);
-    let e = error(&w);
+    let e = refused(|w| {
+        let f = w.floats(&[0.0; 24], "VEC4");
+        set_attribute(w, "JOINTS_0", f);
+    });
     assert!(
         e.contains("arm.glb") && e.contains("not what the attribute needs"),
         "{e}"
     );
 
     // Weights shorter than the positions.
-    let mut w = arm();
-    let f = w.floats(&[1.0; 8], "VEC4");
-    w.doc["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = json!(f);
-    let e = error(&w);
+    let e = refused(|w| {
+        let f = w.floats(&[1.0; 8], "VEC4");
+        set_attribute(w, "WEIGHTS_0", f);
+    });
     assert!(e.contains("WEIGHTS_0 has 2 elements, POSITION 6"), "{e}");
 
     // A skin of no joints, and a node naming a skin past the list.
-    let mut w = arm();
-    w.doc["skins"][0]["joints"] = json!([]);
-    assert!(error(&w).contains("arm.glb"));
-    let mut w = arm();
-    w.doc["nodes"][2]["skin"] = json!(3);
-    assert!(error(&w).contains("arm.glb"));
+    assert!(refused(|w| w.doc["skins"][0]["joints"] = json!([])).contains("arm.glb"));
+    assert!(refused(|w| w.doc["nodes"][2]["skin"] = json!(3)).contains("arm.glb"));
 }
 
 /// Weights that are negative, not numbers or nothing at all bend
@@ -321,7 +323,7 @@ fn vertices_without_weight_stay_put() {
         f32::NAN, 0.0, 0.0, 0.0,  0.0, 0.0, 0.0, 0.0,
         0.0, 0.0, 0.0, 0.0,  f32::INFINITY, 0.0, 0.0, 0.0,
     ], "VEC4");
-    w.doc["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = json!(weights);
+    set_attribute(&mut w, "WEIGHTS_0", weights);
     let model = load(&w).unwrap();
     let part = &model.meshes[0].parts[0];
     assert!(

@@ -436,6 +436,12 @@ fn penumbra_widens_with_the_light() {
     );
 }
 
+/// Renders `s` into `target`: the frame's draw calls and its pixels.
+fn frame_into(s: &mut Scene, target: &zoetrope::Offscreen) -> (u32, RgbaImage) {
+    let stats = s.renderer.render(&s.file, &s.camera, target.view(), SIZE);
+    (stats.draw_calls, target.read(&s.gpu).unwrap())
+}
+
 /// While nothing the maps see changes, a frame draws no map again and
 /// looks the same; moving a light draws them anew, moving the camera
 /// only those that follow it; kept or not, the picture is a fresh
@@ -444,10 +450,7 @@ fn penumbra_widens_with_the_light() {
 fn still_scenes_keep_their_maps() {
     let (mut s, _) = cube_on_plane(true);
     let target = zoetrope::Offscreen::new(&s.gpu, SIZE);
-    let frame = |s: &mut Scene| {
-        let stats = s.renderer.render(&s.file, &s.camera, target.view(), SIZE);
-        (stats.draw_calls, target.read(&s.gpu).unwrap())
-    };
+    let frame = |s: &mut Scene| frame_into(s, &target);
     let (first, a) = frame(&mut s);
     let (second, b) = frame(&mut s);
     assert!(second < first, "{second} draw calls, then {first}");
@@ -516,10 +519,7 @@ fn a_reshaped_mesh_redraws_its_shadows() {
     };
     let (mut s, _) = cube_on_plane(true);
     let target = zoetrope::Offscreen::new(&s.gpu, SIZE);
-    let frame = |s: &mut Scene| {
-        let stats = s.renderer.render(&s.file, &s.camera, target.view(), SIZE);
-        (stats.draw_calls, target.read(&s.gpu).unwrap())
-    };
+    let frame = |s: &mut Scene| frame_into(s, &target);
     let (first, _) = frame(&mut s);
     let (kept, before) = frame(&mut s);
     assert!(kept < first, "{kept} draw calls, then {first}");

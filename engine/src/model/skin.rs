@@ -245,15 +245,14 @@ fn inverse_binds(
 /// once: any number of nodes may show one mesh, and walking its vertices
 /// for each would let a small file ask for billions of steps.
 pub(super) fn check_joints(model: &Model) -> Result<(), String> {
-    let mut highest: Vec<Option<Option<(usize, usize)>>> = vec![None; model.meshes.len()];
+    let highest: Vec<Option<(usize, usize)>> = model.meshes.iter().map(highest_joint).collect();
     for (i, node) in model.nodes.iter().enumerate() {
         let (Some(s), Some(m)) = (node.skin, node.mesh) else {
             continue;
         };
-        let (Some(skin), Some(mesh)) = (model.skins.get(s), model.meshes.get(m)) else {
+        let (Some(skin), Some(&top)) = (model.skins.get(s), highest.get(m)) else {
             continue;
         };
-        let top = *highest[m].get_or_insert_with(|| highest_joint(mesh));
         if let Some((k, j)) = top.filter(|&(_, j)| j >= skin.joints.len()) {
             return Err(format!(
                 "node {i}: mesh {m} part {k} is bound to joint {j}, but skin {s} has {}",
