@@ -3,7 +3,7 @@
 //! a door locking followed by the first route after it.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use zoetrope::behaviour::{Actor, Event, Floor, Goal, Stage, WalkBox};
+use zoetrope::behaviour::{Actor, BoxId, Event, Floor, Goal, Stage, WalkBox};
 use zoetrope::glam::Vec2;
 
 /// A `cols` x `rows` grid of 40-unit boxes with every third box of the
@@ -65,7 +65,10 @@ fn walking(c: &mut Criterion) {
             for e in &events {
                 if let Event::Done { actor, .. } = e {
                     round += 1;
-                    stage.command(*actor, Goal::WalkTo(target(*actor + round, 440.0, 200.0)));
+                    stage.command(
+                        *actor,
+                        Goal::WalkTo(target(actor.index() + round, 440.0, 200.0)),
+                    );
                 }
             }
         })
@@ -84,7 +87,10 @@ fn walking(c: &mut Criterion) {
             for e in &events {
                 if let Event::Done { actor, .. } = e {
                     round += 1;
-                    stage.command(*actor, Goal::WalkTo(target(*actor + round, 440.0, 200.0)));
+                    stage.command(
+                        *actor,
+                        Goal::WalkTo(target(actor.index() + round, 440.0, 200.0)),
+                    );
                 }
             }
         })
@@ -139,7 +145,7 @@ fn floors(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new("lock_then_route", n), |b| {
             b.iter(|| {
                 locked = !locked;
-                floor.set_locked(n / 2, locked);
+                floor.set_locked(BoxId::new(n as u32 / 2), locked);
                 floor.route(from, to).is_ok()
             })
         });

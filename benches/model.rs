@@ -25,10 +25,11 @@ mod minimal_mesh;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use serde_json::json;
+use zoetrope::Camera3d;
 use zoetrope::glam::{Affine3A, UVec2, Vec3};
-use zoetrope::model::{Light, LightKind, Material, MeshPart, Model};
-use zoetrope::render::Camera3d;
+use zoetrope::model::{Material, MeshPart, Model};
 use zoetrope::{Camera2d, DisplayFile, Gpu, Offscreen, Primitive, Renderer};
+use zoetrope::{Light, LightKind};
 
 const SIZE: UVec2 = UVec2::new(1280, 720);
 
@@ -271,7 +272,7 @@ fn mesh_encode(c: &mut Criterion) {
     group.sample_size(20);
     group.throughput(Throughput::Elements(n as u64));
     group.bench_function(BenchmarkId::new("encode", n), |b| {
-        b.iter(|| r.encode(&file).meshes.len())
+        b.iter(|| r.encode(&file).meshes().len())
     });
     // As a game moves them: every cube's transform set by name, then
     // the file encoded (each segment changed is encoded anew).
@@ -280,7 +281,7 @@ fn mesh_encode(c: &mut Criterion) {
     group.bench_function(BenchmarkId::new("moved_encode", n), |b| {
         b.iter(|| {
             turn(&mut file_moving, &names, &mut angle);
-            moving.encode(&file_moving).meshes.len()
+            moving.encode(&file_moving).meshes().len()
         })
     });
     let tiny = Offscreen::new(&gpu, UVec2::ONE);
@@ -299,7 +300,8 @@ fn mesh_encode(c: &mut Criterion) {
 /// the mesh on its own node. Returns the model.
 fn skinned_strip(n: usize, joints: usize) -> Model {
     use zoetrope::glam::Vec4;
-    use zoetrope::model::{Aabb, Mesh, Node, Skin};
+    use zoetrope::mesh::Aabb;
+    use zoetrope::model::{Mesh, Node, Skin};
     let rows = n / 2;
     let mut part = MeshPart::default();
     for r in 0..rows {

@@ -30,12 +30,12 @@ fn encode(c: &mut Criterion) {
         }
         group.throughput(Throughput::Elements(n as u64));
         group.bench_function(BenchmarkId::new("encode", n), |b| {
-            b.iter(|| renderer.encode(&file).sprites.len())
+            b.iter(|| renderer.encode(&file).sprites().len())
         });
         // The same, then occlusion culling for a 1280x720 target, as a
         // frame is drawn (these rows overlap: most sprites are hidden).
         group.bench_function(BenchmarkId::new("encode+cull", n), |b| {
-            b.iter(|| renderer.encode_for(&file, &camera, SIZE).sprites.len())
+            b.iter(|| renderer.encode_for(&file, &camera, SIZE).sprites().len())
         });
     }
     group.finish();
@@ -94,7 +94,7 @@ fn retained(c: &mut Criterion) {
             b.iter(|| {
                 frame += 1;
                 file.replace_with("moving", moving(frame)).unwrap();
-                renderer.encode(&file).sprites.len()
+                renderer.encode(&file).sprites().len()
             })
         });
         group.bench_function(format!("frame, {name}"), |b| {

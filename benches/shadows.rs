@@ -22,10 +22,12 @@
 mod brute_field;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use zoetrope::Camera3d;
 use zoetrope::glam::{Affine3A, Quat, UVec2, Vec2, Vec3, Vec4, vec2};
-use zoetrope::model::{Light, LightKind, Material, MeshPart, Model};
-use zoetrope::render::{Camera3d, Shadows2d, Shadows3d};
+use zoetrope::model::{Material, MeshPart, Model};
+use zoetrope::render::{Shadows2d, Shadows3d};
 use zoetrope::{Camera2d, Color, DisplayFile, Gpu, Offscreen, Primitive, Renderer};
+use zoetrope::{Light, LightKind};
 
 const SIZE: UVec2 = UVec2::new(1280, 720);
 

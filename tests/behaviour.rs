@@ -7,7 +7,13 @@ use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
 use zoetrope::anim::{Clip, ClipFrame, Costume, CostumePlayer, Direction, Limb, PlayMode};
-use zoetrope::behaviour::{Actor, Commands, Event, Floor, FloorError, Goal, Item, Stage, Status};
+use zoetrope::behaviour::{
+    Actor, ActorId, Commands, Event, Floor, FloorError, Goal, GoalFailure, Item, Stage, Status,
+};
+
+/// The first and second actors each test adds.
+const HERO: ActorId = ActorId::new(0);
+const FARMER: ActorId = ActorId::new(1);
 use zoetrope::glam::Vec2;
 use zoetrope::{Color, DisplayFile, Primitive};
 
@@ -174,7 +180,11 @@ fn locked_door() {
         None
     );
     f.set_locked(door, false);
-    assert!(f.route(west, east).is_ok());
+    let mended = f.route(west, east).unwrap();
+    assert!(mended.boxes.contains(&door), "{:?}", mended.boxes);
+    assert_eq!(mended.short, None);
+    let end = *mended.waypoints.last().unwrap();
+    assert!((end - east).length() < 1e-4, "{end} is not {east}");
 }
 
 /// Floor files report bad boxes by line.
@@ -259,7 +269,11 @@ fn run(s: &mut Stage, ticks: usize, events: &mut Vec<Event>) -> Option<Status> {
         let from = events.len();
         s.tick(events);
         for e in &events[from..] {
-            if let Event::Done { actor: 0, status } = e {
+            if let Event::Done {
+                actor: HERO,
+                status,
+            } = e
+            {
                 return Some(status.clone());
             }
         }
@@ -283,7 +297,7 @@ fn hero_walks_round_and_picks_up_the_apple() {
     file.close().unwrap();
     let walk = s.floor.route(s.actors[0].pos, centre(3, 2)).unwrap();
     let distance = length(s.actors[0].pos, &walk.waypoints);
-    s.command(0, Goal::PickUp("apple".into()));
+    s.command(HERO, Goal::PickUp("apple".into()));
     let mut events = Vec::new();
     let mut ticks = 0;
     let mut status = None;
@@ -298,7 +312,10 @@ fn hero_walks_round_and_picks_up_the_apple() {
             s.actors[0].pos
         );
         status = events[from..].iter().find_map(|e| match e {
-            Event::Done { actor: 0, status } => Some(status.clone()),
+            Event::Done {
+                actor: HERO,
+                status,
+            } => Some(status.clone()),
             _ => None,
         });
     }
@@ -307,7 +324,7 @@ fn hero_walks_round_and_picks_up_the_apple() {
     assert_eq!(hero.pos, centre(3, 2));
     assert_eq!(hero.inventory, ["apple"]);
     assert_eq!(hero.facing, Direction::East);
-    assert_eq!(s.item("apple").unwrap().holder, Some(0));
+    assert_eq!(s.item("apple").unwrap().holder, Some(HERO));
     s.sync(&mut file);
     assert!(!file.row("apple").unwrap().attributes.visible);
     // Events in order: footsteps while walking, arrival, the grab cel, the
@@ -351,32 +368,42 @@ fn failures_and_interruptions() {
     let door = s.floor.find("door").unwrap();
     s.floor.set_locked(door, true);
     let mut events = Vec::new();
-    s.command(0, Goal::WalkTo(centre(8, 0)));
+    s.command(HERO, Goal::WalkTo(centre(8, 0)));
     let status = run(&mut s, 600, &mut events).unwrap();
     assert_eq!(
         status,
-        Status::Failed("stopped short: no way from walk box c1_1 to walk box c8_0".into())
+        Status::Failed(GoalFailure::StoppedShort(FloorError::Unreachable {
+            from: "c1_1".into(),
+            to: "c8_0".into()
+        }))
+    );
+    assert_eq!(
+        failure(&status),
+        "stopped short: no way from walk box c1_1 to walk box c8_0"
     );
     // The reachable point nearest the target: the east edge of column 4,
     // level with it (column 5 is wall above the door).
     assert_eq!(s.actors[0].pos, Vec2::new(5.0 * CELL, centre(8, 0).y));
 
     s.floor.set_locked(door, false);
-    s.command(0, Goal::WalkTo(centre(8, 0)));
+    s.command(HERO, Goal::WalkTo(centre(8, 0)));
     assert_eq!(run(&mut s, 20, &mut events), None);
     assert_eq!(s.actors[0].costume.as_ref().unwrap().animation(), "walk");
     s.floor.set_locked(door, true);
     let status = run(&mut s, 600, &mut events).unwrap();
     assert!(
-        matches!(&status, Status::Failed(r) if r.starts_with("stopped short: no way")),
+        matches!(
+            &status,
+            Status::Failed(GoalFailure::StoppedShort(FloorError::Unreachable { .. }))
+        ),
         "{status:?}"
     );
     assert_eq!(s.actors[0].costume.as_ref().unwrap().animation(), "idle");
 
     s.floor.set_locked(door, false);
-    s.command(0, Goal::WalkTo(centre(8, 0)));
+    s.command(HERO, Goal::WalkTo(centre(8, 0)));
     run(&mut s, 10, &mut events);
-    s.command(0, Goal::WalkTo(centre(0, 3)));
+    s.command(HERO, Goal::WalkTo(centre(0, 3)));
     assert_eq!(run(&mut s, 1000, &mut events), Some(Status::Succeeded));
     assert_eq!(s.actors[0].pos, centre(0, 3));
 }
@@ -390,7 +417,7 @@ fn composed_goals() {
     s.items.push(gate);
     let mut events = Vec::new();
     s.command(
-        0,
+        HERO,
         Goal::Sequence(vec![
             Goal::PickUp("apple".into()),
             Goal::Together(vec![
@@ -410,17 +437,17 @@ fn composed_goals() {
     let status = run(&mut s, 3000, &mut events).unwrap();
     assert_eq!(
         status,
-        Status::Failed("the gate cannot be picked up".into())
+        Status::Failed(GoalFailure::CannotPickUp("gate".into()))
     );
     assert!(
         events
             .iter()
-            .any(|e| matches!(e, Event::Said { actor: 0, text } if text == "Off to the farmer"))
+            .any(|e| matches!(e, Event::Said { actor: HERO, text } if text == "Off to the farmer"))
     );
     assert!(
         events
             .iter()
-            .any(|e| matches!(e, Event::Gave { actor: 0, to: 1, item } if item == "apple"))
+            .any(|e| matches!(e, Event::Gave { actor: HERO, to: FARMER, item } if item == "apple"))
     );
     assert_eq!(s.actors[1].inventory, ["apple"]);
     assert!(s.actors[0].inventory.is_empty());
@@ -428,16 +455,21 @@ fn composed_goals() {
     assert!(s.actors[0].pos.distance(s.actors[1].pos) <= 21.0);
 
     s.command(
-        0,
+        HERO,
         Goal::Use {
             item: "apple".into(),
             target: "gate".into(),
         },
     );
+    let status = run(&mut s, 1, &mut events).unwrap();
     assert_eq!(
-        run(&mut s, 1, &mut events),
-        Some(Status::Failed("hero has no apple".into()))
+        status,
+        Status::Failed(GoalFailure::NotCarrying {
+            actor: "hero".into(),
+            item: "apple".into()
+        })
     );
+    assert_eq!(failure(&status), "hero has no apple");
 }
 
 /// A hash of everything that moves.
@@ -536,6 +568,18 @@ fn actors_keep_their_distance() {
     s.add_actor(Actor::new("post", Vec2::new(150.0, 4.0)));
     s.command(walker, Goal::WalkTo(Vec2::new(280.0, 4.0)));
     let status = run(&mut s, 400, &mut events).unwrap();
-    assert_eq!(status, Status::Failed("blocked by post".into()));
+    assert_eq!(
+        status,
+        Status::Failed(GoalFailure::BlockedBy("post".into()))
+    );
+    assert_eq!(failure(&status), "blocked by post");
     assert!(s.actors[walker].pos.x < 150.0 - room + 0.01);
+}
+
+/// What a failed goal says to the player ("" for one that did not fail).
+fn failure(status: &Status) -> String {
+    match status {
+        Status::Failed(why) => why.to_string(),
+        _ => String::new(),
+    }
 }

@@ -50,11 +50,11 @@ fn the_command_line_is_documented() {
 
 /// As a player would: in a real window (Xvfb), a click on the coin, Esc;
 /// the game says it got the coin, and the input it recorded replays
-/// headless to the same end. Skipped where Xvfb or xdotool is missing.
+/// headless to the same end. Without Xvfb or xdotool it fails under CI
+/// and is skipped elsewhere.
 #[test]
 fn played_in_a_window_recorded_and_replayed() {
-    if !support::have("Xvfb") || !support::have("xdotool") {
-        eprintln!("skipped: Xvfb or xdotool missing (run .ci/setup.sh)");
+    if !support::window_tools(&["Xvfb", "xdotool"]) {
         return;
     }
     let (display, _xvfb) = support::xvfb(60, "1280x720x24");

@@ -32,7 +32,8 @@ fn culling_runs_only_where_it_can_pay() {
     // Translucent only: nothing can hide anything, so no walk.
     s.segment("glass", vec![sprite(glass, 4.0), sprite(glass, 8.0)]);
     let st = stats(&mut s);
-    assert_eq!((st.culled, st.cull_time), (0, std::time::Duration::ZERO));
+    assert_eq!((st.culled, st.culling_ran), (0, false));
+    assert_eq!(st.cull_time, std::time::Duration::ZERO);
 
     // A soft-edged sprite hides what lies under its opaque middle: a
     // 4x4 image opaque but for a translucent rim, drawn 32 wide, hides a
@@ -57,16 +58,13 @@ fn culling_runs_only_where_it_can_pay() {
     // An opaque sprite over the glass: it is looked for, and found.
     s.segment("wall", vec![sprite(wall, 4.0)]);
     let st = stats(&mut s);
-    assert_eq!(st.culled, 1);
-    assert!(st.cull_time > std::time::Duration::ZERO);
+    assert_eq!((st.culled, st.culling_ran), (1, true));
 
     // Opaque sprites hiding nothing: eight fruitless frames, then culling
-    // rests but for one frame in sixteen.
+    // rests but for one frame in sixteen. The renderer has drawn five
+    // frames so far, so these are its frames 6 to 45: culling runs on 6
+    // to 13, then rests until frames 16 and 32.
     s.file.delete("glass").unwrap();
-    let ran: Vec<bool> = (0..40)
-        .map(|_| stats(&mut s).cull_time > std::time::Duration::ZERO)
-        .collect();
-    assert!(ran[..8].iter().all(|r| *r), "{ran:?}");
-    let resting = ran[8..].iter().filter(|r| **r).count();
-    assert!((1..=3).contains(&resting), "{ran:?}");
+    let ran: Vec<usize> = (6..46).filter(|_| stats(&mut s).culling_ran).collect();
+    assert_eq!(ran, [6, 7, 8, 9, 10, 11, 12, 13, 16, 32]);
 }

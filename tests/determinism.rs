@@ -6,8 +6,8 @@ use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 use std::time::Duration;
 
+use zoetrope::drive;
 use zoetrope::glam::Vec2;
-use zoetrope::time::drive;
 use zoetrope::{Color, DisplayFile, FixedClock, Primitive, Tick};
 
 /// Balls falling under gravity and bouncing, each drawn as a segment that

@@ -73,10 +73,14 @@ fn indexed_png_with_a_huge_header_is_an_error() {
         e.contains("200000x200000") && e.contains("8192x8192"),
         "{e}"
     );
-    let e = IndexedImage::from_png_bytes(&indexed_png(MAX_INDEXED_SIDE + 1, 1)).unwrap_err();
-    assert!(e.contains("8193x1"), "{e}");
+    let e = IndexedImage::from_png_bytes(&indexed_png(MAX_INDEXED_SIDE + 1, 1))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("<memory>: ") && e.contains("8193x1"), "{e}");
     // At the limit the header is fine; the missing data is the error.
-    let e = IndexedImage::from_png_bytes(&indexed_png(MAX_INDEXED_SIDE, 2)).unwrap_err();
+    let e = IndexedImage::from_png_bytes(&indexed_png(MAX_INDEXED_SIDE, 2))
+        .unwrap_err()
+        .to_string();
     assert!(!e.contains("at most"), "{e}");
 }
 
@@ -180,7 +184,7 @@ fn hostile_sounds_are_errors_naming_the_file() {
 fn an_image_too_large_for_the_atlas_names_its_file() {
     let gpu = zoetrope::Gpu::headless().expect("a graphics adapter");
     let mut renderer = zoetrope::Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
-    let wide = image::RgbaImage::new(zoetrope::render::ATLAS_SIZE + 1, 1);
+    let wide = image::RgbaImage::new(zoetrope::render::bench::ATLAS_SIZE + 1, 1);
     let path = scratch("wide.png", b"");
     wide.save(&path).unwrap();
     let e = renderer.load_image(&path, None).unwrap_err().to_string();
@@ -194,7 +198,7 @@ fn an_image_too_large_for_the_atlas_names_its_file() {
 /// again at every lock.)
 #[test]
 fn the_largest_floor_loads_and_locks() {
-    use zoetrope::behaviour::Floor;
+    use zoetrope::behaviour::{BoxId, Floor};
     use zoetrope::glam::Vec2;
     let n = Floor::MAX_BOXES;
     let text: String = (0..n)
@@ -211,7 +215,8 @@ fn the_largest_floor_loads_and_locks() {
     let route = floor.route(from, to).unwrap();
     assert_eq!(route.boxes.len(), n);
     assert_eq!(*route.waypoints.last().unwrap(), to);
-    floor.set_locked(n / 2, true);
+    let middle = BoxId::new(n as u32 / 2);
+    floor.set_locked(middle, true);
     // As near as the open half allows: its far edge.
     let short = floor.route(from, to).unwrap();
     assert!(short.short.is_some());
@@ -220,7 +225,7 @@ fn the_largest_floor_loads_and_locks() {
         *short.waypoints.last().unwrap(),
         Vec2::new((n / 2) as f32 * 40.0, 20.0)
     );
-    floor.set_locked(n / 2, false);
+    floor.set_locked(middle, false);
     assert_eq!(floor.route(from, to).unwrap().boxes.len(), n);
 }
 
@@ -228,7 +233,8 @@ fn the_largest_floor_loads_and_locks() {
 /// rest, instead of an error a line (20,000 of them here).
 #[test]
 fn errors_are_capped() {
-    use zoetrope::anim::{MAX_DIAGNOSTICS, Script};
+    use zoetrope::anim::Script;
+    use zoetrope::source::MAX_DIAGNOSTICS;
     let text = "@\n".repeat(20_000);
     let e = Script::parse("garbage.script", &text).unwrap_err();
     let d = e.diagnostics();
@@ -246,8 +252,9 @@ fn errors_are_capped() {
 /// loader.
 #[test]
 fn endless_and_oversized_text_files_are_errors() {
-    use zoetrope::anim::{AnimSet, MAX_SOURCE_BYTES, Script};
+    use zoetrope::anim::{AnimSet, Script};
     use zoetrope::behaviour::{Commands, Floor};
+    use zoetrope::source::MAX_SOURCE_BYTES;
     let big = scratch("big.script", b"");
     std::fs::File::options()
         .write(true)

@@ -7,8 +7,8 @@ use std::time::Duration;
 use zoetrope::app::{AppConfig, Game, run_headless};
 use zoetrope::behaviour::Commands;
 use zoetrope::glam::{UVec2, Vec2};
-use zoetrope::input::{KeyCode, MouseButton};
 use zoetrope::{Camera2d, DisplayFile, Input, Tick};
+use zoetrope::{KeyCode, MouseButton};
 
 /// Logs what it sees: clicks as world points, ticks with Space held,
 /// wheel turns, window sizes.

@@ -10,10 +10,11 @@ mod support;
 use gltf_writer::Writer;
 use serde_json::json;
 use support::Scene;
+use zoetrope::Camera3d;
 use zoetrope::glam::{Affine3A, Quat, UVec2, Vec2, Vec3};
-use zoetrope::model::{Light, LightKind, Model};
-use zoetrope::render::Camera3d;
+use zoetrope::model::Model;
 use zoetrope::{Color, Primitive};
+use zoetrope::{Light, LightKind};
 
 const SIZE: UVec2 = UVec2::new(160, 120);
 const SKY: Color = Color::rgb(30, 40, 60);

@@ -9,7 +9,8 @@ mod gltf_writer;
 use gltf_writer::Writer;
 use serde_json::json;
 use zoetrope::glam::{Vec2, Vec3, Vec4};
-use zoetrope::model::{AlphaMode, LightKind, Model, ModelError, Projection, Wrap};
+use zoetrope::model::{AlphaMode, Model, ModelError, Wrap};
+use zoetrope::{LightKind, Projection};
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("zoetrope-model-{}-{name}", std::process::id()));

@@ -4,9 +4,9 @@
 //! pixel hits first.
 
 use proptest::prelude::*;
+use zoetrope::Camera3d;
 use zoetrope::glam::{Affine3A, Quat, UVec2, Vec2, Vec3};
-use zoetrope::model::{Aabb, MeshGeometry, MeshStore};
-use zoetrope::render::Camera3d;
+use zoetrope::mesh::{Aabb, MeshGeometry, MeshStore};
 use zoetrope::{Color, DisplayFile, Primitive};
 
 const SIZE: UVec2 = UVec2::new(64, 48);

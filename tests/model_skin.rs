@@ -9,10 +9,10 @@ mod support;
 use gltf_writer::Writer;
 use serde_json::json;
 use support::Scene;
+use zoetrope::Camera3d;
 use zoetrope::Color;
 use zoetrope::glam::{Affine3A, UVec2, Vec3, Vec4};
 use zoetrope::model::{Model, ModelError};
-use zoetrope::render::Camera3d;
 
 fn close(a: Vec3, b: Vec3) -> bool {
     (a - b).abs().max_element() < 1e-5
@@ -373,7 +373,7 @@ fn reshaping_checks_the_mesh_and_its_size() {
     }
     s.renderer.reshape_mesh(id, &moved).unwrap();
     let g = s.renderer.meshes().get(id).unwrap();
-    let bounds = zoetrope::model::Aabb::of(&moved.positions);
+    let bounds = zoetrope::mesh::Aabb::of(&moved.positions);
     assert_ne!(bounds, part.bounds);
     assert_eq!((g.positions.clone(), g.bounds), (moved.positions, bounds));
 }

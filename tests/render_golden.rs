@@ -411,7 +411,7 @@ fn priority_hidden_and_highlight() {
     assert_eq!(pixel(&img, 70, 20), SKY.to_array(), "ghost is hidden");
     assert_eq!(
         pixel(&img, 63, 45),
-        zoetrope::render::HIGHLIGHT.to_array(),
+        zoetrope::render::bench::HIGHLIGHT.to_array(),
         "outline left of the tree"
     );
     support::check("priority_hidden_highlight", &img);

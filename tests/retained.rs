@@ -14,10 +14,10 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use support::{H, W};
 use zoetrope::glam::{Affine3A, UVec2, Vec2, Vec3};
-use zoetrope::model::{Light, LightKind};
 use zoetrope::{
     Camera2d, Color, DisplayFile, Gpu, ImageId, MeshId, Offscreen, Primitive, Renderer, Sprite,
 };
+use zoetrope::{Light, LightKind};
 
 const NAMES: [&str; 5] = ["a", "b", "c", "d", "e"];
 
@@ -189,16 +189,23 @@ fn retained_frames_equal_fresh_ones() {
                 let kept = rig.draw(false, &file);
                 let fresh_frame = {
                     let (mut fresh, _) = renderer(&rig.gpu, rig.alpha);
-                    let f = fresh.encode(&file).clone();
-                    (f.sprites, f.shapes, f.batches, f.stats, f.meshes, f.lights)
+                    let f = fresh.encode(&file);
+                    (
+                        f.sprites().to_vec(),
+                        f.shapes().to_vec(),
+                        f.batches().to_vec(),
+                        f.stats(),
+                        f.meshes().to_vec(),
+                        f.lights().to_vec(),
+                    )
                 };
                 let k = rig.kept.encode(&file);
-                prop_assert_eq!(&k.meshes, &fresh_frame.4, "step {}: {:?}", step, e);
-                prop_assert_eq!(&k.lights, &fresh_frame.5, "step {}", step);
-                prop_assert_eq!(&k.sprites, &fresh_frame.0, "step {}: {:?}", step, e);
-                prop_assert_eq!(&k.shapes, &fresh_frame.1, "step {}", step);
-                prop_assert_eq!(&k.batches, &fresh_frame.2, "step {}", step);
-                prop_assert_eq!(k.stats, fresh_frame.3, "step {}", step);
+                prop_assert_eq!(k.meshes(), &fresh_frame.4, "step {}: {:?}", step, e);
+                prop_assert_eq!(k.lights(), &fresh_frame.5, "step {}", step);
+                prop_assert_eq!(k.sprites(), &fresh_frame.0, "step {}: {:?}", step, e);
+                prop_assert_eq!(k.shapes(), &fresh_frame.1, "step {}", step);
+                prop_assert_eq!(k.batches(), &fresh_frame.2, "step {}", step);
+                prop_assert_eq!(k.stats(), fresh_frame.3, "step {}", step);
                 let fresh = rig.draw(true, &file);
                 prop_assert!(kept == fresh, "step {}: pixels differ after {:?}", step, e);
             }
@@ -223,7 +230,7 @@ fn uploads_follow_changes() {
             .render(file, &rig.camera, rig.target.view(), size)
             .bytes_uploaded
     };
-    let instance = std::mem::size_of::<zoetrope::render::SpriteInstance>() as u64;
+    let instance = std::mem::size_of::<zoetrope::render::bench::SpriteInstance>() as u64;
     let view = 128; // the camera's and the screen layer's matrices, every frame
     assert_eq!(frame(&mut rig, &file), 50 * instance + view);
     assert_eq!(frame(&mut rig, &file), view, "nothing changed");
@@ -259,6 +266,9 @@ fn a_sibling_in_a_hidden_siblings_place_is_drawn_as_itself() {
     file.set_visibility("a", false).unwrap();
     let kept = rig.draw(false, &file);
     let (mut fresh, _) = renderer(&rig.gpu, 1.0);
-    assert_eq!(rig.kept.encode(&file).sprites, fresh.encode(&file).sprites);
+    assert_eq!(
+        rig.kept.encode(&file).sprites(),
+        fresh.encode(&file).sprites()
+    );
     assert!(kept == rig.draw(true, &file), "pixels differ");
 }

@@ -5,8 +5,8 @@
 use std::collections::HashMap;
 
 use proptest::prelude::*;
+use zoetrope::FIRST_LOCATION;
 use zoetrope::glam::{Affine3A, Vec2, Vec3};
-use zoetrope::segment::FIRST_LOCATION;
 use zoetrope::{Color, DisplayFile, Primitive, RowState};
 
 const NAMES: [&str; 6] = ["a", "b", "c", "d", "e", "f"];

@@ -1,8 +1,8 @@
 //! The segment table against the textbook's tables (seed 000) and the GKS
 //! rules for misuse.
 
+use zoetrope::FIRST_LOCATION;
 use zoetrope::glam::{Affine3A, Vec2, Vec3};
-use zoetrope::segment::FIRST_LOCATION;
 use zoetrope::{Color, DisplayFile, Primitive, RowState, SegmentError};
 
 /// A unit square polygon at (x, y): one display-file command.

@@ -10,9 +10,9 @@ mod support;
 
 use image::RgbaImage;
 use zoetrope::glam::{Affine3A, UVec2, Vec2, Vec3, vec2};
-use zoetrope::model::{Light, LightKind};
 use zoetrope::render::Shadows2d;
 use zoetrope::{Camera2d, Color, DisplayFile, Gpu, Offscreen, Primitive, Renderer};
+use zoetrope::{Light, LightKind};
 
 const SIZE: UVec2 = UVec2::new(320, 180);
 

@@ -14,11 +14,13 @@ use image::RgbaImage;
 use serde_json::json;
 use support::Scene;
 use support::lights::{aimed, spot, sun};
+use zoetrope::Camera3d;
 use zoetrope::Color;
 use zoetrope::Primitive;
 use zoetrope::glam::{Affine3A, Quat, UVec2, Vec2, Vec3, Vec4};
-use zoetrope::model::{Light, LightKind, Material, MeshPart, Model};
-use zoetrope::render::{Camera3d, Shadows3d};
+use zoetrope::model::{Material, MeshPart, Model};
+use zoetrope::render::Shadows3d;
+use zoetrope::{Light, LightKind};
 
 const SIZE: UVec2 = UVec2::new(320, 240);
 const SKY: Color = Color::rgb(30, 40, 60);
@@ -171,11 +173,9 @@ fn both_lights_cast() {
     let lit = s.render(SIZE);
     s.file.set_visibility("box/cube", false).unwrap();
     let bare = s.render(SIZE);
-    // Behind the cube from each light, on the ground.
-    let behind = |from: Vec3| {
-        let d = Vec3::new(-from.x, 0.0, -from.z).normalize();
-        d * 1.0 + Vec3::new(0.0, 0.0, 0.0)
-    };
+    // Behind the cube from each light, on the ground: a unit from the
+    // cube's centre, away from the light.
+    let behind = |from: Vec3| Vec3::new(-from.x, 0.0, -from.z).normalize();
     for (light, at) in [
         ("sun", Vec3::new(-3.0, 4.0, 1.0)),
         ("spot", Vec3::new(2.5, 2.5, 2.0)),
@@ -552,7 +552,7 @@ fn sphere(r: f32, rings: u32, segments: u32) -> MeshPart {
             part.indices.extend([a, a + 1, b, a + 1, b + 1, b]);
         }
     }
-    part.bounds = zoetrope::model::Aabb::of(&part.positions);
+    part.bounds = zoetrope::mesh::Aabb::of(&part.positions);
     part
 }
 

@@ -10,9 +10,9 @@ mod support;
 
 use support::Scene;
 use support::lights::{aimed, spot, sun};
+use zoetrope::Camera3d;
 use zoetrope::glam::{Affine3A, Quat, UVec2, Vec3, Vec4};
 use zoetrope::model::{Material, MeshPart, Model};
-use zoetrope::render::Camera3d;
 use zoetrope::{Color, Primitive};
 
 fn resident_bytes() -> Option<u64> {

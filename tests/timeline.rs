@@ -1,7 +1,8 @@
 //! The timeline view's layout of a known script, in pixels.
 
+use zoetrope::anim::Script;
+use zoetrope::anim::timeline::Timeline;
 use zoetrope::anim::timeline::{GAP, LABEL_WIDTH, LANE_HEIGHT, RULER_HEIGHT, TICK_WIDTH};
-use zoetrope::anim::{Script, Timeline};
 use zoetrope::glam::Vec2;
 
 const SCRIPT: &str = r#"# three statements on one object, two at once, and an event

@@ -5,10 +5,11 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, SystemTime};
 
-use zoetrope::anim::{Script, ScriptPlayer, TimelineEditor, TimelineError};
+use zoetrope::anim::{Script, ScriptPlayer};
+use zoetrope::editor::{TimelineEditor, TimelineError};
 use zoetrope::glam::{Vec2, vec2};
-use zoetrope::input::{Control, Input, InputEvent, KeyCode, MouseButton};
 use zoetrope::{Camera2d, Color, DisplayFile, Primitive};
+use zoetrope::{Control, Input, InputEvent, KeyCode, MouseButton};
 
 /// A script using every kind of statement that poses segments.
 const SCRIPT: &str = r#"# every posing action, overlapping

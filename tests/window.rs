@@ -2,19 +2,18 @@
 //! draws its sprite, and a screenshot of the X screen shows it.
 //!
 //! Needs Xvfb and ImageMagick's `import` (.ci/setup.sh installs both);
-//! skipped with a message where they are missing.
+//! without them it fails under CI (`CI=true`) and is skipped elsewhere.
 
 mod support;
 
 use std::process::{Command, Stdio};
 
 use std::time::{Duration, Instant};
-use support::{Killed, example, have, xvfb};
+use support::{Killed, example, window_tools, xvfb};
 
 #[test]
 fn hello_sprite_draws_in_a_window() {
-    if !have("Xvfb") || !have("import") {
-        eprintln!("skipped: Xvfb or ImageMagick missing (run .ci/setup.sh)");
+    if !window_tools(&["Xvfb", "import"]) {
         return;
     }
     let (display, _xvfb) = xvfb(90, "800x600x24");

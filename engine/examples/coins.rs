@@ -8,7 +8,7 @@ impl Game for Coins {
     fn update(&mut self, tick: Tick, input: &Input) {
         let Coins(file, camera, stage, sun) = self;
         if input.clicked_on(file, camera) == Some("coin") {
-            stage.command(0, Goal::PickUp("coin".into()));
+            stage.command(ActorId::new(0), Goal::PickUp("coin".into()));
         }
         stage.tick(&mut Vec::new());
         stage.sync(file);
@@ -25,7 +25,7 @@ impl Game for Coins {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut stage = Stage::new(FLOOR.parse()?);
     stage.add_actor(Actor::new("hero", V::new(30.0, 160.0)).drawn_by("hero"));
-    let coin = Item::new("coin", V::new(290.0, 150.0), V::new(280.0, 155.0));
+    let coin = zoetrope::behaviour::Item::new("coin", V::new(290.0, 150.0), V::new(280.0, 155.0));
     stage.add_item(coin.drawn_by("coin"));
     let mut file = DisplayFile::new();
     file.put("ground", stage.floor.draw(C::rgb(80, 150, 70)));

@@ -18,9 +18,8 @@ use clap::{Parser, ValueEnum};
 use zoetrope::Input;
 use zoetrope::app::{AppConfig, Game, run_headless, run_window};
 use zoetrope::glam::{UVec2, Vec2};
-use zoetrope::{
-    Camera2d, DisplayFile, FrameTimes, ImageId, Primitive, RenderError, Renderer, Sprite, Tick,
-};
+use zoetrope::profile::FrameTimes;
+use zoetrope::{Camera2d, DisplayFile, ImageId, Primitive, RenderError, Renderer, Sprite, Tick};
 
 const SIZE: Vec2 = Vec2::new(1280.0, 720.0);
 const SIDE: f32 = 32.0;

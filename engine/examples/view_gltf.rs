@@ -11,15 +11,16 @@
 
 use std::path::PathBuf;
 
+use zoetrope::Camera3d;
 use zoetrope::app::{AppConfig, Game, RunOptions};
 use zoetrope::clap::Parser;
 use zoetrope::glam::{Affine3A, Quat, UVec2, Vec2, Vec3};
-use zoetrope::model::{Light, LightKind, Material, MeshPart, Model, ModelMeshes};
-use zoetrope::render::Camera3d;
+use zoetrope::model::{Material, MeshPart, Model, ModelMeshes};
+use zoetrope::profile::FrameTimes;
 use zoetrope::{
-    Attributes, Camera2d, Color, DisplayFile, FrameTimes, Input, Primitive, RenderError, Renderer,
-    Tick,
+    Attributes, Camera2d, Color, DisplayFile, Input, Primitive, RenderError, Renderer, Tick,
 };
+use zoetrope::{Light, LightKind};
 
 #[derive(Parser)]
 #[command(about = "View a glTF model")]

@@ -13,12 +13,12 @@
 //! - **linear-list scripts**: [`Script`] parses the textbook's notation
 //!   (`30, 50 A ROTATE "TREE", 2 BY 45`), [`ScriptPlayer`] applies it to a
 //!   display file and camera, [`ScriptWatcher`] reloads it when it changes;
-//!   [`Timeline`] draws it as rows of bars, and [`TimelineEditor`] makes
+//!   [`Timeline`](timeline::Timeline) draws it as rows of bars, and [`TimelineEditor`](crate::editor::TimelineEditor) makes
 //!   that an in-game overlay to scrub, step, play and retime it with.
 //!
 //! Clips, costumes and cycles load from [`AnimSet`] files; scripts and
 //! animation files report every error with `file:line:column` and a caret
-//! ([`SourceError`]).
+//! ([`SourceError`](crate::source::SourceError)).
 
 mod clip;
 mod costume;
@@ -30,7 +30,6 @@ mod player;
 mod retime;
 mod script;
 mod set;
-pub(crate) mod source;
 pub mod timeline;
 mod track;
 mod transition;
@@ -47,7 +46,5 @@ pub use player::{CameraPose, Pose, ScriptEvent, ScriptPlayer, ScriptWatcher};
 pub use retime::{RetimeError, retime};
 pub use script::{Action, Axis, MAX_FRAME, Script, Spacing, Statement};
 pub use set::{AnimSet, Sheet};
-pub use source::{Diagnostic, MAX_DIAGNOSTICS, MAX_SOURCE_BYTES, SourceError};
-pub use timeline::{Timeline, TimelineEditor, TimelineError};
 pub use track::{Animatable, CameraTracks, Key, SegmentTracks, Track};
 pub use transition::{MAX_SECONDS as TRANSITION_MAX_SECONDS, Transition};

@@ -18,15 +18,66 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Fullscreen, Window, WindowId};
 
-use crate::anim::SourceError;
+mod headless;
+mod input_feed;
+mod window;
+
+pub use headless::run_headless;
+pub use window::run_window;
+
 use crate::behaviour::Commands;
 use crate::input::{Input, InputEvent};
 use crate::profile::{GpuTiming, Profiler};
-use crate::render::{Camera2d, Gpu, OFFSCREEN_FORMAT, Offscreen, RenderError, Renderer};
+use crate::render::OFFSCREEN_FORMAT;
+use crate::render::gpu::{Gpu, RenderError, prepare_driver_environment};
+use crate::render::offscreen::Offscreen;
+use crate::render::renderer::Renderer;
 use crate::segment::DisplayFile;
+use crate::source::SourceError;
 use crate::time::{FixedClock, Tick};
+use crate::view::Camera2d;
+use input_feed::InputFeed;
 
-/// A game the app module can run.
+/// A game the app module can run: a simulation advanced a fixed step at
+/// a time ([`update`](Self::update)) and the picture it keeps
+/// ([`scene`](Self::scene)); every other method has a default.
+///
+/// A whole game, run headless for ten frames of 1/60 s: a square that
+/// walks right two units a tick, and the frame it ends on.
+///
+/// ```
+/// use std::time::Duration;
+/// use zoetrope::app::{AppConfig, Game, run_headless};
+/// use zoetrope::glam::{Affine3A, UVec2, Vec2, Vec3};
+/// use zoetrope::{Camera2d, Color, DisplayFile, Input, Primitive, Tick};
+///
+/// struct Walker {
+///     file: DisplayFile,
+///     camera: Camera2d,
+///     x: f32,
+/// }
+///
+/// impl Game for Walker {
+///     fn update(&mut self, _tick: Tick, _input: &Input) {
+///         self.x += 2.0;
+///         let at = Affine3A::from_translation(Vec3::new(self.x, 20.0, 0.0));
+///         self.file.set_transform("square", at).unwrap();
+///     }
+///     fn scene(&self) -> (&DisplayFile, &Camera2d) {
+///         (&self.file, &self.camera)
+///     }
+/// }
+///
+/// let mut file = DisplayFile::new();
+/// file.put("square", [Primitive::rect(Vec2::ZERO, Vec2::splat(8.0), Color::WHITE)]);
+/// let mut game = Walker { file, camera: Camera2d::new(80.0, 40.0), x: 0.0 };
+/// let config = AppConfig { size: UVec2::new(80, 40), ..AppConfig::default() };
+/// let frame = run_headless(&config, &mut game, 10, Duration::from_secs(1) / 60)?;
+/// assert_eq!(game.x, 20.0); // ten ticks of 1/60 s
+/// assert_eq!(frame.get_pixel(24, 24).0, [255, 255, 255, 255]); // the square, 20..28
+/// assert_ne!(frame.get_pixel(18, 24).0, [255, 255, 255, 255]); // not yet here
+/// # Ok::<(), zoetrope::app::AppError>(())
+/// ```
 pub trait Game {
     /// Called once, when the renderer exists: load images and palettes.
     fn init(&mut self, renderer: &mut Renderer) -> Result<(), RenderError> {
@@ -136,7 +187,7 @@ pub struct AppConfig {
     /// (a linear target holding colours as authored, the default): see
     /// the [render module](crate::render) for what each means and costs.
     pub linear_blending: bool,
-    /// Feed the game this recorded input instead of the window's (or,
+    /// InputFeed the game this recorded input instead of the window's (or,
     /// headless, instead of none): the run then repeats the recorded one
     /// tick for tick. The window still answers Esc, F10 and F11.
     pub replay: Option<Commands>,
@@ -161,6 +212,7 @@ impl Default for AppConfig {
 
 /// Why a game could not run.
 #[derive(Error)]
+#[non_exhaustive]
 pub enum AppError {
     /// The renderer failed.
     #[error(transparent)]
@@ -207,7 +259,7 @@ pub struct RunOptions {
     /// frames without a replay)
     #[arg(long, value_name = "N")]
     pub frames: Option<u32>,
-    /// Feed this recorded input to the game instead of the window's
+    /// InputFeed this recorded input to the game instead of the window's
     #[arg(long, value_name = "FILE")]
     pub replay: Option<PathBuf>,
     /// Record this run's input to FILE when it ends
@@ -222,6 +274,7 @@ impl RunOptions {
     /// Runs `game` as the options say, with `config` for the rest; hands
     /// the game back when the run ends (for its score or report).
     pub fn run<G: Game>(&self, mut config: AppConfig, mut game: G) -> Result<G, AppError> {
+        prepare_driver_environment();
         if let Some(path) = &self.replay {
             config.replay = Some(Commands::load(path)?);
         }
@@ -248,137 +301,6 @@ impl RunOptions {
     }
 }
 
-/// The input side of a run: live events waiting for the next tick, or a
-/// replay; the state the game sees; what is recorded.
-struct Feed {
-    input: Input,
-    pending: Vec<InputEvent>,
-    replay: Option<Commands>,
-    record: Option<(PathBuf, Commands)>,
-    /// The last tick sampled.
-    tick: u64,
-}
-
-/// Live events kept for the next tick at most: a frame that takes long
-/// while the mouse moves does not queue without bound.
-const MAX_PENDING: usize = 4096;
-
-impl Feed {
-    /// The feed for `config`, starting with the target's size.
-    fn new(config: &AppConfig, size: UVec2, scale: f32) -> Feed {
-        let mut feed = Feed {
-            input: Input::default(),
-            pending: Vec::new(),
-            replay: config.replay.clone(),
-            record: config.record.clone().map(|p| (p, Commands::default())),
-            tick: 0,
-        };
-        feed.push(InputEvent::Window { size, scale });
-        feed
-    }
-
-    /// A live event, for the next tick (ignored while replaying).
-    fn push(&mut self, event: InputEvent) {
-        if self.pending.len() < MAX_PENDING {
-            self.pending.push(event);
-        }
-    }
-
-    /// The input for `tick`: the live events since the last tick, then
-    /// the replay's for this tick.
-    fn sample(&mut self, tick: u64) -> &Input {
-        self.tick = tick;
-        self.input.begin_tick();
-        for e in self.pending.drain(..) {
-            self.input.apply(e);
-        }
-        if let Some(r) = &self.replay {
-            for e in r.input_at(tick) {
-                self.input.apply(e);
-            }
-        }
-        if let Some((_, rec)) = &mut self.record {
-            rec.input
-                .extend(self.input.events().iter().map(|e| (tick, *e)));
-        }
-        &self.input
-    }
-
-    /// Writes the recording, if one was asked for.
-    fn finish(&mut self) -> Result<(), AppError> {
-        let Some((path, rec)) = &mut self.record else {
-            return Ok(());
-        };
-        // A replay runs as long as the recorded run did.
-        rec.stop = Some(self.tick);
-        let text = format!(
-            "# Input recorded by zoetrope {}: replay with AppConfig::replay.\n{}",
-            env!("CARGO_PKG_VERSION"),
-            rec.input_text()
-        );
-        std::fs::write(&*path, text).map_err(|source| AppError::Record {
-            path: path.display().to_string(),
-            source,
-        })
-    }
-}
-
-/// Runs `game` headless for `frames` frames of `frame_time` each (fewer
-/// if [`Game::finished`] says so) and returns the last frame as an image.
-/// Each frame waits for the GPU, so a game timing its frames measures
-/// what a frame costs.
-pub fn run_headless<G: Game>(
-    config: &AppConfig,
-    game: &mut G,
-    frames: u32,
-    frame_time: Duration,
-) -> Result<image::RgbaImage, AppError> {
-    let gpu = Gpu::headless()?;
-    let format = if config.linear_blending {
-        wgpu::TextureFormat::Rgba8UnormSrgb
-    } else {
-        OFFSCREEN_FORMAT
-    };
-    let mut renderer = Renderer::new(&gpu, format);
-    game.init(&mut renderer)?;
-    let target = Offscreen::with_format(&gpu, config.size, format);
-    let mut clock = FixedClock::new(config.step_hz);
-    let mut profiler = app_profiler(config);
-    profiler.set_gpu_timing(gpu_timing(config, &mut renderer));
-    let mut feed = Feed::new(config, config.size, 1.0);
-    for _ in 0..frames {
-        profiler.begin_frame();
-        update(&mut profiler, &mut clock, frame_time, &mut feed, game);
-        renderer.alpha = clock.alpha();
-        profiler.scope("prepare", |p| game.prepare_profiled(&mut renderer, p));
-        let (file, camera) = game.scene();
-        profiler.scope("render", |_| {
-            renderer.render(file, camera, target.view(), target.size())
-        });
-        if let Some(t) = renderer.gpu_time() {
-            profiler.gpu_pass(t);
-        }
-        profiler.begin("gpu wait");
-        gpu.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        profiler.end();
-        if game.wants_capture() {
-            profiler.begin("readback");
-            game.captured(target.read(&gpu)?);
-            profiler.end();
-        }
-        profiler.end_frame();
-        game.frame_done(&profiler);
-        if game.finished() {
-            break;
-        }
-    }
-    game.stopped(&profiler);
-    feed.finish()?;
-    Ok(target.read(&gpu)?)
-}
-
 /// Turns GPU pass timing on when profiling, and says where times come from.
 fn gpu_timing(config: &AppConfig, renderer: &mut Renderer) -> GpuTiming {
     renderer.set_gpu_timing(config.profile);
@@ -402,7 +324,7 @@ fn update<G: Game>(
     profiler: &mut Profiler,
     clock: &mut FixedClock,
     elapsed: Duration,
-    feed: &mut Feed,
+    feed: &mut InputFeed,
     game: &mut G,
 ) {
     profiler.begin("update");
@@ -415,375 +337,10 @@ fn update<G: Game>(
     profiler.end_with_count(steps);
 }
 
-/// Opens a window and runs `game` until the window is closed, Esc is
-/// pressed or [`Game::finished`] says so, then hands the game back (for
-/// its report). F11 toggles full screen, F10 toggles vsync.
-pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<G, AppError> {
-    let event_loop = EventLoop::new().map_err(|e| AppError::Window(plain(&e.to_string())))?;
-    let mut app = WindowApp {
-        clock: FixedClock::new(config.step_hz),
-        feed: Feed::new(&config, config.size, 1.0),
-        profiler: app_profiler(&config),
-        events_time: Duration::ZERO,
-        config,
-        game,
-        state: None,
-        last_frame: None,
-        error: None,
-    };
-    event_loop
-        .run_app(&mut app)
-        .map_err(|e| AppError::Window(e.to_string()))?;
-    if let Some(e) = app.error {
-        return Err(e);
-    }
-    app.game.stopped(&app.profiler);
-    app.feed.finish()?;
-    Ok(app.game)
-}
-
-/// A winit error without the source path its OS errors carry ("os error
-/// at /home/…/winit-0.30/src/…/mod.rs:765: neither WAYLAND_DISPLAY nor
-/// DISPLAY is set"): what a player needs is the reason.
-fn plain(message: &str) -> String {
-    match message.find(".rs:") {
-        Some(at) => {
-            let rest = &message[at + 4..];
-            let rest = rest.trim_start_matches(|c: char| c.is_ascii_digit());
-            rest.trim_start_matches(':').trim().to_owned()
-        }
-        None => message.to_owned(),
-    }
-}
-
-struct WindowState {
-    window: Arc<Window>,
-    surface: wgpu::Surface<'static>,
-    surface_config: wgpu::SurfaceConfiguration,
-    gpu: Gpu,
-    renderer: Renderer,
-}
-
-struct WindowApp<G> {
-    config: AppConfig,
-    game: G,
-    clock: FixedClock,
-    feed: Feed,
-    profiler: Profiler,
-    /// Time the game spent on window events since the last frame.
-    events_time: Duration,
-    state: Option<WindowState>,
-    last_frame: Option<Instant>,
-    error: Option<AppError>,
-}
-
-impl<G: Game> WindowApp<G> {
-    fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<WindowState, AppError> {
-        let mut attributes = Window::default_attributes()
-            .with_title(self.config.title.clone())
-            .with_inner_size(winit::dpi::LogicalSize::new(
-                self.config.size.x,
-                self.config.size.y,
-            ));
-        if self.config.fullscreen {
-            attributes = attributes.with_fullscreen(Some(Fullscreen::Borderless(None)));
-        }
-        let window = Arc::new(
-            event_loop
-                .create_window(attributes)
-                .map_err(|e| AppError::Window(e.to_string()))?,
-        );
-        crate::render::avoid_driver_faults();
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
-                Box::new(event_loop.owned_display_handle()),
-            ));
-        let surface = instance
-            .create_surface(window.clone())
-            .map_err(RenderError::from)?;
-        let gpu = pollster::block_on(Gpu::with_instance(instance, Some(&surface)))?;
-        let caps = surface.get_capabilities(&gpu.adapter);
-        // An 8-bit format, linear unless linear-light blending is asked
-        // for: colours are then stored as authored, and blending is half
-        // the cost of an sRGB target on software rasterizers.
-        let want_srgb = self.config.linear_blending;
-        let format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(|f| {
-                matches!(
-                    f,
-                    wgpu::TextureFormat::Bgra8Unorm
-                        | wgpu::TextureFormat::Rgba8Unorm
-                        | wgpu::TextureFormat::Bgra8UnormSrgb
-                        | wgpu::TextureFormat::Rgba8UnormSrgb
-                ) && f.is_srgb() == want_srgb
-            })
-            .or(caps.formats.first().copied())
-            .ok_or_else(|| AppError::Window("the window surface offers no format".into()))?;
-        let size = window.inner_size();
-        // Copying frames out (screenshots) needs COPY_SRC where offered.
-        let usage =
-            wgpu::TextureUsages::RENDER_ATTACHMENT | (caps.usages & wgpu::TextureUsages::COPY_SRC);
-        let surface_config = wgpu::SurfaceConfiguration {
-            usage,
-            format,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: present_mode(self.config.vsync),
-            desired_maximum_frame_latency: 2,
-            alpha_mode: caps.alpha_modes.first().copied().unwrap_or_default(),
-            view_formats: vec![],
-            color_space: wgpu::SurfaceColorSpace::Auto,
-        };
-        surface.configure(&gpu.device, &surface_config);
-        let mut renderer = Renderer::new(&gpu, format);
-        self.game.init(&mut renderer)?;
-        self.profiler
-            .set_gpu_timing(gpu_timing(&self.config, &mut renderer));
-        // The first tick sees the real size, not the configured one.
-        self.feed.pending.clear();
-        self.feed
-            .push(InputEvent::window(size, window.scale_factor()));
-        log::info!(
-            "zoetrope: window {}x{} (scale {}), {:?}",
-            size.width,
-            size.height,
-            window.scale_factor(),
-            format
-        );
-        Ok(WindowState {
-            window,
-            surface,
-            surface_config,
-            gpu,
-            renderer,
-        })
-    }
-
-    fn frame(&mut self) {
-        let now = Instant::now();
-        let measured = self.last_frame.map_or(Duration::ZERO, |t| now - t);
-        let elapsed = self.config.frame_time.unwrap_or(measured);
-        self.last_frame = Some(now);
-        self.profiler.begin_frame();
-        self.profiler
-            .add_span("events", std::mem::take(&mut self.events_time));
-        update(
-            &mut self.profiler,
-            &mut self.clock,
-            elapsed,
-            &mut self.feed,
-            &mut self.game,
-        );
-        self.draw();
-        self.profiler.end_frame();
-        self.game.frame_done(&self.profiler);
-    }
-
-    fn draw(&mut self) {
-        let Some(state) = &mut self.state else {
-            return;
-        };
-        let c = &state.surface_config;
-        if c.width == 0 || c.height == 0 {
-            return; // minimised
-        }
-        let frame = match state.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(f) => f,
-            wgpu::CurrentSurfaceTexture::Suboptimal(f) => {
-                state
-                    .surface
-                    .configure(&state.gpu.device, &state.surface_config);
-                f
-            }
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return,
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                state
-                    .surface
-                    .configure(&state.gpu.device, &state.surface_config);
-                return;
-            }
-            wgpu::CurrentSurfaceTexture::Validation => {
-                log::error!("zoetrope: the window surface failed validation; skipping a frame");
-                return;
-            }
-        };
-        let view = frame.texture.create_view(&Default::default());
-        let p = &mut self.profiler;
-        state.renderer.alpha = self.clock.alpha();
-        p.scope("prepare", |p| {
-            self.game.prepare_profiled(&mut state.renderer, p)
-        });
-        let (file, camera) = self.game.scene();
-        let size = UVec2::new(state.surface_config.width, state.surface_config.height);
-        p.scope("render", |_| {
-            state.renderer.render(file, camera, &view, size)
-        });
-        if let Some(t) = state.renderer.gpu_time() {
-            p.gpu_pass(t);
-        }
-        if self.game.wants_capture() {
-            if state
-                .surface_config
-                .usage
-                .contains(wgpu::TextureUsages::COPY_SRC)
-            {
-                p.begin("readback");
-                match crate::render::read_texture(&state.gpu, &frame.texture) {
-                    Ok(img) => self.game.captured(img),
-                    Err(e) => log::warn!("zoetrope: screenshot failed: {e}"),
-                }
-                p.end();
-            } else {
-                log::warn!("zoetrope: this window surface cannot be read back for a screenshot");
-            }
-        }
-        p.begin("present");
-        state.window.pre_present_notify();
-        state.gpu.queue.present(frame);
-        p.end();
-    }
-
-    fn toggle_vsync(&mut self) {
-        let Some(state) = &mut self.state else {
-            return;
-        };
-        self.config.vsync = !self.config.vsync;
-        state.surface_config.present_mode = present_mode(self.config.vsync);
-        if state.surface_config.width > 0 && state.surface_config.height > 0 {
-            state
-                .surface
-                .configure(&state.gpu.device, &state.surface_config);
-        }
-        log::info!(
-            "zoetrope: vsync {}",
-            if self.config.vsync { "on" } else { "off" }
-        );
-    }
-}
-
-fn present_mode(vsync: bool) -> wgpu::PresentMode {
-    if vsync {
-        wgpu::PresentMode::AutoVsync
-    } else {
-        wgpu::PresentMode::AutoNoVsync
-    }
-}
-
-impl<G: Game> ApplicationHandler for WindowApp<G> {
-    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
-        if self.state.is_some() {
-            return;
-        }
-        match self.start(event_loop) {
-            Ok(state) => self.state = Some(state),
-            Err(e) => {
-                self.error = Some(e);
-                event_loop.exit();
-            }
-        }
-    }
-
-    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
-        let started = Instant::now();
-        self.game.window_event(&event);
-        if self.feed.replay.is_none() {
-            let scale = self
-                .state
-                .as_ref()
-                .map_or(1.0, |s| s.window.scale_factor() as f32);
-            if let Some(e) = crate::input::from_window_event(&event, scale) {
-                self.feed.push(e);
-            }
-            if let WindowEvent::ScaleFactorChanged { scale_factor, .. } = event
-                && let Some(state) = &self.state
-            {
-                self.feed
-                    .push(InputEvent::window(state.window.inner_size(), scale_factor));
-            }
-        }
-        self.events_time += started.elapsed();
-        match event {
-            WindowEvent::CloseRequested => {
-                // Drop the surface before the window goes, mid-frame or not.
-                self.state = None;
-                event_loop.exit();
-            }
-            WindowEvent::Resized(size) => {
-                if let Some(state) = &mut self.state {
-                    state.surface_config.width = size.width;
-                    state.surface_config.height = size.height;
-                    if size.width > 0 && size.height > 0 {
-                        state
-                            .surface
-                            .configure(&state.gpu.device, &state.surface_config);
-                    }
-                }
-            }
-            WindowEvent::KeyboardInput {
-                event:
-                    KeyEvent {
-                        logical_key,
-                        state: ElementState::Pressed,
-                        repeat: false,
-                        ..
-                    },
-                ..
-            } => match logical_key {
-                Key::Named(NamedKey::Escape) => {
-                    self.state = None;
-                    event_loop.exit();
-                }
-                Key::Named(NamedKey::F10) => self.toggle_vsync(),
-                Key::Named(NamedKey::F11) => {
-                    if let Some(state) = &self.state {
-                        let full = state.window.fullscreen().is_some();
-                        state
-                            .window
-                            .set_fullscreen((!full).then_some(Fullscreen::Borderless(None)));
-                    }
-                }
-                _ => {}
-            },
-            WindowEvent::RedrawRequested => {
-                self.frame();
-                if self.game.finished() {
-                    self.state = None;
-                    event_loop.exit();
-                }
-            }
-            _ => {}
-        }
-    }
-
-    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
-        if let Some(state) = &self.state {
-            state.window.request_redraw();
-        }
-    }
-}
-
 /// The message itself, so `fn main() -> Result<(), Box<dyn Error>>`
 /// (which prints errors with `Debug`) shows file, line and reason.
 impl std::fmt::Debug for AppError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         std::fmt::Display::fmt(self, f)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    /// The reason stays, the source path goes.
-    #[test]
-    fn window_errors_read_plainly() {
-        assert_eq!(
-            super::plain(
-                "os error at /root/.cargo/registry/src/x/winit-0.30.13/src/platform_impl/linux/mod.rs:765: neither WAYLAND_DISPLAY nor WAYLAND_SOCKET nor DISPLAY is set."
-            ),
-            "neither WAYLAND_DISPLAY nor WAYLAND_SOCKET nor DISPLAY is set."
-        );
-        assert_eq!(super::plain("no display"), "no display");
     }
 }

@@ -21,6 +21,7 @@ pub use decode::{MAX_SOUND_FRAMES, MAX_SOUND_SECONDS};
 
 /// Why a sound could not be loaded.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum AudioError {
     /// The file is missing, unreadable or not a sound kira decodes.
     #[error("{path}: {message}")]
@@ -29,6 +30,14 @@ pub enum AudioError {
         path: String,
         /// What went wrong.
         message: String,
+    },
+    /// The file's header does not pass [`header::check`].
+    #[error("{path}: {source}")]
+    Header {
+        /// The file.
+        path: String,
+        /// What is wrong with it.
+        source: header::HeaderError,
     },
 }
 
@@ -188,7 +197,10 @@ impl<B: Backend> Audio<B> {
             path: label.to_owned(),
             message,
         };
-        header::check(&bytes).map_err(fail)?;
+        header::check(&bytes).map_err(|source| AudioError::Header {
+            path: label.to_owned(),
+            source,
+        })?;
         let data = decode::decode(bytes).map_err(fail)?;
         self.sounds.insert(name.to_owned(), data);
         Ok(())

@@ -13,8 +13,12 @@
 mod commands;
 mod crowd;
 mod floor;
+mod goal;
+mod id;
 mod stage;
 
 pub use commands::{Command, Commands, Expectation};
-pub use floor::{BoxId, Floor, FloorError, Gate, Route, WalkBox};
-pub use stage::{Actor, ActorId, Event, Goal, Item, Stage, Status};
+pub use floor::{Floor, FloorError, Gate, Route, WalkBox};
+pub use goal::{Event, Goal, GoalFailure, Status};
+pub use id::{ActorId, BoxId, ItemId};
+pub use stage::{Actor, Item, Stage};

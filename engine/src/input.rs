@@ -4,8 +4,8 @@ use glam::{UVec2, Vec2};
 pub use winit::event::MouseButton;
 pub use winit::keyboard::KeyCode;
 
-use crate::render::Camera2d;
 use crate::segment::DisplayFile;
+use crate::view::Camera2d;
 
 /// A button or key a game asks about.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -195,7 +195,7 @@ pub enum InputEvent {
 ///
 /// ```
 /// use zoetrope::glam::{UVec2, Vec2};
-/// use zoetrope::input::{Input, InputEvent, KeyCode, MouseButton};
+/// use zoetrope::{Input, InputEvent, KeyCode, MouseButton};
 /// use zoetrope::Camera2d;
 ///
 /// let mut input = Input::default();

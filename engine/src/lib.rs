@@ -39,33 +39,83 @@
 //! # Ok::<(), zoetrope::SegmentError>(())
 //! ```
 #![warn(missing_docs)]
+//!
+//! # Where things are
+//!
+//! One path to each public item. The types nearly every game names are
+//! at the root: the core modules that define them (primitives, the
+//! segmented display file, the fixed clock, the cameras, input) are
+//! private and re-exported here whole. Everything of one subsystem is
+//! named through that subsystem's public module only ([`anim`],
+//! [`behaviour`], [`model`], [`render`], ...), never also at the root. The
+//! [`prelude`] is the one second path: a glob import of what most games
+//! use, chosen so it never shadows a name of `std`.
+//!
+//! # Layers
+//!
+//! The modules stack, each importing only those below it (a test,
+//! `tests/layers.rs`, reads the sources and fails on an import that
+//! reaches up or closes a loop), and nothing below `render` names wgpu,
+//! winit or the renderer, so the simulation runs and is tested without a
+//! GPU or a window. From the bottom (ARCHITECTURE.md draws the picture):
+//!
+//! 1. `time`, [`source`] (the lexer and diagnostics every text loader
+//!    shares), and private helpers for files and identities;
+//! 2. `primitive` (colours, primitives, lights) and [`mesh`] (geometry,
+//!    bounds, ray tests);
+//! 3. `view`: the 2D and 3D cameras, plain maths;
+//! 4. `segment` (the display file) and [`raster`];
+//! 5. `input`, [`anim`] and [`motion`];
+//! 6. [`behaviour`] and [`model`] (glTF read into the layers below);
+//! 7. [`audio`] and [`profile`];
+//! 8. [`render`], on wgpu;
+//! 9. [`editor`] (in-game overlays) and [`app`] (the window, the loop,
+//!    the headless driver); the [`prelude`] on top.
 
-pub mod anim;
-pub mod app;
-pub mod audio;
-pub mod behaviour;
 mod file;
 mod identity;
-pub mod input;
-pub mod model;
-pub mod motion;
-pub mod prelude;
-mod primitive;
-pub mod profile;
-pub mod raster;
-pub mod render;
-pub mod segment;
-pub mod time;
+pub mod source;
+mod time;
 
-pub use input::Input;
+pub mod mesh;
+mod primitive;
+
+mod view;
+
+pub mod raster;
+mod segment;
+
+pub mod anim;
+mod input;
+pub mod motion;
+
+pub mod behaviour;
+pub mod model;
+
+pub mod audio;
+pub mod profile;
+
+pub mod render;
+
+pub mod app;
+pub mod editor;
+pub mod prelude;
+
+pub use input::{Control, Input, InputEvent, KeyCode, MouseButton};
 pub use primitive::{
-    Color, ImageId, LineCap, LineJoin, LineStyle, MeshId, Primitive, Rect, Sprite, SpriteParams,
-    Text,
+    Color, ImageId, Light, LightKind, LineCap, LineJoin, LineStyle, MeshId, Primitive, Rect,
+    Sprite, SpriteParams, Text,
 };
-pub use profile::FrameTimes;
-pub use render::{Camera2d, FrameStats, Gpu, Offscreen, PaletteId, RenderError, Renderer};
-pub use segment::{Attributes, DisplayFile, RowState, SegmentError, SegmentRow, SegmentView};
-pub use time::{FixedClock, Steps, Tick};
+pub use render::encode::FrameStats;
+pub use render::gpu::{Gpu, RenderError};
+pub use render::offscreen::Offscreen;
+pub use render::renderer::{PaletteId, Renderer};
+pub use segment::{
+    Attributes, DisplayFile, FIRST_LOCATION, PURGE_MIN_DELETED, RowState, SegmentError, SegmentRow,
+    SegmentView, lerp_transform,
+};
+pub use time::{DEFAULT_MAX_FRAME, DEFAULT_STEP_HZ, FixedClock, Steps, Tick, drive};
+pub use view::{Camera2d, Camera3d, Projection, Viewport};
 
 /// The command-line parser [`app::RunOptions`] is built on, re-exported
 /// for its `Parser` trait.

@@ -32,9 +32,12 @@ mod instance;
 mod load;
 mod material;
 mod skin;
-mod store;
 
 use glam::{Affine3A, Vec2, Vec3, Vec4};
+
+use crate::mesh::Aabb;
+use crate::primitive::Light;
+use crate::view::Projection;
 
 pub use animation::{Animation, Channel, Interpolation, Keyed, Keys, Property};
 pub use error::ModelError;
@@ -42,8 +45,6 @@ pub use instance::ModelMeshes;
 pub use material::{AlphaMode, Filter, Material, Sampler, TextureRef, UvTransform, Wrap};
 pub(crate) use skin::posed_parts;
 pub use skin::{MAX_SKIN_JOINTS, Skin};
-pub(crate) use store::ray_mesh;
-pub use store::{MeshGeometry, MeshStore};
 
 /// The largest model file (`.gltf`, `.glb`, `.bin`) read: 512 MiB.
 pub const MAX_FILE_BYTES: u64 = 512 << 20;
@@ -218,81 +219,6 @@ impl Model {
     }
 }
 
-/// An axis-aligned box.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Aabb {
-    /// The least corner.
-    pub min: Vec3,
-    /// The greatest corner.
-    pub max: Vec3,
-}
-
-impl Default for Aabb {
-    fn default() -> Self {
-        Aabb::EMPTY
-    }
-}
-
-impl Aabb {
-    /// The box holding nothing: any point grows it to itself.
-    pub const EMPTY: Aabb = Aabb {
-        min: Vec3::splat(f32::INFINITY),
-        max: Vec3::splat(f32::NEG_INFINITY),
-    };
-
-    /// The box round `points`.
-    pub fn of(points: &[Vec3]) -> Aabb {
-        points.iter().fold(Aabb::EMPTY, |b, &p| b.grow(p))
-    }
-
-    /// This box grown to hold `p`.
-    pub fn grow(self, p: Vec3) -> Aabb {
-        Aabb {
-            min: self.min.min(p),
-            max: self.max.max(p),
-        }
-    }
-
-    /// The box holding both.
-    pub fn union(self, o: Aabb) -> Aabb {
-        Aabb {
-            min: self.min.min(o.min),
-            max: self.max.max(o.max),
-        }
-    }
-
-    /// True when it holds no point.
-    pub fn is_empty(&self) -> bool {
-        self.min.cmpgt(self.max).any()
-    }
-
-    /// The box round this one carried by `t`: its centre carried, its
-    /// half-extent spread along each axis by the size of the matrix's
-    /// entries (the same box as round the eight corners carried, for a
-    /// quarter of the work: the 3D pass does this for every mesh, every
-    /// frame).
-    pub fn transformed(&self, t: &Affine3A) -> Aabb {
-        if self.is_empty() {
-            return *self;
-        }
-        let c = t.transform_point3(self.center());
-        let e = (self.max - self.min) * 0.5;
-        let m = t.matrix3;
-        let r = Vec3::from(m.x_axis).abs() * e.x
-            + Vec3::from(m.y_axis).abs() * e.y
-            + Vec3::from(m.z_axis).abs() * e.z;
-        Aabb {
-            min: c - r,
-            max: c + r,
-        }
-    }
-
-    /// The centre.
-    pub fn center(&self) -> Vec3 {
-        (self.min + self.max) * 0.5
-    }
-}
-
 /// A decoded image.
 #[derive(Clone, Debug, Default)]
 pub struct ModelImage {
@@ -322,86 +248,6 @@ pub struct Node {
     pub light: Option<usize>,
     /// The skin that bends its mesh (an index into [`Model::skins`]).
     pub skin: Option<usize>,
-}
-
-/// A camera's lens.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Projection {
-    /// Perspective: vertical field of view in radians, near and far
-    /// planes (`far` infinite when `None`), and the aspect the file asks
-    /// for (`None`: the target's).
-    Perspective {
-        /// Vertical field of view, radians.
-        yfov: f32,
-        /// Width over height the file asks for.
-        aspect: Option<f32>,
-        /// Near plane distance.
-        near: f32,
-        /// Far plane distance; `None` is infinite.
-        far: Option<f32>,
-    },
-    /// Orthographic: half the view's width and height, near and far.
-    Orthographic {
-        /// Half the view's width.
-        xmag: f32,
-        /// Half the view's height.
-        ymag: f32,
-        /// Near plane distance.
-        near: f32,
-        /// Far plane distance.
-        far: f32,
-    },
-}
-
-/// What kind of light, and its shape.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum LightKind {
-    /// Parallel rays down the light's −Z, like the sun.
-    Directional,
-    /// From a point in every direction.
-    Point,
-    /// From a point in a cone round −Z, full inside `inner`, fading to
-    /// nothing at `outer` (half-angles, radians).
-    Spot {
-        /// Half-angle of the full cone.
-        inner: f32,
-        /// Half-angle where it has faded out.
-        outer: f32,
-    },
-}
-
-/// A punctual light (`KHR_lights_punctual`): it sits at its segment's
-/// origin and shines down its −Z.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Light {
-    /// Its shape.
-    pub kind: LightKind,
-    /// Linear RGB colour.
-    pub color: Vec3,
-    /// Intensity: lux for directional lights, candela for the others
-    /// (the renderer's exposure maps it to the display).
-    pub intensity: f32,
-    /// Distance where point and spot lights end (`None`: inverse square
-    /// forever in 3D, no falloff in 2D).
-    pub range: Option<f32>,
-    /// How big the light is, for soft shadows (the `shadows` feature): a
-    /// point or spot light's radius in world units, a directional light's
-    /// angular radius in radians (the sun's is about 0.0047). 0 casts
-    /// hard shadows. glTF lights have none.
-    pub radius: f32,
-}
-
-impl Light {
-    /// A white light of `kind` and `intensity`.
-    pub fn new(kind: LightKind, intensity: f32) -> Light {
-        Light {
-            kind,
-            color: Vec3::ONE,
-            intensity,
-            range: None,
-            radius: 0.0,
-        }
-    }
 }
 
 impl Model {

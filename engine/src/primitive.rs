@@ -9,7 +9,10 @@
 
 use glam::{Affine2, Affine3A, Mat2, Vec2};
 
+mod light;
 mod shapes;
+
+pub use light::{Light, LightKind};
 
 /// An 8-bit-per-channel RGBA colour, sRGB-encoded as artists pick colours.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -271,7 +274,7 @@ pub enum Primitive {
     /// A light for 3D meshes, at the segment's origin shining down its
     /// −Z: a segment like any other, so it moves, hides and follows its
     /// parent.
-    Light(crate::model::Light),
+    Light(Light),
 }
 
 impl Primitive {

@@ -18,7 +18,7 @@ use std::time::{Duration, Instant};
 /// grow.
 ///
 /// ```
-/// use zoetrope::FrameTimes;
+/// use zoetrope::profile::FrameTimes;
 ///
 /// let mut times = FrameTimes::new(0);
 /// for _ in 0..3 {

@@ -61,19 +61,24 @@
 //! # Ok::<(), zoetrope::SegmentError>(())
 //! ```
 
+mod attributes;
 mod error;
 mod fenwick;
 mod interpolation;
+mod pick;
+mod table;
 
+pub use attributes::Attributes;
 pub use error::SegmentError;
 pub use interpolation::lerp_transform;
+pub use table::{RowState, SegmentRow};
 
 use std::collections::{BTreeMap, HashMap};
 
-use glam::{Affine3A, Vec2};
+use glam::Affine3A;
 use smallvec::SmallVec;
 
-use crate::primitive::{Color, Primitive, Rect, to_affine2};
+use crate::primitive::{Color, Primitive, Rect};
 use fenwick::Fenwick;
 
 /// The first location of the display file, as the textbook numbers them.
@@ -84,101 +89,6 @@ pub const FIRST_LOCATION: usize = 1;
 pub const PURGE_MIN_DELETED: usize = 64;
 
 type Result<T> = std::result::Result<T, SegmentError>;
-
-/// The attributes of a segment that GKS lets a program set.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Attributes {
-    /// Drawn at all. A hidden segment's descendants are hidden too.
-    pub visible: bool,
-    /// Drawn with a highlight (an outline the renderer chooses).
-    pub highlighted: bool,
-    /// Drawing order: higher priorities are drawn later, on top; equal
-    /// priorities are drawn in creation order.
-    pub priority: i32,
-    /// Can be picked.
-    pub detectable: bool,
-    /// Segment transformation, applied after the parent's (if any).
-    pub transform: Affine3A,
-    /// Multiplies the colour of every primitive (and of the descendants'):
-    /// white leaves them as they are; alpha fades the segment.
-    pub tint: Color,
-    /// Drawn between where it was at the start of the last tick and where
-    /// it is now, by the frame's alpha, so it moves smoothly on displays
-    /// faster than the tick rate (see [`DisplayFile::begin_tick`]). Its
-    /// descendants follow.
-    pub interpolated: bool,
-    /// In the screen layer: drawn after every world segment, in
-    /// virtual-screen pixels that ignore the camera's pan, zoom and tilt,
-    /// scaled by whole numbers so text and pixel art stay crisp at any
-    /// window size ([`Camera2d::screen_layer`](crate::Camera2d::screen_layer)
-    /// says where it lands). For HUDs, menus and speech. Priorities order
-    /// the layer's segments among themselves. Picked by
-    /// [`DisplayFile::pick_screen`], not [`DisplayFile::pick`]. Not
-    /// inherited: a child follows its parent's transform but lives in its
-    /// own layer.
-    pub screen: bool,
-    /// Casts 2D shadows: its polygons, polylines and shapes by their
-    /// area, its sprites by their alpha (where it is at least half), block
-    /// the lights of the renderer's shadow pass (the `shadows` feature).
-    /// World segments only; not inherited. (In 3D every opaque and
-    /// cut-out mesh casts; see `Renderer::shadows_3d`.)
-    pub casts_shadow: bool,
-}
-
-impl Attributes {
-    /// The default attributes, in the [screen layer](Self::screen): for a
-    /// HUD segment made with [`DisplayFile::put`].
-    pub fn screen_layer() -> Attributes {
-        Attributes {
-            screen: true,
-            ..Attributes::default()
-        }
-    }
-}
-
-impl Default for Attributes {
-    fn default() -> Self {
-        Attributes {
-            visible: true,
-            highlighted: false,
-            priority: 0,
-            detectable: true,
-            transform: Affine3A::IDENTITY,
-            tint: Color::WHITE,
-            interpolated: false,
-            screen: false,
-            casts_shadow: false,
-        }
-    }
-}
-
-/// Whether a table row's segment is being built, finished, or gone.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum RowState {
-    /// The open segment: primitives are being appended.
-    Open,
-    /// A finished segment.
-    Closed,
-    /// A deleted segment: size 0, its name free for reuse.
-    Deleted,
-}
-
-/// One row of the segment table, as [`DisplayFile::rows`] reports it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SegmentRow<'a> {
-    /// Segment name.
-    pub name: &'a str,
-    /// First location of its commands (see [`FIRST_LOCATION`]).
-    pub start: usize,
-    /// Number of commands.
-    pub size: usize,
-    /// Open, closed or deleted.
-    pub state: RowState,
-    /// The segment's attributes (defaults, hidden, for a deleted row).
-    pub attributes: Attributes,
-    /// Name of the parent segment, if it has a live one.
-    pub parent: Option<&'a str>,
-}
 
 /// A visible segment as the renderer reads it.
 #[derive(Clone, Copy, Debug)]
@@ -495,164 +405,7 @@ impl DisplayFile {
         Ok(())
     }
 
-    // ----- attributes ---------------------------------------------------------
-
-    /// Shows or hides a segment (and with it its descendants).
-    pub fn set_visibility(&mut self, name: &str, visible: bool) -> Result<()> {
-        self.update_attributes(name, |a| a.visible = visible)
-    }
-
-    /// Turns a segment's highlight on or off.
-    pub fn set_highlighting(&mut self, name: &str, highlighted: bool) -> Result<()> {
-        self.update_attributes(name, |a| a.highlighted = highlighted)
-    }
-
-    /// Makes a segment pickable or not.
-    pub fn set_detectability(&mut self, name: &str, detectable: bool) -> Result<()> {
-        self.update_attributes(name, |a| a.detectable = detectable)
-    }
-
-    /// Sets a segment's tint (see [`Attributes::tint`]).
-    pub fn set_tint(&mut self, name: &str, tint: Color) -> Result<()> {
-        self.update_attributes(name, |a| a.tint = tint)
-    }
-
-    /// Makes a segment cast 2D shadows or not (see
-    /// [`Attributes::casts_shadow`]).
-    pub fn set_casts_shadow(&mut self, name: &str, casts: bool) -> Result<()> {
-        self.update_attributes(name, |a| a.casts_shadow = casts)
-    }
-
-    /// Sets a segment's transformation.
-    pub fn set_transform(&mut self, name: &str, transform: Affine3A) -> Result<()> {
-        self.update_attributes(name, |a| a.transform = transform)
-    }
-
-    /// Marks a segment as drawn between ticks (see
-    /// [`Attributes::interpolated`]); it starts from where it is.
-    pub fn set_interpolated(&mut self, name: &str, interpolated: bool) -> Result<()> {
-        self.update_attributes(name, |a| a.interpolated = interpolated)?;
-        self.snap(name)
-    }
-
-    /// Starts a fixed step: every interpolated segment remembers its
-    /// transform, and frames drawn until the next tick blend from there to
-    /// wherever the step moves it. Call it first in every update; without
-    /// it, interpolated segments are drawn where they are. O(segments).
-    ///
-    /// ```
-    /// use zoetrope::glam::{Affine3A, Vec3};
-    /// use zoetrope::DisplayFile;
-    ///
-    /// let mut file = DisplayFile::new();
-    /// file.create("ball")?;
-    /// file.close()?;
-    /// file.set_interpolated("ball", true)?;
-    /// for x in [0.0, 10.0] {
-    ///     file.begin_tick();
-    ///     file.set_transform("ball", Affine3A::from_translation(Vec3::new(x, 0.0, 0.0)))?;
-    /// }
-    /// // A quarter of a step after the second tick: a quarter of the way.
-    /// let drawn = file.visible_at(0.25).next().unwrap().transform;
-    /// assert_eq!(drawn.translation.x, 2.5);
-    /// # Ok::<(), zoetrope::SegmentError>(())
-    /// ```
-    pub fn begin_tick(&mut self) {
-        for seg in self.slots.iter_mut().filter_map(|s| s.segment.as_mut()) {
-            if seg.attributes.interpolated {
-                seg.previous = Some(seg.attributes.transform);
-            }
-        }
-    }
-
-    /// Draws a segment where it is until the next tick, not on its way
-    /// there: call it after a teleport, so frames do not show the jump.
-    pub fn snap(&mut self, name: &str) -> Result<()> {
-        let slot = self.lookup(name)?;
-        self.seg_mut(slot).previous = None;
-        Ok(())
-    }
-
-    /// Sets a segment's priority (higher is drawn on top).
-    pub fn set_priority(&mut self, name: &str, priority: i32) -> Result<()> {
-        self.reorder(name, |a| a.priority = priority)
-    }
-
-    /// Moves a segment into the screen layer or back into the world (see
-    /// [`Attributes::screen`]).
-    pub fn set_screen(&mut self, name: &str, screen: bool) -> Result<()> {
-        self.reorder(name, |a| a.screen = screen)
-    }
-
-    /// Sets all of a segment's attributes at once.
-    pub fn set_attributes(&mut self, name: &str, attributes: Attributes) -> Result<()> {
-        self.reorder(name, |a| *a = attributes)
-    }
-
-    /// Changes attributes that decide drawing order, and the order with them.
-    fn reorder(&mut self, name: &str, change: impl FnOnce(&mut Attributes)) -> Result<()> {
-        let slot = self.lookup(name)?;
-        let seg = self.seg(slot);
-        let (old, born) = (seg.attributes, seg.born);
-        let mut attributes = old;
-        change(&mut attributes);
-        self.order.remove(&order_key(&old, born));
-        self.order.insert(order_key(&attributes, born), slot);
-        self.update_attributes(name, |a| *a = attributes)
-    }
-
-    /// Makes `parent` the parent of `child` (or detaches `child` with
-    /// `None`): the child's transform then applies after the parent's, and
-    /// hiding the parent hides the child. A parent that is deleted leaves
-    /// its children at the root.
-    pub fn set_parent(&mut self, child: &str, parent: Option<&str>) -> Result<()> {
-        let child_slot = self.lookup(child)?;
-        let parent_ref = match parent {
-            None => None,
-            Some(p) => {
-                let p_slot = self.lookup(p)?;
-                let mut cursor = Some(p_slot);
-                while let Some(s) = cursor {
-                    if s == child_slot {
-                        return Err(SegmentError::ParentCycle {
-                            child: child.to_owned(),
-                            parent: p.to_owned(),
-                        });
-                    }
-                    cursor = self.parent_of(s);
-                }
-                Some(SlotRef {
-                    slot: p_slot,
-                    generation: self.slots[p_slot as usize].generation,
-                })
-            }
-        };
-        let revision = self.bump();
-        let seg = self.seg_mut(child_slot);
-        seg.parent = parent_ref;
-        seg.revision = revision;
-        Ok(())
-    }
-
     // ----- reading ---------------------------------------------------------
-
-    /// The table row of a live segment, with its start, in O(log n).
-    pub fn row(&self, name: &str) -> Option<SegmentRow<'_>> {
-        let slot = *self.names.get(name)?;
-        let row = self.seg(slot).row;
-        Some(self.row_at(row, FIRST_LOCATION + self.sizes.prefix(row)))
-    }
-
-    /// Every row of the segment table in table order, including the rows of
-    /// deleted segments (size 0) that have not been purged.
-    pub fn rows(&self) -> impl Iterator<Item = SegmentRow<'_>> + '_ {
-        let mut start = FIRST_LOCATION;
-        (0..self.rows.len()).map(move |i| {
-            let row = self.row_at(i, start);
-            start += row.size;
-            row
-        })
-    }
 
     /// The primitives of a live segment.
     pub fn primitives(&self, name: &str) -> Option<&[Primitive]> {
@@ -668,16 +421,6 @@ impl DisplayFile {
     /// True when no segment is live.
     pub fn is_empty(&self) -> bool {
         self.names.is_empty()
-    }
-
-    /// Total number of commands in the file.
-    pub fn command_count(&self) -> usize {
-        self.total
-    }
-
-    /// The first free location: [`FIRST_LOCATION`] plus every segment's size.
-    pub fn free_index(&self) -> usize {
-        FIRST_LOCATION + self.total
     }
 
     /// Changes whenever anything in the file changes.
@@ -705,100 +448,6 @@ impl DisplayFile {
             .values()
             .filter_map(move |&slot| self.view(slot, alpha))
     }
-
-    /// The topmost visible, detectable world segment with a primitive
-    /// under the world point `p` (screen-layer segments are not in the
-    /// world: see [`pick_screen`](Self::pick_screen)).
-    pub fn pick(&self, p: Vec2) -> Option<&str> {
-        self.pick_in(false, p)
-    }
-
-    /// The topmost visible, detectable [screen-layer](Attributes::screen)
-    /// segment with a primitive under the layer point `p` (from
-    /// [`Camera2d::screen_to_layer`](crate::Camera2d::screen_to_layer)):
-    /// a click on the HUD.
-    pub fn pick_screen(&self, p: Vec2) -> Option<&str> {
-        self.pick_in(true, p)
-    }
-
-    /// The visible, detectable segment whose meshes a ray from `origin`
-    /// along `dir` (world space, from
-    /// [`Camera3d::ray`](crate::render::Camera3d::ray)) hits first, with
-    /// the distance along the ray to the hit (in units of `dir`'s
-    /// length): a box test per mesh, then its triangles (either side).
-    /// Geometry comes from `meshes` (usually
-    /// [`Renderer::meshes`](crate::Renderer::meshes)).
-    pub fn pick_ray(
-        &self,
-        origin: glam::Vec3,
-        dir: glam::Vec3,
-        meshes: &crate::model::MeshStore,
-    ) -> Option<(&str, f32)> {
-        let mut best: Option<(&str, f32)> = None;
-        for &slot in self.order.values() {
-            let seg = self.seg(slot);
-            if !seg.attributes.detectable {
-                continue;
-            }
-            let mut world = None;
-            for prim in &seg.primitives {
-                let Primitive::Mesh {
-                    mesh, transform, ..
-                } = prim
-                else {
-                    continue;
-                };
-                let Some(geometry) = meshes.get(*mesh) else {
-                    continue;
-                };
-                // Visible and placed: computed once a segment, when it
-                // has a mesh.
-                let Some((seg_t, _, _)) = *world.get_or_insert_with(|| self.world(slot, 1.0))
-                else {
-                    break;
-                };
-                let to_local = (seg_t * *transform).inverse();
-                let (o, d) = (
-                    to_local.transform_point3(origin),
-                    to_local.transform_vector3(dir),
-                );
-                if !o.is_finite() || !d.is_finite() {
-                    continue;
-                }
-                // The same parameter t along the local ray is the same
-                // point on the world ray: distances compare directly.
-                let max = best.map_or(f32::INFINITY, |b| b.1);
-                if let Some(t) = crate::model::ray_mesh(o, d, geometry, max)
-                    && best.is_none_or(|b| t < b.1)
-                {
-                    best = Some((&*seg.name, t));
-                }
-            }
-        }
-        best
-    }
-
-    fn pick_in(&self, screen: bool, p: Vec2) -> Option<&str> {
-        self.order.values().rev().find_map(|&slot| {
-            let seg = self.seg(slot);
-            if !seg.attributes.detectable || seg.attributes.screen != screen {
-                return None;
-            }
-            let bounds = seg.bounds?;
-            let (transform, _, _) = self.world(slot, 1.0)?;
-            let to_local = to_affine2(&transform).inverse();
-            let local = to_local.transform_point2(p);
-            if !local.is_finite() || !bounds.contains(local) {
-                return None;
-            }
-            seg.primitives
-                .iter()
-                .any(|prim| prim.contains(local))
-                .then_some(&*seg.name)
-        })
-    }
-
-    // ----- internals -------------------------------------------------------
 
     fn seg(&self, slot: u32) -> &Segment {
         self.slots[slot as usize]
@@ -965,46 +614,6 @@ impl DisplayFile {
             .collect();
         self.sizes.rebuild(sizes);
         self.deleted_rows = 0;
-    }
-
-    fn update_attributes(&mut self, name: &str, f: impl FnOnce(&mut Attributes)) -> Result<()> {
-        let slot = self.lookup(name)?;
-        let revision = self.bump();
-        let seg = self.seg_mut(slot);
-        f(&mut seg.attributes);
-        seg.revision = revision;
-        Ok(())
-    }
-
-    fn row_at(&self, index: usize, start: usize) -> SegmentRow<'_> {
-        match &self.rows[index] {
-            Row::Live(slot) => {
-                let seg = self.seg(*slot);
-                SegmentRow {
-                    name: &seg.name,
-                    start,
-                    size: seg.primitives.len(),
-                    state: if self.open == Some(*slot) {
-                        RowState::Open
-                    } else {
-                        RowState::Closed
-                    },
-                    attributes: seg.attributes,
-                    parent: self.parent_of(*slot).map(|p| &*self.seg(p).name),
-                }
-            }
-            Row::Deleted(name) => SegmentRow {
-                name,
-                start,
-                size: 0,
-                state: RowState::Deleted,
-                attributes: Attributes {
-                    visible: false,
-                    ..Attributes::default()
-                },
-                parent: None,
-            },
-        }
     }
 
     /// Composed transform (interpolated segments `alpha` of the way from

@@ -215,7 +215,7 @@ fn check_scripts(files: &[PathBuf]) -> ExitCode {
 /// `meadow --timeline SCRIPT --out PATH`: the script's timeline, 1280
 /// pixels wide, drawn offscreen and saved as a PNG.
 fn timeline_png(script: &Path, out: &Path, cursor: u32) -> Result<ExitCode, String> {
-    use zoetrope::anim::Timeline;
+    use zoetrope::anim::timeline::Timeline;
     use zoetrope::{Camera2d, DisplayFile, Gpu, Offscreen, Renderer};
     let s = Script::load(script).map_err(|e| e.to_string().trim_end().to_owned())?;
     let view = Timeline::layout(&s, 1280.0);
@@ -236,8 +236,6 @@ fn timeline_png(script: &Path, out: &Path, cursor: u32) -> Result<ExitCode, Stri
 }
 
 fn main() -> ExitCode {
-    // Before the audio threads start (see its docs).
-    zoetrope::render::avoid_driver_faults();
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let o = Options::parse();
     if !o.check_script.is_empty() {

@@ -13,22 +13,23 @@ use std::sync::Arc;
 
 pub use verbs::SCREENSHOTS;
 
+use zoetrope::Input;
 use zoetrope::anim::{
     AnimSet, ClipPlayer, CostumePlayer, Ease, IndexedImage, PaletteAnimator, Path as Spline,
-    ScriptEvent, ScriptPlayer, TimelineEditor, Track,
+    ScriptEvent, ScriptPlayer, Track,
 };
 use zoetrope::app::Game;
 use zoetrope::audio::Audio;
-use zoetrope::behaviour::{Actor, Commands, Event, Floor, Item, Stage};
+use zoetrope::behaviour::{Actor, ActorId, Commands, Event, Floor, Item, Stage};
+use zoetrope::editor::TimelineEditor;
 use zoetrope::glam::{Affine3A, UVec2, Vec2, Vec3};
-use zoetrope::input::Input;
 use zoetrope::profile::{FrameTimes, Profiler};
 use zoetrope::{Camera2d, Color, DisplayFile, ImageId, PaletteId, RenderError, Renderer, Tick};
 
 /// The virtual screen.
 pub const SCREEN: Vec2 = Vec2::new(640.0, 360.0);
-const HERO: usize = 0;
-const FARMER: usize = 1;
+const HERO: ActorId = ActorId::new(0);
+const FARMER: ActorId = ActorId::new(1);
 /// Ticks the closing animation lasts.
 const ENDING_TICKS: u64 = 150;
 /// The shadow pass's field and light map, a fraction of the viewport.

@@ -2,8 +2,8 @@
 //! meadow walks the hero there, F12 saves a screenshot of the window, and
 //! Esc ends the run with the profile written and the summary printed; and
 //! the window's frames are the headless frames, pixel for pixel.
-//! Needs Xvfb and xdotool (.ci/setup.sh installs them); skipped with a
-//! message where they are missing.
+//! Needs Xvfb and xdotool (.ci/setup.sh installs them); without them it
+//! fails under CI (`CI=true`) and is skipped elsewhere.
 
 // The engine's test helpers: Xvfb process handling.
 #[path = "../../tests/support/mod.rs"]
@@ -14,12 +14,11 @@ use std::process::{Command, Stdio};
 
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
-use support::{Killed, have, xvfb};
+use support::{Killed, window_tools, xvfb};
 
 #[test]
 fn a_click_walks_the_hero() {
-    if !have("Xvfb") || !have("xdotool") {
-        eprintln!("skipped: Xvfb or xdotool missing (run .ci/setup.sh)");
+    if !window_tools(&["Xvfb", "xdotool"]) {
         return;
     }
     let (display, _xvfb) = xvfb(80, "1280x720x24");
@@ -112,8 +111,7 @@ fn a_click_walks_the_hero() {
 /// not see it, a whole frame does.
 #[test]
 fn window_frames_are_the_headless_frames() {
-    if !have("Xvfb") || !have("xdotool") {
-        eprintln!("skipped: Xvfb or xdotool missing (run .ci/setup.sh)");
+    if !window_tools(&["Xvfb", "xdotool"]) {
         return;
     }
     // The screen is larger than the window, and the pointer is parked

@@ -2,7 +2,7 @@
 //! and the transform that aims a light from one point at another.
 
 use zoetrope::glam::{Affine3A, Quat, Vec3};
-use zoetrope::model::{Light, LightKind};
+use zoetrope::{Light, LightKind};
 
 /// A light at `at` shining towards `to` (lights shine down their -z).
 pub fn aimed(at: Vec3, to: Vec3) -> Affine3A {

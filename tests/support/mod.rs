@@ -216,7 +216,29 @@ impl Drop for Killed {
     }
 }
 
-/// True when `tool` is on the PATH (window tests skip without Xvfb).
+/// Whether a window test can run: true when every one of `tools` is on
+/// the PATH. Where one is missing the test cannot run: under CI
+/// (`CI=true`, as CI and `.ci/test.sh` on CI run it) that is a failure,
+/// saying what to install, so a machine without them never passes a
+/// window test it did not run; elsewhere the test says it is skipped.
+pub fn window_tools(tools: &[&str]) -> bool {
+    let missing: Vec<&str> = tools.iter().copied().filter(|t| !have(t)).collect();
+    if missing.is_empty() {
+        return true;
+    }
+    let message = format!(
+        "{} missing: install them with .ci/setup.sh (Debian packages xvfb, xauth, xdotool, imagemagick)",
+        missing.join(", ")
+    );
+    assert!(
+        std::env::var("CI").map_or(true, |v| v != "true"),
+        "a window test cannot run under CI: {message}"
+    );
+    eprintln!("skipped: {message}");
+    false
+}
+
+/// True when `tool` is on the PATH.
 pub fn have(tool: &str) -> bool {
     Command::new("sh")
         .args(["-c", &format!("command -v {tool}")])

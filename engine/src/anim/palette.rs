@@ -178,6 +178,7 @@ impl Cycle {
 
 /// Why a palette or indexed image could not be read.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum PaletteError {
     /// The file could not be read.
     #[error("{path}: {source}")]
@@ -234,9 +235,13 @@ impl IndexedImage {
         })
     }
 
-    /// Decodes an indexed PNG from memory.
-    pub fn from_png_bytes(bytes: &[u8]) -> Result<IndexedImage, String> {
-        Self::decode(std::io::Cursor::new(bytes))
+    /// Decodes an indexed PNG from memory (its errors name it
+    /// `<memory>`).
+    pub fn from_png_bytes(bytes: &[u8]) -> Result<IndexedImage, PaletteError> {
+        Self::decode(std::io::Cursor::new(bytes)).map_err(|message| PaletteError::Png {
+            path: "<memory>".into(),
+            message,
+        })
     }
 
     fn decode(r: impl std::io::BufRead + std::io::Seek) -> Result<IndexedImage, String> {

@@ -13,10 +13,10 @@ use glam::{Affine3A, Quat, Vec2, Vec3};
 use super::morph::{Morph, Rule};
 use super::palette::Cycle;
 use super::script::{Action, Script, Statement};
-use super::source::SourceError;
 use crate::primitive::{Color, Primitive};
-use crate::render::Camera2d;
 use crate::segment::DisplayFile;
+use crate::source::SourceError;
+use crate::view::Camera2d;
 
 /// Something a script asks of the rest of the game at a frame.
 #[derive(Clone, Debug, PartialEq)]
@@ -463,7 +463,7 @@ impl ScriptWatcher {
 }
 
 fn read_script(path: &Path) -> Result<(Script, String), SourceError> {
-    let (name, text) = super::source::read(path)?;
+    let (name, text) = crate::source::read(path)?;
     Ok((Script::parse(&name, &text)?, text))
 }
 

@@ -5,10 +5,11 @@
 use thiserror::Error;
 
 use super::script::MAX_FRAME;
-use super::source::{Diagnostics, Tok, lex, lines};
+use crate::source::{Diagnostics, Tok, lex, lines};
 
 /// Why a statement's frames could not be rewritten.
 #[derive(Clone, Debug, Error, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum RetimeError {
     /// The text has no such line.
     #[error("line {line}: there is no such line ({lines} lines)")]
@@ -77,7 +78,7 @@ pub fn retime(text: &str, line: usize, start: u32, end: u32) -> Result<String, R
             .nth(column - 1)
             .map_or(found.len(), |(b, _)| b)
     };
-    let span = |t: &super::source::Token| byte(t.column)..byte(t.column + t.width);
+    let span = |t: &crate::source::Token| byte(t.column)..byte(t.column + t.width);
     let (a, b) = (span(first), span(second));
     let (start, end) = (start.to_string(), end.to_string());
     let grown = (start.len() + end.len()) as isize - (a.len() + b.len()) as isize;

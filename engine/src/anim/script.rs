@@ -7,7 +7,7 @@ use glam::Vec2;
 
 use super::ease::Ease;
 use super::palette::CycleMode;
-use super::source::{Cursor, Diagnostics, SourceError, Tok, Token, lex};
+use crate::source::{Cursor, Diagnostics, SourceError, Tok, Token, lex};
 
 /// A parsed script.
 ///
@@ -240,7 +240,7 @@ pub const MAX_FRAME: i64 = 1 << 22;
 impl Script {
     /// Reads and parses a script file.
     pub fn load(path: impl AsRef<Path>) -> Result<Script, SourceError> {
-        let (name, text) = super::source::read(path.as_ref())?;
+        let (name, text) = crate::source::read(path.as_ref())?;
         Script::parse(&name, &text)
     }
 
@@ -251,7 +251,7 @@ impl Script {
         // Statements whose table is named, resolved once all tables are known.
         let mut named: Vec<(usize, Token)> = Vec::new();
         let mut script = Script::default();
-        for (i, line) in crate::anim::source::lines(text) {
+        for (i, line) in crate::source::lines(text) {
             let tokens = lex(i + 1, line, &mut errors);
             if tokens.is_empty() {
                 continue;

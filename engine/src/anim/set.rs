@@ -9,7 +9,7 @@ use glam::{UVec2, Vec2};
 use super::clip::{Clip, ClipFrame, PlayMode};
 use super::costume::{Costume, Direction, Limb};
 use super::palette::{Cycle, CycleMode};
-use super::source::{Cursor, Diagnostics, SourceError, Tok, Token, lex};
+use crate::source::{Cursor, Diagnostics, SourceError, Tok, Token, lex};
 
 /// The sprite sheet an animation file describes.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -59,7 +59,7 @@ impl AnimSet {
     /// Reads and parses an animation file.
     pub fn load(path: impl AsRef<Path>) -> Result<AnimSet, SourceError> {
         let path = path.as_ref();
-        let (name, text) = super::source::read(path)?;
+        let (name, text) = crate::source::read(path)?;
         AnimSet::parse(&name, &text, path.parent().unwrap_or(Path::new("")))
     }
 
@@ -73,7 +73,7 @@ impl AnimSet {
             costume: None,
             pending: Vec::new(),
         };
-        for (i, line) in crate::anim::source::lines(text) {
+        for (i, line) in crate::source::lines(text) {
             let tokens = lex(i + 1, line, &mut errors);
             if tokens.is_empty() {
                 continue;

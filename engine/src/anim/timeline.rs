@@ -6,11 +6,7 @@
 //! stacked in lanes; the current frame as a cursor. Drawn as primitives,
 //! so it is a segment like anything else.
 
-mod editor;
-
 use glam::Vec2;
-
-pub use editor::{GRAB_DISTANCE, TimelineEditor, TimelineError};
 
 use super::script::{Action, Script, Statement};
 use crate::primitive::{Color, Primitive};

@@ -5,6 +5,7 @@ use glam::{Vec2, Vec3};
 
 use super::ease::Ease;
 use crate::primitive::Color;
+use crate::view::{Camera2d, Camera3d, Projection};
 
 /// A value that can be in-betweened.
 pub trait Animatable: Clone {
@@ -40,6 +41,49 @@ impl Animatable for Color {
 impl Animatable for bool {
     fn lerp_to(&self, to: &Self, t: f32) -> Self {
         if t >= 1.0 { *to } else { *self }
+    }
+}
+
+/// In-betweened by key-frame [`Track`](crate::anim::Track)s: eye, target
+/// and up move straight, a perspective lens's field of view and planes
+/// blend; between lenses of different kinds the first holds until the
+/// second's key.
+impl Animatable for Camera3d {
+    fn lerp_to(&self, to: &Self, t: f32) -> Self {
+        let projection = match (self.projection, to.projection) {
+            (
+                Projection::Perspective {
+                    yfov: a,
+                    aspect,
+                    near: na,
+                    far: fa,
+                },
+                Projection::Perspective {
+                    yfov: b,
+                    near: nb,
+                    far: fb,
+                    ..
+                },
+            ) => Projection::Perspective {
+                yfov: a + (b - a) * t,
+                aspect,
+                near: na + (nb - na) * t,
+                far: fa.zip(fb).map(|(x, y)| x + (y - x) * t),
+            },
+            (a, b) => {
+                if t >= 1.0 {
+                    b
+                } else {
+                    a
+                }
+            }
+        };
+        Camera3d {
+            eye: self.eye.lerp(to.eye, t),
+            target: self.target.lerp(to.target, t),
+            up: self.up.lerp(to.up, t).normalize_or(self.up),
+            projection,
+        }
     }
 }
 
@@ -178,6 +222,22 @@ impl<T: Animatable> Track<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec3;
+
+    /// A track of cameras in-betweens the eye and the field of view.
+    #[test]
+    fn a_track_moves_the_camera() {
+        let a = Camera3d::perspective(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 1.0);
+        let b = Camera3d::perspective(Vec3::new(5.0, 0.0, 0.0), Vec3::ZERO, 0.5);
+        let track = Track::new()
+            .key(0, a, Ease::Linear)
+            .key(10, b, Ease::Linear);
+        let mid = track.sample(5.0).unwrap();
+        assert_eq!(mid.eye, Vec3::new(2.5, 0.0, 2.5));
+        assert!(
+            matches!(mid.projection, Projection::Perspective { yfov, .. } if (yfov - 0.75).abs() < 1e-6)
+        );
+    }
 
     /// Linear and eased in-betweens at given ticks; clamped outside.
     #[test]
@@ -276,7 +336,7 @@ pub struct CameraTracks {
 
 impl CameraTracks {
     /// Sets `camera` to the tracks' values at `tick`.
-    pub fn apply(&self, camera: &mut crate::render::Camera2d, tick: f64) {
+    pub fn apply(&self, camera: &mut Camera2d, tick: f64) {
         if let Some(c) = self.center.sample(tick) {
             camera.center = c;
         }
@@ -293,7 +353,6 @@ impl CameraTracks {
 mod apply_tests {
     use super::*;
     use crate::primitive::Primitive;
-    use crate::render::Camera2d;
     use crate::segment::DisplayFile;
 
     /// Segment and camera attributes follow their tracks tick by tick.

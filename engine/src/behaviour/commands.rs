@@ -6,10 +6,12 @@ use std::path::Path;
 
 use glam::{UVec2, Vec2};
 
-use super::stage::{Goal, Stage};
-use crate::anim::source::{Cursor, Diagnostics, Tok, lex};
-use crate::anim::{Direction, SourceError};
+use super::goal::Goal;
+use super::stage::Stage;
+use crate::anim::Direction;
 use crate::input::{Control, InputEvent};
+use crate::source::SourceError;
+use crate::source::{Cursor, Diagnostics, Tok, lex};
 
 /// A goal for an actor at a tick.
 #[derive(Clone, Debug, PartialEq)]
@@ -61,14 +63,14 @@ pub struct Expectation {
 ///
 /// ```
 /// use zoetrope::behaviour::Commands;
-/// use zoetrope::input::{Control, InputEvent, KeyCode};
+/// use zoetrope::{Control, InputEvent, KeyCode};
 ///
 /// let c = Commands::parse("walk.replay", "5 press KeyM\n0 hero walk 10 20\nexpect ended\n")?;
 /// assert_eq!(c.input, [(5, InputEvent::Press(Control::Key(KeyCode::KeyM)))]);
 /// assert_eq!((c.list.len(), c.end(), c.expect[0].words.join(" ")), (1, 5, "ended".into()));
 /// // What a recording writes reads back the same.
 /// assert_eq!(Commands::parse("again", &c.input_text())?.input, c.input);
-/// # Ok::<(), zoetrope::anim::SourceError>(())
+/// # Ok::<(), zoetrope::source::SourceError>(())
 /// ```
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Commands {
@@ -85,7 +87,7 @@ pub struct Commands {
 impl Commands {
     /// Reads a command file.
     pub fn load(path: impl AsRef<Path>) -> Result<Commands, SourceError> {
-        let (name, text) = crate::anim::source::read(path.as_ref())?;
+        let (name, text) = crate::source::read(path.as_ref())?;
         Commands::parse(&name, &text)
     }
 
@@ -94,7 +96,7 @@ impl Commands {
         let mut errors = Diagnostics::default();
         let (mut list, mut input, mut expect) = (Vec::new(), Vec::new(), Vec::new());
         let mut stop = None;
-        for (i, line) in crate::anim::source::lines(text) {
+        for (i, line) in crate::source::lines(text) {
             let tokens = lex(i + 1, line, &mut errors);
             if tokens.is_empty() {
                 continue;
@@ -350,7 +352,7 @@ fn command(
     Some(Command { tick, actor, goal })
 }
 
-fn name(t: &crate::anim::source::Token) -> String {
+fn name(t: &crate::source::Token) -> String {
     match &t.tok {
         Tok::Word(w) => w.clone(),
         _ => String::new(),

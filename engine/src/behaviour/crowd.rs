@@ -6,7 +6,7 @@ use std::collections::HashMap;
 
 use glam::Vec2;
 
-use super::stage::{Actor, ActorId};
+use super::id::ActorId;
 
 /// The actors by grid cell, as they stood when the tick began.
 #[derive(Clone, Debug, Default)]
@@ -20,33 +20,44 @@ pub(crate) struct Crowd {
     cells: HashMap<(i32, i32), Vec<ActorId>>,
 }
 
+/// Where an actor stands, as the crowd files it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Standing {
+    pub pos: Vec2,
+    pub radius: f32,
+    /// The longest step it takes in a tick.
+    pub step: f32,
+}
+
 impl Crowd {
-    /// Files every actor under its cell (reusing last tick's lists).
-    pub fn rebuild(&mut self, actors: &[Actor]) {
-        self.max_radius = actors.iter().map(|a| a.radius).fold(0.0, f32::max);
+    /// Files every actor under its cell (reusing last tick's lists), each
+    /// given by where it stands, its radius and its longest step a tick,
+    /// in actor order (the crowd knows nothing else of actors).
+    pub fn rebuild(&mut self, actors: impl Iterator<Item = Standing> + Clone) {
+        self.max_radius = actors.clone().map(|a| a.radius).fold(0.0, f32::max);
         for list in self.cells.values_mut() {
             list.clear();
         }
         if self.max_radius <= 0.0 || !self.max_radius.is_finite() {
             return;
         }
-        let step = actors
-            .iter()
-            .map(|a| a.run_speed.max(a.walk_speed))
-            .fold(0.0, f32::max);
+        let step = actors.clone().map(|a| a.step).fold(0.0, f32::max);
         self.cell = (2.0 * self.max_radius + 2.0 * step).max(1.0);
         if !self.cell.is_finite() {
             self.cell = f32::MAX;
         }
-        for (id, a) in actors.iter().enumerate() {
-            self.cells.entry(self.key(a.pos)).or_default().push(id);
+        for (id, a) in actors.enumerate() {
+            self.cells
+                .entry(self.cell_of(a.pos))
+                .or_default()
+                .push(ActorId::at(id));
         }
         // Forget cells no one has stood in for a tick: a crowd that
         // wanders does not grow the map.
         self.cells.retain(|_, list| !list.is_empty());
     }
 
-    fn key(&self, p: Vec2) -> (i32, i32) {
+    fn cell_of(&self, p: Vec2) -> (i32, i32) {
         let c = (p / self.cell).floor();
         // Saturating casts: a far-off or non-finite place files at the edge.
         (c.x as i32, c.y as i32)
@@ -55,7 +66,7 @@ impl Crowd {
     /// The actors filed in `p`'s cell and the eight around it (none when
     /// no one keeps a distance: then every list is empty).
     pub fn near(&self, p: Vec2) -> impl Iterator<Item = ActorId> + '_ {
-        let (cx, cy) = self.key(p);
+        let (cx, cy) = self.cell_of(p);
         (-1..=1)
             .flat_map(move |dy| {
                 (-1..=1).map(move |dx| (cx.saturating_add(dx), cy.saturating_add(dy)))

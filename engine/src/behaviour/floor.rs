@@ -14,18 +14,15 @@
 //! the nearest point of an unlocked box. The file format is on
 //! [`Floor::parse`].
 
-use std::path::Path;
-
 use glam::Vec2;
 
-use crate::Color;
 use thiserror::Error;
 
-use crate::anim::SourceError;
-use crate::anim::source::{Cursor, Diagnostics, Tok, lex};
+use crate::primitive::{Color, Primitive};
 
-/// Box index in a floor.
-pub type BoxId = usize;
+mod parse;
+
+use super::id::{BoxId, typed_index};
 
 const NONE: u16 = u16::MAX;
 const EPS: f32 = 1e-3;
@@ -44,6 +41,8 @@ pub struct WalkBox {
     /// Not drawn in debug views; walkable all the same.
     pub invisible: bool,
 }
+
+typed_index!(BoxId indexes WalkBox);
 
 impl WalkBox {
     /// A box of `points` at actor scale 1.
@@ -122,6 +121,7 @@ pub struct Gate {
 
 /// Why a floor could not be built or a route found.
 #[derive(Clone, Debug, Error, PartialEq)]
+#[non_exhaustive]
 pub enum FloorError {
     /// A box is not a convex polygon of at least 3 corners.
     #[error("walk box {0} is not a convex polygon of 3 or more corners")]
@@ -173,23 +173,6 @@ pub struct Floor {
     revision: u64,
 }
 
-/// Floor text without a file (named `<floor>` in messages).
-///
-/// ```
-/// use zoetrope::behaviour::Floor;
-///
-/// let floor: Floor = "box lawn 1  0 0  100 0  100 50  0 50".parse()?;
-/// assert_eq!(floor.boxes().len(), 1);
-/// # Ok::<(), zoetrope::anim::SourceError>(())
-/// ```
-impl std::str::FromStr for Floor {
-    type Err = SourceError;
-
-    fn from_str(text: &str) -> Result<Floor, SourceError> {
-        Floor::parse("<floor>", text)
-    }
-}
-
 impl Floor {
     /// The most boxes a floor holds (hops are stored in 16 bits).
     pub const MAX_BOXES: usize = 4096;
@@ -210,8 +193,16 @@ impl Floor {
         for i in 0..n {
             for j in i + 1..n {
                 if let Some((a, b)) = shared_edge(&boxes[i], &boxes[j]) {
-                    gates[i].push(Gate { to: j, a, b });
-                    gates[j].push(Gate { to: i, a, b });
+                    gates[i].push(Gate {
+                        to: BoxId::at(j),
+                        a,
+                        b,
+                    });
+                    gates[j].push(Gate {
+                        to: BoxId::at(i),
+                        a,
+                        b,
+                    });
                 }
             }
         }
@@ -227,109 +218,7 @@ impl Floor {
         Ok(floor)
     }
 
-    /// Reads a floor file (the format is on [`parse`](Self::parse)).
-    pub fn load(path: impl AsRef<Path>) -> Result<Floor, SourceError> {
-        let (name, text) = crate::anim::source::read(path.as_ref())?;
-        Floor::parse(&name, &text)
-    }
-
-    /// Parses the text of a floor file named `file` (`"floor".parse()`
-    /// parses text that has no file, naming it `<floor>`): one box a line, in
-    /// the animation files' lexer (`#` comments, errors by line and
-    /// column).
-    ///
-    /// ```text
-    /// # name  scale  x y  x y  x y ...   [locked] [invisible]
-    /// box lawn 1.0   0 200  300 200  300 260  0 260
-    /// box door 0.9   300 200  330 200  330 260  300 260  locked
-    /// ```
-    pub fn parse(file: &str, text: &str) -> Result<Floor, SourceError> {
-        let mut errors = Diagnostics::default();
-        let mut boxes = Vec::new();
-        let mut lines = Vec::new();
-        for (i, line) in crate::anim::source::lines(text) {
-            let tokens = lex(i + 1, line, &mut errors);
-            if tokens.is_empty() {
-                continue;
-            }
-            let mut c = Cursor::new(&tokens, i + 1, line);
-            if c.keyword("BOX", &mut errors).is_none() {
-                continue;
-            }
-            let Some(name) = c.word("the box's name", &mut errors) else {
-                continue;
-            };
-            let Some(scale) = c.number("the actor scale", &mut errors) else {
-                continue;
-            };
-            let name_str = match &name.tok {
-                Tok::Word(w) => w.clone(),
-                _ => String::new(),
-            };
-            let mut b = WalkBox::new(&name_str, Vec::new());
-            b.scale = scale as f32;
-            let mut ok = true;
-            while let Some(t) = c.peek() {
-                match t.keyword().as_deref() {
-                    Some("LOCKED") => b.locked = true,
-                    Some("INVISIBLE") => b.invisible = true,
-                    Some(_) => {
-                        errors.at(
-                            t,
-                            format!(
-                                "expected a corner's x or `locked`/`invisible`, found {}",
-                                t.describe()
-                            ),
-                        );
-                        ok = false;
-                        break;
-                    }
-                    None => {
-                        let Some(x) = c.number("a corner's x", &mut errors) else {
-                            ok = false;
-                            break;
-                        };
-                        let Some(y) = c.number("a corner's y", &mut errors) else {
-                            ok = false;
-                            break;
-                        };
-                        b.points.push(Vec2::new(x as f32, y as f32));
-                        continue;
-                    }
-                }
-                c.next();
-            }
-            if !ok {
-                continue;
-            }
-            if scale <= 0.0 {
-                errors.at(&tokens[2], "the actor scale must be above 0");
-            } else if !b.is_convex() {
-                errors.at(
-                    name,
-                    format!(
-                        "box {} is not a convex polygon of 3 or more corners",
-                        b.name
-                    ),
-                );
-            } else if boxes.iter().any(|o: &WalkBox| o.name == b.name) {
-                errors.at(name, format!("there is already a box named {}", b.name));
-            } else {
-                lines.push(i + 1);
-                boxes.push(b);
-            }
-        }
-        let floor = Floor::new(boxes);
-        match floor {
-            Ok(f) => errors.finish(file, text, f),
-            Err(e) => {
-                errors.at_end(lines.last().copied().unwrap_or(1), "", e.to_string());
-                errors.finish(file, text, Floor::empty())
-            }
-        }
-    }
-
-    fn empty() -> Floor {
+    pub(super) fn empty() -> Floor {
         Floor {
             boxes: Vec::new(),
             gates: Vec::new(),
@@ -347,27 +236,28 @@ impl Floor {
     /// The boxes as filled polygons of `color`, locked ones at half its
     /// alpha: the ground of a quick game, or the floor shown over a
     /// finished one while tuning it.
-    pub fn draw(&self, color: Color) -> Vec<crate::Primitive> {
+    pub fn draw(&self, color: Color) -> Vec<Primitive> {
         let locked = Color {
             a: color.a / 2,
             ..color
         };
         self.boxes
             .iter()
-            .map(|b| {
-                crate::Primitive::polygon(b.points.clone(), if b.locked { locked } else { color })
-            })
+            .map(|b| Primitive::polygon(b.points.clone(), if b.locked { locked } else { color }))
             .collect()
     }
 
     /// The gates of box `id`.
     pub fn gates(&self, id: BoxId) -> &[Gate] {
-        self.gates.get(id).map_or(&[], Vec::as_slice)
+        self.gates.get(id.index()).map_or(&[], Vec::as_slice)
     }
 
     /// The box named `name`.
     pub fn find(&self, name: &str) -> Option<BoxId> {
-        self.boxes.iter().position(|b| b.name == name)
+        self.boxes
+            .iter()
+            .position(|b| b.name == name)
+            .map(BoxId::at)
     }
 
     /// Changes whenever a box is locked or unlocked.
@@ -378,7 +268,7 @@ impl Floor {
     /// Locks or unlocks box `id`; next hops are found afresh from then on.
     /// Unknown ids are ignored.
     pub fn set_locked(&mut self, id: BoxId, locked: bool) {
-        if let Some(b) = self.boxes.get_mut(id)
+        if let Some(b) = self.boxes.get_mut(id.index())
             && b.locked != locked
         {
             b.locked = locked;
@@ -389,27 +279,32 @@ impl Floor {
     /// The next box on the way from `from` to `to`: `to` itself when they
     /// are neighbours, `None` when no way joins them or either is locked.
     pub fn next_hop(&self, from: BoxId, to: BoxId) -> Option<BoxId> {
+        self.hop(from.index(), to.index()).map(BoxId::at)
+    }
+
+    /// [`next_hop`](Self::next_hop) by plain index.
+    fn hop(&self, from: usize, to: usize) -> Option<usize> {
         let n = self.boxes.len();
         if from >= n || to >= n {
             return None;
         }
         let h = self.towards[to].get_or_init(|| self.hops_towards(to))[from];
-        (h != NONE).then_some(h as BoxId)
+        (h != NONE).then_some(usize::from(h))
     }
 
     /// The unlocked box holding `p`; with a `hint` (the box an actor was in)
     /// it and its neighbours are tried first.
     pub fn box_at(&self, p: Vec2, hint: Option<BoxId>) -> Option<BoxId> {
-        let walkable = |i: BoxId| !self.boxes[i].locked && self.inside(i, p);
-        if let Some(h) = hint.filter(|&h| h < self.boxes.len()) {
+        let walkable = |i: usize| !self.boxes[i].locked && self.inside(i, p);
+        if let Some(h) = hint.map(BoxId::index).filter(|&h| h < self.boxes.len()) {
             if walkable(h) {
-                return Some(h);
+                return Some(BoxId::at(h));
             }
-            if let Some(g) = self.gates[h].iter().find(|g| walkable(g.to)) {
+            if let Some(g) = self.gates[h].iter().find(|g| walkable(g.to.index())) {
                 return Some(g.to);
             }
         }
-        (0..self.boxes.len()).find(|&i| walkable(i))
+        (0..self.boxes.len()).find(|&i| walkable(i)).map(BoxId::at)
     }
 
     /// The nearest point of any unlocked box to `p`, and that box.
@@ -421,7 +316,7 @@ impl Floor {
             .iter()
             .enumerate()
             .filter(|(_, b)| !b.locked)
-            .map(|(i, b)| (i, b.nearest(p)))
+            .map(|(i, b)| (BoxId::at(i), b.nearest(p)))
             .min_by(|a, b| a.1.distance_squared(p).total_cmp(&b.1.distance_squared(p)))
     }
 
@@ -436,9 +331,10 @@ impl Floor {
     /// why). Fails only on a floor with no unlocked box.
     pub fn route(&self, from: Vec2, to: Vec2) -> Result<Route, FloorError> {
         let (start_box, start) = self.clamp(from).ok_or(FloorError::NoFloor)?;
-        let (mut end_box, mut target) = self.clamp(to).ok_or(FloorError::NoFloor)?;
+        let (end_box, mut target) = self.clamp(to).ok_or(FloorError::NoFloor)?;
+        let (start_box, mut end_box) = (start_box.index(), end_box.index());
         let mut short = None;
-        if end_box != start_box && self.next_hop(start_box, end_box).is_none() {
+        if end_box != start_box && self.hop(start_box, end_box).is_none() {
             short = Some(FloorError::Unreachable {
                 from: self.boxes[start_box].name.clone(),
                 to: self.boxes[end_box].name.clone(),
@@ -458,14 +354,14 @@ impl Floor {
         let mut at = start_box;
         while at != end_box {
             let next = self
-                .next_hop(at, end_box)
+                .hop(at, end_box)
                 .ok_or_else(|| FloorError::Unreachable {
                     from: self.boxes[start_box].name.clone(),
                     to: self.boxes[end_box].name.clone(),
                 })?;
             let gate = self.gates[at]
                 .iter()
-                .find(|g| g.to == next)
+                .find(|g| g.to.index() == next)
                 .copied()
                 .ok_or_else(|| FloorError::Unreachable {
                     from: self.boxes[at].name.clone(),
@@ -479,7 +375,7 @@ impl Floor {
         let waypoints = self.smooth(&points, &boxes);
         Ok(Route {
             waypoints,
-            boxes,
+            boxes: boxes.into_iter().map(BoxId::at).collect(),
             short,
         })
     }
@@ -487,7 +383,7 @@ impl Floor {
     /// The boxes a walker in `start` can reach, `start` first: a
     /// breadth-first search over the gates of unlocked boxes, linear in
     /// boxes and gates.
-    fn reachable_from(&self, start: BoxId) -> Vec<BoxId> {
+    fn reachable_from(&self, start: usize) -> Vec<usize> {
         let mut seen = vec![false; self.boxes.len()];
         let mut order = vec![start];
         seen[start] = true;
@@ -495,9 +391,10 @@ impl Floor {
         while let Some(&b) = order.get(i) {
             i += 1;
             for g in &self.gates[b] {
-                if !seen[g.to] && !self.boxes[g.to].locked {
-                    seen[g.to] = true;
-                    order.push(g.to);
+                let to = g.to.index();
+                if !seen[to] && !self.boxes[to].locked {
+                    seen[to] = true;
+                    order.push(to);
                 }
             }
         }
@@ -507,7 +404,7 @@ impl Floor {
     /// Drops waypoints the walker can see past: from each kept point, walk
     /// forward while the next point is still in a straight line of sight,
     /// and keep the last one that was.
-    fn smooth(&self, points: &[Vec2], boxes: &[BoxId]) -> Vec<Vec2> {
+    fn smooth(&self, points: &[Vec2], boxes: &[usize]) -> Vec<Vec2> {
         let mut on_route = vec![false; self.boxes.len()];
         for &b in boxes {
             on_route[b] = true;
@@ -546,8 +443,8 @@ impl Floor {
         &self,
         a: Vec2,
         b: Vec2,
-        hint: &[BoxId],
-        boxes: &[BoxId],
+        hint: &[usize],
+        boxes: &[usize],
         on_route: &[bool],
     ) -> bool {
         let d = b - a;
@@ -572,12 +469,12 @@ impl Floor {
                 return true;
             }
             let q = a + d * (t + nudge).min(1.0);
-            let into = |i: BoxId| i != current && on_route[i] && self.inside(i, q);
+            let into = |i: usize| i != current && on_route[i] && self.inside(i, q);
             // Through a gate as a rule; across a corner into a box that
             // only touches this one, rarely.
             let next = self.gates[current]
                 .iter()
-                .map(|g| g.to)
+                .map(|g| g.to.index())
                 .find(|&i| into(i))
                 .or_else(|| boxes.iter().copied().find(|&i| into(i)));
             match next {
@@ -591,7 +488,7 @@ impl Floor {
     /// How far along `a + t d` the segment stays in box `i` (from `a`,
     /// which is inside): the smallest `t` at which it crosses an edge
     /// outwards, 1 or more when it never leaves before `b`.
-    fn exit(&self, i: BoxId, a: Vec2, d: Vec2) -> f32 {
+    fn exit(&self, i: usize, a: Vec2, d: Vec2) -> f32 {
         let pts = &self.boxes[i].points;
         let sign = self.sign[i];
         let n = pts.len();
@@ -609,7 +506,7 @@ impl Floor {
     }
 
     /// `WalkBox::contains` with the box's winding cached.
-    fn inside(&self, i: BoxId, p: Vec2) -> bool {
+    fn inside(&self, i: usize, p: Vec2) -> bool {
         let pts = &self.boxes[i].points;
         let sign = self.sign[i];
         let n = pts.len();
@@ -630,7 +527,7 @@ impl Floor {
     /// Every box's next hop towards `to`: Dijkstra from `to` over the
     /// gates between unlocked boxes; ties go to the lower box index, so
     /// routes are the same on every run.
-    fn hops_towards(&self, to: BoxId) -> Box<[u16]> {
+    fn hops_towards(&self, to: usize) -> Box<[u16]> {
         use std::cmp::Reverse;
         use std::collections::BinaryHeap;
         let n = self.boxes.len();
@@ -638,7 +535,7 @@ impl Floor {
         if self.boxes[to].locked {
             return hop;
         }
-        let centre = |i: BoxId| self.boxes[i].centroid();
+        let centre = |i: usize| self.boxes[i].centroid();
         let mut dist = vec![f32::INFINITY; n];
         dist[to] = 0.0;
         hop[to] = to as u16;
@@ -650,7 +547,7 @@ impl Floor {
                 continue;
             }
             for g in &self.gates[v] {
-                let u = g.to;
+                let u = g.to.index();
                 if self.boxes[u].locked {
                     continue;
                 }

@@ -4,6 +4,7 @@ use thiserror::Error;
 
 /// A model file that cannot be read, each naming the file.
 #[derive(Error)]
+#[non_exhaustive]
 pub enum ModelError {
     /// The file (or one it refers to) could not be read.
     #[error("{path}: {source}")]

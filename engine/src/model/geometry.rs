@@ -295,9 +295,7 @@ pub(super) fn read(
     let (joints, weights) = match (reader.read_joints(0), reader.read_weights(0)) {
         (Some(j), Some(w)) => (
             j.into_u16().collect(),
-            w.into_f32()
-                .map(|w| super::skin::normalised(Vec4::from(w)))
-                .collect(),
+            w.into_f32().map(|w| normalised(Vec4::from(w))).collect(),
         ),
         _ => (Vec::new(), Vec::new()),
     };
@@ -526,6 +524,21 @@ fn tangents_from_uvs(part: &MeshPart, uvs: &[Vec2]) -> Vec<Vec4> {
             t.extend(w)
         })
         .collect()
+}
+
+/// A vertex's weights made to sum to 1: a weight that is negative or not
+/// a number is none, and a vertex with none stays unbent (all zero).
+pub(super) fn normalised(w: Vec4) -> Vec4 {
+    let w = Vec4::from_array(
+        w.to_array()
+            .map(|x| if x.is_finite() { x.max(0.0) } else { 0.0 }),
+    );
+    let sum = w.element_sum();
+    if sum > 0.0 && sum.is_finite() {
+        w / sum
+    } else {
+        Vec4::ZERO
+    }
 }
 
 #[cfg(test)]

@@ -8,9 +8,11 @@ use base64::Engine;
 use glam::{Affine3A, Mat4, UVec2, Vec3};
 
 use super::{
-    Light, LightKind, MAX_FILE_BYTES, MAX_IMAGE_SIDE, MAX_MODEL_TEXELS, MAX_NODE_DEPTH, Mesh,
-    Model, ModelError, ModelImage, Node, Projection, geometry, material,
+    MAX_FILE_BYTES, MAX_IMAGE_SIDE, MAX_MODEL_TEXELS, MAX_NODE_DEPTH, Mesh, Model, ModelError,
+    ModelImage, Node, geometry, material,
 };
+use crate::primitive::{Light, LightKind};
+use crate::view::Projection;
 
 /// The extension whose integer attributes geometry.rs reads.
 const QUANTIZATION: &str = "KHR_mesh_quantization";

@@ -279,21 +279,6 @@ fn highest_joint(mesh: &super::Mesh) -> Option<(usize, usize)> {
     top
 }
 
-/// A vertex's weights made to sum to 1: a weight that is negative or not
-/// a number is none, and a vertex with none stays unbent (all zero).
-pub(super) fn normalised(w: Vec4) -> Vec4 {
-    let w = Vec4::from_array(
-        w.to_array()
-            .map(|x| if x.is_finite() { x.max(0.0) } else { 0.0 }),
-    );
-    let sum = w.element_sum();
-    if sum > 0.0 && sum.is_finite() {
-        w / sum
-    } else {
-        Vec4::ZERO
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

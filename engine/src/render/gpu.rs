@@ -4,6 +4,7 @@ use thiserror::Error;
 
 /// Why rendering could not start or go on.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum RenderError {
     /// No adapter at all: no GPU driver and no software rasterizer.
     #[error(
@@ -106,19 +107,19 @@ impl Gpu {
     /// A device for offscreen rendering. Honours `WGPU_BACKEND`
     /// (`vulkan`, `gl`, ...) to force a backend.
     pub fn headless() -> Result<Gpu, RenderError> {
-        avoid_driver_faults();
+        prepare_driver_environment();
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         pollster::block_on(Gpu::with_instance(instance, None))
     }
 
     /// A device on `instance` able to draw into `surface` when one is given:
-    /// a hardware adapter if there is one, else a software one. Call
-    /// [`avoid_driver_faults`] before creating `instance`.
+    /// a hardware adapter if there is one, else a software one.
     pub async fn with_instance(
         instance: wgpu::Instance,
         surface: Option<&wgpu::Surface<'_>>,
     ) -> Result<Gpu, RenderError> {
+        prepare_driver_environment();
         let mut adapter = None;
         for fallback in [false, true] {
             let options = wgpu::RequestAdapterOptions {
@@ -167,30 +168,71 @@ impl Gpu {
     }
 }
 
-/// Turns off driver paths known to draw wrong pixels, for this process.
-/// Call it before the first `wgpu::Instance` is created; [`Gpu::headless`]
-/// and [`app::run_window`](crate::app::run_window) do.
+/// Sets up this process's environment for the graphics drivers, once,
+/// before the first `wgpu::Instance`: [`Gpu::headless`],
+/// [`Gpu::with_instance`] and the [`app`](crate::app) entry points call it
+/// first, before any thread of the engine's starts.
 ///
-/// Mesa's llvmpipe (lavapipe, the software Vulkan driver of Debian 12 and
-/// of most VMs and CI machines) has a "linear rasteriser" fast path for
-/// simple shaders drawing into BGRA targets — and window surfaces are BGRA
-/// there. In Mesa 22.3 it swaps red and blue of RGBA textures and blends
-/// with coarser alpha, in whole 64x64 tiles: the meadow's green turns grey,
-/// a blue hero magenta, a fade a checkerboard. Setting
-/// `LP_PERF=no_rast_linear` makes llvmpipe draw every tile through its
-/// general path, which draws exactly what an RGBA offscreen target gets;
-/// measured on this project's CI machine it costs nothing a game notices
-/// (see benches/README.md). Other drivers ignore the variable. A user who
-/// sets `LP_PERF` themselves keeps their value.
-pub fn avoid_driver_faults() {
+/// **A runtime folder.** Mesa and wgpu's Vulkan loader want
+/// `XDG_RUNTIME_DIR` to name a private folder; on a headless machine, a
+/// container or a shell without a login session there is none, and every
+/// run printed `error: XDG_RUNTIME_DIR is invalid or not set in the
+/// environment.` twice. When it is unset or not a folder, this makes
+/// `zoetrope-runtime-UID` (mode 0700) in the temporary folder and names
+/// it; a user's own value is kept.
+///
+/// **A driver fault.** Mesa's llvmpipe (lavapipe, the software Vulkan
+/// driver of Debian 12 and of most VMs and CI machines) has a "linear
+/// rasteriser" fast path for simple shaders drawing into BGRA targets —
+/// and window surfaces are BGRA there. In Mesa 22.3 it swaps red and blue
+/// of RGBA textures and blends with coarser alpha, in whole 64x64 tiles:
+/// the meadow's green turns grey, a blue hero magenta, a fade a
+/// checkerboard. Setting `LP_PERF=no_rast_linear` makes llvmpipe draw
+/// every tile through its general path, which draws exactly what an RGBA
+/// offscreen target gets; measured on this project's CI machine it costs
+/// nothing a game notices (see benches/README.md). Other drivers ignore
+/// the variable. A user who sets `LP_PERF` themselves keeps their value.
+pub(crate) fn prepare_driver_environment() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
-        if std::env::var_os("LP_PERF").is_none() {
-            // SAFETY: this runs once, before the first graphics instance —
-            // at start-up, before the game's render or audio threads ask
-            // for the environment — and Mesa reads the variable only when
-            // that instance creates its device list.
-            unsafe { std::env::set_var("LP_PERF", "no_rast_linear") };
+        let runtime = private_runtime_dir();
+        // SAFETY: this runs once, before the first graphics instance and
+        // before any thread the engine starts (the app's entry points call
+        // it first), and Mesa reads these variables only when an instance
+        // creates its device list.
+        unsafe {
+            if let Some(dir) = runtime {
+                std::env::set_var("XDG_RUNTIME_DIR", dir);
+            }
+            if std::env::var_os("LP_PERF").is_none() {
+                std::env::set_var("LP_PERF", "no_rast_linear");
+            }
         }
     });
+}
+
+/// A private runtime folder to name when `XDG_RUNTIME_DIR` names none;
+/// `None` when it already names a folder, or none could be made (the
+/// drivers then complain as before, and still work).
+fn private_runtime_dir() -> Option<std::path::PathBuf> {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|d| std::path::Path::new(&d).is_dir()) {
+        return None;
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::{MetadataExt, PermissionsExt};
+        // The user's id, from a folder that is always this process's own.
+        let uid = std::fs::metadata("/proc/self").map(|m| m.uid()).ok()?;
+        let dir = std::env::temp_dir().join(format!("zoetrope-runtime-{uid}"));
+        std::fs::create_dir_all(&dir).ok()?;
+        let meta = std::fs::metadata(&dir).ok()?;
+        // Another user's folder of that name is not ours to use.
+        if meta.uid() != uid {
+            return None;
+        }
+        std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700)).ok()?;
+        Some(dir)
+    }
+    #[cfg(not(unix))]
+    None
 }

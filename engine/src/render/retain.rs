@@ -17,7 +17,7 @@ use glam::Affine3A;
 use crate::primitive::Color;
 use crate::segment::SegmentView;
 
-use super::encode::Batch;
+use super::batch::Batch;
 
 /// One segment as it was encoded.
 #[derive(Clone, Debug)]

@@ -8,7 +8,7 @@ use super::{RenderError, Renderer, mesh_pass, to_wgpu};
 impl Renderer {
     /// The registered meshes' geometry, for
     /// [`DisplayFile::pick_ray`](crate::DisplayFile::pick_ray).
-    pub fn meshes(&self) -> &crate::model::MeshStore {
+    pub fn meshes(&self) -> &crate::mesh::MeshStore {
         &self.mesh_store
     }
 
@@ -68,7 +68,7 @@ impl Renderer {
         id: crate::MeshId,
         part: &crate::model::MeshPart,
     ) -> Result<(), RenderError> {
-        let bounds = crate::model::Aabb::of(&part.positions);
+        let bounds = crate::mesh::Aabb::of(&part.positions);
         let reshaped = match (self.mesh_pass.as_mut(), self.mesh_store.get_mut(id)) {
             (Some(pass), Some(geometry)) => pass.reshape(&self.queue, id, part, bounds).map(|()| {
                 geometry.positions.clone_from(&part.positions);
@@ -133,23 +133,21 @@ impl Renderer {
     ) -> Option<mesh_pass::Drawn> {
         let camera = self.camera_3d.as_ref()?;
         let pass = self.mesh_pass.as_mut()?;
-        if !self.frame.meshes.iter().any(|d| pass.knows(d)) || size.min_element() == 0 {
+        if !self.frame.meshes.iter().any(|d| pass.has_gpu_mesh(d)) || size.min_element() == 0 {
             return None;
         }
-        Some(pass.draw(
-            &self.device,
-            &self.queue,
-            encoder,
+        let frame = mesh_pass::Frame3d {
             target,
             size,
-            to_wgpu(self.clear_color, self.format.is_srgb()),
+            clear: to_wgpu(self.clear_color, self.format.is_srgb()),
             camera,
-            &self.lighting,
-            &self.frame.meshes,
-            &self.frame.lights,
+            lighting: &self.lighting,
+            draws: &self.frame.meshes,
+            lights: &self.frame.lights,
             #[cfg(feature = "shadows")]
-            &self.shadows_3d,
-        ))
+            shadows: &self.shadows_3d,
+        };
+        Some(pass.draw(&self.device, &self.queue, encoder, &frame))
     }
 }
 

@@ -2,6 +2,7 @@ use thiserror::Error;
 
 /// A misuse of the display file. Nothing changes when an operation fails.
 #[derive(Clone, Debug, Error, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum SegmentError {
     /// No live segment has this name.
     #[error("no segment is named \"{0}\"")]

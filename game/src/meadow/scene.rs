@@ -3,8 +3,8 @@
 
 use zoetrope::anim::ClipPlayer;
 use zoetrope::glam::{Affine3A, Vec2, Vec3};
-use zoetrope::model::{Light, LightKind};
 use zoetrope::{Attributes, Color, DisplayFile, Primitive, Sprite};
+use zoetrope::{Light, LightKind};
 
 use super::{FARMER, HERO, Meadow, MeadowError, err};
 

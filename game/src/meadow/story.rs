@@ -2,7 +2,7 @@
 //! starting again, and checking a replay's `expect` lines.
 
 use zoetrope::anim::Ease;
-use zoetrope::behaviour::{Event, Goal, Status};
+use zoetrope::behaviour::{Event, Goal, GoalFailure, Status};
 use zoetrope::glam::{Affine3A, Vec2, Vec3};
 use zoetrope::{Color, Primitive};
 
@@ -109,7 +109,7 @@ impl Meadow {
                 } => {
                     self.note(format!("{} failed: {why}", self.tick));
                     // A walk that stopped short says why, as a person would.
-                    if why.starts_with("stopped short") {
+                    if matches!(why, GoalFailure::StoppedShort(_)) {
                         let line = if self.story == Story::Playing {
                             "I can't get past the locked gate."
                         } else {

@@ -3,7 +3,7 @@
 //! follows the scrubbed cursor; a bar dragged there is written back to
 //! `intro.script` and reloaded, as an edit made in a text editor is.
 
-use zoetrope::input::Input;
+use zoetrope::Input;
 
 use super::Meadow;
 use super::verbs::TOAST_TICKS;

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use zoetrope::behaviour::Goal;
 use zoetrope::glam::Vec2;
-use zoetrope::input::{Input, KeyCode, MouseButton};
+use zoetrope::{Input, KeyCode, MouseButton};
 
 use super::{FARMER, HERO, Meadow, Story};
 

@@ -254,7 +254,7 @@ pub(super) fn pipeline_of(m: &Material, images: usize) -> super::Pipeline {
         features: bits | if m.unlit { UNLIT } else { 0 },
         double_sided: m.double_sided,
         suns_only: false,
-        shadows: 0,
+        shadows: super::ShadowReads::default(),
         lights: 0,
         look: false,
         mirrored: false,

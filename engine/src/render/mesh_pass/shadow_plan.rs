@@ -15,9 +15,11 @@ use glam::camera::rh::view::look_to_mat4;
 use glam::{Mat4, UVec2, Vec3};
 
 use super::MAX_LIGHTS;
-use crate::model::{Aabb, LightKind, Projection};
-use crate::render::Camera3d;
-use crate::render::encode::LightDraw;
+use crate::mesh::Aabb;
+use crate::primitive::LightKind;
+use crate::render::batch::LightDraw;
+use crate::view::Camera3d;
+use crate::view::Projection;
 
 /// Shadow-map layers a frame has at most (lights past them cast none).
 pub const MAX_SHADOW_MAPS: usize = 16;
@@ -28,7 +30,7 @@ pub const MAX_SHADOW_MAPS: usize = 16;
 /// directional light takes one a cascade, a spot one, a point light six)
 /// casts shadows of every opaque and cut-out mesh (cut-outs as whole
 /// triangles); blended meshes cast none. Penumbrae widen with the
-/// light's [`radius`](crate::model::Light::radius) and the distance from
+/// light's [`radius`](crate::primitive::Light::radius) and the distance from
 /// blocker to receiver (PCSS).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Shadows3d {
@@ -371,7 +373,7 @@ fn up_for(dir: Vec3) -> Vec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Light;
+    use crate::primitive::Light;
     use glam::{Affine3A, Quat};
 
     fn sun(dir: Vec3) -> LightDraw {

@@ -14,8 +14,9 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
 
 use super::MAX_LIGHTS;
-use crate::model::{Aabb, LightKind};
-use crate::render::encode::LightDraw;
+use crate::mesh::Aabb;
+use crate::primitive::LightKind;
+use crate::render::batch::LightDraw;
 
 /// Tile columns and rows when some light has bounds.
 const COLUMNS: u32 = 8;
@@ -171,8 +172,8 @@ pub(super) fn tiles(lights: &[LightDraw], clip: &Mat4, size: UVec2, scene: Aabb)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Light;
-    use crate::render::Camera3d;
+    use crate::primitive::Light;
+    use crate::view::Camera3d;
     use glam::{Affine3A, Quat};
 
     fn everything() -> Aabb {

@@ -1,4 +1,5 @@
-//! Source text shared by animation files and scripts: a line lexer and
+//! Source text every text loader shares (animation files, scripts, walk
+//! box floors, input replays): a bounded read, a line lexer, and
 //! diagnostics that point at a token with `file:line:column` and a caret.
 
 use std::fmt;
@@ -66,6 +67,7 @@ pub struct Diagnostic {
 
 /// Why an animation file or script could not be used.
 #[derive(Error)]
+#[non_exhaustive]
 pub enum SourceError {
     /// The file could not be read.
     #[error("{path}: {source}")]

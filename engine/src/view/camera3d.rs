@@ -8,7 +8,8 @@
 use glam::camera::rh::{proj::directx, view::look_at_mat4};
 use glam::{Affine3A, Mat4, Quat, UVec2, Vec2, Vec3};
 
-use crate::model::{Aabb, Projection};
+use super::Projection;
+use crate::mesh::Aabb;
 
 /// A look-at camera for meshes. Its pose can also come from a segment's
 /// transform ([`Camera3d::from_transform`]), so key-frame tracks that move
@@ -16,7 +17,7 @@ use crate::model::{Aabb, Projection};
 ///
 /// ```
 /// use zoetrope::glam::Vec3;
-/// use zoetrope::render::Camera3d;
+/// use zoetrope::Camera3d;
 ///
 /// let mut camera = Camera3d::perspective(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 60f32.to_radians());
 /// camera.orbit(0.5, 0.0); // half a radian round the target
@@ -189,49 +190,6 @@ impl Camera3d {
     }
 }
 
-/// In-betweened by key-frame [`Track`](crate::anim::Track)s: eye, target
-/// and up move straight, a perspective lens's field of view and planes
-/// blend; between lenses of different kinds the first holds until the
-/// second's key.
-impl crate::anim::Animatable for Camera3d {
-    fn lerp_to(&self, to: &Self, t: f32) -> Self {
-        let projection = match (self.projection, to.projection) {
-            (
-                Projection::Perspective {
-                    yfov: a,
-                    aspect,
-                    near: na,
-                    far: fa,
-                },
-                Projection::Perspective {
-                    yfov: b,
-                    near: nb,
-                    far: fb,
-                    ..
-                },
-            ) => Projection::Perspective {
-                yfov: a + (b - a) * t,
-                aspect,
-                near: na + (nb - na) * t,
-                far: fa.zip(fb).map(|(x, y)| x + (y - x) * t),
-            },
-            (a, b) => {
-                if t >= 1.0 {
-                    b
-                } else {
-                    a
-                }
-            }
-        };
-        Camera3d {
-            eye: self.eye.lerp(to.eye, t),
-            target: self.target.lerp(to.target, t),
-            up: self.up.lerp(to.up, t).normalize_or(self.up),
-            projection,
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -252,22 +210,6 @@ mod tests {
         // A pixel to the right looks to the right.
         let (_, d) = c.ray(Vec2::new(150.0, 50.0), UVec2::new(200, 100));
         assert!(d.x > 0.1 && d.y.abs() < 1e-5, "{d}");
-    }
-
-    /// A track of cameras in-betweens the eye and the field of view.
-    #[test]
-    fn a_track_moves_the_camera() {
-        use crate::anim::{Ease, Track};
-        let a = Camera3d::perspective(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 1.0);
-        let b = Camera3d::perspective(Vec3::new(5.0, 0.0, 0.0), Vec3::ZERO, 0.5);
-        let track = Track::new()
-            .key(0, a, Ease::Linear)
-            .key(10, b, Ease::Linear);
-        let mid = track.sample(5.0).unwrap();
-        assert_eq!(mid.eye, Vec3::new(2.5, 0.0, 2.5));
-        assert!(
-            matches!(mid.projection, Projection::Perspective { yfov, .. } if (yfov - 0.75).abs() < 1e-6)
-        );
     }
 
     /// A camera from a transform looks down its −Z.

@@ -1,25 +1,27 @@
-//! The timeline as an overlay a game opens with a key: scrub, step, play
-//! from here, and drag a bar's ends to retime its statement, written back
-//! to the script's file.
+//! In-game overlays for the people making a game, above the simulation
+//! and beside the app: the [`TimelineEditor`], the timeline of a
+//! linear-list script as an overlay a game opens with a key: scrub, step,
+//! play from here, and drag a bar's ends to retime its statement, written
+//! back to the script's file. (The frame-time graph is
+//! [`profile::Profiler`](crate::profile::Profiler)'s.)
 
 use std::path::{Path, PathBuf};
 
 use glam::{Affine3A, Vec2, Vec3};
 use thiserror::Error;
 
-use super::{TICK_WIDTH, Timeline};
-use crate::anim::player::ScriptWatcher;
-use crate::anim::retime::{RetimeError, retime};
-use crate::anim::script::Script;
-use crate::anim::source::SourceError;
+use crate::anim::timeline::{TICK_WIDTH, Timeline};
+use crate::anim::{RetimeError, Script, ScriptWatcher, retime};
 use crate::input::{Input, KeyCode, MouseButton};
 use crate::segment::{DisplayFile, SegmentError};
+use crate::source::SourceError;
 
 /// How near a bar's end the pointer must be to grab it, in pixels.
 pub const GRAB_DISTANCE: f32 = 3.0;
 
 /// Why the editor could not do what it was asked.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum TimelineError {
     /// The file changed into something that does not parse (the editor
     /// keeps the script it had).

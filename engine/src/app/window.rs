@@ -1,0 +1,371 @@
+//! Running a game in a window: winit's event loop, the surface and its
+//! configuration, and what desktops do to windows.
+
+#[allow(clippy::wildcard_imports)]
+use super::*;
+
+/// Opens a window and runs `game` until the window is closed, Esc is
+/// pressed or [`Game::finished`] says so, then hands the game back (for
+/// its report). F11 toggles full screen, F10 toggles vsync.
+pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<G, AppError> {
+    prepare_driver_environment();
+    let event_loop =
+        EventLoop::new().map_err(|e| AppError::Window(without_source_path(&e.to_string())))?;
+    let mut app = WindowApp {
+        clock: FixedClock::new(config.step_hz),
+        feed: InputFeed::new(&config, config.size, 1.0),
+        profiler: app_profiler(&config),
+        events_time: Duration::ZERO,
+        config,
+        game,
+        state: None,
+        last_frame: None,
+        error: None,
+    };
+    event_loop
+        .run_app(&mut app)
+        .map_err(|e| AppError::Window(e.to_string()))?;
+    if let Some(e) = app.error {
+        return Err(e);
+    }
+    app.game.stopped(&app.profiler);
+    app.feed.finish()?;
+    Ok(app.game)
+}
+
+/// A winit error without the source path its OS errors carry ("os error
+/// at /home/…/winit-0.30/src/…/mod.rs:765: neither WAYLAND_DISPLAY nor
+/// DISPLAY is set"): what a player needs is the reason.
+pub(super) fn without_source_path(message: &str) -> String {
+    match message.find(".rs:") {
+        Some(at) => {
+            let rest = &message[at + 4..];
+            let rest = rest.trim_start_matches(|c: char| c.is_ascii_digit());
+            rest.trim_start_matches(':').trim().to_owned()
+        }
+        None => message.to_owned(),
+    }
+}
+
+pub(super) struct WindowState {
+    pub(super) window: Arc<Window>,
+    pub(super) surface: wgpu::Surface<'static>,
+    pub(super) surface_config: wgpu::SurfaceConfiguration,
+    pub(super) gpu: Gpu,
+    pub(super) renderer: Renderer,
+}
+
+pub(super) struct WindowApp<G> {
+    pub(super) config: AppConfig,
+    pub(super) game: G,
+    pub(super) clock: FixedClock,
+    pub(super) feed: InputFeed,
+    pub(super) profiler: Profiler,
+    /// Time the game spent on window events since the last frame.
+    pub(super) events_time: Duration,
+    pub(super) state: Option<WindowState>,
+    pub(super) last_frame: Option<Instant>,
+    pub(super) error: Option<AppError>,
+}
+
+impl<G: Game> WindowApp<G> {
+    pub(super) fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<WindowState, AppError> {
+        let mut attributes = Window::default_attributes()
+            .with_title(self.config.title.clone())
+            .with_inner_size(winit::dpi::LogicalSize::new(
+                self.config.size.x,
+                self.config.size.y,
+            ));
+        if self.config.fullscreen {
+            attributes = attributes.with_fullscreen(Some(Fullscreen::Borderless(None)));
+        }
+        let window = Arc::new(
+            event_loop
+                .create_window(attributes)
+                .map_err(|e| AppError::Window(e.to_string()))?,
+        );
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
+                Box::new(event_loop.owned_display_handle()),
+            ));
+        let surface = instance
+            .create_surface(window.clone())
+            .map_err(RenderError::from)?;
+        let gpu = pollster::block_on(Gpu::with_instance(instance, Some(&surface)))?;
+        let caps = surface.get_capabilities(&gpu.adapter);
+        // An 8-bit format, linear unless linear-light blending is asked
+        // for: colours are then stored as authored, and blending is half
+        // the cost of an sRGB target on software rasterizers.
+        let want_srgb = self.config.linear_blending;
+        let format = caps
+            .formats
+            .iter()
+            .copied()
+            .find(|f| {
+                matches!(
+                    f,
+                    wgpu::TextureFormat::Bgra8Unorm
+                        | wgpu::TextureFormat::Rgba8Unorm
+                        | wgpu::TextureFormat::Bgra8UnormSrgb
+                        | wgpu::TextureFormat::Rgba8UnormSrgb
+                ) && f.is_srgb() == want_srgb
+            })
+            .or(caps.formats.first().copied())
+            .ok_or_else(|| AppError::Window("the window surface offers no format".into()))?;
+        let size = window.inner_size();
+        // Copying frames out (screenshots) needs COPY_SRC where offered.
+        let usage =
+            wgpu::TextureUsages::RENDER_ATTACHMENT | (caps.usages & wgpu::TextureUsages::COPY_SRC);
+        let surface_config = wgpu::SurfaceConfiguration {
+            usage,
+            format,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode: present_mode(self.config.vsync),
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps.alpha_modes.first().copied().unwrap_or_default(),
+            view_formats: vec![],
+            color_space: wgpu::SurfaceColorSpace::Auto,
+        };
+        surface.configure(&gpu.device, &surface_config);
+        let mut renderer = Renderer::new(&gpu, format);
+        self.game.init(&mut renderer)?;
+        self.profiler
+            .set_gpu_timing(gpu_timing(&self.config, &mut renderer));
+        // The first tick sees the real size, not the configured one.
+        self.feed.pending.clear();
+        self.feed
+            .push(InputEvent::window(size, window.scale_factor()));
+        log::info!(
+            "zoetrope: window {}x{} (scale {}), {:?}",
+            size.width,
+            size.height,
+            window.scale_factor(),
+            format
+        );
+        Ok(WindowState {
+            window,
+            surface,
+            surface_config,
+            gpu,
+            renderer,
+        })
+    }
+
+    pub(super) fn frame(&mut self) {
+        let now = Instant::now();
+        let measured = self.last_frame.map_or(Duration::ZERO, |t| now - t);
+        let elapsed = self.config.frame_time.unwrap_or(measured);
+        self.last_frame = Some(now);
+        self.profiler.begin_frame();
+        self.profiler
+            .add_span("events", std::mem::take(&mut self.events_time));
+        update(
+            &mut self.profiler,
+            &mut self.clock,
+            elapsed,
+            &mut self.feed,
+            &mut self.game,
+        );
+        self.draw();
+        self.profiler.end_frame();
+        self.game.frame_done(&self.profiler);
+    }
+
+    pub(super) fn draw(&mut self) {
+        let Some(state) = &mut self.state else {
+            return;
+        };
+        let c = &state.surface_config;
+        if c.width == 0 || c.height == 0 {
+            return; // minimised
+        }
+        let frame = match state.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(f) => f,
+            wgpu::CurrentSurfaceTexture::Suboptimal(f) => {
+                state
+                    .surface
+                    .configure(&state.gpu.device, &state.surface_config);
+                f
+            }
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                state
+                    .surface
+                    .configure(&state.gpu.device, &state.surface_config);
+                return;
+            }
+            wgpu::CurrentSurfaceTexture::Validation => {
+                log::error!("zoetrope: the window surface failed validation; skipping a frame");
+                return;
+            }
+        };
+        let view = frame.texture.create_view(&Default::default());
+        let p = &mut self.profiler;
+        state.renderer.alpha = self.clock.alpha();
+        p.scope("prepare", |p| {
+            self.game.prepare_profiled(&mut state.renderer, p)
+        });
+        let (file, camera) = self.game.scene();
+        let size = UVec2::new(state.surface_config.width, state.surface_config.height);
+        p.scope("render", |_| {
+            state.renderer.render(file, camera, &view, size)
+        });
+        if let Some(t) = state.renderer.gpu_time() {
+            p.gpu_pass(t);
+        }
+        if self.game.wants_capture() {
+            if state
+                .surface_config
+                .usage
+                .contains(wgpu::TextureUsages::COPY_SRC)
+            {
+                p.begin("readback");
+                match crate::render::read_texture(&state.gpu, &frame.texture) {
+                    Ok(img) => self.game.captured(img),
+                    Err(e) => log::warn!("zoetrope: screenshot failed: {e}"),
+                }
+                p.end();
+            } else {
+                log::warn!("zoetrope: this window surface cannot be read back for a screenshot");
+            }
+        }
+        p.begin("present");
+        state.window.pre_present_notify();
+        state.gpu.queue.present(frame);
+        p.end();
+    }
+
+    pub(super) fn toggle_vsync(&mut self) {
+        let Some(state) = &mut self.state else {
+            return;
+        };
+        self.config.vsync = !self.config.vsync;
+        state.surface_config.present_mode = present_mode(self.config.vsync);
+        if state.surface_config.width > 0 && state.surface_config.height > 0 {
+            state
+                .surface
+                .configure(&state.gpu.device, &state.surface_config);
+        }
+        log::info!(
+            "zoetrope: vsync {}",
+            if self.config.vsync { "on" } else { "off" }
+        );
+    }
+}
+
+pub(super) fn present_mode(vsync: bool) -> wgpu::PresentMode {
+    if vsync {
+        wgpu::PresentMode::AutoVsync
+    } else {
+        wgpu::PresentMode::AutoNoVsync
+    }
+}
+
+impl<G: Game> ApplicationHandler for WindowApp<G> {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.state.is_some() {
+            return;
+        }
+        match self.start(event_loop) {
+            Ok(state) => self.state = Some(state),
+            Err(e) => {
+                self.error = Some(e);
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let started = Instant::now();
+        self.game.window_event(&event);
+        if self.feed.replay.is_none() {
+            let scale = self
+                .state
+                .as_ref()
+                .map_or(1.0, |s| s.window.scale_factor() as f32);
+            if let Some(e) = crate::input::from_window_event(&event, scale) {
+                self.feed.push(e);
+            }
+            if let WindowEvent::ScaleFactorChanged { scale_factor, .. } = event
+                && let Some(state) = &self.state
+            {
+                self.feed
+                    .push(InputEvent::window(state.window.inner_size(), scale_factor));
+            }
+        }
+        self.events_time += started.elapsed();
+        match event {
+            WindowEvent::CloseRequested => {
+                // Drop the surface before the window goes, mid-frame or not.
+                self.state = None;
+                event_loop.exit();
+            }
+            WindowEvent::Resized(size) => {
+                if let Some(state) = &mut self.state {
+                    state.surface_config.width = size.width;
+                    state.surface_config.height = size.height;
+                    if size.width > 0 && size.height > 0 {
+                        state
+                            .surface
+                            .configure(&state.gpu.device, &state.surface_config);
+                    }
+                }
+            }
+            WindowEvent::KeyboardInput {
+                event:
+                    KeyEvent {
+                        logical_key,
+                        state: ElementState::Pressed,
+                        repeat: false,
+                        ..
+                    },
+                ..
+            } => match logical_key {
+                Key::Named(NamedKey::Escape) => {
+                    self.state = None;
+                    event_loop.exit();
+                }
+                Key::Named(NamedKey::F10) => self.toggle_vsync(),
+                Key::Named(NamedKey::F11) => {
+                    if let Some(state) = &self.state {
+                        let full = state.window.fullscreen().is_some();
+                        state
+                            .window
+                            .set_fullscreen((!full).then_some(Fullscreen::Borderless(None)));
+                    }
+                }
+                _ => {}
+            },
+            WindowEvent::RedrawRequested => {
+                self.frame();
+                if self.game.finished() {
+                    self.state = None;
+                    event_loop.exit();
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+        if let Some(state) = &self.state {
+            state.window.request_redraw();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The reason stays, the source path goes.
+    #[test]
+    fn window_errors_read_plainly() {
+        assert_eq!(
+            super::without_source_path(
+                "os error at /root/.cargo/registry/src/x/winit-0.30.13/src/platform_impl/linux/mod.rs:765: neither WAYLAND_DISPLAY nor WAYLAND_SOCKET nor DISPLAY is set."
+            ),
+            "neither WAYLAND_DISPLAY nor WAYLAND_SOCKET nor DISPLAY is set."
+        );
+        assert_eq!(super::without_source_path("no display"), "no display");
+    }
+}
