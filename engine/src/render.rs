@@ -1,8 +1,8 @@
 //! The display-list renderer, on wgpu.
 //!
-//! The renderer reads the visible segments of a [`DisplayFile`] in drawing
+//! The renderer reads the visible segments of a [`DisplayFile`](crate::DisplayFile) in drawing
 //! order with their composed transforms, and nothing else of the game. It
-//! draws into any texture view — a window's surface or an [`Offscreen`]
+//! draws into any texture view — a window's surface or an [`Offscreen`](crate::Offscreen)
 //! texture — through the same code, so golden-image tests exercise exactly
 //! what players see.
 //!

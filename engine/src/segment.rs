@@ -1,65 +1,5 @@
-//! The segmented display file: Zoetrope's scene graph.
-//!
-//! A display file is a list of drawing commands ([`Primitive`]s) divided
-//! into named *segments*, as in GKS and the classic textbooks. A game
-//! builds each object of a picture (the hills, the sun, the tree, the bird)
-//! as a segment, then changes the picture by segment operations: hide,
-//! raise, move, delete, or replace a segment with a new version of itself.
-//! The renderer reads the visible segments in priority order, and picking
-//! asks which segment is under a point.
-//!
-//! # The segment table
-//!
-//! Each segment has a row in the table: name, start, size, visibility and
-//! the other attributes. Locations are numbered from
-//! [`FIRST_LOCATION`] (1) as in the textbook, segments lie one after the
-//! other in the order they were created, and the free index is one past the
-//! last command. Deleting a segment leaves its row with size 0 and moves
-//! every later segment's start back by the deleted size — exactly the
-//! textbook's Table 10.3.1.
-//!
-//! # Cost
-//!
-//! The textbook's delete moves every later command. Here each segment owns
-//! its primitives and starts are prefix sums kept in a Fenwick tree, so
-//! delete, replace, rename and attribute changes cost O(size of the segment
-//! touched + log of the number of segments), whatever the size of the file,
-//! while [`DisplayFile::rows`] still reports textbook starts. Rows of
-//! deleted segments are dropped from the table once they outnumber the live
-//! ones (and number at least [`PURGE_MIN_DELETED`]), so a game that deletes
-//! and re-creates segments every tick does not grow the table.
-//!
-//! # Double buffering
-//!
-//! [`DisplayFile::begin_replace`] builds a new version of a segment under a
-//! temporary name, invisibly. When it is closed, it takes the original's
-//! name, attributes and place in one step, so no frame ever shows a
-//! half-built segment (the textbook's Table 10.3.2).
-//!
-//! ```
-//! use zoetrope::{Color, DisplayFile, Primitive};
-//! use zoetrope::glam::Vec2;
-//!
-//! let mut file = DisplayFile::new();
-//! file.create("sun")?;
-//! file.append(Primitive::polygon(
-//!     vec![Vec2::new(0.0, 0.0), Vec2::new(4.0, 0.0), Vec2::new(2.0, 3.0)],
-//!     Color::rgb(255, 200, 0),
-//! ))?;
-//! file.close()?;
-//! assert_eq!(file.pick(Vec2::new(2.0, 1.0)), Some("sun"));
-//!
-//! // Move the sun: build the new version, then swap it in.
-//! file.begin_replace("sun")?;
-//! file.append(Primitive::polygon(
-//!     vec![Vec2::new(10.0, 0.0), Vec2::new(14.0, 0.0), Vec2::new(12.0, 3.0)],
-//!     Color::rgb(255, 200, 0),
-//! ))?;
-//! assert_eq!(file.pick(Vec2::new(12.0, 1.0)), None); // not shown yet
-//! file.close()?;
-//! assert_eq!(file.pick(Vec2::new(12.0, 1.0)), Some("sun"));
-//! # Ok::<(), zoetrope::SegmentError>(())
-//! ```
+//! The segmented display file: Zoetrope's scene graph (the story is on
+//! [`DisplayFile`]).
 
 mod attributes;
 mod error;
@@ -168,7 +108,68 @@ enum Row {
     Deleted(Box<str>),
 }
 
-/// A display file and its segment table. See the [module docs](self).
+/// A display file and its segment table: Zoetrope's scene graph.
+///
+/// A display file is a list of drawing commands ([`Primitive`]s) divided
+/// into named *segments*, as in GKS and the classic textbooks. A game
+/// builds each object of a picture (the hills, the sun, the tree, the bird)
+/// as a segment, then changes the picture by segment operations: hide,
+/// raise, move, delete, or replace a segment with a new version of itself.
+/// The renderer reads the visible segments in priority order, and picking
+/// asks which segment is under a point.
+///
+/// # The segment table
+///
+/// Each segment has a row in the table: name, start, size, visibility and
+/// the other attributes. Locations are numbered from
+/// [`FIRST_LOCATION`] (1) as in the textbook, segments lie one after the
+/// other in the order they were created, and the free index is one past the
+/// last command. Deleting a segment leaves its row with size 0 and moves
+/// every later segment's start back by the deleted size — exactly the
+/// textbook's Table 10.3.1.
+///
+/// # Cost
+///
+/// The textbook's delete moves every later command. Here each segment owns
+/// its primitives and starts are prefix sums kept in a Fenwick tree, so
+/// delete, replace, rename and attribute changes cost O(size of the segment
+/// touched + log of the number of segments), whatever the size of the file,
+/// while [`DisplayFile::rows`] still reports textbook starts. Rows of
+/// deleted segments are dropped from the table once they outnumber the live
+/// ones (and number at least [`PURGE_MIN_DELETED`]), so a game that deletes
+/// and re-creates segments every tick does not grow the table.
+///
+/// # Double buffering
+///
+/// [`DisplayFile::begin_replace`] builds a new version of a segment under a
+/// temporary name, invisibly. When it is closed, it takes the original's
+/// name, attributes and place in one step, so no frame ever shows a
+/// half-built segment (the textbook's Table 10.3.2).
+///
+/// ```
+/// use zoetrope::{Color, DisplayFile, Primitive};
+/// use zoetrope::glam::Vec2;
+///
+/// let mut file = DisplayFile::new();
+/// file.create("sun")?;
+/// file.append(Primitive::polygon(
+///     vec![Vec2::new(0.0, 0.0), Vec2::new(4.0, 0.0), Vec2::new(2.0, 3.0)],
+///     Color::rgb(255, 200, 0),
+/// ))?;
+/// file.close()?;
+/// assert_eq!(file.pick(Vec2::new(2.0, 1.0)), Some("sun"));
+///
+/// // Move the sun: build the new version, then swap it in.
+/// file.begin_replace("sun")?;
+/// file.append(Primitive::polygon(
+///     vec![Vec2::new(10.0, 0.0), Vec2::new(14.0, 0.0), Vec2::new(12.0, 3.0)],
+///     Color::rgb(255, 200, 0),
+/// ))?;
+/// assert_eq!(file.pick(Vec2::new(12.0, 1.0)), None); // not shown yet
+/// file.close()?;
+/// assert_eq!(file.pick(Vec2::new(12.0, 1.0)), Some("sun"));
+/// # Ok::<(), zoetrope::SegmentError>(())
+/// ```
 #[derive(Clone, Debug, Default)]
 pub struct DisplayFile {
     slots: Vec<Slot>,

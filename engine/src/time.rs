@@ -97,6 +97,20 @@ impl ExactSizeIterator for Steps {}
 
 /// An accumulator that turns variable frame times into fixed steps.
 ///
+/// Games render at whatever rate the display and the machine allow, but a
+/// simulation that advances by the wall-clock time of each frame behaves
+/// differently on every run: collisions are missed at low frame rates, and
+/// a replay diverges after a few seconds. [`FixedClock`] separates the two
+/// (G. Fiedler, "Fix Your Timestep!"): frame times are poured into an
+/// accumulator, and the simulation runs whole steps of one fixed `dt` while
+/// the accumulator holds at least one. The remainder, as a fraction of a
+/// step, is the interpolation factor [`FixedClock::alpha`] the renderer uses
+/// to blend the previous and the current state.
+///
+/// The simulation sees only [`Tick`]s — the fixed `dt` and the tick index —
+/// never the wall clock, so the same inputs at the same ticks give the same
+/// state on every run, whatever the frame times were.
+///
 /// Each frame, pass the frame's wall-clock time to [`advance`](Self::advance)
 /// and run the [`Tick`]s it returns, then render with
 /// [`alpha`](Self::alpha). Time is kept in whole nanoseconds, so

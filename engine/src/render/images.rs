@@ -112,7 +112,7 @@ pub(crate) enum AtlasKind {
     Indexed,
 }
 
-/// The registry of a renderer's images. Read by [`Frame::encode`](super::Frame::encode).
+/// The registry of a renderer's images. Read by the frame encoder (`encode.rs`).
 #[derive(Clone, Debug, Default)]
 pub struct Images {
     entries: Vec<Entry>,

@@ -33,7 +33,7 @@ pub const MAX_PALETTES: u32 = 64;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
 pub struct PaletteId(pub u32);
 
-/// Draws display files. See the [module docs](self).
+/// Draws display files. See the [module docs](crate::render).
 ///
 /// ```
 /// use zoetrope::glam::{UVec2, Vec2};

@@ -14,7 +14,7 @@ impl DisplayFile {
         self.pick_in(false, p)
     }
 
-    /// The topmost visible, detectable [screen-layer](Attributes::screen)
+    /// The topmost visible, detectable [screen-layer](crate::Attributes::screen)
     /// segment with a primitive under the layer point `p` (from
     /// [`Camera2d::screen_to_layer`](crate::Camera2d::screen_to_layer)):
     /// a click on the HUD.
