@@ -38,7 +38,6 @@
 //! assert_eq!(file.pick(Vec2::new(x + 1.0, 2.0)), Some("bird"));
 //! # Ok::<(), zoetrope::SegmentError>(())
 //! ```
-#![warn(missing_docs)]
 //!
 //! # Where things are
 //!
@@ -59,18 +58,20 @@
 //! winit or the renderer, so the simulation runs and is tested without a
 //! GPU or a window. From the bottom (ARCHITECTURE.md draws the picture):
 //!
-//! 1. `time`, [`source`] (the lexer and diagnostics every text loader
-//!    shares), and private helpers for files and identities;
-//! 2. `primitive` (colours, primitives, lights) and [`mesh`] (geometry,
-//!    bounds, ray tests);
+//! 0. `time`, and private helpers for bounded file reads and identities;
+//! 1. [`source`] (the lexer and diagnostics every text loader shares) and
+//!    `primitive` (colours, primitives, lights);
+//! 2. [`mesh`]: mesh geometry, bounds, ray tests;
 //! 3. `view`: the 2D and 3D cameras, plain maths;
 //! 4. `segment` (the display file) and [`raster`];
 //! 5. `input`, [`anim`] and [`motion`];
 //! 6. [`behaviour`] and [`model`] (glTF read into the layers below);
 //! 7. [`audio`] and [`profile`];
 //! 8. [`render`], on wgpu;
-//! 9. [`editor`] (in-game overlays) and [`app`] (the window, the loop,
-//!    the headless driver); the [`prelude`] on top.
+//! 9. [`editor`]: in-game overlays;
+//! 10. [`app`]: the window, the loop, the headless driver;
+//! 11. the [`prelude`].
+#![warn(missing_docs)]
 
 mod file;
 mod identity;

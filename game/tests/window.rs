@@ -102,6 +102,96 @@ fn a_click_walks_the_hero() {
     panic!("the hero never arrived, or no screenshot was saved; meadow said: {seen:?}");
 }
 
+/// A resize storm, as a player dragging a window's corner or a tiling
+/// window manager makes one: 120 sizes from 1x1 to the whole 1280x720
+/// screen, 0 to 100 ms apart (a seeded sequence), while Meadow draws. It
+/// stays up, a screenshot afterwards has the last size, and Esc still
+/// ends it with its summary. (Before the surface was configured only at
+/// the start of a frame, 2 runs of 5 crashed configuring it while a
+/// suboptimal frame's texture was held.)
+#[test]
+fn meadow_survives_a_resize_storm() {
+    if !window_tools(&["Xvfb", "xdotool"]) {
+        return;
+    }
+    let (display, _xvfb) = xvfb(84, "1280x720x24");
+    let work = std::env::temp_dir().join(format!("meadow-storm-{}", std::process::id()));
+    std::fs::create_dir_all(&work).unwrap();
+    let (mut app, stdout) = meadow(&display, &work, &[] as &[&str]);
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+            let _ = tx.send(line);
+        }
+    });
+    let xdotool = |args: &[&str]| {
+        Command::new("xdotool")
+            .env("DISPLAY", &display)
+            .args(args)
+            .output()
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
+            .unwrap_or_default()
+    };
+    let deadline = Instant::now() + Duration::from_secs(30);
+    let id = loop {
+        let found = xdotool(&["search", "--name", "Meadow"]);
+        if let Some(id) = found.lines().next().filter(|l| !l.is_empty()) {
+            break id.to_owned();
+        }
+        assert!(Instant::now() < deadline, "no Meadow window within 30 s");
+        std::thread::sleep(Duration::from_millis(200));
+    };
+    let mut seed = 0x5eed_u64;
+    let mut next = move |below: u64| {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (seed >> 33) % below
+    };
+    let mut sizes = vec![(1, 1), (1280, 720), (1, 720), (1280, 1)];
+    sizes.extend((0..116).map(|_| (1 + next(1280), 1 + next(720))));
+    sizes.push((1280, 720));
+    for (i, &(w, h)) in sizes.iter().enumerate() {
+        xdotool(&["windowsize", &id, &w.to_string(), &h.to_string()]);
+        std::thread::sleep(Duration::from_millis(next(101)));
+        let exited = app.0.try_wait().unwrap();
+        assert!(
+            exited.is_none(),
+            "Meadow ended at resize {i} ({w}x{h}): {exited:?}"
+        );
+    }
+    std::thread::sleep(Duration::from_secs(1));
+    press(&display, "F12");
+    let until = Instant::now() + Duration::from_secs(30);
+    let mut seen = Vec::new();
+    let saved = std::iter::from_fn(|| {
+        rx.recv_timeout(until.saturating_duration_since(Instant::now()))
+            .ok()
+    })
+    .inspect(|l| seen.push(l.clone()))
+    .find(|l| l.contains(" saved "));
+    let saved = saved.unwrap_or_else(|| panic!("no screenshot after the storm: {seen:?}"));
+    let name = saved.rsplit(' ').next().unwrap();
+    let shot = image::open(work.join(name)).expect("the screenshot is a PNG");
+    assert_eq!((shot.width(), shot.height()), (1280, 720));
+    press(&display, "Escape");
+    let until = Instant::now() + Duration::from_secs(20);
+    let summary = std::iter::from_fn(|| {
+        rx.recv_timeout(until.saturating_duration_since(Instant::now()))
+            .ok()
+    })
+    .find(|l| l.starts_with("meadow: frames "))
+    .expect("a summary line within 20 s of Esc");
+    let frames: u64 = summary["meadow: frames ".len()..]
+        .split(|c: char| !c.is_ascii_digit())
+        .next()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(0);
+    assert!(frames > 30, "{summary}");
+    assert!(app.0.wait().unwrap().success());
+    std::fs::remove_dir_all(&work).ok();
+}
+
 /// The window shows what headless rendering shows: the walkthrough played
 /// in a window, one 1/60 s step a frame, gives at ticks 120, 600 and 700
 /// whole frames that match the headless references of the same ticks

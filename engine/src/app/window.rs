@@ -50,9 +50,52 @@ pub(super) fn without_source_path(message: &str) -> String {
 pub(super) struct WindowState {
     pub(super) window: Arc<Window>,
     pub(super) surface: wgpu::Surface<'static>,
+    /// What the surface should be configured as: the window's size and
+    /// the present mode, as they last changed.
     pub(super) surface_config: wgpu::SurfaceConfiguration,
+    /// The surface is not configured as `surface_config` says yet.
+    /// Configuring waits for the start of a frame, when no frame's
+    /// texture is held: wgpu forbids configuring while one is (and
+    /// panicked, in a resize storm, on a suboptimal frame), and a storm
+    /// of resize events between two frames costs one configuration.
+    pub(super) stale: bool,
     pub(super) gpu: Gpu,
     pub(super) renderer: Renderer,
+}
+
+impl WindowState {
+    /// Configures the surface if it is stale and the window has an area
+    /// (a minimised window has none: it waits until it has).
+    fn configure_if_stale(&mut self) {
+        let c = &mut self.surface_config;
+        if !self.stale || c.width == 0 || c.height == 0 {
+            return;
+        }
+        // A window larger than the device's textures (a huge screen, a
+        // window manager's odd size) draws at the largest it can.
+        let max = self.gpu.device.limits().max_texture_dimension_2d;
+        c.width = c.width.min(max);
+        c.height = c.height.min(max);
+        self.surface.configure(&self.gpu.device, c);
+        self.stale = false;
+    }
+}
+
+/// Logs the device's validation and out-of-memory errors instead of
+/// wgpu's default, which panics: in a player's window a wrong frame is
+/// skipped and the game goes on. Each distinct message is logged once
+/// (the first 64), so an error every frame does not flood the log.
+/// Headless runs and tests keep the default: there an error should stop
+/// the run.
+fn survive_gpu_errors(device: &wgpu::Device) {
+    let seen = std::sync::Mutex::new(std::collections::HashSet::new());
+    device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+        let message = e.to_string();
+        let mut seen = seen.lock().unwrap_or_else(|p| p.into_inner());
+        if seen.len() < 64 && seen.insert(message.clone()) {
+            log::error!("zoetrope: the GPU reported an error; the game goes on: {message}");
+        }
+    }));
 }
 
 pub(super) struct WindowApp<G> {
@@ -92,6 +135,7 @@ impl<G: Game> WindowApp<G> {
             .create_surface(window.clone())
             .map_err(RenderError::from)?;
         let gpu = pollster::block_on(Gpu::with_instance(instance, Some(&surface)))?;
+        survive_gpu_errors(&gpu.device);
         let caps = surface.get_capabilities(&gpu.adapter);
         // An 8-bit format, linear unless linear-light blending is asked
         // for: colours are then stored as authored, and blending is half
@@ -147,6 +191,7 @@ impl<G: Game> WindowApp<G> {
             window,
             surface,
             surface_config,
+            stale: false,
             gpu,
             renderer,
         })
@@ -180,19 +225,18 @@ impl<G: Game> WindowApp<G> {
         if c.width == 0 || c.height == 0 {
             return; // minimised
         }
+        state.configure_if_stale();
         let frame = match state.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f) => f,
+            // Drawn as it is; the surface is configured afresh next frame,
+            // once this frame's texture has been presented.
             wgpu::CurrentSurfaceTexture::Suboptimal(f) => {
-                state
-                    .surface
-                    .configure(&state.gpu.device, &state.surface_config);
+                state.stale = true;
                 f
             }
             wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                state
-                    .surface
-                    .configure(&state.gpu.device, &state.surface_config);
+                state.stale = true;
                 return;
             }
             wgpu::CurrentSurfaceTexture::Validation => {
@@ -207,7 +251,9 @@ impl<G: Game> WindowApp<G> {
             self.game.prepare_profiled(&mut state.renderer, p)
         });
         let (file, camera) = self.game.scene();
-        let size = UVec2::new(state.surface_config.width, state.surface_config.height);
+        // The texture's own size: a suboptimal frame may still have the
+        // size from before a resize.
+        let size = UVec2::new(frame.texture.width(), frame.texture.height());
         p.scope("render", |_| {
             state.renderer.render(file, camera, &view, size)
         });
@@ -242,11 +288,7 @@ impl<G: Game> WindowApp<G> {
         };
         self.config.vsync = !self.config.vsync;
         state.surface_config.present_mode = present_mode(self.config.vsync);
-        if state.surface_config.width > 0 && state.surface_config.height > 0 {
-            state
-                .surface
-                .configure(&state.gpu.device, &state.surface_config);
-        }
+        state.stale = true;
         log::info!(
             "zoetrope: vsync {}",
             if self.config.vsync { "on" } else { "off" }
@@ -305,11 +347,7 @@ impl<G: Game> ApplicationHandler for WindowApp<G> {
                 if let Some(state) = &mut self.state {
                     state.surface_config.width = size.width;
                     state.surface_config.height = size.height;
-                    if size.width > 0 && size.height > 0 {
-                        state
-                            .surface
-                            .configure(&state.gpu.device, &state.surface_config);
-                    }
+                    state.stale = true;
                 }
             }
             WindowEvent::KeyboardInput {
