@@ -219,14 +219,17 @@ fn beyond_the_gate_fed_farmer_end_screen_and_again() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// A first run on a machine with no display and no sound card says so in
-/// at most three lines before the summary: no ALSA noise, no source paths.
+/// A first run on a machine with no display, no sound card and no
+/// runtime folder (a plain shell, a container) says so in at most three
+/// lines before the summary: no ALSA noise, no source paths, no driver
+/// complaining that `XDG_RUNTIME_DIR` is not set (the engine gives it one).
 #[test]
 fn a_quiet_first_run() {
     let out = Command::new(env!("CARGO_BIN_EXE_meadow"))
         .current_dir(repo())
         .env_remove("DISPLAY")
         .env_remove("WAYLAND_DISPLAY")
+        .env_remove("XDG_RUNTIME_DIR")
         .env_remove("MEADOW_LOG")
         .output()
         .expect("meadow runs");
@@ -241,6 +244,7 @@ fn a_quiet_first_run() {
     );
     assert!(!text.contains(".rs:"), "a source path: {text}");
     assert!(!text.contains("ALSA lib"), "{text}");
+    assert!(!text.contains("XDG_RUNTIME_DIR"), "{text}");
 }
 
 /// "The gate is locked." is said at the gate, after walking there, not
