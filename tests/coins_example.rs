@@ -103,3 +103,52 @@ fn played_in_a_window_recorded_and_replayed() {
     assert_eq!(replayed.trim(), "coins: 1", "{text}");
     std::fs::remove_file(&recording).ok();
 }
+
+/// A run killed outright (SIGKILL: a crash, a frozen machine) still
+/// leaves its recording: the header, every event up to the kill, and it
+/// replays headless to the same end. The mouse keeps moving until the
+/// kill, so the recording reaches past the hero picking the coin up.
+#[test]
+fn a_killed_run_leaves_a_recording_that_replays() {
+    if !support::window_tools(&["Xvfb", "xdotool"]) {
+        return;
+    }
+    let (display, _xvfb) = support::xvfb(64, "1280x720x24");
+    let recording =
+        std::env::temp_dir().join(format!("coins-killed-{}.replay", std::process::id()));
+    let child = Command::new(example())
+        .env("DISPLAY", &display)
+        .args(["--record", recording.to_str().unwrap()])
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut app = support::Killed(child);
+    let xdotool = |args: &[&str]| {
+        let _ = Command::new("xdotool")
+            .env("DISPLAY", &display)
+            .args(args)
+            .status();
+    };
+    for _ in 0..4 {
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        xdotool(&["mousemove", "1160", "600", "click", "1"]);
+    }
+    for i in 0..28 {
+        std::thread::sleep(std::time::Duration::from_millis(250));
+        let x = if i % 2 == 0 { "600" } else { "700" };
+        xdotool(&["mousemove", x, "300"]);
+    }
+    app.0.kill().unwrap();
+    let status = app.0.wait().unwrap();
+    assert!(!status.success(), "{status:?}");
+    let text = std::fs::read_to_string(&recording).unwrap();
+    assert!(text.starts_with("# Input recorded by zoetrope"), "{text}");
+    assert!(text.contains(" press MouseLeft\n"), "{text}");
+    assert!(
+        !text.contains(" end\n"),
+        "a killed run writes no end: {text}"
+    );
+    let replayed = coins(&["--headless", "--replay", recording.to_str().unwrap()]);
+    assert_eq!(replayed.trim(), "coins: 1", "{text}");
+    std::fs::remove_file(&recording).ok();
+}

@@ -180,14 +180,17 @@ pub struct AppConfig {
     /// video, comparing a window with headless frames). `None`, the
     /// default, plays in real time.
     pub frame_time: Option<Duration>,
-    /// Write every tick's input to this file when the run ends, in the
-    /// [`Commands`] format: what [`replay`](Self::replay) plays back.
+    /// Write every tick's input to this file, in the [`Commands`] format:
+    /// what [`replay`](Self::replay) plays back. It is written as the run
+    /// goes (the header at the start, each tick's events as they are
+    /// sampled, an `end` line when the run stops), so a run that crashes
+    /// or is killed leaves a recording up to its last event.
     pub record: Option<PathBuf>,
     /// Blend in linear light (an sRGB target) instead of in display space
     /// (a linear target holding colours as authored, the default): see
     /// the [render module](crate::render) for what each means and costs.
     pub linear_blending: bool,
-    /// InputFeed the game this recorded input instead of the window's (or,
+    /// Feed the game this recorded input instead of the window's (or,
     /// headless, instead of none): the run then repeats the recorded one
     /// tick for tick. The window still answers Esc, F10 and F11.
     pub replay: Option<Commands>,
@@ -259,7 +262,7 @@ pub struct RunOptions {
     /// frames without a replay)
     #[arg(long, value_name = "N")]
     pub frames: Option<u32>,
-    /// InputFeed this recorded input to the game instead of the window's
+    /// Feed this recorded input to the game instead of the window's
     #[arg(long, value_name = "FILE")]
     pub replay: Option<PathBuf>,
     /// Record this run's input to FILE when it ends

@@ -17,6 +17,7 @@ mod goal;
 mod id;
 mod stage;
 
+pub(crate) use commands::input_lines;
 pub use commands::{Command, Commands, Expectation};
 pub use floor::{Floor, FloorError, Gate, Route, WalkBox};
 pub use goal::{Event, Goal, GoalFailure, Status};

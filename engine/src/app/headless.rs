@@ -27,7 +27,7 @@ pub fn run_headless<G: Game>(
     let mut clock = FixedClock::new(config.step_hz);
     let mut profiler = app_profiler(config);
     profiler.set_gpu_timing(gpu_timing(config, &mut renderer));
-    let mut feed = InputFeed::new(config, config.size, 1.0);
+    let mut feed = InputFeed::new(config, config.size, 1.0)?;
     for _ in 0..frames {
         profiler.begin_frame();
         update(&mut profiler, &mut clock, frame_time, &mut feed, game);

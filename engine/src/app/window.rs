@@ -9,11 +9,12 @@ use super::*;
 /// its report). F11 toggles full screen, F10 toggles vsync.
 pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<G, AppError> {
     prepare_driver_environment();
+    let feed = InputFeed::new(&config, config.size, 1.0)?;
     let event_loop =
         EventLoop::new().map_err(|e| AppError::Window(without_source_path(&e.to_string())))?;
     let mut app = WindowApp {
         clock: FixedClock::new(config.step_hz),
-        feed: InputFeed::new(&config, config.size, 1.0),
+        feed,
         profiler: app_profiler(&config),
         events_time: Duration::ZERO,
         config,

@@ -163,27 +163,7 @@ impl Commands {
     /// The input events as lines of this format (what a recording
     /// writes): numbers in the shortest form that reads back exactly.
     pub fn input_text(&self) -> String {
-        let mut out = String::new();
-        for (tick, e) in &self.input {
-            let _ = match e {
-                InputEvent::Window { size, scale } => {
-                    writeln!(out, "{tick} window {} {} {scale}", size.x, size.y)
-                }
-                InputEvent::Cursor(p) => writeln!(out, "{tick} cursor {} {}", p.x, p.y),
-                InputEvent::Press(c) | InputEvent::Release(c) => match c.name() {
-                    Some(name) => {
-                        let verb = if matches!(e, InputEvent::Press(_)) {
-                            "press"
-                        } else {
-                            "release"
-                        };
-                        writeln!(out, "{tick} {verb} {name}")
-                    }
-                    None => Ok(()),
-                },
-                InputEvent::Wheel(d) => writeln!(out, "{tick} wheel {} {}", d.x, d.y),
-            };
-        }
+        let mut out = input_lines(&self.input);
         if let Some(t) = self.stop {
             let _ = writeln!(out, "{t} end");
         }
@@ -207,6 +187,33 @@ impl Commands {
         let input = self.input.last().map_or(0, |(t, _)| *t);
         goals.max(input).max(self.stop.unwrap_or(0))
     }
+}
+
+/// Input events as lines of the format (see [`Commands`]), in order:
+/// what a recording writes as the run goes.
+pub(crate) fn input_lines(events: &[(u64, InputEvent)]) -> String {
+    let mut out = String::new();
+    for (tick, e) in events {
+        let _ = match e {
+            InputEvent::Window { size, scale } => {
+                writeln!(out, "{tick} window {} {} {scale}", size.x, size.y)
+            }
+            InputEvent::Cursor(p) => writeln!(out, "{tick} cursor {} {}", p.x, p.y),
+            InputEvent::Press(c) | InputEvent::Release(c) => match c.name() {
+                Some(name) => {
+                    let verb = if matches!(e, InputEvent::Press(_)) {
+                        "press"
+                    } else {
+                        "release"
+                    };
+                    writeln!(out, "{tick} {verb} {name}")
+                }
+                None => Ok(()),
+            },
+            InputEvent::Wheel(d) => writeln!(out, "{tick} wheel {} {}", d.x, d.y),
+        };
+    }
+    out
 }
 
 /// Command text without a file (named `<commands>` in messages).
