@@ -8,6 +8,10 @@ mod support;
 use std::path::PathBuf;
 use std::process::Command;
 
+/// One window at a time: two games starting at once on two cores (and a
+/// software rasterizer) can miss each other's clicks' timing.
+static ONE_WINDOW: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn example() -> PathBuf {
     support::example("coins")
 }
@@ -57,6 +61,7 @@ fn played_in_a_window_recorded_and_replayed() {
     if !support::window_tools(&["Xvfb", "xdotool"]) {
         return;
     }
+    let _one = ONE_WINDOW.lock().unwrap_or_else(|p| p.into_inner());
     let (display, _xvfb) = support::xvfb(60, "1280x720x24");
     let recording =
         std::env::temp_dir().join(format!("coins-window-{}.replay", std::process::id()));
@@ -113,6 +118,7 @@ fn a_killed_run_leaves_a_recording_that_replays() {
     if !support::window_tools(&["Xvfb", "xdotool"]) {
         return;
     }
+    let _one = ONE_WINDOW.lock().unwrap_or_else(|p| p.into_inner());
     let (display, _xvfb) = support::xvfb(64, "1280x720x24");
     let recording =
         std::env::temp_dir().join(format!("coins-killed-{}.replay", std::process::id()));
@@ -151,4 +157,35 @@ fn a_killed_run_leaves_a_recording_that_replays() {
     let replayed = coins(&["--headless", "--replay", recording.to_str().unwrap()]);
     assert_eq!(replayed.trim(), "coins: 1", "{text}");
     std::fs::remove_file(&recording).ok();
+}
+
+/// A screenshot that cannot be written is an error naming its path (not
+/// the GPU), and nothing half-written is left: into a missing folder,
+/// and onto a full device, which stays a device.
+#[test]
+fn a_screenshot_that_cannot_be_written_names_its_path() {
+    let mut paths = vec!["/no/such/folder/last.png"];
+    if std::path::Path::new("/dev/full").exists() {
+        paths.push("/dev/full");
+    }
+    for path in paths {
+        let out = Command::new(example())
+            .args(["--headless", "--frames", "2", "--screenshot", path])
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{path}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            stderr.contains(&format!("{path}: cannot write the file: ")),
+            "{stderr}"
+        );
+        assert!(!stderr.contains("read back"), "{stderr}");
+    }
+    assert!(!std::path::Path::new("/no/such/folder").exists());
+    #[cfg(target_os = "linux")]
+    if std::path::Path::new("/dev/full").exists() {
+        use std::os::unix::fs::FileTypeExt;
+        let meta = std::fs::metadata("/dev/full").unwrap();
+        assert!(meta.file_type().is_char_device());
+    }
 }

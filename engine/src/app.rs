@@ -234,6 +234,46 @@ pub enum AppError {
         /// Why.
         source: std::io::Error,
     },
+    /// A file the run writes (a screenshot, a profile) could not be
+    /// written: a missing folder, a full disk. Nothing half-written is
+    /// left under its name.
+    #[error("{path}: cannot write the file: {source}")]
+    Write {
+        /// The file.
+        path: String,
+        /// Why.
+        source: std::io::Error,
+    },
+}
+
+/// Writes `bytes` to `path` whole or not at all, as the engine writes its
+/// own files (screenshots, the timeline editor's scripts): into a file
+/// beside it, synced, then renamed over it, so a full disk, a missing
+/// folder or a crash part way leaves what `path` held before and nothing
+/// half-written. The error names the path.
+pub fn write_file(path: impl AsRef<std::path::Path>, bytes: &[u8]) -> Result<(), AppError> {
+    let path = path.as_ref();
+    crate::file::write_whole(path, bytes).map_err(|source| AppError::Write {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
+/// Writes `image` to `path` as a PNG, whole or not at all (as
+/// [`write_file`] does).
+pub fn write_png(
+    path: impl AsRef<std::path::Path>,
+    image: &image::RgbaImage,
+) -> Result<(), AppError> {
+    let path = path.as_ref();
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image
+        .write_to(&mut bytes, image::ImageFormat::Png)
+        .map_err(|e| AppError::Write {
+            path: path.display().to_string(),
+            source: std::io::Error::other(e),
+        })?;
+    write_file(path, &bytes.into_inner())
 }
 
 /// The command line every game gets, for [`RunOptions::run`]: play in a
@@ -296,9 +336,7 @@ impl RunOptions {
             Duration::from_nanos(1_000_000_000u64.div_ceil(u64::from(config.step_hz.max(1))));
         let last = run_headless(&config, &mut game, frames, step)?;
         if let Some(path) = &self.screenshot {
-            last.save(path).map_err(|e| {
-                AppError::Render(RenderError::Readback(format!("{}: {e}", path.display())))
-            })?;
+            write_png(path, &last)?;
         }
         Ok(game)
     }

@@ -371,7 +371,7 @@ impl TimelineEditor {
                 source,
             }
         })?;
-        write_replacing(&self.path, &text)
+        crate::file::write_whole(&self.path, text.as_bytes())
             .map_err(|source| TimelineError::Write { path, source })?;
         self.text = text;
         Ok(())
@@ -382,16 +382,4 @@ impl TimelineEditor {
         self.frame = self.frame.min(self.view.last_frame);
         self.edits += 1;
     }
-}
-
-/// Writes `text` to `path` through a file beside it renamed over it, so
-/// a failed write leaves the old script whole.
-fn write_replacing(path: &Path, text: &str) -> std::io::Result<()> {
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".edit");
-    let tmp = PathBuf::from(tmp);
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, path).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp);
-    })
 }

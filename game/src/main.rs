@@ -151,10 +151,10 @@ fn headless(o: &Options) -> Result<ExitCode, String> {
 fn report(game: &Meadow, o: &Options) -> Result<(), String> {
     if let Some((trace, csv)) = game.profile() {
         if let Some(p) = &o.profile {
-            std::fs::write(p, trace).map_err(|e| format!("{}: {e}", p.display()))?;
+            zoetrope::app::write_file(p, trace.as_bytes()).map_err(|e| e.to_string())?;
         }
         if let Some(p) = &o.profile_csv {
-            std::fs::write(p, csv).map_err(|e| format!("{}: {e}", p.display()))?;
+            zoetrope::app::write_file(p, csv.as_bytes()).map_err(|e| e.to_string())?;
         }
     }
     match game.times.summary() {
@@ -228,9 +228,7 @@ fn timeline_png(script: &Path, out: &Path, cursor: u32) -> Result<ExitCode, Stri
     let camera = Camera2d::new(size.x as f32, size.y as f32);
     renderer.render(&file, &camera, target.view(), size);
     let image = target.read(&gpu).map_err(|e| e.to_string())?;
-    image
-        .save(out)
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    zoetrope::app::write_png(out, &image).map_err(|e| e.to_string())?;
     println!("{}: the timeline of {}", out.display(), script.display());
     Ok(ExitCode::SUCCESS)
 }

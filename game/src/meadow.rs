@@ -442,8 +442,11 @@ impl Game for Meadow {
             let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
             let saved = folder
                 .map_or(Ok(()), std::fs::create_dir_all)
-                .map_err(image::ImageError::IoError)
-                .and_then(|()| image.save(path));
+                .map_err(|source| zoetrope::app::AppError::Write {
+                    path: path.display().to_string(),
+                    source,
+                })
+                .and_then(|()| zoetrope::app::write_png(path, &image));
             match saved {
                 // F12's toast said where; the log and stdout say it too.
                 Ok(()) if folder == Some(Path::new(SCREENSHOTS)) => {
@@ -454,7 +457,7 @@ impl Game for Meadow {
                         println!("meadow: {tick} saved {}", path.display());
                     }
                 }
-                Err(e) => eprintln!("meadow: {}: {e}", path.display()),
+                Err(e) => eprintln!("meadow: {e}"),
             }
         }
         self.screenshots.retain(|(t, _)| *t > tick);

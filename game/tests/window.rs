@@ -16,11 +16,23 @@ use std::sync::mpsc;
 use std::time::{Duration, Instant};
 use support::{Killed, window_tools, xvfb};
 
+/// One Meadow window at a time: three at once on two cores (and a
+/// software rasterizer) starve each other's start-up past the tests'
+/// deadlines.
+static ONE_WINDOW: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn one_window() -> std::sync::MutexGuard<'static, ()> {
+    ONE_WINDOW
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
 #[test]
 fn a_click_walks_the_hero() {
     if !window_tools(&["Xvfb", "xdotool"]) {
         return;
     }
+    let _one = one_window();
     let (display, _xvfb) = xvfb(80, "1280x720x24");
     let work = std::env::temp_dir().join(format!("meadow-window-{}", std::process::id()));
     std::fs::create_dir_all(&work).unwrap();
@@ -114,6 +126,7 @@ fn meadow_survives_a_resize_storm() {
     if !window_tools(&["Xvfb", "xdotool"]) {
         return;
     }
+    let _one = one_window();
     let (display, _xvfb) = xvfb(84, "1280x720x24");
     let work = std::env::temp_dir().join(format!("meadow-storm-{}", std::process::id()));
     std::fs::create_dir_all(&work).unwrap();
@@ -132,13 +145,22 @@ fn meadow_survives_a_resize_storm() {
             .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
             .unwrap_or_default()
     };
-    let deadline = Instant::now() + Duration::from_secs(30);
+    let deadline = Instant::now() + Duration::from_secs(90);
     let id = loop {
         let found = xdotool(&["search", "--name", "Meadow"]);
         if let Some(id) = found.lines().next().filter(|l| !l.is_empty()) {
             break id.to_owned();
         }
-        assert!(Instant::now() < deadline, "no Meadow window within 30 s");
+        let said: Vec<String> = rx.try_iter().collect();
+        let exited = app.0.try_wait().unwrap();
+        assert!(
+            exited.is_none(),
+            "Meadow ended before its window came: {said:?}"
+        );
+        assert!(
+            Instant::now() < deadline,
+            "no Meadow window within 90 s: {said:?}"
+        );
         std::thread::sleep(Duration::from_millis(200));
     };
     let mut seed = 0x5eed_u64;
@@ -204,6 +226,7 @@ fn window_frames_are_the_headless_frames() {
     if !window_tools(&["Xvfb", "xdotool"]) {
         return;
     }
+    let _one = one_window();
     // The screen is larger than the window, and the pointer is parked
     // outside it, so no hover highlight appears that headless lacks.
     let (display, _xvfb) = xvfb(90, "1400x800x24");
