@@ -52,6 +52,51 @@ fn the_command_line_is_documented() {
     }
 }
 
+/// The coins example playing in a window under Xvfb, recording its
+/// input, its coin clicked a few times while the window comes up.
+struct RecordedRun {
+    app: support::Killed,
+    recording: PathBuf,
+    display: String,
+    _xvfb: support::Killed,
+}
+
+impl RecordedRun {
+    /// Starts it on display `first` (see `support::xvfb`), recording to
+    /// `NAME-PID.replay` in the temporary folder.
+    fn start(first: u32, name: &str, stdout: std::process::Stdio) -> RecordedRun {
+        let (display, xvfb) = support::xvfb(first, "1280x720x24");
+        let recording = std::env::temp_dir().join(format!("{name}-{}.replay", std::process::id()));
+        let child = Command::new(example())
+            .env("DISPLAY", &display)
+            .args(["--record", recording.to_str().unwrap()])
+            .stdout(stdout)
+            .spawn()
+            .unwrap();
+        let run = RecordedRun {
+            app: support::Killed(child),
+            recording,
+            display,
+            _xvfb: xvfb,
+        };
+        // The window fills the screen's top-left (no window manager): the
+        // coin at world (290, 150) of the 320x180 screen is pixel (1160, 600).
+        for _ in 0..4 {
+            std::thread::sleep(std::time::Duration::from_millis(1500));
+            run.xdotool(&["mousemove", "1160", "600", "click", "1"]);
+        }
+        run
+    }
+
+    /// Runs xdotool on the run's display.
+    fn xdotool(&self, args: &[&str]) {
+        let _ = Command::new("xdotool")
+            .env("DISPLAY", &self.display)
+            .args(args)
+            .status();
+    }
+}
+
 /// As a player would: in a real window (Xvfb), a click on the coin, Esc;
 /// the game says it got the coin, and the input it recorded replays
 /// headless to the same end. Without Xvfb or xdotool it fails under CI
@@ -62,32 +107,10 @@ fn played_in_a_window_recorded_and_replayed() {
         return;
     }
     let _one = ONE_WINDOW.lock().unwrap_or_else(|p| p.into_inner());
-    let (display, _xvfb) = support::xvfb(60, "1280x720x24");
-    let recording =
-        std::env::temp_dir().join(format!("coins-window-{}.replay", std::process::id()));
-    let child = Command::new(example())
-        .env("DISPLAY", &display)
-        .args(["--record", recording.to_str().unwrap()])
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let app = support::Killed(child);
-    let xdotool = |args: &[&str]| {
-        let _ = Command::new("xdotool")
-            .env("DISPLAY", &display)
-            .args(args)
-            .status();
-    };
-    // The window fills the screen's top-left (no window manager): the
-    // coin at world (290, 150) of the 320x180 screen is pixel (1160, 600).
-    // Click it a few times while the window comes up, give the hero time
-    // to walk there, then Esc.
-    for _ in 0..4 {
-        std::thread::sleep(std::time::Duration::from_millis(1500));
-        xdotool(&["mousemove", "1160", "600", "click", "1"]);
-    }
+    let mut run = RecordedRun::start(60, "coins-window", std::process::Stdio::piped());
+    // Give the hero time to walk to the coin, then Esc.
     std::thread::sleep(std::time::Duration::from_secs(6));
-    xdotool(&[
+    run.xdotool(&[
         "search",
         "--name",
         "Zoetrope",
@@ -96,17 +119,16 @@ fn played_in_a_window_recorded_and_replayed() {
         "key",
         "Escape",
     ]);
-    let mut app = app;
-    let out = std::io::read_to_string(app.0.stdout.take().unwrap()).unwrap();
+    let out = std::io::read_to_string(run.app.0.stdout.take().unwrap()).unwrap();
     assert_eq!(out.trim(), "coins: 1");
-    let text = std::fs::read_to_string(&recording).unwrap();
+    let text = std::fs::read_to_string(&run.recording).unwrap();
     assert!(
         text.contains(" press MouseLeft\n") && text.contains(" end\n"),
         "{text}"
     );
-    let replayed = coins(&["--headless", "--replay", recording.to_str().unwrap()]);
+    let replayed = coins(&["--headless", "--replay", run.recording.to_str().unwrap()]);
     assert_eq!(replayed.trim(), "coins: 1", "{text}");
-    std::fs::remove_file(&recording).ok();
+    std::fs::remove_file(&run.recording).ok();
 }
 
 /// A run killed outright (SIGKILL: a crash, a frozen machine) still
@@ -119,44 +141,25 @@ fn a_killed_run_leaves_a_recording_that_replays() {
         return;
     }
     let _one = ONE_WINDOW.lock().unwrap_or_else(|p| p.into_inner());
-    let (display, _xvfb) = support::xvfb(64, "1280x720x24");
-    let recording =
-        std::env::temp_dir().join(format!("coins-killed-{}.replay", std::process::id()));
-    let child = Command::new(example())
-        .env("DISPLAY", &display)
-        .args(["--record", recording.to_str().unwrap()])
-        .stdout(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut app = support::Killed(child);
-    let xdotool = |args: &[&str]| {
-        let _ = Command::new("xdotool")
-            .env("DISPLAY", &display)
-            .args(args)
-            .status();
-    };
-    for _ in 0..4 {
-        std::thread::sleep(std::time::Duration::from_millis(1500));
-        xdotool(&["mousemove", "1160", "600", "click", "1"]);
-    }
+    let mut run = RecordedRun::start(64, "coins-killed", std::process::Stdio::null());
     for i in 0..28 {
         std::thread::sleep(std::time::Duration::from_millis(250));
         let x = if i % 2 == 0 { "600" } else { "700" };
-        xdotool(&["mousemove", x, "300"]);
+        run.xdotool(&["mousemove", x, "300"]);
     }
-    app.0.kill().unwrap();
-    let status = app.0.wait().unwrap();
+    run.app.0.kill().unwrap();
+    let status = run.app.0.wait().unwrap();
     assert!(!status.success(), "{status:?}");
-    let text = std::fs::read_to_string(&recording).unwrap();
+    let text = std::fs::read_to_string(&run.recording).unwrap();
     assert!(text.starts_with("# Input recorded by zoetrope"), "{text}");
     assert!(text.contains(" press MouseLeft\n"), "{text}");
     assert!(
         !text.contains(" end\n"),
         "a killed run writes no end: {text}"
     );
-    let replayed = coins(&["--headless", "--replay", recording.to_str().unwrap()]);
+    let replayed = coins(&["--headless", "--replay", run.recording.to_str().unwrap()]);
     assert_eq!(replayed.trim(), "coins: 1", "{text}");
-    std::fs::remove_file(&recording).ok();
+    std::fs::remove_file(&run.recording).ok();
 }
 
 /// A screenshot that cannot be written is an error naming its path (not

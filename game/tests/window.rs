@@ -37,12 +37,7 @@ fn a_click_walks_the_hero() {
     let work = std::env::temp_dir().join(format!("meadow-window-{}", std::process::id()));
     std::fs::create_dir_all(&work).unwrap();
     let (_app, stdout) = meadow(&display, &work, &["--profile-csv", "frames.csv"]);
-    let (tx, rx) = mpsc::channel();
-    std::thread::spawn(move || {
-        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
-            let _ = tx.send(line);
-        }
-    });
+    let rx = lines(stdout);
     // The window fills the screen's top-left 1280x720 (no window manager):
     // world point (320, 280) of the 640x360 screen is pixel (640, 560).
     let deadline = Instant::now() + Duration::from_secs(60);
@@ -115,7 +110,7 @@ fn a_click_walks_the_hero() {
 }
 
 /// A resize storm, as a player dragging a window's corner or a tiling
-/// window manager makes one: 120 sizes from 1x1 to the whole 1280x720
+/// window manager makes one: 124 sizes from 1x1 to the whole 1280x720
 /// screen, 0 to 100 ms apart (a seeded sequence), while Meadow draws. It
 /// stays up, a screenshot afterwards has the last size, and Esc still
 /// ends it with its summary. (Before the surface was configured only at
@@ -131,12 +126,7 @@ fn meadow_survives_a_resize_storm() {
     let work = std::env::temp_dir().join(format!("meadow-storm-{}", std::process::id()));
     std::fs::create_dir_all(&work).unwrap();
     let (mut app, stdout) = meadow(&display, &work, &[] as &[&str]);
-    let (tx, rx) = mpsc::channel();
-    std::thread::spawn(move || {
-        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
-            let _ = tx.send(line);
-        }
-    });
+    let rx = lines(stdout);
     let xdotool = |args: &[&str]| {
         Command::new("xdotool")
             .env("DISPLAY", &display)
@@ -294,6 +284,17 @@ fn meadow(
         .expect("start meadow");
     let stdout = child.stdout.take().unwrap();
     (Killed(child), stdout)
+}
+
+/// The lines Meadow prints, as they come, read on a thread of their own.
+fn lines(stdout: std::process::ChildStdout) -> mpsc::Receiver<String> {
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+            let _ = tx.send(line);
+        }
+    });
+    rx
 }
 
 /// Presses `key` in Meadow's window. There is no window manager, so the
