@@ -194,6 +194,12 @@ pub struct AppConfig {
     /// headless, instead of none): the run then repeats the recorded one
     /// tick for tick. The window still answers Esc, F10 and F11.
     pub replay: Option<Commands>,
+    /// Destroy the GPU device once, in the first frame at or after this
+    /// tick, as a driver reset or an unplugged GPU would: the run goes on
+    /// on a new device, with everything the game registered uploaded
+    /// again ([`Renderer::move_to`]). For testing that a game survives
+    /// it; `None`, the default, never does.
+    pub lose_device_at: Option<u64>,
 }
 
 impl Default for AppConfig {
@@ -209,6 +215,7 @@ impl Default for AppConfig {
             record: None,
             replay: None,
             linear_blending: false,
+            lose_device_at: None,
         }
     }
 }
@@ -233,6 +240,19 @@ pub enum AppError {
         path: String,
         /// Why.
         source: std::io::Error,
+    },
+    /// The game's code panicked (in `update` or `prepare`): the run ends
+    /// there, the recording, if one was asked for, ends at that tick, so
+    /// replaying it reproduces the panic. (A game built with
+    /// `panic = "abort"` ends at once instead.)
+    #[error("the game panicked at tick {tick}: {message}{}", replay_hint(recording.as_deref()))]
+    Panicked {
+        /// The tick being updated (or, in `prepare`, the last one).
+        tick: u64,
+        /// What the panic said.
+        message: String,
+        /// Where the input up to that tick is recorded.
+        recording: Option<PathBuf>,
     },
     /// A file the run writes (a screenshot, a profile) could not be
     /// written: a missing folder, a full disk. Nothing half-written is
@@ -285,6 +305,8 @@ pub fn write_png(
 /// mygame --headless --replay walk.replay   replay it offscreen, tick for tick
 ///        --frames N                        stop after N frames
 ///        --screenshot last.png             headless: save the last frame
+/// mygame --lose-device 300                 destroy the GPU device at tick
+///                                          300, to see the game survive it
 /// ```
 ///
 /// It is a `clap` parser: `RunOptions::parse()` reads the process's
@@ -305,12 +327,15 @@ pub struct RunOptions {
     /// Feed this recorded input to the game instead of the window's
     #[arg(long, value_name = "FILE")]
     pub replay: Option<PathBuf>,
-    /// Record this run's input to FILE when it ends
+    /// Record this run's input to FILE, written as the run goes
     #[arg(long, value_name = "FILE")]
     pub record: Option<PathBuf>,
     /// Headless: save the last frame to this PNG
     #[arg(long, value_name = "PNG")]
     pub screenshot: Option<PathBuf>,
+    /// Destroy the GPU device at TICK, to see the game survive it
+    #[arg(long, value_name = "TICK")]
+    pub lose_device: Option<u64>,
 }
 
 impl RunOptions {
@@ -322,6 +347,7 @@ impl RunOptions {
             config.replay = Some(Commands::load(path)?);
         }
         config.record = self.record.clone().or(config.record);
+        config.lose_device_at = self.lose_device.or(config.lose_device_at);
         if !self.headless {
             return run_window(config, game);
         }
@@ -360,22 +386,96 @@ fn app_profiler(config: &AppConfig) -> Profiler {
     if config.profile { p.record_all() } else { p }
 }
 
-/// The frame's fixed updates, timed as one span counting them.
+/// The frame's fixed updates, timed as one span counting them. A panic
+/// in the game's `update` is caught and becomes [`AppError::Panicked`].
 fn update<G: Game>(
     profiler: &mut Profiler,
     clock: &mut FixedClock,
     elapsed: Duration,
     feed: &mut InputFeed,
     game: &mut G,
-) {
+) -> Result<(), AppError> {
     profiler.begin("update");
     let mut steps = 0;
     for tick in clock.advance(elapsed) {
         let input = feed.sample(tick.index);
-        game.update_profiled(tick, input, profiler);
+        let updated = caught(|| game.update_profiled(tick, input, profiler));
+        updated.map_err(|message| panicked(feed, message))?;
         steps += 1;
     }
     profiler.end_with_count(steps);
+    Ok(())
+}
+
+/// The game's `prepare`, a panic in it caught as in [`update`].
+fn prepare<G: Game>(
+    feed: &InputFeed,
+    game: &mut G,
+    renderer: &mut Renderer,
+    profiler: &mut Profiler,
+) -> Result<(), AppError> {
+    profiler.begin("prepare");
+    let prepared = caught(|| game.prepare_profiled(renderer, profiler));
+    profiler.end();
+    prepared.map_err(|message| panicked(feed, message))
+}
+
+/// Runs `f`, a call into the game's code, catching a panic: its message
+/// comes back. The game is not used again after one (the run ends), so
+/// what the panic left half-done is never seen.
+fn caught(f: impl FnOnce()) -> Result<(), String> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|payload| {
+        payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "(a panic with no message)".to_owned())
+    })
+}
+
+/// The error for a panic of the game's at the feed's tick.
+fn panicked(feed: &InputFeed, message: String) -> AppError {
+    AppError::Panicked {
+        tick: feed.tick,
+        message,
+        recording: feed.record_path(),
+    }
+}
+
+/// "; its input is recorded in F (replay it with --replay F)", or nothing.
+fn replay_hint(recording: Option<&std::path::Path>) -> String {
+    recording.map_or_else(String::new, |p| {
+        format!(
+            "; its input up to then is recorded in {0} (replay it with --replay {0})",
+            p.display()
+        )
+    })
+}
+
+/// Destroys the device if `at` (taken when done) says this frame, the
+/// one after `tick`'s update, is the one ([`AppConfig::lose_device_at`]).
+fn lose_device_if_due(at: &mut Option<u64>, tick: u64, renderer: &Renderer) {
+    if at.is_some_and(|at| tick >= at) {
+        *at = None;
+        log::warn!("zoetrope: losing the GPU device at tick {tick}, as asked");
+        renderer.lose_device();
+    }
+}
+
+/// A new device in place of `lost`'s (for `surface`, when drawing into a
+/// window), with `renderer` moved onto it, everything the game
+/// registered uploaded again.
+fn replace_lost_device(
+    lost: &Gpu,
+    surface: Option<&wgpu::Surface<'_>>,
+    renderer: &mut Renderer,
+) -> Result<Gpu, AppError> {
+    log::warn!("zoetrope: the GPU device was lost; making a new one");
+    let fail = |e| AppError::Render(RenderError::DeviceLost(Box::new(e)));
+    let gpu =
+        pollster::block_on(Gpu::with_instance(lost.instance.clone(), surface)).map_err(fail)?;
+    renderer.move_to(&gpu).map_err(fail)?;
+    Ok(gpu)
 }
 
 /// The message itself, so `fn main() -> Result<(), Box<dyn Error>>`

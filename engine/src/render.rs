@@ -29,6 +29,7 @@ mod font;
 pub(crate) mod gpu;
 mod images;
 mod interior;
+mod kept;
 mod mesh_pass;
 mod occlusion;
 pub(crate) mod offscreen;

@@ -15,7 +15,25 @@ pub fn run_headless<G: Game>(
     frame_time: Duration,
 ) -> Result<image::RgbaImage, AppError> {
     prepare_driver_environment();
-    let gpu = Gpu::headless()?;
+    let mut feed = InputFeed::new(config, config.size, 1.0)?;
+    let played = play_headless(config, game, frames, frame_time, &mut feed);
+    // The recording is ended whatever happened, so a run that failed
+    // leaves the replay that reproduces it.
+    let recorded = feed.finish();
+    let last = played?;
+    recorded?;
+    Ok(last)
+}
+
+/// The frames of [`run_headless`], fed by `feed`.
+fn play_headless<G: Game>(
+    config: &AppConfig,
+    game: &mut G,
+    frames: u32,
+    frame_time: Duration,
+    feed: &mut InputFeed,
+) -> Result<image::RgbaImage, AppError> {
+    let mut gpu = Gpu::headless()?;
     let format = if config.linear_blending {
         wgpu::TextureFormat::Rgba8UnormSrgb
     } else {
@@ -23,28 +41,40 @@ pub fn run_headless<G: Game>(
     };
     let mut renderer = Renderer::new(&gpu, format);
     game.init(&mut renderer)?;
-    let target = Offscreen::with_format(&gpu, config.size, format);
+    let mut target = Offscreen::with_format(&gpu, config.size, format);
     let mut clock = FixedClock::new(config.step_hz);
     let mut profiler = app_profiler(config);
     profiler.set_gpu_timing(gpu_timing(config, &mut renderer));
-    let mut feed = InputFeed::new(config, config.size, 1.0)?;
+    let mut lose_at = config.lose_device_at;
     for _ in 0..frames {
         profiler.begin_frame();
-        update(&mut profiler, &mut clock, frame_time, &mut feed, game);
+        update(&mut profiler, &mut clock, frame_time, feed, game)?;
         renderer.alpha = clock.alpha();
-        profiler.scope("prepare", |p| game.prepare_profiled(&mut renderer, p));
-        let (file, camera) = game.scene();
-        profiler.scope("render", |_| {
-            renderer.render(file, camera, target.view(), target.size())
-        });
+        prepare(feed, game, &mut renderer, &mut profiler)?;
+        lose_device_if_due(&mut lose_at, feed.tick, &renderer);
+        let draw = |renderer: &mut Renderer, target: &Offscreen, gpu: &Gpu, p: &mut Profiler| {
+            let (file, camera) = game.scene();
+            p.scope("render", |_| {
+                renderer.render(file, camera, target.view(), target.size())
+            });
+            p.begin("gpu wait");
+            let waited = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+            p.end();
+            waited
+        };
+        let mut waited = draw(&mut renderer, &target, &gpu, &mut profiler);
+        if gpu.is_lost() {
+            // What was drawn went nowhere: the frame is drawn again on a
+            // new device, from the same state.
+            gpu = replace_lost_device(&gpu, None, &mut renderer)?;
+            target = Offscreen::with_format(&gpu, config.size, format);
+            profiler.set_gpu_timing(gpu_timing(config, &mut renderer));
+            waited = draw(&mut renderer, &target, &gpu, &mut profiler);
+        }
+        waited.map_err(|e| RenderError::Readback(e.to_string()))?;
         if let Some(t) = renderer.gpu_time() {
             profiler.gpu_pass(t);
         }
-        profiler.begin("gpu wait");
-        gpu.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        profiler.end();
         if game.wants_capture() {
             profiler.begin("readback");
             game.captured(target.read(&gpu)?);
@@ -57,6 +87,5 @@ pub fn run_headless<G: Game>(
         }
     }
     game.stopped(&profiler);
-    feed.finish()?;
     Ok(target.read(&gpu)?)
 }

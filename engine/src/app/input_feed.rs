@@ -114,6 +114,11 @@ impl InputFeed {
         &self.input
     }
 
+    /// Where the recording goes, if one was asked for.
+    pub(super) fn record_path(&self) -> Option<PathBuf> {
+        self.record.as_ref().map(|r| r.path.clone())
+    }
+
     /// Ends the recording, if one was asked for, with the tick the run
     /// stopped at (a replay runs as long as the recorded run did), and
     /// reports the first error writing it.

@@ -23,14 +23,18 @@ pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<G, AppError> {
         last_frame: None,
         error: None,
     };
-    event_loop
+    let ran = event_loop
         .run_app(&mut app)
-        .map_err(|e| AppError::Window(e.to_string()))?;
+        .map_err(|e| AppError::Window(e.to_string()));
+    // The recording is ended whatever happened, so a run that failed
+    // leaves the replay that reproduces it.
+    let recorded = app.feed.finish();
+    ran?;
     if let Some(e) = app.error {
         return Err(e);
     }
     app.game.stopped(&app.profiler);
-    app.feed.finish()?;
+    recorded?;
     Ok(app.game)
 }
 
@@ -65,6 +69,34 @@ pub(super) struct WindowState {
 }
 
 impl WindowState {
+    /// Goes on with a new device after the old one was lost: the
+    /// renderer moved onto it, a new surface for the window configured
+    /// for it at the start of the next frame. (The old surface is not
+    /// kept: a frame presented with a lost device is never released, and
+    /// the surface would refuse every frame after it.)
+    fn replace_lost_device(&mut self) -> Result<(), AppError> {
+        let surface = self
+            .gpu
+            .instance
+            .create_surface(self.window.clone())
+            .map_err(RenderError::from)?;
+        let gpu = replace_lost_device(&self.gpu, Some(&surface), &mut self.renderer)?;
+        gpu.survive_errors();
+        // The old surface, and its swap chain, go before the new one is
+        // configured.
+        self.surface = surface;
+        let caps = self.surface.get_capabilities(&gpu.adapter);
+        if !caps.formats.contains(&self.surface_config.format) {
+            return Err(AppError::Window(format!(
+                "the new GPU device cannot draw {:?} into the window",
+                self.surface_config.format
+            )));
+        }
+        self.gpu = gpu;
+        self.stale = true;
+        Ok(())
+    }
+
     /// Configures the surface if it is stale and the window has an area
     /// (a minimised window has none: it waits until it has).
     fn configure_if_stale(&mut self) {
@@ -80,23 +112,6 @@ impl WindowState {
         self.surface.configure(&self.gpu.device, c);
         self.stale = false;
     }
-}
-
-/// Logs the device's validation and out-of-memory errors instead of
-/// wgpu's default, which panics: in a player's window a wrong frame is
-/// skipped and the game goes on. Each distinct message is logged once
-/// (the first 64), so an error every frame does not flood the log.
-/// Headless runs and tests keep the default: there an error should stop
-/// the run.
-fn survive_gpu_errors(device: &wgpu::Device) {
-    let seen = std::sync::Mutex::new(std::collections::HashSet::new());
-    device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
-        let message = e.to_string();
-        let mut seen = seen.lock().unwrap_or_else(|p| p.into_inner());
-        if seen.len() < 64 && seen.insert(message.clone()) {
-            log::error!("zoetrope: the GPU reported an error; the game goes on: {message}");
-        }
-    }));
 }
 
 pub(super) struct WindowApp<G> {
@@ -136,7 +151,7 @@ impl<G: Game> WindowApp<G> {
             .create_surface(window.clone())
             .map_err(RenderError::from)?;
         let gpu = pollster::block_on(Gpu::with_instance(instance, Some(&surface)))?;
-        survive_gpu_errors(&gpu.device);
+        gpu.survive_errors();
         let caps = surface.get_capabilities(&gpu.adapter);
         // An 8-bit format, linear unless linear-light blending is asked
         // for: colours are then stored as authored, and blending is half
@@ -198,7 +213,9 @@ impl<G: Game> WindowApp<G> {
         })
     }
 
-    pub(super) fn frame(&mut self) {
+    /// One frame: the ticks due, then the picture. An error (the game
+    /// panicked, a lost device could not be replaced) ends the run.
+    pub(super) fn frame(&mut self) -> Result<(), AppError> {
         let now = Instant::now();
         let measured = self.last_frame.map_or(Duration::ZERO, |t| now - t);
         let elapsed = self.config.frame_time.unwrap_or(measured);
@@ -212,19 +229,25 @@ impl<G: Game> WindowApp<G> {
             elapsed,
             &mut self.feed,
             &mut self.game,
-        );
-        self.draw();
+        )?;
+        self.draw()?;
         self.profiler.end_frame();
         self.game.frame_done(&self.profiler);
+        Ok(())
     }
 
-    pub(super) fn draw(&mut self) {
+    pub(super) fn draw(&mut self) -> Result<(), AppError> {
         let Some(state) = &mut self.state else {
-            return;
+            return Ok(());
         };
+        if state.gpu.is_lost() {
+            state.replace_lost_device()?;
+            self.profiler
+                .set_gpu_timing(gpu_timing(&self.config, &mut state.renderer));
+        }
         let c = &state.surface_config;
         if c.width == 0 || c.height == 0 {
-            return; // minimised
+            return Ok(()); // minimised
         }
         state.configure_if_stale();
         let frame = match state.surface.get_current_texture() {
@@ -235,22 +258,24 @@ impl<G: Game> WindowApp<G> {
                 state.stale = true;
                 f
             }
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return,
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
+                return Ok(());
+            }
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 state.stale = true;
-                return;
+                return Ok(());
             }
             wgpu::CurrentSurfaceTexture::Validation => {
                 log::error!("zoetrope: the window surface failed validation; skipping a frame");
-                return;
+                return Ok(());
             }
         };
         let view = frame.texture.create_view(&Default::default());
         let p = &mut self.profiler;
         state.renderer.alpha = self.clock.alpha();
-        p.scope("prepare", |p| {
-            self.game.prepare_profiled(&mut state.renderer, p)
-        });
+        prepare(&self.feed, &mut self.game, &mut state.renderer, p)?;
+        let at = &mut self.config.lose_device_at;
+        lose_device_if_due(at, self.feed.tick, &state.renderer);
         let (file, camera) = self.game.scene();
         // The texture's own size: a suboptimal frame may still have the
         // size from before a resize.
@@ -281,6 +306,7 @@ impl<G: Game> WindowApp<G> {
         state.window.pre_present_notify();
         state.gpu.queue.present(frame);
         p.end();
+        Ok(())
     }
 
     pub(super) fn toggle_vsync(&mut self) {
@@ -377,8 +403,11 @@ impl<G: Game> ApplicationHandler for WindowApp<G> {
                 _ => {}
             },
             WindowEvent::RedrawRequested => {
-                self.frame();
-                if self.game.finished() {
+                if let Err(e) = self.frame() {
+                    self.error = Some(e);
+                    self.state = None;
+                    event_loop.exit();
+                } else if self.game.finished() {
                     self.state = None;
                     event_loop.exit();
                 }

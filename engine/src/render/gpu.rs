@@ -1,5 +1,9 @@
 //! Finding a GPU — or the software rasterizer standing in for one.
 
+use std::collections::HashSet;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+
 use thiserror::Error;
 
 /// Why rendering could not start or go on.
@@ -12,6 +16,10 @@ pub enum RenderError {
          rasterizer (Debian/Ubuntu: apt install mesa-vulkan-drivers libvulkan1)"
     )]
     NoAdapter,
+    /// The device was lost and no new one could be had (or the new one
+    /// could not take what the game had uploaded).
+    #[error("the GPU device was lost and could not be replaced: {0}")]
+    DeviceLost(Box<RenderError>),
     /// The adapter refused to create a device.
     #[error("the graphics adapter refused to create a device: {0}")]
     Device(#[from] wgpu::RequestDeviceError),
@@ -101,6 +109,52 @@ pub struct Gpu {
     pub device: wgpu::Device,
     /// Its queue.
     pub queue: wgpu::Queue,
+    /// What the device's callbacks have said of it.
+    health: Arc<Health>,
+}
+
+/// What a device's lost and error callbacks have said, shared with them.
+#[derive(Debug, Default)]
+struct Health {
+    /// The device is gone: a driver reset, an unplugged GPU,
+    /// [`wgpu::Device::destroy`].
+    lost: AtomicBool,
+    /// Errors are logged and the game goes on, rather than panicking.
+    survive: AtomicBool,
+    /// Error messages logged so far (the first 64), each logged once.
+    seen: Mutex<HashSet<String>>,
+}
+
+impl Health {
+    /// Watches `device`: its loss sets `lost`; its errors panic, as
+    /// wgpu's default handler does, unless `survive` is set, when each
+    /// distinct one is logged once. A lost device's errors are expected
+    /// until it is replaced, and only logged.
+    fn watch(device: &wgpu::Device) -> Arc<Health> {
+        let health = Arc::new(Health::default());
+        let h = health.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            h.lost.store(true, Ordering::SeqCst);
+            log::warn!("zoetrope: the GPU device was lost ({reason:?}): {message}");
+        });
+        let h = health.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            let lost = h.lost.load(Ordering::SeqCst);
+            if !lost && !h.survive.load(Ordering::SeqCst) {
+                panic!("wgpu error: {e}");
+            }
+            let message = e.to_string();
+            let mut seen = h.seen.lock().unwrap_or_else(|p| p.into_inner());
+            if seen.len() < 64 && seen.insert(message.clone()) {
+                if lost {
+                    log::debug!("zoetrope: the lost GPU device reported: {message}");
+                } else {
+                    log::error!("zoetrope: the GPU reported an error; the game goes on: {message}");
+                }
+            }
+        }));
+        health
+    }
 }
 
 impl Gpu {
@@ -151,6 +205,7 @@ impl Gpu {
             })
             .await?;
         let gpu = Gpu {
+            health: Health::watch(&device),
             instance,
             adapter,
             device,
@@ -158,6 +213,25 @@ impl Gpu {
         };
         log::info!("zoetrope: drawing with {}", gpu.adapter_summary());
         Ok(gpu)
+    }
+
+    /// True once the device is lost (a driver reset, an unplugged GPU,
+    /// [`Renderer::lose_device`](crate::Renderer::lose_device)): nothing
+    /// drawn with it shows any more. The [`app`](crate::app) checks every
+    /// frame and moves the renderer to a new device
+    /// ([`Renderer::move_to`](crate::Renderer::move_to)).
+    pub fn is_lost(&self) -> bool {
+        // wgpu says so from its maintenance, which polling runs.
+        let _ = self.device.poll(wgpu::PollType::Poll);
+        self.health.lost.load(Ordering::SeqCst)
+    }
+
+    /// Logs the device's errors (each distinct one once) instead of
+    /// panicking, as wgpu's default handler does: in a player's window a
+    /// wrong frame is skipped and the game goes on. Headless runs and
+    /// tests keep the panic: there an error should stop the run.
+    pub fn survive_errors(&self) {
+        self.health.survive.store(true, Ordering::SeqCst);
     }
 
     /// One line naming the adapter, its backend and kind, e.g.

@@ -34,6 +34,7 @@ impl Renderer {
             .reserve(AtlasKind::Rgba, size, cel_size, coverage, interior, 0)
             .ok_or(atlas_full(size))?;
         self.upload(&self.atlas, at, size, rgba, 4);
+        self.kept.texels(id, AtlasKind::Rgba, at, size, rgba);
         Ok(id)
     }
 
@@ -54,6 +55,7 @@ impl Renderer {
         };
         self.images.set_coverage(id, coverage, interior);
         self.upload(&self.atlas, at, size, rgba, 4);
+        self.kept.texels(id, AtlasKind::Rgba, at, size, rgba);
         self.frame.stats.bytes_uploaded += rgba.len() as u64;
         Ok(())
     }
@@ -105,6 +107,7 @@ impl Renderer {
             )
             .ok_or(atlas_full(size))?;
         self.upload(&self.index_atlas, at, size, indices, 1);
+        self.kept.texels(id, AtlasKind::Indexed, at, size, indices);
         Ok(id)
     }
 
@@ -134,6 +137,7 @@ impl Renderer {
             &bytes,
             4,
         );
+        self.kept.palette(id.0, &bytes);
         self.frame.stats.bytes_uploaded += bytes.len() as u64;
     }
 

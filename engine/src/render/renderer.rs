@@ -77,6 +77,8 @@ pub struct Renderer {
     /// The 3D pass, made when the first model is added.
     pub(super) mesh_pass: Option<mesh_pass::MeshPass>,
     pub(super) mesh_store: crate::mesh::MeshStore,
+    /// What was registered, to upload again on a new device.
+    pub(super) kept: super::kept::Kept,
     /// The camera meshes are drawn through; `None` draws no meshes (they
     /// count as skipped). The 3D pass fills the whole target, under the
     /// 2D batches.
@@ -305,6 +307,7 @@ impl Renderer {
             frames: 0,
             mesh_pass: None,
             mesh_store: crate::mesh::MeshStore::default(),
+            kept: Default::default(),
             camera_3d: None,
             lighting: Lighting::default(),
             clear_color: Color::BLACK,

@@ -24,6 +24,7 @@ impl Renderer {
         self.fits_device(model)?;
         let pass = made(&mut self.mesh_pass, &self.device, &self.queue, self.format);
         let meshes = pass.add_model(&self.device, &self.queue, model, &mut self.mesh_store);
+        self.kept.model(model);
         // Start the copies now rather than with the next frame: the GPU
         // works while the game goes on, and a renderer dropped before it
         // draws does not keep its uploads alive.
@@ -53,6 +54,7 @@ impl Renderer {
             parts,
             &mut self.mesh_store,
         );
+        self.kept.model(&model);
         self.queue.submit([]);
         Ok((model, meshes))
     }
@@ -73,6 +75,7 @@ impl Renderer {
             (Some(pass), Some(geometry)) => pass.reshape(&self.queue, id, part, bounds).map(|()| {
                 geometry.positions.clone_from(&part.positions);
                 geometry.bounds = bounds;
+                self.kept.reshaped(id, part);
             }),
             _ => Err("no such mesh is registered".to_owned()),
         };
