@@ -39,7 +39,8 @@ struct Options {
     /// Feed recorded input (default headless: assets/walkthrough.replay)
     #[arg(long, value_name = "FILE")]
     replay: Option<PathBuf>,
-    /// Record this run's input to FILE when it ends (replay it with --replay)
+    /// Record this run's input to FILE, written as the run goes (replay
+    /// it with --replay)
     #[arg(long, value_name = "FILE")]
     record: Option<PathBuf>,
     /// Save the frame at TICK to PATH (repeatable)
@@ -62,6 +63,9 @@ struct Options {
     /// shows exactly the headless frames, tick for tick
     #[arg(long)]
     fixed_frames: bool,
+    /// Destroy the GPU device at TICK, to see the game survive it
+    #[arg(long, value_name = "TICK")]
+    lose_device: Option<u64>,
     /// Validate scripts and .anim files, print every error, and exit
     #[arg(long, value_name = "FILE", num_args = 1.., exclusive = true)]
     check_script: Vec<PathBuf>,
@@ -108,6 +112,7 @@ fn config(o: &Options, replay: &Commands) -> AppConfig {
         frame_time: o.fixed_frames.then_some(FRAME_TIME),
         record: o.record.clone(),
         replay: replaying.then(|| replay.clone()),
+        lose_device_at: o.lose_device,
         ..Default::default()
     }
 }

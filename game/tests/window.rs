@@ -109,27 +109,52 @@ fn a_click_walks_the_hero() {
     panic!("the hero never arrived, or no screenshot was saved; meadow said: {seen:?}");
 }
 
-/// A resize storm, as a player dragging a window's corner or a tiling
-/// window manager makes one: 124 sizes from 1x1 to the whole 1280x720
-/// screen, 0 to 100 ms apart (a seeded sequence), while Meadow draws. It
-/// stays up, a screenshot afterwards has the last size, and Esc still
-/// ends it with its summary. (Before the surface was configured only at
-/// the start of a frame, 2 runs of 5 crashed configuring it while a
-/// suboptimal frame's texture was held.)
+/// Resize storms, as a player dragging a window's corner or a tiling
+/// window manager makes them: each 200 sizes, seeded, from 1x1 to the
+/// whole 1400x800 screen (both among them), 0 to 100 ms apart, while
+/// Meadow draws one 1/60 s step a frame and records its input. Meadow
+/// stays up through each; after the last resize (back to 1280x720) F12
+/// still saves a frame, and that frame equals, within the golden
+/// tolerance, the frame of the same tick of the recording replayed
+/// headless; Esc ends the run with its summary. Three storms (seeds 1 to
+/// 3) by default; `MEADOW_STORMS=20` runs twenty. (Before the surface was
+/// configured only at the start of a frame, 2 runs of 5 crashed
+/// configuring it while a suboptimal frame's texture was held.)
 #[test]
-fn meadow_survives_a_resize_storm() {
+fn meadow_survives_resize_storms() {
     if !window_tools(&["Xvfb", "xdotool"]) {
         return;
     }
+    let storms: u64 = std::env::var("MEADOW_STORMS")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(3);
     let _one = one_window();
-    let (display, _xvfb) = xvfb(84, "1280x720x24");
-    let work = std::env::temp_dir().join(format!("meadow-storm-{}", std::process::id()));
-    std::fs::create_dir_all(&work).unwrap();
-    let (mut app, stdout) = meadow(&display, &work, &[] as &[&str]);
+    let (display, _xvfb) = xvfb(120, "1400x800x24");
+    for seed in 1..=storms {
+        let started = Instant::now();
+        let tick = resize_storm(&display, seed);
+        eprintln!(
+            "storm {seed} of {storms}: survived, frame of tick {tick} equal to headless, {:.1} s",
+            started.elapsed().as_secs_f64()
+        );
+    }
+}
+
+/// One storm of [`meadow_survives_resize_storms`], seeded by `seed`;
+/// returns the tick whose frames were compared.
+fn resize_storm(display: &str, seed: u64) -> u64 {
+    let work = std::env::temp_dir().join(format!("meadow-storm-{}-{seed}", std::process::id()));
+    let (window_dir, headless_dir) = (work.join("window"), work.join("headless"));
+    std::fs::create_dir_all(&window_dir).unwrap();
+    std::fs::create_dir_all(&headless_dir).unwrap();
+    let recording = work.join("storm.replay");
+    let args = ["--fixed-frames", "--record", recording.to_str().unwrap()];
+    let (mut app, stdout) = meadow(display, &window_dir, &args);
     let rx = lines(stdout);
     let xdotool = |args: &[&str]| {
         Command::new("xdotool")
-            .env("DISPLAY", &display)
+            .env("DISPLAY", display)
             .args(args)
             .output()
             .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
@@ -145,35 +170,39 @@ fn meadow_survives_a_resize_storm() {
         let exited = app.0.try_wait().unwrap();
         assert!(
             exited.is_none(),
-            "Meadow ended before its window came: {said:?}"
+            "storm {seed}: Meadow ended before its window came: {said:?}"
         );
         assert!(
             Instant::now() < deadline,
-            "no Meadow window within 90 s: {said:?}"
+            "storm {seed}: no Meadow window within 90 s: {said:?}"
         );
         std::thread::sleep(Duration::from_millis(200));
     };
-    let mut seed = 0x5eed_u64;
+    let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
     let mut next = move |below: u64| {
-        seed = seed
+        state = state
             .wrapping_mul(6_364_136_223_846_793_005)
             .wrapping_add(1_442_695_040_888_963_407);
-        (seed >> 33) % below
+        (state >> 33) % below
     };
-    let mut sizes = vec![(1, 1), (1280, 720), (1, 720), (1280, 1)];
-    sizes.extend((0..116).map(|_| (1 + next(1280), 1 + next(720))));
+    let mut sizes = vec![(1, 1), (1400, 800), (1, 800), (1400, 1)];
+    sizes.extend((0..195).map(|_| (1 + next(1400), 1 + next(800))));
     sizes.push((1280, 720));
+    assert_eq!(sizes.len(), 200);
     for (i, &(w, h)) in sizes.iter().enumerate() {
         xdotool(&["windowsize", &id, &w.to_string(), &h.to_string()]);
         std::thread::sleep(Duration::from_millis(next(101)));
         let exited = app.0.try_wait().unwrap();
         assert!(
             exited.is_none(),
-            "Meadow ended at resize {i} ({w}x{h}): {exited:?}"
+            "storm {seed}: Meadow ended at resize {i} ({w}x{h}): {exited:?}"
         );
     }
+    // The pointer off the window, so no hover differs from what the
+    // recording says (it says everything, but a still frame is clearer).
+    xdotool(&["mousemove", "1390", "790"]);
     std::thread::sleep(Duration::from_secs(1));
-    press(&display, "F12");
+    press(display, "F12");
     let until = Instant::now() + Duration::from_secs(30);
     let mut seen = Vec::new();
     let saved = std::iter::from_fn(|| {
@@ -181,27 +210,61 @@ fn meadow_survives_a_resize_storm() {
             .ok()
     })
     .inspect(|l| seen.push(l.clone()))
-    .find(|l| l.contains(" saved "));
-    let saved = saved.unwrap_or_else(|| panic!("no screenshot after the storm: {seen:?}"));
-    let name = saved.rsplit(' ').next().unwrap();
-    let shot = image::open(work.join(name)).expect("the screenshot is a PNG");
-    assert_eq!((shot.width(), shot.height()), (1280, 720));
-    press(&display, "Escape");
+    .find(|l| l.starts_with("meadow: saved "));
+    let saved = saved.unwrap_or_else(|| panic!("storm {seed}: no frame after it: {seen:?}"));
+    let name = saved["meadow: saved ".len()..].to_owned();
+    let tick: u64 = name
+        .trim_start_matches("screenshots/meadow-")
+        .trim_end_matches(".png")
+        .parse()
+        .unwrap_or_else(|_| panic!("storm {seed}: no tick in {saved}"));
+    press(display, "Escape");
     let until = Instant::now() + Duration::from_secs(20);
     let summary = std::iter::from_fn(|| {
         rx.recv_timeout(until.saturating_duration_since(Instant::now()))
             .ok()
     })
     .find(|l| l.starts_with("meadow: frames "))
-    .expect("a summary line within 20 s of Esc");
+    .unwrap_or_else(|| panic!("storm {seed}: no summary line within 20 s of Esc"));
     let frames: u64 = summary["meadow: frames ".len()..]
         .split(|c: char| !c.is_ascii_digit())
         .next()
         .and_then(|n| n.parse().ok())
         .unwrap_or(0);
-    assert!(frames > 30, "{summary}");
-    assert!(app.0.wait().unwrap().success());
+    assert!(frames > tick, "storm {seed}: {summary}");
+    assert!(app.0.wait().unwrap().success(), "storm {seed}");
+    // The same tick of the recording, replayed headless: F12 is in the
+    // recording, so the headless run saves the same screenshot.
+    let replayed = Command::new(env!("CARGO_BIN_EXE_meadow"))
+        .current_dir(&headless_dir)
+        .args(["--headless", "--replay", recording.to_str().unwrap()])
+        .args(["--frames", &(tick + 10).to_string()])
+        .output()
+        .expect("run meadow headless");
+    assert!(
+        replayed.status.success(),
+        "storm {seed}: {}",
+        String::from_utf8_lossy(&replayed.stderr)
+    );
+    let read = |dir: &std::path::Path| {
+        image::open(dir.join(&name))
+            .unwrap_or_else(|e| panic!("storm {seed}: {}: {e}", dir.join(&name).display()))
+            .to_rgba8()
+    };
+    let (window, headless) = (read(&window_dir), read(&headless_dir));
+    assert_eq!(window.dimensions(), (1280, 720), "storm {seed}");
+    assert_eq!(window.dimensions(), headless.dimensions(), "storm {seed}");
+    let d = support::difference(&headless, &window);
+    assert!(
+        d.differing <= support::MAX_DIFFERING && d.unexplained <= support::MAX_UNEXPLAINED,
+        "storm {seed}: the window's frame of tick {tick} differs from headless in {} pixels \
+         ({} not at an edge); both are in {}",
+        d.differing,
+        d.unexplained,
+        work.display()
+    );
     std::fs::remove_dir_all(&work).ok();
+    tick
 }
 
 /// The window shows what headless rendering shows: the walkthrough played
@@ -213,27 +276,43 @@ fn meadow_survives_a_resize_storm() {
 /// not see it, a whole frame does.
 #[test]
 fn window_frames_are_the_headless_frames() {
+    window_frames_match(90, "frames", &[120, 600, 700], &[]);
+}
+
+/// A GPU device lost mid-run in a window (destroyed at tick 590, as a
+/// driver reset would) is replaced: Meadow goes on, and its frames at
+/// ticks 600 and 700 — the images and palettes uploaded again on the new
+/// device — match the headless references.
+#[test]
+fn a_lost_device_in_a_window_is_replaced() {
+    window_frames_match(110, "lost", &[600, 700], &["--lose-device", "590"]);
+}
+
+/// Plays the walkthrough in a window on display `:first` (or the next
+/// free one), one 1/60 s step a frame, with `extra` options, and checks
+/// its frames at `ticks` against the headless references.
+fn window_frames_match(first: u32, name: &str, ticks: &[u64], extra: &[&str]) {
     if !window_tools(&["Xvfb", "xdotool"]) {
         return;
     }
     let _one = one_window();
     // The screen is larger than the window, and the pointer is parked
     // outside it, so no hover highlight appears that headless lacks.
-    let (display, _xvfb) = xvfb(90, "1400x800x24");
+    let (display, _xvfb) = xvfb(first, "1400x800x24");
     let _ = Command::new("xdotool")
         .env("DISPLAY", &display)
         .args(["mousemove", "1390", "790"])
         .status();
-    let work = std::env::temp_dir().join(format!("meadow-frames-{}", std::process::id()));
+    let work = std::env::temp_dir().join(format!("meadow-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&work).unwrap();
     let replay = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/walkthrough.replay");
-    let ticks = [120, 600, 700];
     let mut args = vec![
         "--replay".to_owned(),
         replay.to_owned(),
         "--fixed-frames".into(),
     ];
-    for t in ticks {
+    args.extend(extra.iter().map(|&a| a.to_owned()));
+    for &t in ticks {
         args.extend(["--screenshot".into(), format!("{t}:window{t}.png")]);
     }
     let (_app, stdout) = meadow(&display, &work, &args);
@@ -249,7 +328,7 @@ fn window_frames_are_the_headless_frames() {
         }
     }
     assert_eq!(saved.len(), ticks.len(), "meadow said: {said:?}");
-    for t in ticks {
+    for &t in ticks {
         assert!(
             saved
                 .iter()
