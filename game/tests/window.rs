@@ -231,7 +231,7 @@ fn resize_storm(display: &str, seed: u64) -> u64 {
         .next()
         .and_then(|n| n.parse().ok())
         .unwrap_or(0);
-    assert!(frames > tick, "storm {seed}: {summary}");
+    assert!(frames > 30, "storm {seed}: {summary}");
     assert!(app.0.wait().unwrap().success(), "storm {seed}");
     // The same tick of the recording, replayed headless: F12 is in the
     // recording, so the headless run saves the same screenshot.
