@@ -20,9 +20,12 @@ use winit::window::{Fullscreen, Window, WindowId};
 
 mod headless;
 mod input_feed;
+mod screenshots;
 mod window;
 
 pub use headless::run_headless;
+pub use screenshots::Screenshot;
+use screenshots::Shots;
 pub use window::run_window;
 
 use crate::behaviour::Commands;
@@ -35,7 +38,7 @@ use crate::render::renderer::Renderer;
 use crate::segment::DisplayFile;
 use crate::source::SourceError;
 use crate::time::{FixedClock, Tick};
-use crate::view::Camera2d;
+use crate::view::{Camera2d, Camera3d};
 use input_feed::InputFeed;
 
 /// A game the app module can run: a simulation advanced a fixed step at
@@ -78,6 +81,51 @@ use input_feed::InputFeed;
 /// assert_ne!(frame.get_pixel(18, 24).0, [255, 255, 255, 255]); // not yet here
 /// # Ok::<(), zoetrope::app::AppError>(())
 /// ```
+///
+/// A 3D game is the same, with its meshes in the display file and its
+/// camera from [`camera_3d`](Self::camera_3d): a sun over a red cube that
+/// a left click picks ([`Input::clicked_on_3d`]; the click here comes from
+/// a replay), the 2D camera left for the HUD.
+///
+/// ```
+/// use std::time::Duration;
+/// use zoetrope::app::{AppConfig, Game, run_headless};
+/// use zoetrope::behaviour::Commands;
+/// use zoetrope::prelude::*;
+///
+/// const HUD: Camera2d = Camera2d::new(80.0, 60.0);
+/// struct Picker(DisplayFile, Option<String>);
+///
+/// impl Game for Picker {
+///     fn init(&mut self, r: &mut Renderer) -> Result<(), RenderError> {
+///         let cube = Model::of_part("cube", MeshPart::cube(0.5), Color::rgb(200, 40, 30));
+///         r.place_model(&cube, &mut self.0, "cube")?;
+///         self.0.put("sun", [Primitive::Light(Light::sun(Vec3::new(-0.3, -1.0, -0.5)))]);
+///         Ok(())
+///     }
+///     fn update(&mut self, _tick: Tick, input: &Input) {
+///         if let Some(hit) = input.clicked_on_3d(&self.0, &self.camera_3d(1.0).unwrap()) {
+///             self.1 = Some(hit.to_owned());
+///         }
+///     }
+///     fn scene(&self) -> (&DisplayFile, &Camera2d) {
+///         (&self.0, &HUD)
+///     }
+///     fn camera_3d(&self, _alpha: f32) -> Option<Camera3d> {
+///         Some(Camera3d::perspective(Vec3::new(1.5, 1.5, 2.5), Vec3::ZERO, 1.0))
+///     }
+/// }
+///
+/// // A click in the middle of the 160x120 frame at tick 2.
+/// let replay: Commands = "2 cursor 80 60\n2 press MouseLeft\n3 release MouseLeft".parse()?;
+/// let config = AppConfig { size: UVec2::new(160, 120), replay: Some(replay), ..AppConfig::default() };
+/// let mut game = Picker(DisplayFile::new(), None);
+/// let frame = run_headless(&config, &mut game, 5, Duration::from_secs(1) / 60)?;
+/// assert_eq!(game.1.as_deref(), Some("cube/cube"));
+/// let [r, g, b, _] = frame.get_pixel(80, 60).0; // the cube, lit red
+/// assert!(r > 100 && g < 60 && b < 60, "{r} {g} {b}");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub trait Game {
     /// Called once, when the renderer exists: load images and palettes.
     fn init(&mut self, renderer: &mut Renderer) -> Result<(), RenderError> {
@@ -115,8 +163,19 @@ pub trait Game {
         self.prepare(renderer);
     }
 
-    /// What to draw: the display file and the camera.
+    /// What to draw: the display file and the 2D camera (of the world's
+    /// 2D segments and the screen layer; a 3D game's HUD camera).
     fn scene(&self) -> (&DisplayFile, &Camera2d);
+
+    /// The camera the 3D meshes are drawn through this frame, `alpha`
+    /// ([`Renderer::alpha`]) of the way from the last tick to the next:
+    /// asked every frame, after [`prepare`](Self::prepare). `None`, the
+    /// default, leaves [`Renderer::camera_3d`] as it is (set there by
+    /// hand, or no 3D at all).
+    fn camera_3d(&self, alpha: f32) -> Option<Camera3d> {
+        let _ = alpha;
+        None
+    }
 
     /// A window event, raw, before the app's own handling: for what
     /// [`Input`] does not sample (text entry, focus, dropped files). Not
@@ -200,6 +259,11 @@ pub struct AppConfig {
     /// again ([`Renderer::move_to`]). For testing that a game survives
     /// it; `None`, the default, never does.
     pub lose_device_at: Option<u64>,
+    /// Save the frame of each tick listed to its PNG: the first frame
+    /// drawn after that tick's update, in a window or headless
+    /// (`--screenshot TICK:PATH`). A path whose folder does not exist is
+    /// an error before the run starts.
+    pub screenshots: Vec<(u64, PathBuf)>,
 }
 
 impl Default for AppConfig {
@@ -216,6 +280,7 @@ impl Default for AppConfig {
             replay: None,
             linear_blending: false,
             lose_device_at: None,
+            screenshots: Vec::new(),
         }
     }
 }
@@ -266,6 +331,33 @@ pub enum AppError {
     },
 }
 
+/// The folder a game's files are in, found the same way wherever the game
+/// is started from: the first that exists of
+///
+/// 1. the folder `ZOETROPE_ASSETS` names (a player's or packager's
+///    choice),
+/// 2. `assets/` beside the executable (a game shipped as a folder),
+/// 3. `assets/` in `manifest_dir`, the game's source folder as built
+///    (`cargo run` from anywhere),
+/// 4. `assets/` in the working folder;
+///
+/// and `manifest_dir`'s when none does, so an error names a likely place.
+/// The [`asset!`](crate::asset) macro passes the calling crate's manifest
+/// folder.
+pub fn asset_root(manifest_dir: &str) -> PathBuf {
+    let beside_exe = std::env::current_exe()
+        .ok()
+        .and_then(|exe| exe.parent().map(|dir| dir.join("assets")));
+    let manifest = std::path::Path::new(manifest_dir).join("assets");
+    std::env::var_os("ZOETROPE_ASSETS")
+        .map(PathBuf::from)
+        .into_iter()
+        .chain(beside_exe)
+        .chain([manifest.clone(), PathBuf::from("assets")])
+        .find(|dir| dir.is_dir())
+        .unwrap_or(manifest)
+}
+
 /// Writes `bytes` to `path` whole or not at all, as the engine writes its
 /// own files (screenshots, the timeline editor's scripts): into a file
 /// beside it, synced, then renamed over it, so a full disk, a missing
@@ -304,7 +396,12 @@ pub fn write_png(
 /// mygame --record walk.replay              ... and record the input
 /// mygame --headless --replay walk.replay   replay it offscreen, tick for tick
 ///        --frames N                        stop after N frames
+///        --screenshot 150:walk.png         save the frame of tick 150
+///                                          (repeatable; window or headless)
 ///        --screenshot last.png             headless: save the last frame
+///                                          (with --frames N: tick N-1)
+/// mygame --replay walk.replay --fixed-frames  one step a frame: the window
+///                                          shows the headless frames
 /// mygame --lose-device 300                 destroy the GPU device at tick
 ///                                          300, to see the game survive it
 /// ```
@@ -330,12 +427,17 @@ pub struct RunOptions {
     /// Record this run's input to FILE, written as the run goes
     #[arg(long, value_name = "FILE")]
     pub record: Option<PathBuf>,
-    /// Headless: save the last frame to this PNG
-    #[arg(long, value_name = "PNG")]
-    pub screenshot: Option<PathBuf>,
+    /// Save the frame of TICK to PATH (repeatable); a PATH alone saves
+    /// the last frame of a headless run (with --frames N, tick N-1)
+    #[arg(long, value_name = "TICK:PATH")]
+    pub screenshot: Vec<Screenshot>,
     /// Destroy the GPU device at TICK, to see the game survive it
     #[arg(long, value_name = "TICK")]
     pub lose_device: Option<u64>,
+    /// In a window, advance one fixed step every frame whatever the
+    /// clock says, so the window shows the headless frames tick for tick
+    #[arg(long)]
+    pub fixed_frames: bool,
 }
 
 impl RunOptions {
@@ -348,6 +450,26 @@ impl RunOptions {
         }
         config.record = self.record.clone().or(config.record);
         config.lose_device_at = self.lose_device.or(config.lose_device_at);
+        // One step a frame: rounded up, so no frame falls short of a step.
+        let step =
+            Duration::from_nanos(1_000_000_000u64.div_ceil(u64::from(config.step_hz.max(1))));
+        if self.fixed_frames {
+            config.frame_time = Some(step);
+        }
+        let mut last = Vec::new();
+        for shot in &self.screenshot {
+            match shot.tick {
+                Some(t) => config.screenshots.push((t, shot.path.clone())),
+                None if self.headless => last.push(shot.path.clone()),
+                None => log::warn!(
+                    "zoetrope: --screenshot {} needs a tick in a window (TICK:PATH)",
+                    shot.path.display()
+                ),
+            }
+        }
+        for path in &last {
+            screenshots::check_folder(path)?;
+        }
         if !self.headless {
             return run_window(config, game);
         }
@@ -357,12 +479,9 @@ impl RunOptions {
                 .saturating_add(config.step_hz),
             None => 300,
         });
-        // One step a frame: rounded up, so no frame falls short of a step.
-        let step =
-            Duration::from_nanos(1_000_000_000u64.div_ceil(u64::from(config.step_hz.max(1))));
-        let last = run_headless(&config, &mut game, frames, step)?;
-        if let Some(path) = &self.screenshot {
-            write_png(path, &last)?;
+        let frame = run_headless(&config, &mut game, frames, step)?;
+        for path in &last {
+            write_png(path, &frame)?;
         }
         Ok(game)
     }
@@ -415,7 +534,12 @@ fn prepare<G: Game>(
     profiler: &mut Profiler,
 ) -> Result<(), AppError> {
     profiler.begin("prepare");
-    let prepared = caught(|| game.prepare_profiled(renderer, profiler));
+    let prepared = caught(|| {
+        game.prepare_profiled(renderer, profiler);
+        if let Some(camera) = game.camera_3d(renderer.alpha) {
+            renderer.camera_3d = Some(camera);
+        }
+    });
     profiler.end();
     prepared.map_err(|message| panicked(feed, message))
 }

@@ -4,8 +4,9 @@ use glam::{UVec2, Vec2};
 pub use winit::event::MouseButton;
 pub use winit::keyboard::KeyCode;
 
+use crate::mesh::MeshStore;
 use crate::segment::DisplayFile;
-use crate::view::Camera2d;
+use crate::view::{Camera2d, Camera3d};
 
 /// A button or key a game asks about.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -222,6 +223,9 @@ pub struct Input {
     released: Vec<Control>,
     wheel: Vec2,
     events: Vec<InputEvent>,
+    /// The meshes 3D picks test against: the renderer's, handed over by
+    /// the app before each frame's ticks.
+    meshes: MeshStore,
 }
 
 impl Default for Input {
@@ -235,6 +239,7 @@ impl Default for Input {
             released: Vec::new(),
             wheel: Vec2::ZERO,
             events: Vec::new(),
+            meshes: MeshStore::default(),
         }
     }
 }
@@ -314,6 +319,73 @@ impl Input {
         }
         file.pick_screen(self.cursor_layer(camera))
             .or_else(|| file.pick(self.cursor_world(camera)))
+    }
+
+    /// The ray from `camera` through the cursor: its origin on the near
+    /// plane and its unit direction (the 3D pass fills the window).
+    pub fn cursor_ray(&self, camera: &Camera3d) -> (glam::Vec3, glam::Vec3) {
+        camera.ray(self.cursor, self.window)
+    }
+
+    /// Where the cursor's ray through `camera` meets the level plane at
+    /// `height` (the ground, for `0.0`); `None` when it points away from
+    /// it or runs along it.
+    ///
+    /// ```
+    /// use zoetrope::glam::{UVec2, Vec2, Vec3};
+    /// use zoetrope::{Camera3d, Input, InputEvent, MouseButton};
+    ///
+    /// let mut input = Input::default();
+    /// input.apply(InputEvent::Window { size: UVec2::new(200, 100), scale: 1.0 });
+    /// input.apply(InputEvent::Cursor(Vec2::new(100.0, 50.0))); // the middle
+    /// input.apply(InputEvent::Press(MouseButton::Left.into()));
+    /// // Looking down at the origin from above and behind.
+    /// let camera = Camera3d::perspective(Vec3::new(0.0, 4.0, 4.0), Vec3::ZERO, 1.0);
+    /// let hit = input.clicked_ground(&camera, 0.0).unwrap();
+    /// assert!(hit.length() < 1e-4, "{hit}");
+    /// ```
+    pub fn cursor_on_ground(&self, camera: &Camera3d, height: f32) -> Option<glam::Vec3> {
+        let (origin, dir) = self.cursor_ray(camera);
+        let t = (height - origin.y) / dir.y;
+        (t.is_finite() && t >= 0.0).then(|| {
+            let p = origin + dir * t;
+            // Exactly on the plane, whatever the rounding.
+            glam::Vec3::new(p.x, height, p.z)
+        })
+    }
+
+    /// Where a left click this tick landed on the level plane at
+    /// `height`, through `camera` (see [`cursor_on_ground`](Self::cursor_on_ground)).
+    pub fn clicked_ground(&self, camera: &Camera3d, height: f32) -> Option<glam::Vec3> {
+        self.pressed(MouseButton::Left)
+            .then(|| self.cursor_on_ground(camera, height))
+            .flatten()
+    }
+
+    /// What a left click this tick landed on in 3D: the nearest
+    /// detectable segment whose mesh the cursor's ray through `camera`
+    /// hits ([`DisplayFile::pick_ray`], against the meshes the app handed
+    /// over: the renderer's, as they stood when the frame began).
+    pub fn clicked_on_3d<'f>(&self, file: &'f DisplayFile, camera: &Camera3d) -> Option<&'f str> {
+        if !self.pressed(MouseButton::Left) {
+            return None;
+        }
+        let (origin, dir) = self.cursor_ray(camera);
+        file.pick_ray(origin, dir, &self.meshes)
+            .map(|(name, _)| name)
+    }
+
+    /// The meshes 3D picking tests against ([`clicked_on_3d`](Self::clicked_on_3d)).
+    pub fn meshes(&self) -> &MeshStore {
+        &self.meshes
+    }
+
+    /// Gives the meshes 3D picking tests against: the app hands over the
+    /// renderer's ([`Renderer::meshes`](crate::Renderer::meshes)) before
+    /// each frame's ticks (a snapshot costing one reference count); a
+    /// program driving its own loop does the same.
+    pub fn set_meshes(&mut self, meshes: MeshStore) {
+        self.meshes = meshes;
     }
 
     /// The window's inner size in physical pixels (the headless frame

@@ -130,6 +130,22 @@ pub use image;
 /// The GPU API the renderer draws with, re-exported for its texture formats
 /// and for games that add passes of their own.
 pub use wgpu;
+
+/// The path of a game's file `path` under its assets folder, found
+/// wherever the game is started from ([`app::asset_root`], given the
+/// calling crate's manifest folder).
+///
+/// ```
+/// let crate_model = zoetrope::asset!("models/crate.glb");
+/// assert!(crate_model.ends_with("assets/models/crate.glb"));
+/// assert!(crate_model.is_file());
+/// ```
+#[macro_export]
+macro_rules! asset {
+    ($path:expr) => {
+        $crate::app::asset_root(env!("CARGO_MANIFEST_DIR")).join($path)
+    };
+}
 /// The window events [`app::Game::window_event`] receives, re-exported so a
 /// game matches them without its own `winit` dependency.
 pub use winit;

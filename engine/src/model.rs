@@ -31,6 +31,7 @@ mod geometry;
 mod instance;
 mod load;
 mod material;
+mod shapes;
 mod skin;
 
 use glam::{Affine3A, Vec2, Vec3, Vec4};
@@ -156,36 +157,23 @@ pub struct MeshPart {
     pub bounds: Aabb,
 }
 
-impl MeshPart {
-    /// A cube from `-half` to `half` on each axis: four vertices a face
-    /// with its normal, each face showing the whole texture upright, 12
-    /// triangles wound counter-clockwise seen from outside.
-    pub fn cube(half: f32) -> MeshPart {
-        let mut part = MeshPart::default();
-        // Each face: its normal, and the axes across (u) and up (v) it.
-        let faces = [
-            (Vec3::X, Vec3::NEG_Z, Vec3::Y),
-            (Vec3::NEG_X, Vec3::Z, Vec3::Y),
-            (Vec3::Y, Vec3::X, Vec3::NEG_Z),
-            (Vec3::NEG_Y, Vec3::X, Vec3::Z),
-            (Vec3::Z, Vec3::X, Vec3::Y),
-            (Vec3::NEG_Z, Vec3::NEG_X, Vec3::Y),
-        ];
-        for (n, u, v) in faces {
-            let first = part.positions.len() as u32;
-            for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-                part.positions.push((n + u * a + v * b) * half);
-                part.normals.push(n);
-                part.uvs.push(Vec2::new((a + 1.0) * 0.5, (1.0 - b) * 0.5));
-            }
-            part.indices.extend([0, 1, 2, 0, 2, 3].map(|i| first + i));
-        }
-        part.bounds = Aabb::of(&part.positions);
-        part
-    }
-}
-
 impl Model {
+    /// A model of one mesh part on one node named `name`, in `material`
+    /// (a [`Material`], or a [`Color`](crate::Color) for a plain one):
+    /// a shape made in code ([`MeshPart::plane`], [`MeshPart::sphere`]...)
+    /// ready for [`Renderer::place_model`](crate::Renderer::place_model).
+    ///
+    /// ```
+    /// use zoetrope::Color;
+    /// use zoetrope::model::{MeshPart, Model};
+    ///
+    /// let ground = Model::of_part("ground", MeshPart::plane(20.0, 20.0), Color::rgb(90, 150, 70));
+    /// assert_eq!(ground.materials[0].metallic, 0.0);
+    /// ```
+    pub fn of_part(name: &str, part: MeshPart, material: impl Into<Material>) -> Model {
+        Model::of_parts(name, vec![part], material.into())
+    }
+
     /// A model of one mesh (the parts given, each with material `0`) on
     /// one node named `name`, with `material` as its only material.
     pub fn of_parts(name: &str, parts: Vec<MeshPart>, material: Material) -> Model {

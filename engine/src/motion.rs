@@ -12,13 +12,18 @@
 //! - **dynamics**: forces on a [`Body`] with mass (gravity, drag, friction,
 //!   springs, impulses; mass may change over time), and **inverse
 //!   dynamics**: the constant force that moves a body from start to end in
-//!   a given time ([`ik::constant_force`]).
+//!   a given time ([`ik::constant_force`]);
+//! - **on the ground in 3D**: constant-speed walking to a point, turning
+//!   the short way round ([`GroundMover`], [`turn_towards`],
+//!   [`move_towards`]), and a camera following from behind ([`Follow`]).
 
 mod direct;
 mod dynamics;
+mod ground;
 pub mod ik;
 mod kinematic;
 
 pub use direct::{BouncingBall, Direct, SinePath};
 pub use dynamics::{Body, Force};
+pub use ground::{Follow, GroundMover, move_towards, turn_towards, yaw_of};
 pub use kinematic::Kinematic;

@@ -6,11 +6,14 @@
 
 pub use crate::anim::{Ease, Track};
 pub use crate::app::{AppConfig, Game, RunOptions};
+pub use crate::asset;
 pub use crate::behaviour::{Actor, ActorId, Floor, Goal, Stage};
+pub use crate::model::{Material, MeshPart, Model};
+pub use crate::motion::{Follow, GroundMover};
 pub use crate::{
-    Attributes, Camera2d, Camera3d, Color, DisplayFile, FixedClock, Input, KeyCode, MouseButton,
-    Primitive, RenderError, Renderer, SegmentError, Sprite, Text, Tick,
+    Attributes, Camera2d, Camera3d, Color, DisplayFile, FixedClock, Input, KeyCode, Light,
+    LightKind, MouseButton, Primitive, RenderError, Renderer, SegmentError, Sprite, Text, Tick,
 };
 /// The command-line parser's trait, for `RunOptions::parse()`.
 pub use clap::Parser as _;
-pub use glam::{Affine3A, UVec2, Vec2, Vec3};
+pub use glam::{Affine3A, Quat, UVec2, Vec2, Vec3, Vec4};

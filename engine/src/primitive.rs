@@ -50,6 +50,26 @@ impl Color {
         [self.r, self.g, self.b, self.a]
     }
 
+    /// The colour in linear light, RGBA from 0 to 1: its stored (sRGB)
+    /// channels decoded, alpha as it is. What 3D materials and lights
+    /// take.
+    pub fn to_linear(self) -> glam::Vec4 {
+        let decode = |v: u8| {
+            let e = f32::from(v) / 255.0;
+            if e <= 0.04045 {
+                e / 12.92
+            } else {
+                ((e + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        glam::Vec4::new(
+            decode(self.r),
+            decode(self.g),
+            decode(self.b),
+            f32::from(self.a) / 255.0,
+        )
+    }
+
     /// Channel-wise product (as tints combine): white is the identity.
     pub fn modulate(self, other: Color) -> Color {
         let m = |a: u8, b: u8| ((u16::from(a) * u16::from(b) + 127) / 255) as u8;

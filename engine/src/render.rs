@@ -151,21 +151,16 @@ fn background_quad(camera: &Camera2d, color: Color) -> [ShapeVertex; 6] {
 /// A clear colour as the target takes it: linear light for an sRGB
 /// target (which encodes it), as authored otherwise.
 fn to_wgpu(c: Color, srgb_target: bool) -> wgpu::Color {
-    let f = |v: u8| f64::from(v) / 255.0;
-    let decode = |v: u8| {
-        let e = f(v);
-        if !srgb_target {
-            e
-        } else if e <= 0.04045 {
-            e / 12.92
-        } else {
-            ((e + 0.055) / 1.055).powf(2.4)
-        }
+    let [r, g, b, a] = if srgb_target {
+        c.to_linear().to_array()
+    } else {
+        c.to_array().map(|v| f32::from(v) / 255.0)
     };
+    let f = f64::from;
     wgpu::Color {
-        r: decode(c.r),
-        g: decode(c.g),
-        b: decode(c.b),
-        a: f(c.a),
+        r: f(r),
+        g: f(g),
+        b: f(b),
+        a: f(a),
     }
 }

@@ -46,8 +46,10 @@ fn play_headless<G: Game>(
     let mut profiler = app_profiler(config);
     profiler.set_gpu_timing(gpu_timing(config, &mut renderer));
     let mut lose_at = config.lose_device_at;
+    let mut shots = Shots::new(config)?;
     for _ in 0..frames {
         profiler.begin_frame();
+        feed.input.set_meshes(renderer.meshes().clone());
         update(&mut profiler, &mut clock, frame_time, feed, game)?;
         renderer.alpha = clock.alpha();
         prepare(feed, game, &mut renderer, &mut profiler)?;
@@ -75,10 +77,17 @@ fn play_headless<G: Game>(
         if let Some(t) = renderer.gpu_time() {
             profiler.gpu_pass(t);
         }
-        if game.wants_capture() {
+        let (wanted, due) = (game.wants_capture(), shots.due(feed.tick));
+        if wanted || due {
             profiler.begin("readback");
-            game.captured(target.read(&gpu)?);
+            let image = target.read(&gpu)?;
             profiler.end();
+            if due {
+                shots.save(feed.tick, &image)?;
+            }
+            if wanted {
+                game.captured(image);
+            }
         }
         profiler.end_frame();
         game.frame_done(&profiler);
@@ -88,4 +97,34 @@ fn play_headless<G: Game>(
     }
     game.stopped(&profiler);
     Ok(target.read(&gpu)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// When no new device can be had (here: an instance with no
+    /// backends stands in for a machine whose only GPU went away), the
+    /// lost device's replacement fails with an error that says so, and
+    /// the renderer is left as it was.
+    #[test]
+    fn a_device_that_cannot_be_replaced_is_a_clear_error() {
+        let mut gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+        let mut renderer = Renderer::new(&gpu, OFFSCREEN_FORMAT);
+        renderer.lose_device();
+        assert!(gpu.is_lost());
+        let mut nothing = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        nothing.backends = wgpu::Backends::empty();
+        gpu.instance = wgpu::Instance::new(nothing);
+        let err = replace_lost_device(&gpu, None, &mut renderer).unwrap_err();
+        assert!(
+            matches!(&err, AppError::Render(RenderError::DeviceLost(e)) if matches!(**e, RenderError::NoAdapter)),
+            "{err}"
+        );
+        assert!(
+            err.to_string()
+                .starts_with("the GPU device was lost and could not be replaced: no graphics adapter"),
+            "{err}"
+        );
+    }
 }

@@ -10,11 +10,13 @@ use super::*;
 pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<G, AppError> {
     prepare_driver_environment();
     let feed = InputFeed::new(&config, config.size, 1.0)?;
+    let shots = Shots::new(&config)?;
     let event_loop =
         EventLoop::new().map_err(|e| AppError::Window(without_source_path(&e.to_string())))?;
     let mut app = WindowApp {
         clock: FixedClock::new(config.step_hz),
         feed,
+        shots,
         profiler: app_profiler(&config),
         events_time: Duration::ZERO,
         config,
@@ -119,6 +121,7 @@ pub(super) struct WindowApp<G> {
     pub(super) game: G,
     pub(super) clock: FixedClock,
     pub(super) feed: InputFeed,
+    pub(super) shots: Shots,
     pub(super) profiler: Profiler,
     /// Time the game spent on window events since the last frame.
     pub(super) events_time: Duration,
@@ -223,6 +226,9 @@ impl<G: Game> WindowApp<G> {
         self.profiler.begin_frame();
         self.profiler
             .add_span("events", std::mem::take(&mut self.events_time));
+        if let Some(state) = &self.state {
+            self.feed.input.set_meshes(state.renderer.meshes().clone());
+        }
         update(
             &mut self.profiler,
             &mut self.clock,
@@ -286,18 +292,27 @@ impl<G: Game> WindowApp<G> {
         if let Some(t) = state.renderer.gpu_time() {
             p.gpu_pass(t);
         }
-        if self.game.wants_capture() {
+        let (wanted, due) = (self.game.wants_capture(), self.shots.due(self.feed.tick));
+        if wanted || due {
             if state
                 .surface_config
                 .usage
                 .contains(wgpu::TextureUsages::COPY_SRC)
             {
                 p.begin("readback");
-                match crate::render::read_texture(&state.gpu, &frame.texture) {
-                    Ok(img) => self.game.captured(img),
+                let read = crate::render::read_texture(&state.gpu, &frame.texture);
+                p.end();
+                match read {
+                    Ok(image) => {
+                        if due {
+                            self.shots.save(self.feed.tick, &image)?;
+                        }
+                        if wanted {
+                            self.game.captured(image);
+                        }
+                    }
                     Err(e) => log::warn!("zoetrope: screenshot failed: {e}"),
                 }
-                p.end();
             } else {
                 log::warn!("zoetrope: this window surface cannot be read back for a screenshot");
             }

@@ -1,13 +1,15 @@
 //! The CPU side of registered meshes: positions, triangles and bounds by
 //! [`MeshId`], kept for picking (the GPU holds the drawing copy).
 
+use std::sync::Arc;
+
 use glam::Vec3;
 
 use super::Aabb;
 use crate::primitive::MeshId;
 
 /// A registered mesh's geometry.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct MeshGeometry {
     /// Positions in the mesh's space.
     pub positions: Vec<Vec3>,
@@ -21,27 +23,34 @@ pub struct MeshGeometry {
 /// tests rays against. A renderer keeps one
 /// ([`Renderer::meshes`](crate::Renderer::meshes)); tests may fill their
 /// own.
-#[derive(Clone, Debug, Default)]
+///
+/// A clone is a snapshot that costs one reference count: the geometry is
+/// shared until one side changes a mesh (then only that mesh is copied).
+/// The app hands the renderer's to [`Input`](crate::Input) before every
+/// frame's ticks, so a game picks in 3D where it handles input.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct MeshStore {
-    meshes: Vec<MeshGeometry>,
+    meshes: Arc<Vec<Arc<MeshGeometry>>>,
 }
 
 impl MeshStore {
     /// Registers a mesh; its id is the next free one.
     pub fn add(&mut self, mesh: MeshGeometry) -> MeshId {
-        self.meshes.push(mesh);
-        MeshId(self.meshes.len() as u32 - 1)
+        let meshes = Arc::make_mut(&mut self.meshes);
+        meshes.push(Arc::new(mesh));
+        MeshId(meshes.len() as u32 - 1)
     }
 
     /// A mesh's geometry.
     pub fn get(&self, id: MeshId) -> Option<&MeshGeometry> {
-        self.meshes.get(id.0 as usize)
+        self.meshes.get(id.0 as usize).map(|m| &**m)
     }
 
     /// A mesh's geometry, to change (its shape, kept in step with the
     /// GPU's copy by [`Renderer::reshape_mesh`](crate::Renderer::reshape_mesh)).
     pub(crate) fn get_mut(&mut self, id: MeshId) -> Option<&mut MeshGeometry> {
-        self.meshes.get_mut(id.0 as usize)
+        let mesh = Arc::make_mut(&mut self.meshes).get_mut(id.0 as usize)?;
+        Some(Arc::make_mut(mesh))
     }
 
     /// How many are registered.

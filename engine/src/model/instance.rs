@@ -40,6 +40,50 @@ impl ModelMeshes {
         result.map(|()| made)
     }
 
+    /// Adds `model`'s scene to `file` under one new segment `name`, an
+    /// empty group at the origin whose children are the model's top
+    /// nodes (`{name}/{node name}`, as [`instantiate`](Self::instantiate)
+    /// names them): the game then moves, turns, hides or tints the whole
+    /// model through `name` alone. Returns the names made, `name` first.
+    /// On an error (a name in use) nothing is added.
+    ///
+    /// ```
+    /// use zoetrope::DisplayFile;
+    /// use zoetrope::glam::{Affine3A, Vec3};
+    /// use zoetrope::model::{Material, MeshPart, Model, ModelMeshes};
+    ///
+    /// let model = Model::of_parts("box", vec![MeshPart::cube(0.5)], Material::default());
+    /// let meshes = ModelMeshes::default(); // a renderer's add_model gives the real ones
+    /// let mut file = DisplayFile::new();
+    /// assert_eq!(meshes.place(&model, &mut file, "crate")?, ["crate", "crate/box"]);
+    /// file.set_transform("crate", Affine3A::from_translation(Vec3::X))?;
+    /// assert_eq!(file.row("crate/box").unwrap().parent, Some("crate"));
+    /// # Ok::<(), zoetrope::SegmentError>(())
+    /// ```
+    pub fn place(
+        &self,
+        model: &Model,
+        file: &mut DisplayFile,
+        name: &str,
+    ) -> Result<Vec<String>, SegmentError> {
+        file.create(name)?;
+        let placed = file.close().and_then(|()| {
+            let names = self.instantiate(model, file, name, Affine3A::IDENTITY)?;
+            for &top in &model.roots {
+                let top = format!("{name}/{}", model.nodes[top].name);
+                file.set_parent(&top, Some(name))?;
+            }
+            Ok(names)
+        });
+        match placed {
+            Ok(names) => Ok(std::iter::once(name.to_owned()).chain(names).collect()),
+            Err(e) => {
+                let _ = file.delete(name);
+                Err(e)
+            }
+        }
+    }
+
     fn add(
         &self,
         model: &Model,

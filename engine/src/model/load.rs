@@ -527,7 +527,6 @@ fn light(l: &gltf::khr_lights_punctual::Light<'_>) -> Light {
     };
     let color = Vec3::from(l.color());
     Light {
-        kind,
         color: if color.is_finite() {
             color.max(Vec3::ZERO)
         } else {
@@ -535,6 +534,6 @@ fn light(l: &gltf::khr_lights_punctual::Light<'_>) -> Light {
         },
         intensity: positive(l.intensity(), 1.0),
         range: l.range().filter(|r| r.is_finite() && *r > 0.0),
-        radius: 0.0,
+        ..Light::new(kind, 1.0)
     }
 }

@@ -148,6 +148,28 @@ pub struct Material {
     pub unlit: bool,
 }
 
+impl Material {
+    /// A plain, non-metallic material of `color` (sRGB, as a paint
+    /// program shows it), rough as unpolished wood or painted plaster
+    /// (roughness 0.8), for shapes made in code.
+    pub fn color(color: crate::primitive::Color) -> Material {
+        Material {
+            name: "color".into(),
+            base_color: color.to_linear(),
+            metallic: 0.0,
+            roughness: 0.8,
+            ..Material::default()
+        }
+    }
+}
+
+impl From<crate::primitive::Color> for Material {
+    /// [`Material::color`].
+    fn from(color: crate::primitive::Color) -> Material {
+        Material::color(color)
+    }
+}
+
 impl Default for Material {
     /// glTF's default material: white, fully metallic, fully rough.
     fn default() -> Self {

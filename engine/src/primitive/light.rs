@@ -39,6 +39,10 @@ pub struct Light {
     /// angular radius in radians (the sun's is about 0.0047). 0 casts
     /// hard shadows. glTF lights have none.
     pub radius: f32,
+    /// The way it shines, in its segment's space: −Z unless set (glTF's
+    /// lights shine so). [`Light::sun`] sets it, so a sun needs no
+    /// rotated segment.
+    pub direction: Vec3,
 }
 
 impl Light {
@@ -50,6 +54,40 @@ impl Light {
             intensity,
             range: None,
             radius: 0.0,
+            direction: Vec3::NEG_Z,
+        }
+    }
+
+    /// The turn from −Z to [`direction`](Self::direction), which the
+    /// renderer puts after the segment's transform: downstream of it
+    /// every light shines down its −Z.
+    pub fn aim(&self) -> glam::Affine3A {
+        let d = self.direction.normalize_or(Vec3::NEG_Z);
+        if d == Vec3::NEG_Z {
+            return glam::Affine3A::IDENTITY;
+        }
+        glam::Affine3A::from_quat(glam::Quat::from_rotation_arc(Vec3::NEG_Z, d))
+    }
+
+    /// A sun: white directional light shining along `direction` (in its
+    /// segment's space; a segment with no transform makes it the world's),
+    /// of intensity 3 — a face turned to it is lit nearly full under the
+    /// default exposure — and of the real sun's angular radius (0.0047 rad),
+    /// so its shadows are sharp near the caster and soften away from it.
+    ///
+    /// ```
+    /// use zoetrope::glam::Vec3;
+    /// use zoetrope::{DisplayFile, Light, Primitive};
+    ///
+    /// let mut file = DisplayFile::new();
+    /// // From the upper left behind the viewer, down onto the scene.
+    /// file.put("sun", [Primitive::Light(Light::sun(Vec3::new(0.5, -1.0, -0.6)))]);
+    /// ```
+    pub fn sun(direction: Vec3) -> Light {
+        Light {
+            radius: 0.0047,
+            direction: direction.normalize_or(Vec3::NEG_Y),
+            ..Light::new(LightKind::Directional, 3.0)
         }
     }
 }

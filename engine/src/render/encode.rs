@@ -325,7 +325,7 @@ impl Frame {
                 }),
                 Primitive::Light(light) => self.lights.push(LightDraw {
                     light: *light,
-                    world: seg.transform,
+                    world: seg.transform * light.aim(),
                 }),
                 _ => {}
             }

@@ -85,6 +85,10 @@ pub enum RenderError {
         /// Why.
         reason: String,
     },
+    /// A segment operation failed (putting a model into a display file,
+    /// say), so `?` works on both in a game's `init`.
+    #[error(transparent)]
+    Segment(#[from] crate::segment::SegmentError),
     /// A model file could not be read ([`Renderer::load_model`](crate::Renderer::load_model)).
     #[error(transparent)]
     ModelFile(#[from] crate::model::ModelError),

@@ -32,6 +32,39 @@ impl Renderer {
         Ok(meshes)
     }
 
+    /// Uploads `model` ([`add_model`](Self::add_model)) and puts it into
+    /// `file` as one group segment `name`
+    /// ([`ModelMeshes::place`](crate::model::ModelMeshes::place)): what a
+    /// game does with each model it shows once. Returns the handles, to
+    /// place it again. If placing fails (a name in use) the model stays
+    /// uploaded.
+    pub fn place_model(
+        &mut self,
+        model: &crate::model::Model,
+        file: &mut crate::DisplayFile,
+        name: &str,
+    ) -> Result<crate::model::ModelMeshes, RenderError> {
+        let meshes = self.add_model(model)?;
+        meshes.place(model, file, name)?;
+        Ok(meshes)
+    }
+
+    /// Reads a `.gltf` or `.glb` file, uploads it and puts it into `file`
+    /// as one group segment `name`, in one call. To play its animations
+    /// or place it again, [`load_model`](Self::load_model) and
+    /// [`ModelMeshes::place`](crate::model::ModelMeshes::place) instead,
+    /// which keep the model and its handles.
+    pub fn place_model_file(
+        &mut self,
+        path: impl AsRef<std::path::Path>,
+        file: &mut crate::DisplayFile,
+        name: &str,
+    ) -> Result<(), RenderError> {
+        let (model, meshes) = self.load_model(path)?;
+        meshes.place(&model, file, name)?;
+        Ok(())
+    }
+
     /// Reads a `.gltf` or `.glb` file ([`Model::load`](crate::model::Model::load))
     /// and uploads it ([`Renderer::add_model`]), uploading its meshes
     /// while its images still decode, so that most of the upload hides

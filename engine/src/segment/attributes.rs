@@ -1,6 +1,6 @@
 //! The attributes GKS lets a program set on a segment.
 
-use glam::Affine3A;
+use glam::{Affine3A, Vec3};
 
 use super::{DisplayFile, Result, SegmentError, SlotRef, order_key};
 use crate::primitive::Color;
@@ -73,6 +73,26 @@ impl Default for Attributes {
 }
 
 /// Setting them, by segment name.
+/// The transform placing a thing at `eye` with its −Z towards `target`
+/// (see [`DisplayFile::look_at`]).
+pub(crate) fn looking_at(eye: Vec3, target: Vec3) -> Affine3A {
+    let forward = target - eye;
+    if !forward.is_finite() || forward.length_squared() < 1e-12 {
+        return Affine3A::from_translation(eye);
+    }
+    let forward = forward.normalize();
+    let up = if forward.cross(Vec3::Y).length_squared() < 1e-6 {
+        Vec3::Z
+    } else {
+        Vec3::Y
+    };
+    // Its axes: +Z away from the target, +X level, +Y the rest of up.
+    let z = -forward;
+    let x = up.cross(z).normalize();
+    let y = z.cross(x);
+    Affine3A::from_cols(x.into(), y.into(), z.into(), eye.into())
+}
+
 impl DisplayFile {
     /// Shows or hides a segment (and with it its descendants).
     pub fn set_visibility(&mut self, name: &str, visible: bool) -> Result<()> {
@@ -103,6 +123,27 @@ impl DisplayFile {
     /// Sets a segment's transformation.
     pub fn set_transform(&mut self, name: &str, transform: Affine3A) -> Result<()> {
         self.update_attributes(name, |a| a.transform = transform)
+    }
+
+    /// Places a segment at `eye`, turned so its −Z (where lights shine
+    /// and cameras look) points at `target` and its +Y is as near up
+    /// (+Y, or +Z when looking straight up or down) as that allows; its
+    /// scale is lost. `eye == target` keeps it unturned.
+    ///
+    /// ```
+    /// use zoetrope::glam::Vec3;
+    /// use zoetrope::{DisplayFile, Light, LightKind, Primitive};
+    ///
+    /// let mut file = DisplayFile::new();
+    /// file.put("lamp", [Primitive::Light(Light::new(LightKind::Spot { inner: 0.3, outer: 0.5 }, 40.0))]);
+    /// file.look_at("lamp", Vec3::new(0.0, 4.0, 2.0), Vec3::ZERO)?;
+    /// let t = file.row("lamp").unwrap().attributes.transform;
+    /// let down = t.transform_vector3(Vec3::NEG_Z);
+    /// assert!((down - Vec3::new(0.0, -4.0, -2.0).normalize()).length() < 1e-6);
+    /// # Ok::<(), zoetrope::SegmentError>(())
+    /// ```
+    pub fn look_at(&mut self, name: &str, eye: Vec3, target: Vec3) -> Result<()> {
+        self.set_transform(name, looking_at(eye, target))
     }
 
     /// Marks a segment as drawn between ticks (see

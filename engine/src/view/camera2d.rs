@@ -39,14 +39,14 @@ pub struct Camera2d {
 }
 
 impl Camera2d {
-    /// A camera showing world `(0, 0)..virtual_size` one-to-one.
-    pub fn new(virtual_width: f32, virtual_height: f32) -> Self {
-        let virtual_size = Vec2::new(virtual_width, virtual_height);
+    /// A camera showing world `(0, 0)..virtual_size` one-to-one. A
+    /// `const`, so a game's HUD camera can be one.
+    pub const fn new(virtual_width: f32, virtual_height: f32) -> Self {
         Camera2d {
-            center: virtual_size * 0.5,
+            center: Vec2::new(virtual_width * 0.5, virtual_height * 0.5),
             zoom: 1.0,
             tilt: 0.0,
-            virtual_size,
+            virtual_size: Vec2::new(virtual_width, virtual_height),
             integer_scale: false,
         }
     }
