@@ -15,6 +15,11 @@
 //!   middle or hung as lamps each over its own patch; `on` draws each
 //!   spot's shadow map (1024²) every frame and filters it by PCSS, with
 //!   contact shadows; `off` is the same frame with 3D shadows off.
+//! - `walk3d/{off,on}`: the walk3d example's scene (a 24x24 lawn, the
+//!   crate, a sun) as it plays: every iteration the crate walks a step
+//!   round a circle, turning, and the follow camera moves after it, so
+//!   the sun's cascades follow the view. `off` is the frame with 3D
+//!   shadows off.
 //! - `brute_field/N`: the baseline, a distance field made per texel from
 //!   every one of N discs (the way per-occluder 2D lighting crates do), at
 //!   the pass's field size.
@@ -266,5 +271,51 @@ fn spots_3d(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, shadow_pass, spots_3d, brute);
+/// The walk3d example's scene: the lawn, the crate, the sun.
+fn walk3d_scene(gpu: &Gpu, on: bool) -> (Renderer, DisplayFile) {
+    let mut r = Renderer::new(gpu, zoetrope::render::OFFSCREEN_FORMAT);
+    r.shadows_3d.enabled = on;
+    r.clear_color = Color::rgb(130, 180, 230);
+    let mut file = DisplayFile::new();
+    let lawn = Model::of_part("lawn", MeshPart::plane(24.0, 24.0), Color::rgb(96, 150, 70));
+    r.place_model(&lawn, &mut file, "lawn").unwrap();
+    r.place_model_file(zoetrope::asset!("models/crate.glb"), &mut file, "crate")
+        .unwrap();
+    file.put(
+        "sun",
+        [Primitive::Light(Light::sun(Vec3::new(0.3, -1.0, 0.8)))],
+    );
+    (r, file)
+}
+
+fn walk3d(c: &mut Criterion) {
+    use zoetrope::motion::{Follow, GroundMover};
+    let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+    let mut group = c.benchmark_group("walk3d");
+    group.sample_size(20);
+    let hud = Camera2d::new(320.0, 180.0);
+    let target = Offscreen::new(&gpu, SIZE);
+    for on in [false, true] {
+        let (mut r, mut file) = walk3d_scene(&gpu, on);
+        let (mut walker, mut follow) = (GroundMover::new(Vec3::Y * 0.5, 3.0), Follow::default());
+        let mut k = 0u32;
+        group.bench_function(if on { "on" } else { "off" }, |b| {
+            b.iter(|| {
+                // Round a circle of radius 4: it never arrives, it turns
+                // a little every step, and the camera follows.
+                k += 1;
+                let a = k as f32 * 0.02;
+                walker.go_to(Vec3::new(a.cos() * 4.0, 0.0, a.sin() * 4.0));
+                follow.track(&walker.step(1.0 / 60.0), 1.0 / 60.0);
+                file.set_transform("crate", walker.transform()).unwrap();
+                r.camera_3d = Some(follow.camera(1.0));
+                r.render(&file, &hud, target.view(), SIZE);
+                wait(&gpu);
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, shadow_pass, spots_3d, walk3d, brute);
 criterion_main!(benches);
