@@ -122,8 +122,9 @@ mod tests {
             "{err}"
         );
         assert!(
-            err.to_string()
-                .starts_with("the GPU device was lost and could not be replaced: no graphics adapter"),
+            err.to_string().starts_with(
+                "the GPU device was lost and could not be replaced: no graphics adapter"
+            ),
             "{err}"
         );
     }

@@ -317,7 +317,13 @@ impl Renderer {
             #[cfg(feature = "shadows")]
             shadows: Shadows2d::default(),
             #[cfg(feature = "shadows")]
-            shadows_3d: Shadows3d::default(),
+            // Contact shadows cost a software rasterizer about as much
+            // as the rest of a small scene's frame (benches/README.md,
+            // `walk3d`): off there unless a game turns them on.
+            shadows_3d: Shadows3d {
+                contact: gpu.adapter.get_info().device_type != wgpu::DeviceType::Cpu,
+                ..Shadows3d::default()
+            },
             #[cfg(feature = "shadows")]
             shadow_pass: None,
             #[cfg(feature = "shadows")]

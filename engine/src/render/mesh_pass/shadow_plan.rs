@@ -48,7 +48,11 @@ pub struct Shadows3d {
     pub distance: f32,
     /// Screen-space contact shadows: a short march towards each light
     /// against a depth prepass, for the contacts maps are too coarse to
-    /// see (on by default; costs a depth-only draw of the scene).
+    /// see (costs a depth-only draw of the scene and the march). On by
+    /// default; a renderer on a software rasterizer (lavapipe, llvmpipe)
+    /// starts with them off, as they cost it about as much as the rest of
+    /// a small scene's frame: 16-36 ms of the walk3d example's 82-95 at
+    /// 1280x720 (benches/README.md, `walk3d`).
     pub contact: bool,
     /// How far the contact march goes, world units (0.25 by default).
     pub contact_length: f32,
