@@ -71,13 +71,6 @@ fn cube_model(rgb: [f32; 3]) -> Writer {
     w
 }
 
-fn instantiate_error(e: zoetrope::SegmentError) -> RenderError {
-    RenderError::Model {
-        path: "cube".into(),
-        reason: e.to_string(),
-    }
-}
-
 impl Game for Everything {
     fn init(&mut self, r: &mut Renderer) -> Result<(), RenderError> {
         r.clear_color = Color::rgb(20, 30, 50);
@@ -88,14 +81,10 @@ impl Game for Everything {
         let red = Model::from_bytes(&cube_model([0.9, 0.2, 0.1]).embedded(), "red.gltf", None)?;
         let meshes = r.add_model(&red)?;
         let at = Affine3A::from_translation(Vec3::new(-0.7, 0.0, 0.0));
-        meshes
-            .instantiate(&red, &mut self.file, "red", at)
-            .map_err(instantiate_error)?;
+        meshes.instantiate(&red, &mut self.file, "red", at)?;
         let (green, meshes) = r.load_model(&self.model_file)?;
         let at = Affine3A::from_translation(Vec3::new(0.7, 0.0, 0.0));
-        meshes
-            .instantiate(&green, &mut self.file, "green", at)
-            .map_err(instantiate_error)?;
+        meshes.instantiate(&green, &mut self.file, "green", at)?;
         // A shape of its own: a cube stretched up to 1.5 its height.
         let mut part = green.meshes[0].parts[0].clone();
         for p in &mut part.positions {
@@ -105,9 +94,7 @@ impl Game for Everything {
         self.file
             .put("sun", [Primitive::Light(support::lights::sun(0.0, 3.0))]);
         let sun = support::lights::aimed(Vec3::new(1.0, 2.0, 2.0), Vec3::ZERO);
-        self.file
-            .set_transform("sun", sun)
-            .map_err(instantiate_error)?;
+        self.file.set_transform("sun", sun)?;
         r.camera_3d = Some(Camera3d::perspective(
             Vec3::new(0.0, 1.2, 3.0),
             Vec3::ZERO,
