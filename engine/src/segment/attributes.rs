@@ -86,11 +86,9 @@ pub(crate) fn looking_at(eye: Vec3, target: Vec3) -> Affine3A {
     } else {
         Vec3::Y
     };
-    // Its axes: +Z away from the target, +X level, +Y the rest of up.
-    let z = -forward;
-    let x = up.cross(z).normalize();
-    let y = z.cross(x);
-    Affine3A::from_cols(x.into(), y.into(), z.into(), eye.into())
+    // Its −Z (lights', cameras' forward) onto the way to the target, its
+    // +Y onto as much of up as that leaves.
+    glam::camera::model::look_to_affine3a(eye, forward, up, Vec3::NEG_Z, Vec3::Y)
 }
 
 impl DisplayFile {
