@@ -44,7 +44,8 @@ pub(super) struct Kept {
 }
 
 impl Kept {
-    /// Image `id`'s texels, new or rewritten.
+    /// Image `id`'s texels, new or rewritten. A rewrite (a game redrawing
+    /// a sprite every tick) copies into the kept bytes, allocating nothing.
     pub(super) fn texels(
         &mut self,
         id: ImageId,
@@ -53,29 +54,34 @@ impl Kept {
         size: UVec2,
         bytes: &[u8],
     ) {
-        let t = Texels {
-            atlas,
-            at,
-            size,
-            bytes: bytes.to_vec(),
-        };
         let i = id.0 as usize;
         match self.texels.get_mut(i) {
-            Some(slot) => *slot = t,
+            Some(t) => {
+                (t.atlas, t.at, t.size) = (atlas, at, size);
+                t.bytes.clear();
+                t.bytes.extend_from_slice(bytes);
+            }
             None => {
                 debug_assert_eq!(i, self.texels.len(), "images are kept in id order");
-                self.texels.push(t);
+                let bytes = bytes.to_vec();
+                self.texels.push(Texels {
+                    atlas,
+                    at,
+                    size,
+                    bytes,
+                });
             }
         }
     }
 
-    /// Palette row `row`'s colours as bytes.
-    pub(super) fn palette(&mut self, row: u32, bytes: &[u8]) {
+    /// Palette row `row`'s colours as bytes (the caller's, kept: colour
+    /// tables change every tick in games that animate them).
+    pub(super) fn palette(&mut self, row: u32, bytes: Vec<u8>) {
         let i = row as usize;
         if self.palettes.len() <= i {
             self.palettes.resize(i + 1, Vec::new());
         }
-        self.palettes[i] = bytes.to_vec();
+        self.palettes[i] = bytes;
     }
 
     /// A model just uploaded.

@@ -137,8 +137,8 @@ impl Renderer {
             &bytes,
             4,
         );
-        self.kept.palette(id.0, &bytes);
         self.frame.stats.bytes_uploaded += bytes.len() as u64;
+        self.kept.palette(id.0, bytes);
     }
 
     pub(super) fn upload(
