@@ -77,17 +77,11 @@ fn play_headless<G: Game>(
         if let Some(t) = renderer.gpu_time() {
             profiler.gpu_pass(t);
         }
-        let (wanted, due) = (game.wants_capture(), shots.due(feed.tick));
-        if wanted || due {
+        if shots.frame_wanted(game, feed.tick) {
             profiler.begin("readback");
             let image = target.read(&gpu)?;
             profiler.end();
-            if due {
-                shots.save(feed.tick, &image)?;
-            }
-            if wanted {
-                game.captured(image);
-            }
+            shots.deliver(game, feed.tick, image)?;
         }
         profiler.end_frame();
         game.frame_done(&profiler);

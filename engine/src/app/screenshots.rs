@@ -63,12 +63,35 @@ impl Shots {
     }
 
     /// True when a screenshot is due now that `tick` has been updated.
-    pub(super) fn due(&self, tick: u64) -> bool {
+    fn due(&self, tick: u64) -> bool {
         self.pending.iter().any(|&(t, _)| t <= tick)
     }
 
+    /// True when the frame drawn after `tick`'s update is to be read
+    /// back: the game asks for it, or a screenshot is due.
+    pub(super) fn frame_wanted(&self, game: &impl Game, tick: u64) -> bool {
+        game.wants_capture() || self.due(tick)
+    }
+
+    /// Hands the frame read back to what wanted it: the screenshots due
+    /// at `tick`, saved, then the game.
+    pub(super) fn deliver(
+        &mut self,
+        game: &mut impl Game,
+        tick: u64,
+        image: image::RgbaImage,
+    ) -> Result<(), AppError> {
+        if self.due(tick) {
+            self.save(tick, &image)?;
+        }
+        if game.wants_capture() {
+            game.captured(image);
+        }
+        Ok(())
+    }
+
     /// Saves `image` as every screenshot due at `tick`.
-    pub(super) fn save(&mut self, tick: u64, image: &image::RgbaImage) -> Result<(), AppError> {
+    fn save(&mut self, tick: u64, image: &image::RgbaImage) -> Result<(), AppError> {
         let (due, later) = std::mem::take(&mut self.pending)
             .into_iter()
             .partition(|&(t, _)| t <= tick);

@@ -292,8 +292,7 @@ impl<G: Game> WindowApp<G> {
         if let Some(t) = state.renderer.gpu_time() {
             p.gpu_pass(t);
         }
-        let (wanted, due) = (self.game.wants_capture(), self.shots.due(self.feed.tick));
-        if wanted || due {
+        if self.shots.frame_wanted(&self.game, self.feed.tick) {
             if state
                 .surface_config
                 .usage
@@ -303,14 +302,7 @@ impl<G: Game> WindowApp<G> {
                 let read = crate::render::read_texture(&state.gpu, &frame.texture);
                 p.end();
                 match read {
-                    Ok(image) => {
-                        if due {
-                            self.shots.save(self.feed.tick, &image)?;
-                        }
-                        if wanted {
-                            self.game.captured(image);
-                        }
-                    }
+                    Ok(image) => self.shots.deliver(&mut self.game, self.feed.tick, image)?,
                     Err(e) => log::warn!("zoetrope: screenshot failed: {e}"),
                 }
             } else {
