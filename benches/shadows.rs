@@ -20,6 +20,9 @@
 //!   round a circle, turning, and the follow camera moves after it, so
 //!   the sun's cascades follow the view. `off` is the frame with 3D
 //!   shadows off.
+//! - `cubes_3d/{off,on}`: the viewer's `--cubes 100` (100 unit cubes on
+//!   a grid in the air, each turning a step a frame, its sun), with 3D
+//!   shadows off and on.
 //! - `brute_field/N`: the baseline, a distance field made per texel from
 //!   every one of N discs (the way per-occluder 2D lighting crates do), at
 //!   the pass's field size.
@@ -317,5 +320,60 @@ fn walk3d(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, shadow_pass, spots_3d, walk3d, brute);
+/// The viewer's `--cubes 100`: unit cubes 1.6 apart on a 10x10 grid,
+/// each turning a step a frame, under its sun, seen as it frames them.
+fn cubes_3d(c: &mut Criterion) {
+    let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+    let mut group = c.benchmark_group("cubes_3d");
+    group.sample_size(20);
+    let hud = Camera2d::new(320.0, 180.0);
+    let target = Offscreen::new(&gpu, SIZE);
+    let cube = Model::of_part("cube", MeshPart::cube(0.5), Color::rgb(200, 90, 50));
+    for on in [false, true] {
+        let mut r = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+        r.shadows_3d.enabled = on;
+        let mut file = DisplayFile::new();
+        let meshes = r.add_model(&cube).unwrap();
+        let mut cubes = Vec::new();
+        for i in 0..100 {
+            let at =
+                Vec3::new((i % 10) as f32, 0.0, (i / 10) as f32) * 1.6 - Vec3::new(7.2, 0.0, 7.2);
+            let names = meshes
+                .instantiate(
+                    &cube,
+                    &mut file,
+                    &format!("cube{i}"),
+                    Affine3A::from_translation(at),
+                )
+                .unwrap();
+            cubes.extend(names.into_iter().map(|n| (n, at)));
+        }
+        let sun = Light {
+            direction: Vec3::new(-0.4, -1.0, -0.6).normalize(),
+            ..Light::new(LightKind::Directional, 3.0)
+        };
+        file.put("sun", [Primitive::Light(sun)]);
+        r.camera_3d = Some(Camera3d::perspective(
+            Vec3::new(0.0, 16.0 * 0.55, 16.0 * 0.95),
+            Vec3::ZERO,
+            60f32.to_radians(),
+        ));
+        let mut k = 0u32;
+        group.bench_function(if on { "on" } else { "off" }, |b| {
+            b.iter(|| {
+                k += 1;
+                for (name, at) in &cubes {
+                    let turn = Affine3A::from_rotation_y(k as f32 * 0.02);
+                    file.set_transform(name, Affine3A::from_translation(*at) * turn)
+                        .unwrap();
+                }
+                r.render(&file, &hud, target.view(), SIZE);
+                wait(&gpu);
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, shadow_pass, spots_3d, walk3d, cubes_3d, brute);
 criterion_main!(benches);

@@ -636,3 +636,60 @@ fn no_acne_on_a_sphere() {
     println!("{checked} pixels of the lit sphere checked");
     assert!(checked > 3000, "{checked}");
 }
+
+/// Where shadows are worked out (see the 3D pass's `shadow_reach`): a
+/// flat lawn under a sun, alone, draws exactly as with shadows off (it
+/// can shadow nothing, so nothing reads the maps); with crates on it,
+/// a crate floating over another darkens the lower one's top (a convex
+/// crate reads the maps where another's shadow may reach it), while the
+/// lawn far from every crate stays exactly as without shadows.
+#[test]
+fn shadows_fall_only_where_casters_reach() {
+    let scene = |crates: bool, shadows: bool| {
+        let mut s = Scene::new(SKY);
+        let lawn = Model::of_part("lawn", MeshPart::plane(12.0, 12.0), Color::rgb(96, 150, 70));
+        s.renderer.place_model(&lawn, &mut s.file, "lawn").unwrap();
+        if crates {
+            for (name, at) in [
+                ("high", Vec3::new(0.0, 2.5, 0.0)),
+                ("low", Vec3::new(0.0, 0.5, 0.0)),
+                ("alone", Vec3::new(2.0, 0.5, 0.0)),
+            ] {
+                add_cube(
+                    &mut s,
+                    name,
+                    0.5,
+                    [0.85, 0.2, 0.15, 1.0],
+                    Affine3A::from_translation(at),
+                );
+            }
+        }
+        add_light(
+            &mut s,
+            "sun",
+            sun(0.01, 3.0),
+            aimed(Vec3::new(0.2, 5.0, 0.1), Vec3::ZERO),
+        );
+        s.renderer.shadows_3d.enabled = shadows;
+        let camera = Camera3d::perspective(Vec3::new(0.0, 5.0, 6.0), Vec3::new(0.5, 0.5, 0.0), 0.9);
+        s.renderer.camera_3d = Some(camera);
+        (s.render(SIZE), camera)
+    };
+    let (lone, _) = scene(false, true);
+    let (bare, _) = scene(false, false);
+    assert!(lone == bare, "a lone lawn drew otherwise with shadows on");
+    let (lit, camera) = scene(true, true);
+    let (open, _) = scene(true, false);
+    dump("reach_crates", &lit);
+    let low = pixel_of(&camera, Vec3::new(0.0, 1.0, 0.2));
+    let alone = pixel_of(&camera, Vec3::new(2.0, 1.0, 0.2));
+    let (under, top) = (luma(&lit, low), luma(&lit, alone));
+    println!("the low crate's top {under}, the lone crate's {top}");
+    assert!(under < top * 0.6, "{under} against {top}");
+    assert!((top - luma(&open, alone)).abs() < 2.0);
+    for corner in [Vec3::new(-3.0, 0.0, 1.5), Vec3::new(4.0, 0.0, -2.0)] {
+        let q = pixel_of(&camera, corner);
+        let (x, y) = (q.x as u32, q.y as u32);
+        assert_eq!(lit.get_pixel(x, y), open.get_pixel(x, y), "{corner}");
+    }
+}

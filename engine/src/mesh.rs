@@ -12,6 +12,95 @@ use glam::{Affine3A, Vec3};
 pub(crate) use store::ray_mesh;
 pub use store::{MeshGeometry, MeshStore};
 
+/// True when the triangles `indices` picks from `positions` bound a
+/// convex solid (every point on or behind every triangle's plane, its
+/// front the side its corners wind anticlockwise round): such a mesh
+/// cannot shadow its own outside. A mesh too large to test cheaply
+/// (over 262,144 point-plane tests: a reshaped mesh is tested again
+/// each time) counts as not convex.
+pub(crate) fn is_convex(positions: &[Vec3], indices: &[u32]) -> bool {
+    let triangles = indices.len() / 3;
+    if triangles == 0 || triangles.saturating_mul(positions.len()) > 1 << 18 {
+        return false;
+    }
+    let size = Aabb::of(positions);
+    let tolerance = (size.max - size.min).max_element() * 1e-5;
+    indices.chunks_exact(3).all(|t| {
+        let corner = |k: usize| positions.get(t[k] as usize).copied();
+        let (Some(a), Some(b), Some(c)) = (corner(0), corner(1), corner(2)) else {
+            return false;
+        };
+        let n = (b - a).cross(c - a);
+        if n.length_squared() <= f32::MIN_POSITIVE {
+            return true;
+        }
+        let n = n.normalize();
+        positions.iter().all(|&p| (p - a).dot(n) <= tolerance)
+    })
+}
+
+#[cfg(test)]
+mod shape_tests {
+    use super::*;
+
+    /// A plane, turned, is flat; a cube, or a plane with one corner lifted
+    /// by a thousandth, is not.
+    #[test]
+    fn flat_means_every_point_in_one_plane() {
+        let square = [
+            Vec3::new(-1.0, 0.0, -1.0),
+            Vec3::new(1.0, 0.0, -1.0),
+            Vec3::new(1.0, 0.0, 1.0),
+            Vec3::new(-1.0, 0.0, 1.0),
+        ];
+        assert!(is_flat(&square));
+        let turned = Affine3A::from_rotation_x(0.7) * Affine3A::from_translation(Vec3::ONE);
+        let turned: Vec<Vec3> = square.iter().map(|&p| turned.transform_point3(p)).collect();
+        assert!(is_flat(&turned));
+        let mut lifted = square;
+        lifted[2].y = 0.001;
+        assert!(!is_flat(&lifted));
+        let cube = Aabb {
+            min: Vec3::splat(-1.0),
+            max: Vec3::ONE,
+        }
+        .corners();
+        assert!(!is_flat(&cube));
+        assert!(is_flat(&[]) && is_flat(&square[..2]));
+    }
+
+    /// A box is convex; a box with a corner pushed in is not, nor is one
+    /// whose triangles face inwards.
+    #[test]
+    fn convex_means_nothing_in_front_of_any_face() {
+        let b = Aabb {
+            min: Vec3::splat(-1.0),
+            max: Vec3::ONE,
+        };
+        let p = b.corners();
+        // Two triangles a face, anticlockwise seen from outside.
+        let faces = [
+            [0, 2, 3, 1], // -z
+            [4, 5, 7, 6], // +z
+            [0, 4, 6, 2], // -x
+            [1, 3, 7, 5], // +x
+            [0, 1, 5, 4], // -y
+            [2, 6, 7, 3], // +y
+        ];
+        let indices: Vec<u32> = faces
+            .iter()
+            .flat_map(|f| [f[0], f[1], f[2], f[0], f[2], f[3]])
+            .collect();
+        assert!(is_convex(&p, &indices));
+        let inward: Vec<u32> = indices.chunks(3).flat_map(|t| [t[0], t[2], t[1]]).collect();
+        assert!(!is_convex(&p, &inward));
+        let mut dented = p;
+        dented[7] = Vec3::splat(0.5);
+        assert!(!is_convex(&dented, &indices));
+        assert!(!is_convex(&p, &[]));
+    }
+}
+
 /// An axis-aligned box.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aabb {
@@ -55,6 +144,11 @@ impl Aabb {
         }
     }
 
+    /// True when the two share a point (touching counts).
+    pub fn overlaps(&self, o: &Aabb) -> bool {
+        self.min.cmple(o.max).all() && o.min.cmple(self.max).all()
+    }
+
     /// True when it holds no point.
     pub fn is_empty(&self) -> bool {
         self.min.cmpgt(self.max).any()
@@ -85,4 +179,48 @@ impl Aabb {
     pub fn center(&self) -> Vec3 {
         (self.min + self.max) * 0.5
     }
+
+    /// The eight corners, the least first; bit 0 of the index picks
+    /// max x, bit 1 max y, bit 2 max z.
+    pub fn corners(&self) -> [Vec3; 8] {
+        std::array::from_fn(|k| {
+            Vec3::new(
+                if k & 1 == 0 { self.min.x } else { self.max.x },
+                if k & 2 == 0 { self.min.y } else { self.max.y },
+                if k & 4 == 0 { self.min.z } else { self.max.z },
+            )
+        })
+    }
+}
+
+/// True when every one of `positions` lies in one plane (within a
+/// millionth of their extent): such a mesh cannot shadow itself, whatever
+/// affine transform places it. Fewer than four points are flat.
+pub(crate) fn is_flat(positions: &[Vec3]) -> bool {
+    let Some(&a) = positions.first() else {
+        return true;
+    };
+    let size = Aabb::of(positions);
+    let tolerance = (size.max - size.min).max_element() * 1e-6;
+    // The plane through the first point and the two that span the most.
+    let Some(&b) = positions.iter().max_by(|p, q| {
+        (**p - a)
+            .length_squared()
+            .total_cmp(&(**q - a).length_squared())
+    }) else {
+        return true;
+    };
+    let normal = positions
+        .iter()
+        .map(|&c| (b - a).cross(c - a))
+        .max_by(|m, n| m.length_squared().total_cmp(&n.length_squared()))
+        .unwrap_or(Vec3::ZERO);
+    if normal.length_squared() <= f32::MIN_POSITIVE {
+        // All on one line (or one point).
+        return true;
+    }
+    let normal = normal.normalize();
+    positions
+        .iter()
+        .all(|&p| (p - a).dot(normal).abs() <= tolerance)
 }

@@ -18,6 +18,8 @@ mod pipelines;
 mod shadow_maps;
 #[cfg(feature = "shadows")]
 pub(crate) mod shadow_plan;
+#[cfg(feature = "shadows")]
+mod shadow_reach;
 mod tiles;
 mod upload;
 
@@ -309,6 +311,8 @@ impl MeshPass {
                     index_count: part.indices.len() as u32,
                     material: index,
                     bounds: part.bounds,
+                    flat: crate::mesh::is_flat(&part.positions),
+                    convex: crate::mesh::is_convex(&part.positions, &part.indices),
                     pipeline,
                 };
                 // Picking's copy, made here too: it is the rest of a
@@ -368,6 +372,8 @@ impl MeshPass {
             queue.write_buffer(extras, 0, bytemuck::cast_slice(&extra));
         }
         mesh.bounds = bounds;
+        mesh.flat = crate::mesh::is_flat(&part.positions);
+        mesh.convex = crate::mesh::is_convex(&part.positions, &part.indices);
         // Shadow maps drawn from the old shape are stale.
         #[cfg(feature = "shadows")]
         {

@@ -7,7 +7,8 @@
 
 struct ShadowLight {
     // x first layer, y kind (0 unshadowed, 1 directional, 2 spot,
-    // 3 point), z layers.
+    // 3 point), z layers, w a sun's cascades no shadow falls in (a bit
+    // each).
     index: vec4<u32>,
     // x tan of a directional light's angular radius, y a positional
     // light's radius (world units).
@@ -162,7 +163,10 @@ fn map_shadow(sl: ShadowLight, k: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f
         let vd = dot(shadows.view_row, vec4<f32>(world, 1.0));
         let cascade = min(u32(vd > shadows.splits.x) + u32(vd > shadows.splits.y) + u32(vd > shadows.splits.z), sl.index.z - 1u);
         index = select(index, cascade, kind == 1u);
-        beyond = kind == 1u && vd > shadows.splits[sl.index.z - 1u];
+        // Past the last cascade, or in one no shadow falls in (its map
+        // not drawn: see `shadow_reach`).
+        let empty = ((sl.index.w >> cascade) & 1u) != 0u;
+        beyond = kind == 1u && (vd > shadows.splits[sl.index.z - 1u] || empty);
     }
     if (map_kinds & 4u) != 0u {
         let d = world - scene.lights[k].position.xyz;

@@ -51,23 +51,82 @@ impl MeshPass {
         }
         let mut scene = scene(camera, size, lighting, lights);
         // Every mesh's world bounds (the lights' tiles are cut to them),
-        // and the casters' (opaque and cut-out: how deep shadow maps reach).
-        let (mut bounds, mut casters) = (crate::mesh::Aabb::EMPTY, crate::mesh::Aabb::EMPTY);
+        // and each caster's (opaque and cut-out) by draw.
+        let mut bounds = crate::mesh::Aabb::EMPTY;
+        #[cfg(feature = "shadows")]
+        let mut caster_of: Vec<Option<shadow_reach::Caster>> = Vec::with_capacity(draws.len());
+        #[cfg(feature = "shadows")]
+        let mut boxes: Vec<crate::mesh::Aabb> = Vec::with_capacity(draws.len());
         for d in draws {
+            let mut caster = None;
+            let mut b = crate::mesh::Aabb::EMPTY;
             if let Some(Some(mesh)) = self.meshes.get(d.mesh.0 as usize) {
                 // An empty box stays empty (its corners infinite).
-                let b = mesh.bounds.transformed(&d.world);
+                b = mesh.bounds.transformed(&d.world);
                 if b.min.is_finite() && b.max.is_finite() {
                     bounds = bounds.union(b);
-                    if mesh.pipeline.pass != Pass::Blend {
-                        casters = casters.union(b);
-                    }
+                }
+                if mesh.pipeline.pass != Pass::Blend {
+                    let alone = mesh.flat || (mesh.convex && !mesh.pipeline.double_sided);
+                    caster = Some((mesh.flat, !alone));
                 }
             }
+            #[cfg(feature = "shadows")]
+            {
+                caster_of.push(caster.map(|(flat, shadows_itself)| shadow_reach::Caster {
+                    bounds: b,
+                    flat,
+                    shadows_itself,
+                }));
+                boxes.push(b);
+            }
+            #[cfg(not(feature = "shadows"))]
+            let _ = (caster, b);
         }
+        let clip = camera.clip_from_world(size);
+        // Which casters throw a shadow (the maps hold them, and are fitted
+        // to their box), where shadows may fall and on which meshes.
+        #[cfg(feature = "shadows")]
+        let (mut plan, throws, reach) = {
+            let listed: Vec<shadow_reach::Caster> = caster_of.iter().flatten().copied().collect();
+            let shining = &lights[..lights.len().min(MAX_LIGHTS)];
+            let mut listed_throws = shadow_reach::throws(shining, &listed, bounds).into_iter();
+            let throws: Vec<bool> = caster_of
+                .iter()
+                .map(|c| c.is_some() && listed_throws.next().unwrap_or(true))
+                .collect();
+            let casting: Vec<Option<shadow_reach::Caster>> = caster_of
+                .iter()
+                .zip(&throws)
+                .map(|(c, &t)| c.filter(|_| t))
+                .collect();
+            let boxed = casting
+                .iter()
+                .flatten()
+                .map(|c| c.bounds)
+                .filter(|b| b.min.is_finite() && b.max.is_finite())
+                .fold(crate::mesh::Aabb::EMPTY, crate::mesh::Aabb::union);
+            let plan = shadow_plan::plan(shadows, camera, size, lights, boxed);
+            let mapped: Vec<bool> = plan
+                .gpu
+                .lights
+                .iter()
+                .map(|l| l.index[1] > 0 && l.index[2] > 0)
+                .collect();
+            let view_row = glam::Vec4::from_array(plan.gpu.view_row);
+            let reach = shadow_reach::reach(
+                lights, &mapped, &casting, &boxes, bounds, &clip, view_row, size,
+            );
+            (plan, throws, reach)
+        };
+        #[cfg(feature = "shadows")]
+        let shadowed = {
+            mark_unread(&mut plan, reach.depths, reach.rect.is_some());
+            reach.rect
+        };
         #[cfg(not(feature = "shadows"))]
-        let _ = casters;
-        self.tiles = tiles::tiles(lights, &camera.clip_from_world(size), size, bounds);
+        let shadowed = None;
+        self.tiles = tiles::tiles(lights, &clip, size, bounds, shadowed);
         let all = scene.lights;
         for (k, t) in self.tiles.iter().enumerate() {
             // Each tile's lights first to last (see mesh.wgsl's Scene).
@@ -93,8 +152,6 @@ impl MeshPass {
             .all(|l| l.light.kind == LightKind::Directional);
         self.suns_only = suns_only;
         #[cfg(feature = "shadows")]
-        let plan = shadow_plan::plan(shadows, camera, size, lights, casters);
-        #[cfg(feature = "shadows")]
         let shadows = plan
             .gpu
             .lights
@@ -116,6 +173,13 @@ impl MeshPass {
             let Some(Some(mesh)) = self.meshes.get(d.mesh.0 as usize) else {
                 continue;
             };
+            // A mesh no shadow can fall on never reads the maps.
+            #[cfg(feature = "shadows")]
+            let shadows = if reach.receives.get(i).copied().unwrap_or(true) {
+                shadows
+            } else {
+                shadows.outside_shadows()
+            };
             let pipeline = Pipeline {
                 suns_only,
                 shadows,
@@ -128,15 +192,19 @@ impl MeshPass {
         }
         order_draws(&mut self.scratch, |i| draws[i].mesh);
         // A change of lights may need pipelines not made yet (once).
-        let mut counts: Vec<u8> = self.tiles.iter().map(|t| t.gpu.count[0] as u8).collect();
+        let mut counts: Vec<(u8, bool)> = self
+            .tiles
+            .iter()
+            .map(|t| (t.gpu.count[0] as u8, t.shadowed))
+            .collect();
         counts.sort_unstable();
         counts.dedup();
         let mut last = None;
         for k in 0..self.scratch.len() {
             let key = self.scratch[k].0;
             if last != Some(key) {
-                for &lights in &counts {
-                    self.make_pipeline(device, Pipeline { lights, ..key });
+                for &(lights, shadowed) in &counts {
+                    self.make_pipeline(device, tile_pipeline(key, lights, shadowed));
                 }
                 last = Some(key);
             }
@@ -167,7 +235,16 @@ impl MeshPass {
         }
         #[cfg(feature = "shadows")]
         {
-            let clip = camera.clip_from_world(size);
+            // A run casts when one of its instances throws a shadow.
+            let run_casts: Vec<bool> = self
+                .runs
+                .iter()
+                .map(|(range, _, _)| {
+                    self.scratch[range.start as usize..range.end as usize]
+                        .iter()
+                        .any(|&(_, _, i)| throws[i])
+                })
+                .collect();
             drawn.bytes += self.shadow_maps.prepare(device, queue, &plan, size, clip);
             // What the depth passes draw, as bytes: the maps and the
             // prepass are drawn again only when it or their view changes.
@@ -175,8 +252,10 @@ impl MeshPass {
             key.clear();
             key.extend_from_slice(bytemuck::cast_slice(&self.staged));
             key.extend_from_slice(&self.reshapes.to_le_bytes());
-            for (range, p, id) in &self.runs {
-                let caster = u32::from(p.pass != Pass::Blend);
+            for ((range, p, id), &casts) in self.runs.iter().zip(&run_casts) {
+                // Blended 0 (in no depth pass), in the prepass 1, in
+                // the maps too 2.
+                let caster = u32::from(p.pass != Pass::Blend) + u32::from(casts);
                 key.extend_from_slice(bytemuck::cast_slice(&[
                     range.start,
                     range.end,
@@ -189,14 +268,16 @@ impl MeshPass {
                 let casters: Vec<shadow_maps::DepthDraw<'_>> = self
                     .runs
                     .iter()
-                    .filter(|(_, p, _)| p.pass != Pass::Blend)
-                    .filter_map(|(range, _, id)| {
+                    .zip(&run_casts)
+                    .filter(|((_, p, _), _)| p.pass != Pass::Blend)
+                    .filter_map(|((range, _, id), &casts)| {
                         let mesh = self.meshes.get(id.0 as usize)?.as_ref()?;
                         Some(shadow_maps::DepthDraw {
                             vertices: &mesh.vertices,
                             indices: &mesh.indices,
                             index_count: mesh.index_count,
                             instances: range.clone(),
+                            casts,
                         })
                     })
                     .collect();
@@ -266,10 +347,7 @@ impl MeshPass {
                 let Some(Some(mesh)) = self.meshes.get(mesh_id.0 as usize) else {
                     continue;
                 };
-                let key = Pipeline {
-                    lights: tile.gpu.count[0] as u8,
-                    ..*pipeline
-                };
+                let key = tile_pipeline(*pipeline, tile.gpu.count[0] as u8, tile.shadowed);
                 let Some(p) = self.pipelines.get(&key) else {
                     continue;
                 };
@@ -285,6 +363,53 @@ impl MeshPass {
             }
         }
         drawn
+    }
+}
+
+/// Marks the cascades of `plan`'s suns that no shadow falls in (none
+/// falls nearer or farther than `depths`, the camera's view depths; `None`
+/// where it cannot say): the shader takes them as lit. Then marks as
+/// unread the layers no pixel reads (those, and every layer when no
+/// shadow falls `anywhere`): their maps are not drawn (each one a
+/// software rasterizer would clear, texel by texel).
+#[cfg(feature = "shadows")]
+fn mark_unread(plan: &mut shadow_plan::ShadowPlan, depths: Option<(f32, f32)>, anywhere: bool) {
+    if !anywhere {
+        plan.unread = u32::MAX;
+        return;
+    }
+    let Some((near, far)) = depths else {
+        return;
+    };
+    let splits = plan.gpu.splits;
+    for light in plan.gpu.lights.iter_mut().filter(|l| l.index[1] == 1) {
+        let mut empty = 0;
+        for c in 0..(light.index[2] as usize).min(4) {
+            let from = if c == 0 {
+                f32::NEG_INFINITY
+            } else {
+                splits[c - 1]
+            };
+            if far < from || near > splits[c] {
+                empty |= 1 << c;
+            }
+        }
+        light.index[3] = empty;
+        plan.unread |= empty << light.index[0];
+    }
+}
+
+/// The pipeline `key` is drawn with in a tile of `lights` lights, where
+/// a shadow may fall (`shadowed`) or not.
+fn tile_pipeline(key: Pipeline, lights: u8, shadowed: bool) -> Pipeline {
+    Pipeline {
+        lights,
+        shadows: if shadowed {
+            key.shadows
+        } else {
+            key.shadows.outside_shadows()
+        },
+        ..key
     }
 }
 

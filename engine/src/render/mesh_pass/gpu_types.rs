@@ -90,6 +90,11 @@ pub(super) struct GpuMesh {
     pub(super) material: usize,
     /// Bounds in the mesh's space, for fitting shadow maps and tiles.
     pub(super) bounds: crate::mesh::Aabb,
+    /// All in one plane: it shadows nothing of itself (see
+    /// `shadow_reach`).
+    pub(super) flat: bool,
+    /// A convex solid (see `crate::mesh::is_convex`).
+    pub(super) convex: bool,
     /// The material's pipeline, with the vertex-colour bit when the part
     /// has `COLOR_0`.
     pub(super) pipeline: Pipeline,

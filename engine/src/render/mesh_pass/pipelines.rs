@@ -91,6 +91,15 @@ impl ShadowReads {
         self != ShadowReads::default()
     }
 
+    /// What a pipeline drawing where no shadow falls reads: contact
+    /// shadows still (they are not bounded), no maps.
+    pub(super) fn outside_shadows(self) -> ShadowReads {
+        ShadowReads {
+            contact: self.contact,
+            ..ShadowReads::default()
+        }
+    }
+
     /// The kinds of maps as mesh_shadow.wgsl's `map_kinds` bits: 1 suns,
     /// 2 spots, 4 points.
     #[cfg(feature = "shadows")]

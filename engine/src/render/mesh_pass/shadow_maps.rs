@@ -23,6 +23,9 @@ pub(super) struct DepthDraw<'a> {
     pub indices: &'a wgpu::Buffer,
     pub index_count: u32,
     pub instances: std::ops::Range<u32>,
+    /// It throws a shadow: drawn into the maps (the camera's depth
+    /// prepass draws every depth draw).
+    pub casts: bool,
 }
 
 pub(super) struct ShadowMaps {
@@ -413,7 +416,7 @@ impl ShadowMaps {
             });
             pass.set_bind_group(0, &self.slot_group, &[(SLOT * slot as u64) as u32]);
             pass.set_vertex_buffer(1, instances.slice(..));
-            for d in draws {
+            for d in draws.iter().filter(|d| prepass || d.casts) {
                 pass.set_vertex_buffer(0, d.vertices.slice(..));
                 pass.set_index_buffer(d.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..d.index_count, 0, d.instances.clone());
@@ -421,6 +424,11 @@ impl ShadowMaps {
             }
         };
         for (k, view) in views.iter().enumerate().take(plan.layers) {
+            if plan.unread & (1 << k) != 0 {
+                // No pixel reads it this frame: drawn when one does.
+                self.layer_views[k] = None;
+                continue;
+            }
             let now = Some((plan.gpu.layers[k].clip_from_world, generation));
             if self.layer_views[k] != now {
                 run(view, k, 1.0, false);

@@ -95,7 +95,9 @@ pub const FULL_SIZE_MAPS: usize = 4;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub(crate) struct ShadowLightGpu {
-    /// First layer, kind (0 none, 1 directional, 2 spot, 3 point), layers.
+    /// First layer, kind (0 none, 1 directional, 2 spot, 3 point), layers,
+    /// a sun's cascades no shadow falls in (a bit each, set by the 3D
+    /// pass).
     pub index: [u32; 4],
     /// tan of a directional light's angular radius; a positional light's
     /// radius.
@@ -130,6 +132,9 @@ pub(crate) struct ShadowsGpu {
 pub(crate) struct ShadowPlan {
     pub gpu: ShadowsGpu,
     pub layers: usize,
+    /// The layers no pixel reads this frame, a bit each (set by the 3D
+    /// pass, see `shadow_reach`): their maps are not drawn.
+    pub unread: u32,
 }
 
 /// Plans the maps of `lights` (the first [`MAX_LIGHTS`]) for `camera` on
@@ -178,7 +183,11 @@ pub(crate) fn plan(
     };
     let mut used = 0;
     if !s.enabled {
-        return ShadowPlan { gpu, layers: 0 };
+        return ShadowPlan {
+            gpu,
+            layers: 0,
+            unread: 0,
+        };
     }
     let slices = cascade_slices(&s, camera);
     for (i, l) in lights.iter().take(MAX_LIGHTS).enumerate() {
@@ -237,7 +246,11 @@ pub(crate) fn plan(
     for (k, &(_, far)) in slices.iter().enumerate() {
         gpu.splits[k] = far;
     }
-    ShadowPlan { gpu, layers: used }
+    ShadowPlan {
+        gpu,
+        layers: used,
+        unread: 0,
+    }
 }
 
 /// How many layers `lights` would take (the plan keeps to

@@ -38,6 +38,9 @@ pub(super) struct Tile {
     /// Pixels: x, y, width, height.
     pub rect: [u32; 4],
     pub gpu: TileGpu,
+    /// A shadow may fall in it (see `shadow_reach`): its pixels read the
+    /// shadow maps. Elsewhere the pipeline has no map code at all.
+    pub shadowed: bool,
 }
 
 /// The pixel rectangle `light` can reach through `clip` (world to clip)
@@ -52,16 +55,13 @@ fn reach(light: &LightDraw, clip: &Mat4, size: UVec2, scene: Aabb) -> Option<Opt
     let mut points = Vec::with_capacity(9);
     match light.light.kind {
         LightKind::Directional => return Some(None),
-        LightKind::Point => {
-            for k in 0..8 {
-                let corner = Vec3::new(
-                    if k & 1 == 0 { -1.0 } else { 1.0 },
-                    if k & 2 == 0 { -1.0 } else { 1.0 },
-                    if k & 4 == 0 { -1.0 } else { 1.0 },
-                );
-                points.push(pos + corner * range);
+        LightKind::Point => points.extend(
+            Aabb {
+                min: pos - range,
+                max: pos + range,
             }
-        }
+            .corners(),
+        ),
         LightKind::Spot { outer, .. } => {
             if outer >= 1.2 {
                 return Some(None);
@@ -87,18 +87,21 @@ fn reach(light: &LightDraw, clip: &Mat4, size: UVec2, scene: Aabb) -> Option<Opt
     if b.is_empty() {
         return None;
     }
-    let corners = (0..8).map(|k| {
-        Vec3::new(
-            if k & 1 == 0 { b.min.x } else { b.max.x },
-            if k & 2 == 0 { b.min.y } else { b.max.y },
-            if k & 4 == 0 { b.min.z } else { b.max.z },
-        )
-    });
+    pixel_rect(b.corners(), clip, size)
+}
+
+/// The pixel rectangle round `points` seen through `clip` on a `size`
+/// target, clipped to it: `Some(None)` when a point is behind the eye
+/// (no bounds worth having), `None` when the rectangle misses the target.
+pub(super) fn pixel_rect(
+    points: impl IntoIterator<Item = Vec3>,
+    clip: &Mat4,
+    size: UVec2,
+) -> Option<Option<[f32; 4]>> {
     let (mut lo, mut hi) = (Vec2::splat(f32::MAX), Vec2::splat(f32::MIN));
-    for p in corners {
+    for p in points {
         let c: Vec4 = *clip * p.extend(1.0);
         if !c.is_finite() || c.w <= 1e-4 {
-            // Behind the eye: no bounds worth having.
             return Some(None);
         }
         let ndc = c.truncate() / c.w;
@@ -115,10 +118,19 @@ fn reach(light: &LightDraw, clip: &Mat4, size: UVec2, scene: Aabb) -> Option<Opt
 }
 
 /// The tiles of a `size` target for `lights` (the first [`MAX_LIGHTS`])
-/// seen through `clip`, `scene` bounding every mesh: one tile when no
-/// light has bounds, else a grid whose tiles each list the lights
-/// overlapping them, neighbours in a row with the same list joined.
-pub(super) fn tiles(lights: &[LightDraw], clip: &Mat4, size: UVec2, scene: Aabb) -> Vec<Tile> {
+/// seen through `clip`, `scene` bounding every mesh, shadows falling
+/// only inside the pixel rectangle `shadowed` (`None`: nowhere). With no
+/// light that has bounds, the target is one tile, or five round the
+/// shadowed rectangle (the bands above and below it, and left of, over
+/// and right of it); else a grid whose tiles each list the lights
+/// overlapping them, neighbours in a row alike joined.
+pub(super) fn tiles(
+    lights: &[LightDraw],
+    clip: &Mat4,
+    size: UVec2,
+    scene: Aabb,
+    shadowed: Option<[f32; 4]>,
+) -> Vec<Tile> {
     let reaches: Vec<Option<Option<[f32; 4]>>> = lights
         .iter()
         .take(MAX_LIGHTS)
@@ -141,12 +153,41 @@ pub(super) fn tiles(lights: &[LightDraw], clip: &Mat4, size: UVec2, scene: Aabb)
         gpu.count[0] = n as u32;
         gpu
     };
+    let overlaps = |r: &[f32; 4], [x0, y0, x1, y1]: [u32; 4]| {
+        r[0] < x1 as f32 && r[2] > x0 as f32 && r[1] < y1 as f32 && r[3] > y0 as f32
+    };
+    let in_shadow = |edges: [u32; 4]| shadowed.is_some_and(|r| overlaps(&r, edges));
     let bounded = reaches.iter().any(|r| !matches!(r, Some(None)));
     if !bounded || size.x < COLUMNS || size.y < ROWS {
-        return vec![Tile {
-            rect: [0, 0, size.x, size.y],
-            gpu: list(&|_| true),
-        }];
+        let gpu = list(&|_| true);
+        let Some(r) = shadowed.filter(|_| size.x > 0 && size.y > 0) else {
+            return vec![Tile {
+                rect: [0, 0, size.x, size.y],
+                gpu,
+                shadowed: false,
+            }];
+        };
+        // Whole pixels round the rectangle, within the target.
+        let x0 = (r[0].floor().max(0.0) as u32).min(size.x);
+        let y0 = (r[1].floor().max(0.0) as u32).min(size.y);
+        let x1 = (r[2].ceil().max(0.0) as u32).clamp(x0, size.x);
+        let y1 = (r[3].ceil().max(0.0) as u32).clamp(y0, size.y);
+        let parts = [
+            ([0, 0, size.x, y0], false),
+            ([0, y0, x0, y1], false),
+            ([x0, y0, x1, y1], true),
+            ([x1, y0, size.x, y1], false),
+            ([0, y1, size.x, size.y], false),
+        ];
+        return parts
+            .iter()
+            .filter(|([x0, y0, x1, y1], _)| x1 > x0 && y1 > y0)
+            .map(|&([x0, y0, x1, y1], shadowed)| Tile {
+                rect: [x0, y0, x1 - x0, y1 - y0],
+                gpu,
+                shadowed,
+            })
+            .collect();
     }
     let edge = |k: u32, n: u32, side: u32| k * side / n;
     let mut out: Vec<Tile> = Vec::new();
@@ -154,14 +195,16 @@ pub(super) fn tiles(lights: &[LightDraw], clip: &Mat4, size: UVec2, scene: Aabb)
         let (y0, y1) = (edge(row, ROWS, size.y), edge(row + 1, ROWS, size.y));
         for col in 0..COLUMNS {
             let (x0, x1) = (edge(col, COLUMNS, size.x), edge(col + 1, COLUMNS, size.x));
-            let gpu = list(&|r: &[f32; 4]| {
-                r[0] < x1 as f32 && r[2] > x0 as f32 && r[1] < y1 as f32 && r[3] > y0 as f32
-            });
+            let gpu = list(&|r: &[f32; 4]| overlaps(r, [x0, y0, x1, y1]));
+            let shadowed = in_shadow([x0, y0, x1, y1]);
             match out.last_mut() {
-                Some(t) if col > 0 && t.gpu == gpu => t.rect[2] = x1 - t.rect[0],
+                Some(t) if col > 0 && t.gpu == gpu && t.shadowed == shadowed => {
+                    t.rect[2] = x1 - t.rect[0];
+                }
                 _ => out.push(Tile {
                     rect: [x0, y0, x1 - x0, y1 - y0],
                     gpu,
+                    shadowed,
                 }),
             }
         }
@@ -209,7 +252,7 @@ mod tests {
         let size = UVec2::new(800, 400);
         let cam = Camera3d::perspective(Vec3::new(0.0, 6.0, 8.0), Vec3::ZERO, 0.9);
         let clip = cam.clip_from_world(size);
-        let lit_tiles = tiles(&[spot_at(-4.0, Some(4.0))], &clip, size, everything());
+        let lit_tiles = tiles(&[spot_at(-4.0, Some(4.0))], &clip, size, everything(), None);
         let area: u32 = lit_tiles.iter().map(|t| t.rect[2] * t.rect[3]).sum();
         assert_eq!(area, size.x * size.y);
         let lit: Vec<&Tile> = lit_tiles.iter().filter(|t| t.gpu.count[0] == 1).collect();
@@ -229,10 +272,10 @@ mod tests {
             min: Vec3::new(2.0, -0.1, -1.0),
             max: Vec3::new(6.0, 0.0, 1.0),
         };
-        let none = tiles(&[spot_at(-4.0, Some(4.0))], &clip, size, ground);
+        let none = tiles(&[spot_at(-4.0, Some(4.0))], &clip, size, ground, None);
         assert!(none.iter().all(|t| t.gpu.count[0] == 0), "{none:?}");
         for unbounded in [spot_at(-4.0, None), spot_at(-4.0, Some(f32::NAN))] {
-            let alone = tiles(&[unbounded], &clip, size, everything());
+            let alone = tiles(&[unbounded], &clip, size, everything(), None);
             assert_eq!(alone.len(), 1);
             assert_eq!(alone[0].gpu.count[0], 1);
             let mixed = tiles(
@@ -240,6 +283,7 @@ mod tests {
                 &clip,
                 size,
                 everything(),
+                None,
             );
             assert!(mixed.len() > 1);
             assert!(
@@ -248,5 +292,55 @@ mod tests {
                     .all(|t| t.gpu.count[0] >= 1 && t.gpu.lights[0] == 0)
             );
         }
+    }
+
+    /// Under a sun, a shadowed rectangle makes five tiles round it that
+    /// cover the target once; only the one over it is shadowed. With a
+    /// ranged light's grid, the grid's tiles over it are.
+    #[test]
+    fn shadowed_tiles_are_those_over_the_rectangle() {
+        let size = UVec2::new(800, 400);
+        let cam = Camera3d::perspective(Vec3::new(0.0, 6.0, 8.0), Vec3::ZERO, 0.9);
+        let clip = cam.clip_from_world(size);
+        let sun = LightDraw {
+            light: Light::new(LightKind::Directional, 3.0),
+            world: Affine3A::IDENTITY,
+        };
+        let five = tiles(
+            &[sun],
+            &clip,
+            size,
+            everything(),
+            Some([100.5, 50.0, 300.0, 120.2]),
+        );
+        assert_eq!(five.len(), 5);
+        let area: u32 = five.iter().map(|t| t.rect[2] * t.rect[3]).sum();
+        assert_eq!(area, size.x * size.y);
+        let shadowed: Vec<[u32; 4]> = five.iter().filter(|t| t.shadowed).map(|t| t.rect).collect();
+        assert_eq!(shadowed, [[100, 50, 200, 71]]);
+        assert!(five.iter().all(|t| t.gpu.count[0] == 1));
+        // A rectangle over the whole target: one tile, shadowed.
+        let all = tiles(
+            &[sun],
+            &clip,
+            size,
+            everything(),
+            Some([0.0, 0.0, 800.0, 400.0]),
+        );
+        assert_eq!(all.len(), 1);
+        assert!(all[0].shadowed && all[0].rect == [0, 0, 800, 400]);
+        let none = tiles(&[sun], &clip, size, everything(), None);
+        assert!(none.len() == 1 && !none[0].shadowed);
+        let grid = tiles(
+            &[sun, spot_at(-4.0, Some(4.0))],
+            &clip,
+            size,
+            everything(),
+            Some([0.0, 0.0, 90.0, 90.0]),
+        );
+        let area: u32 = grid.iter().map(|t| t.rect[2] * t.rect[3]).sum();
+        assert_eq!(area, size.x * size.y);
+        let shadowed: Vec<[u32; 4]> = grid.iter().filter(|t| t.shadowed).map(|t| t.rect).collect();
+        assert_eq!(shadowed, [[0, 0, 100, 100]]);
     }
 }
