@@ -87,19 +87,9 @@ impl MeshPass {
         // Which casters throw a shadow (the maps hold them, and are fitted
         // to their box), where shadows may fall and on which meshes.
         #[cfg(feature = "shadows")]
-        let (mut plan, throws, reach) = {
-            let listed: Vec<shadow_reach::Caster> = caster_of.iter().flatten().copied().collect();
+        let (mut plan, casting, reach) = {
             let shining = &lights[..lights.len().min(MAX_LIGHTS)];
-            let mut listed_throws = shadow_reach::throws(shining, &listed, bounds).into_iter();
-            let throws: Vec<bool> = caster_of
-                .iter()
-                .map(|c| c.is_some() && listed_throws.next().unwrap_or(true))
-                .collect();
-            let casting: Vec<Option<shadow_reach::Caster>> = caster_of
-                .iter()
-                .zip(&throws)
-                .map(|(c, &t)| c.filter(|_| t))
-                .collect();
+            let casting = shadow_reach::casting(shining, &caster_of, bounds);
             let boxed = casting
                 .iter()
                 .flatten()
@@ -117,7 +107,7 @@ impl MeshPass {
             let reach = shadow_reach::reach(
                 lights, &mapped, &casting, &boxes, bounds, &clip, view_row, size,
             );
-            (plan, throws, reach)
+            (plan, casting, reach)
         };
         #[cfg(feature = "shadows")]
         let shadowed = {
@@ -242,7 +232,7 @@ impl MeshPass {
                 .map(|(range, _, _)| {
                     self.scratch[range.start as usize..range.end as usize]
                         .iter()
-                        .any(|&(_, _, i)| throws[i])
+                        .any(|&(_, _, i)| casting[i].is_some())
                 })
                 .collect();
             drawn.bytes += self.shadow_maps.prepare(device, queue, &plan, size, clip);

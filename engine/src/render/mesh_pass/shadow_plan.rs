@@ -388,12 +388,13 @@ fn up_for(dir: Vec3) -> Vec3 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::primitive::Light;
     use glam::{Affine3A, Quat};
 
-    fn sun(dir: Vec3) -> LightDraw {
+    /// A directional light shining along `dir`.
+    pub(in crate::render::mesh_pass) fn sun(dir: Vec3) -> LightDraw {
         LightDraw {
             light: Light::new(LightKind::Directional, 1.0),
             world: Affine3A::from_quat(Quat::from_rotation_arc(Vec3::NEG_Z, dir.normalize())),

@@ -106,16 +106,23 @@ fn volume(light: &LightDraw, caster: Caster, scene: Aabb) -> Volume {
     Volume::Hull(hull)
 }
 
-/// For each of `casters`, whether it shadows anything within `scene`
-/// under one of `lights`: all but a flat caster that every light sweeps
-/// out of the scene at once (a ground under everything).
-pub(super) fn throws(lights: &[LightDraw], casters: &[Caster], scene: Aabb) -> Vec<bool> {
+/// `casters` (each mesh's, `None` for a mesh that casts none) less those
+/// that shadow nothing within `scene` under any of `lights`: a flat
+/// caster that every light sweeps out of the scene at once (a ground
+/// under everything), and every caster when there is no light.
+pub(super) fn casting(
+    lights: &[LightDraw],
+    casters: &[Option<Caster>],
+    scene: Aabb,
+) -> Vec<Option<Caster>> {
     casters
         .iter()
-        .map(|&c| {
-            lights
-                .iter()
-                .any(|l| !c.flat || !matches!(volume(l, c, scene), Volume::Nothing))
+        .map(|c| {
+            c.filter(|&c| {
+                lights
+                    .iter()
+                    .any(|l| !c.flat || !matches!(volume(l, c, scene), Volume::Nothing))
+            })
         })
         .collect()
 }
@@ -252,17 +259,11 @@ pub(super) fn reach(
 
 #[cfg(test)]
 mod tests {
+    use super::super::shadow_plan::tests::sun;
     use super::*;
     use crate::primitive::Light;
     use crate::view::Camera3d;
-    use glam::{Affine3A, Quat};
-
-    fn sun(dir: Vec3) -> LightDraw {
-        LightDraw {
-            light: Light::new(LightKind::Directional, 3.0),
-            world: Affine3A::from_quat(Quat::from_rotation_arc(Vec3::NEG_Z, dir.normalize())),
-        }
-    }
+    use glam::Affine3A;
 
     fn cube_at(p: Vec3) -> Caster {
         Caster {
@@ -296,7 +297,11 @@ mod tests {
         let scene = lawn.bounds.union(crate_.bounds);
         let lights = [sun(Vec3::NEG_Y)];
         let row = -cam.view().row(2);
-        assert_eq!(throws(&lights, &[lawn, crate_], scene), [false, true]);
+        let cast = casting(&lights, &[Some(lawn), None, Some(crate_)], scene);
+        assert_eq!(
+            cast.iter().map(Option::is_some).collect::<Vec<_>>(),
+            [false, false, true]
+        );
         let both = [Some(lawn), Some(crate_)];
         let boxes = [lawn.bounds, crate_.bounds];
         let got = reach(
@@ -376,7 +381,7 @@ mod tests {
             size,
         );
         assert_eq!(got.receives, [false, true]);
-        assert_eq!(throws(&[], &[crate_], scene), [false]);
+        assert!(casting(&[], &[Some(crate_)], scene)[0].is_none());
         // A light inside the box: everything.
         let lamp = LightDraw {
             light: Light::new(LightKind::Point, 3.0),
