@@ -39,6 +39,19 @@ fn add_cube(s: &mut Scene, name: &str, h: f32, rgba: [f32; 4], t: Affine3A) {
     meshes.instantiate(&model, &mut s.file, name, t).unwrap();
 }
 
+/// Red crates of side 1 at their centres, named.
+fn add_crates(s: &mut Scene, crates: &[(&str, Vec3)]) {
+    for &(name, at) in crates {
+        add_cube(
+            s,
+            name,
+            0.5,
+            [0.85, 0.2, 0.15, 1.0],
+            Affine3A::from_translation(at),
+        );
+    }
+}
+
 /// A pale ground slab whose top is y = 0, `half` to each side.
 fn add_ground(s: &mut Scene, half: f32) {
     let t = Affine3A::from_scale_rotation_translation(
@@ -367,7 +380,7 @@ fn point_light_casts_all_round() {
 /// an edge whose penumbra widens with the sun's angular radius θ as the
 /// geometry says: from the last point that sees none of the sun to the
 /// first that sees all of it is 2·h·tan θ (h the height, 1.05 to the
-/// slab's top), measured from straight above (60 pixels a unit) as where
+/// slab's top), measured from straight above (240 pixels a unit) as where
 /// the ground leaves the umbra's shade and where it reaches the lit
 /// shade (a display value is not linear in light, so a 10%-90% width
 /// would be skewed towards the lit side). Within 30%, narrower: the
@@ -399,14 +412,19 @@ fn penumbra_widens_with_the_light() {
             Camera3d::orthographic(Vec3::new(1.0, 0.5, 0.0), Vec3::new(1.0, 0.0, 0.0), 2.0);
         camera.up = Vec3::NEG_Z;
         s.renderer.camera_3d = Some(camera);
-        let img = s.render(SIZE);
+        // Four times the usual size, so a pixel (1/240) is a small part
+        // of the narrowest penumbra measured.
+        let img = s.render(SIZE * 4);
         dump(&format!("penumbra_{radius}"), &img);
         // Along the row through z = 0, from under the slab out past its
         // edge at x = 1 (the slab's bottom is 0.95 up).
-        let row: Vec<(f32, f32)> = (0..=200)
+        let row: Vec<(f32, f32)> = (0..=400)
             .map(|k| {
-                let x = 0.5 + k as f32 * 0.005;
-                (x, luma(&img, pixel_of(&camera, Vec3::new(x, 0.0, 0.0))))
+                let x = 0.5 + k as f32 * 0.0025;
+                (
+                    x,
+                    luma(&img, pixel_of(&camera, Vec3::new(x, 0.0, 0.0)) * 4.0),
+                )
             })
             .collect();
         let dark = row[0].1;
@@ -564,6 +582,14 @@ fn sphere(r: f32, rings: u32, segments: u32) -> MeshPart {
 /// pixels).
 #[test]
 fn no_acne_on_a_sphere() {
+    // A soft sun (PCSS) and a hard one (placed at the vertices, where a
+    // curved surface's normal offset is interpolated).
+    for radius in [0.02, 0.0] {
+        acne_free_sphere(radius);
+    }
+}
+
+fn acne_free_sphere(radius: f32) {
     let mut s = Scene::new(SKY);
     let paint = Material {
         base_color: Vec4::new(0.8, 0.8, 0.8, 1.0),
@@ -583,7 +609,7 @@ fn no_acne_on_a_sphere() {
         )
         .unwrap();
     let mut sun = Light::new(LightKind::Directional, 3.0);
-    sun.radius = 0.02;
+    sun.radius = radius;
     let e = 40f32.to_radians();
     let to_sun = Vec3::new(e.cos() * 0.8, e.sin(), e.cos() * 0.6).normalize();
     add_light(&mut s, "sun", sun, aimed(to_sun * 5.0, Vec3::ZERO));
@@ -629,11 +655,11 @@ fn no_acne_on_a_sphere() {
             checked += 1;
             assert!(
                 v >= 0.9 * median,
-                "({x}, {y}): {v} against its neighbours' median {median}"
+                "radius {radius}: ({x}, {y}): {v} against its neighbours' median {median}"
             );
         }
     }
-    println!("{checked} pixels of the lit sphere checked");
+    println!("radius {radius}: {checked} pixels of the lit sphere checked");
     assert!(checked > 3000, "{checked}");
 }
 
@@ -650,19 +676,14 @@ fn shadows_fall_only_where_casters_reach() {
         let lawn = Model::of_part("lawn", MeshPart::plane(12.0, 12.0), Color::rgb(96, 150, 70));
         s.renderer.place_model(&lawn, &mut s.file, "lawn").unwrap();
         if crates {
-            for (name, at) in [
-                ("high", Vec3::new(0.0, 2.5, 0.0)),
-                ("low", Vec3::new(0.0, 0.5, 0.0)),
-                ("alone", Vec3::new(2.0, 0.5, 0.0)),
-            ] {
-                add_cube(
-                    &mut s,
-                    name,
-                    0.5,
-                    [0.85, 0.2, 0.15, 1.0],
-                    Affine3A::from_translation(at),
-                );
-            }
+            add_crates(
+                &mut s,
+                &[
+                    ("high", Vec3::new(0.0, 2.5, 0.0)),
+                    ("low", Vec3::new(0.0, 0.5, 0.0)),
+                    ("alone", Vec3::new(2.0, 0.5, 0.0)),
+                ],
+            );
         }
         add_light(
             &mut s,
@@ -692,4 +713,94 @@ fn shadows_fall_only_where_casters_reach() {
         let (x, y) = (q.x as u32, q.y as u32);
         assert_eq!(lit.get_pixel(x, y), open.get_pixel(x, y), "{corner}");
     }
+}
+
+/// A hard sun (radius 0: its shadows placed at the vertices and read by
+/// one comparison) over a wide ground seen from low down, so its
+/// cascades are several: a crate near the camera and one far off each
+/// shadow the ground behind them, sharply (from the umbra's shade to the
+/// lit ground within a few pixels), while a shadowed spot light in the
+/// same tiles still casts its own shadow through the general path.
+#[test]
+fn a_hard_sun_casts_near_and_far_beside_a_spot() {
+    let scene = |crates: bool| {
+        let mut s = Scene::new(SKY);
+        add_ground(&mut s, 20.0);
+        if crates {
+            add_crates(
+                &mut s,
+                &[
+                    ("near", Vec3::new(0.0, 0.5, 6.0)),
+                    ("far", Vec3::new(0.0, 0.5, -10.0)),
+                ],
+            );
+            add_cube(
+                &mut s,
+                "lamp_post",
+                0.25,
+                [0.3, 0.3, 0.8, 1.0],
+                Affine3A::from_translation(Vec3::new(4.0, 0.25, 2.0)),
+            );
+        }
+        add_light(
+            &mut s,
+            "sun",
+            sun(0.0, 2.5),
+            aimed(Vec3::new(3.0, 4.0, 0.0), Vec3::ZERO),
+        );
+        add_light(
+            &mut s,
+            "spot",
+            spot(0.05, 30.0),
+            aimed(Vec3::new(4.0, 3.0, 4.0), Vec3::new(4.0, 0.0, 0.0)),
+        );
+        s.renderer.shadows_3d = Shadows3d {
+            contact: false,
+            ..Shadows3d::default()
+        };
+        let camera =
+            Camera3d::perspective(Vec3::new(0.0, 5.0, 11.0), Vec3::new(0.0, 0.0, -1.0), 0.9);
+        s.renderer.camera_3d = Some(camera);
+        (s, camera)
+    };
+    let (mut with, camera) = scene(true);
+    let lit = with.render(SIZE);
+    let bare = scene(false).0.render(SIZE);
+    dump("hard_sun", &lit);
+    // Behind each crate from the sun (shining along -x, 4 down for 3
+    // across), on the ground.
+    for (what, at) in [
+        ("near", Vec3::new(-0.9, 0.0, 6.0)),
+        ("far", Vec3::new(-0.9, 0.0, -10.0)),
+        ("spot's post", Vec3::new(4.0, 0.0, 1.2)),
+    ] {
+        let q = pixel_of(&camera, at);
+        let (shadowed, open) = (luma(&lit, q), luma(&bare, q));
+        println!("{what}: {shadowed} in the shadow, {open} without the crates");
+        assert!(shadowed < open * 0.8, "{what}: {shadowed} vs {open}");
+    }
+    // Across the near crate's shadow edge on the ground, along x at its
+    // middle: umbra to lit within 4 pixels (PCSS's narrowest filter
+    // alone spreads it over more at this map's texels).
+    let row: Vec<f32> = (0..SIZE.x)
+        .map(|x| {
+            luma(
+                &lit,
+                Vec2::new(x as f32, pixel_of(&camera, Vec3::new(-1.0, 0.0, 6.0)).y),
+            )
+        })
+        .collect();
+    let open = luma(&bare, pixel_of(&camera, Vec3::new(-3.0, 0.0, 6.0)));
+    let dark = luma(&lit, pixel_of(&camera, Vec3::new(-0.9, 0.0, 6.0)));
+    let left = pixel_of(&camera, Vec3::new(-2.5, 0.0, 6.0)).x as usize;
+    let right = pixel_of(&camera, Vec3::new(-0.9, 0.0, 6.0)).x as usize;
+    let within = |lo: f32, hi: f32| {
+        row[left..=right]
+            .iter()
+            .filter(|v| **v > lo && **v < hi)
+            .count()
+    };
+    let edge = within(dark + 0.1 * (open - dark), open - 0.1 * (open - dark));
+    println!("near crate's edge: {edge} pixels between {dark} and {open}");
+    assert!(edge <= 4, "{edge} pixels in the edge");
 }

@@ -251,6 +251,20 @@ fn mesh_vs(
     @location(9) highlight: f32,
     @location(10) uv1: vec2<f32>,
 ) -> VertexOut {
+    return mesh_vertex(v, uv, color, tangent, tint, highlight, uv1);
+}
+
+// What `mesh_vs` hands on (the `shadows` feature's sun entry point hands
+// on more).
+fn mesh_vertex(
+    v: BareIn,
+    uv: vec2<f32>,
+    color: vec4<f32>,
+    tangent: vec4<f32>,
+    tint: vec4<f32>,
+    highlight: f32,
+    uv1: vec2<f32>,
+) -> VertexOut {
     let p = place(v);
     let d = tangent.xyz;
     let t = vec4<f32>(dot(v.r0.xyz, d), dot(v.r1.xyz, d), dot(v.r2.xyz, d), tangent.w);
@@ -333,11 +347,28 @@ struct Surface {
 
 // What the tile's light `k` reflects from surface `s` towards the eye.
 fn light_on(s: Surface, k: u32) -> vec3<f32> {
+    let t = toward(scene.lights[k], s.world);
+    let shadow = shadow_of(k, s.world, s.geometric, t.xyz, t.w * max(dot(s.geometric, t.xyz), 0.0));
+    return reflected(s, k, t, shadow);
+}
+
+// As `light_on`, for the tile's light `k` when it is a sun, and the
+// shadows feature's hard sun (`sun_slot`, k a constant, so the choice
+// folds away): its shadow from the places its vertices worked out.
+fn light_or_sun_on(s: Surface, k: u32) -> vec3<f32> {
+    if sun_slot == k + 1u {
+        return reflected(s, k, toward(scene.lights[k], s.world), sun_shadow());
+    }
+    return light_on(s, k);
+}
+
+// What light `k`, arriving along `t` (xyz the way to it, w how much of
+// it before shadows) reflects from `s`, `shadow` of it let through.
+fn reflected(s: Surface, k: u32, t: vec4<f32>, shadow: f32) -> vec3<f32> {
     let light = scene.lights[k];
-    let t = toward(light, s.world);
     let l = t.xyz;
     let n_l = max(dot(s.n, l), 0.0);
-    let fall = t.w * shadow_of(k, s.world, s.geometric, l, t.w * max(dot(s.geometric, l), 0.0));
+    let fall = t.w * shadow;
     let h = normalize(l + s.v);
     let v_h = max(dot(s.v, h), 0.0);
     var f: vec3<f32>;
@@ -431,6 +462,13 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
                 let t = toward(scene.lights[k], world);
                 reach |= select(0u, 1u << k, t.w * dot(n, t.xyz) > 0.0);
             }
+            // The hard sun by itself, its place a constant (in the loop
+            // its shadow code would run for every light).
+            if sun_slot > 0u {
+                let sun = max(sun_slot, 1u) - 1u;
+                reach &= ~(1u << sun);
+                lit += light_or_sun_on(surface, sun);
+            }
             // Only those are shaded. A software rasterizer runs every
             // branch under a mask but leaves a loop once no pixel of a
             // block is still in it: a block under one spot light of
@@ -451,14 +489,14 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
             // Unrolled by hand: lavapipe keeps a loop over a pipeline
             // constant a loop (a branch on a constant is gone): 1,000
             // cubes under one sun drew in 15 ms this way, 18 looped.
-            if tile_lights > 0u { lit += light_on(surface, 0u); }
-            if tile_lights > 1u { lit += light_on(surface, 1u); }
-            if tile_lights > 2u { lit += light_on(surface, 2u); }
-            if tile_lights > 3u { lit += light_on(surface, 3u); }
-            if tile_lights > 4u { lit += light_on(surface, 4u); }
-            if tile_lights > 5u { lit += light_on(surface, 5u); }
-            if tile_lights > 6u { lit += light_on(surface, 6u); }
-            if tile_lights > 7u { lit += light_on(surface, 7u); }
+            if tile_lights > 0u { lit += light_or_sun_on(surface, 0u); }
+            if tile_lights > 1u { lit += light_or_sun_on(surface, 1u); }
+            if tile_lights > 2u { lit += light_or_sun_on(surface, 2u); }
+            if tile_lights > 3u { lit += light_or_sun_on(surface, 3u); }
+            if tile_lights > 4u { lit += light_or_sun_on(surface, 4u); }
+            if tile_lights > 5u { lit += light_or_sun_on(surface, 5u); }
+            if tile_lights > 6u { lit += light_or_sun_on(surface, 6u); }
+            if tile_lights > 7u { lit += light_or_sun_on(surface, 7u); }
         }
         var glow = vec3<f32>(mid.y, unpack2x16float(material.colors.z));
         if !fixed_surface || (bits & 24u) != 0u {

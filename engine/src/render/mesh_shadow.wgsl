@@ -38,6 +38,10 @@ struct Shadows {
     contact: vec4<f32>,
     // x map side in texels, y its inverse; zw the target's size.
     map: vec4<f32>,
+    // The hard sun whose map places the vertex shader works out (see
+    // `sun_slot`): x its place in the frame's lights, y its first layer,
+    // z its cascades, w those no shadow falls in (a bit each).
+    sun: vec4<u32>,
 };
 
 // What this pipeline reads: shadow maps, contact shadows. A part that is
@@ -50,6 +54,13 @@ override contact_on: bool = false;
 // a cascade or a face, or an orthographic depth, takes is compiled out
 // where none has them.
 override map_kinds: u32 = 7u;
+// The tile's light (its place plus one; 0 none) that is a sun with a
+// hard edge (its penumbra under a texel): where each of its cascades
+// maps a point is worked out at the vertices (an orthographic map's
+// place is linear across a triangle) and read with one filtered
+// comparison, instead of a projection, a cascade's matrix fetched lane
+// by lane and PCSS at every pixel.
+override sun_slot: u32 = 0u;
 
 @group(2) @binding(0) var<uniform> shadows: Shadows;
 @group(2) @binding(1) var shadow_maps: texture_depth_2d_array;
@@ -271,4 +282,184 @@ fn contact_shadow(world: vec3<f32>, l: vec3<f32>) -> f32 {
         vis = select(vis, 0.0, hidden);
     }
     return vis;
+}
+
+// Where the hard sun's cascades map a fragment (interpolated from the
+// vertices): xy the map's uv, z the depth, for cascades 0 to 3; c0.w the
+// view depth, which picks the cascade.
+struct SunPlaces {
+    @location(11) c0: vec4<f32>,
+    @location(12) c1: vec3<f32>,
+    @location(13) c2: vec3<f32>,
+    @location(14) c3: vec3<f32>,
+};
+
+// The fragment's, set by the `_sun` entry points before shading.
+var<private> sun_at: SunPlaces;
+
+// Cascade `c` of the hard sun at `world` (normal `n`, towards the light
+// `l`), lifted off the surface as `map_shadow` does.
+fn sun_place(c: u32, world: vec3<f32>, n: vec3<f32>, l: vec3<f32>) -> vec3<f32> {
+    let layer = shadows.layers[shadows.sun.y + min(c, shadows.sun.z - 1u)];
+    let texel = layer.params.x * shadows.map.y;
+    let n_l = clamp(dot(n, l), 0.0, 1.0);
+    let sin_l = sqrt(1.0 - n_l * n_l);
+    let lifted = world + n * (texel * (0.5 + 1.5 * sin_l)) + l * (texel * 0.5);
+    let p = layer.clip_from_world * vec4<f32>(lifted, 1.0);
+    return vec3<f32>(p.x * 0.5 + 0.5, 0.5 - p.y * 0.5, p.z);
+}
+
+// The hard sun's places for a vertex at `world` with normal `normal`
+// (turned towards the light: a face turned away is unlit anyway, and a
+// double-sided face is lit on the side that faces it).
+fn sun_places(world: vec3<f32>, normal: vec3<f32>) -> SunPlaces {
+    let l = scene.lights[max(sun_slot, 1u) - 1u].position.xyz;
+    let m = normalize(normal);
+    let n = select(m, -m, dot(m, l) < 0.0);
+    let depth = dot(shadows.view_row, vec4<f32>(world, 1.0));
+    return SunPlaces(
+        vec4<f32>(sun_place(0u, world, n, l), depth),
+        sun_place(1u, world, n, l),
+        sun_place(2u, world, n, l),
+        sun_place(3u, world, n, l),
+    );
+}
+
+// How much of the hard sun reaches the fragment: one bilinear comparison
+// in the cascade its view depth falls in.
+fn sun_shadow() -> f32 {
+    let d = sun_at.c0.w;
+    let splits = shadows.splits;
+    let last = shadows.sun.z - 1u;
+    let cascade = min(u32(d > splits.x) + u32(d > splits.y) + u32(d > splits.z), last);
+    var at = sun_at.c0.xyz;
+    at = select(at, sun_at.c1, cascade == 1u);
+    at = select(at, sun_at.c2, cascade == 2u);
+    at = select(at, sun_at.c3, cascade == 3u);
+    let end = select(select(select(splits.x, splits.y, last == 1u), splits.z, last == 2u), splits.w, last == 3u);
+    let empty = ((shadows.sun.w >> cascade) & 1u) != 0u;
+    let outside = any(at.xy < vec2<f32>(0.0)) || any(at.xy > vec2<f32>(1.0)) || at.z > 1.0 || d > end || empty;
+    let lit = textureSampleCompareLevel(shadow_maps, shadow_cmp, at.xy, shadows.sun.y + cascade, at.z);
+    return select(lit, 1.0, outside);
+}
+
+// The entry points of pipelines whose tile has the hard sun: as
+// mesh.wgsl's, with its places handed on (a stage's output is one flat
+// struct in WGSL, so each is spelt out again).
+struct BareSunOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) to_eye: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(11) c0: vec4<f32>,
+    @location(12) c1: vec3<f32>,
+    @location(13) c2: vec3<f32>,
+    @location(14) c3: vec3<f32>,
+};
+
+struct UvSunOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) to_eye: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    @location(11) c0: vec4<f32>,
+    @location(12) c1: vec3<f32>,
+    @location(13) c2: vec3<f32>,
+    @location(14) c3: vec3<f32>,
+};
+
+struct PlainSunOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) to_eye: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    @location(5) @interpolate(flat) highlight: f32,
+    @location(6) @interpolate(flat) tint: vec4<f32>,
+    @location(11) c0: vec4<f32>,
+    @location(12) c1: vec3<f32>,
+    @location(13) c2: vec3<f32>,
+    @location(14) c3: vec3<f32>,
+};
+
+struct VertexSunOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) to_eye: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    @location(3) color: vec4<f32>,
+    @location(4) tangent: vec4<f32>,
+    @location(5) @interpolate(flat) highlight: f32,
+    @location(6) @interpolate(flat) tint: vec4<f32>,
+    @location(7) uv1: vec2<f32>,
+    @location(11) c0: vec4<f32>,
+    @location(12) c1: vec3<f32>,
+    @location(13) c2: vec3<f32>,
+    @location(14) c3: vec3<f32>,
+};
+
+@vertex
+fn mesh_bare_sun_vs(v: BareIn) -> BareSunOut {
+    let p = place(v);
+    let s = sun_places(scene.eye.xyz - p.to_eye, p.normal);
+    return BareSunOut(p.clip, p.to_eye, p.normal, s.c0, s.c1, s.c2, s.c3);
+}
+
+@fragment
+fn mesh_bare_sun_fs(in: BareOut, sun: SunPlaces, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    sun_at = sun;
+    return shade(unlooked(in.clip, in.to_eye, in.normal, vec2<f32>(0.0)), front);
+}
+
+@vertex
+fn mesh_uv_sun_vs(v: BareIn, @location(2) uv: vec2<f32>) -> UvSunOut {
+    let p = place(v);
+    let s = sun_places(scene.eye.xyz - p.to_eye, p.normal);
+    return UvSunOut(p.clip, p.to_eye, p.normal, uv, s.c0, s.c1, s.c2, s.c3);
+}
+
+@fragment
+fn mesh_uv_sun_fs(in: UvOut, sun: SunPlaces, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    sun_at = sun;
+    return shade(unlooked(in.clip, in.to_eye, in.normal, in.uv), front);
+}
+
+@vertex
+fn mesh_plain_sun_vs(
+    v: BareIn,
+    @location(2) uv: vec2<f32>,
+    @location(8) tint: vec4<f32>,
+    @location(9) highlight: f32,
+) -> PlainSunOut {
+    let p = place(v);
+    let s = sun_places(scene.eye.xyz - p.to_eye, p.normal);
+    return PlainSunOut(p.clip, p.to_eye, p.normal, uv, highlight, tint, s.c0, s.c1, s.c2, s.c3);
+}
+
+@fragment
+fn mesh_plain_sun_fs(in: PlainOut, sun: SunPlaces, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    sun_at = sun;
+    var full = unlooked(in.clip, in.to_eye, in.normal, in.uv);
+    full.highlight = in.highlight;
+    full.tint = in.tint;
+    return shade(full, front);
+}
+
+@vertex
+fn mesh_sun_vs(
+    v: BareIn,
+    @location(2) uv: vec2<f32>,
+    @location(3) color: vec4<f32>,
+    @location(4) tangent: vec4<f32>,
+    @location(8) tint: vec4<f32>,
+    @location(9) highlight: f32,
+    @location(10) uv1: vec2<f32>,
+) -> VertexSunOut {
+    let o = mesh_vertex(v, uv, color, tangent, tint, highlight, uv1);
+    let s = sun_places(scene.eye.xyz - o.to_eye, o.normal);
+    return VertexSunOut(o.clip, o.to_eye, o.normal, o.uv, o.color, o.tangent, o.highlight, o.tint, o.uv1, s.c0, s.c1, s.c2, s.c3);
+}
+
+@fragment
+fn mesh_sun_fs(in: VertexOut, sun: SunPlaces, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    sun_at = sun;
+    return shade(in, front);
 }

@@ -96,7 +96,7 @@ impl MeshPass {
                 .map(|c| c.bounds)
                 .filter(|b| b.min.is_finite() && b.max.is_finite())
                 .fold(crate::mesh::Aabb::EMPTY, crate::mesh::Aabb::union);
-            let plan = shadow_plan::plan(shadows, camera, size, lights, boxed);
+            let plan = shadow_plan::plan(shadows, camera, size, lights, boxed, bounds);
             let mapped: Vec<bool> = plan
                 .gpu
                 .lights
@@ -112,11 +112,28 @@ impl MeshPass {
         #[cfg(feature = "shadows")]
         let shadowed = {
             mark_unread(&mut plan, reach.depths, reach.rect.is_some());
+            let sun = plan.gpu.sun[0] as usize;
+            plan.gpu.sun[3] = plan.gpu.lights[sun.min(MAX_LIGHTS - 1)].index[3];
             reach.rect
         };
         #[cfg(not(feature = "shadows"))]
         let shadowed = None;
         self.tiles = tiles::tiles(lights, &clip, size, bounds, shadowed);
+        // Where the hard sun is in each tile's lights (its place plus one).
+        #[cfg(feature = "shadows")]
+        let sun_slots: Vec<u8> = self
+            .tiles
+            .iter()
+            .map(|t| {
+                let count = t.gpu.count[0] as usize;
+                t.gpu.lights[..count.min(MAX_LIGHTS)]
+                    .iter()
+                    .position(|&i| plan.gpu.sun[2] > 0 && i == plan.gpu.sun[0])
+                    .map_or(0, |k| k as u8 + 1)
+            })
+            .collect();
+        #[cfg(not(feature = "shadows"))]
+        let sun_slots = vec![0u8; self.tiles.len()];
         let all = scene.lights;
         for (k, t) in self.tiles.iter().enumerate() {
             // Each tile's lights first to last (see mesh.wgsl's Scene).
@@ -141,19 +158,27 @@ impl MeshPass {
             .take(MAX_LIGHTS)
             .all(|l| l.light.kind == LightKind::Directional);
         self.suns_only = suns_only;
+        // The hard sun is read by its own path; the other lights with
+        // maps by the general one.
+        #[cfg(feature = "shadows")]
+        let hard_sun = (plan.gpu.sun[2] > 0).then_some(plan.gpu.sun[0] as usize);
         #[cfg(feature = "shadows")]
         let shadows = plan
             .gpu
             .lights
             .iter()
-            .filter(|l| l.index[1] > 0 && l.index[2] > 0)
+            .enumerate()
+            .filter(|&(i, l)| l.index[1] > 0 && l.index[2] > 0 && Some(i) != hard_sun)
             .fold(
                 ShadowReads {
-                    maps: plan.layers > 0,
                     contact: plan.gpu.contact[2] > 0.0,
+                    hard_sun: hard_sun.is_some(),
                     ..ShadowReads::default()
                 },
-                |reads, l| reads.with_kind(l.index[1]),
+                |reads, (_, l)| ShadowReads {
+                    maps: true,
+                    ..reads.with_kind(l.index[1])
+                },
             );
         #[cfg(not(feature = "shadows"))]
         let shadows = ShadowReads::default();
@@ -182,10 +207,11 @@ impl MeshPass {
         }
         order_draws(&mut self.scratch, |i| draws[i].mesh);
         // A change of lights may need pipelines not made yet (once).
-        let mut counts: Vec<(u8, bool)> = self
+        let mut counts: Vec<(u8, bool, u8)> = self
             .tiles
             .iter()
-            .map(|t| (t.gpu.count[0] as u8, t.shadowed))
+            .zip(&sun_slots)
+            .map(|(t, &sun)| (t.gpu.count[0] as u8, t.shadowed, sun))
             .collect();
         counts.sort_unstable();
         counts.dedup();
@@ -193,8 +219,8 @@ impl MeshPass {
         for k in 0..self.scratch.len() {
             let key = self.scratch[k].0;
             if last != Some(key) {
-                for &(lights, shadowed) in &counts {
-                    self.make_pipeline(device, tile_pipeline(key, lights, shadowed));
+                for &(lights, shadowed, sun) in &counts {
+                    self.make_pipeline(device, tile_pipeline(key, lights, shadowed, sun));
                 }
                 last = Some(key);
             }
@@ -329,7 +355,7 @@ impl MeshPass {
             pass.set_bind_group(2, group, &[]);
         }
         pass.set_vertex_buffer(1, instances.slice(..));
-        for (k, tile) in self.tiles.iter().enumerate() {
+        for (k, (tile, &sun)) in self.tiles.iter().zip(&sun_slots).enumerate() {
             let [x, y, w, h] = tile.rect;
             pass.set_scissor_rect(x, y, w, h);
             pass.set_bind_group(0, &self.scene_groups[k], &[]);
@@ -337,7 +363,7 @@ impl MeshPass {
                 let Some(Some(mesh)) = self.meshes.get(mesh_id.0 as usize) else {
                     continue;
                 };
-                let key = tile_pipeline(*pipeline, tile.gpu.count[0] as u8, tile.shadowed);
+                let key = tile_pipeline(*pipeline, tile.gpu.count[0] as u8, tile.shadowed, sun);
                 let Some(p) = self.pipelines.get(&key) else {
                     continue;
                 };
@@ -390,15 +416,18 @@ fn mark_unread(plan: &mut shadow_plan::ShadowPlan, depths: Option<(f32, f32)>, a
 }
 
 /// The pipeline `key` is drawn with in a tile of `lights` lights, where
-/// a shadow may fall (`shadowed`) or not.
-fn tile_pipeline(key: Pipeline, lights: u8, shadowed: bool) -> Pipeline {
+/// a shadow may fall (`shadowed`) or not, the hard sun its light `sun`
+/// (its place plus one; 0 none).
+fn tile_pipeline(key: Pipeline, lights: u8, shadowed: bool, sun: u8) -> Pipeline {
+    let shadows = if shadowed {
+        key.shadows
+    } else {
+        key.shadows.outside_shadows()
+    };
     Pipeline {
         lights,
-        shadows: if shadowed {
-            key.shadows
-        } else {
-            key.shadows.outside_shadows()
-        },
+        shadows,
+        sun: if shadows.hard_sun { sun } else { 0 },
         ..key
     }
 }

@@ -255,6 +255,7 @@ pub(super) fn pipeline_of(m: &Material, images: usize) -> super::Pipeline {
         double_sided: m.double_sided,
         suns_only: false,
         shadows: super::ShadowReads::default(),
+        sun: 0,
         lights: 0,
         look: false,
         mirrored: false,

@@ -36,6 +36,10 @@ pub(super) struct Pipeline {
     /// `features`: on a software rasterizer code behind a branch (or a
     /// loop of no turns) costs every pixel it is compiled for.
     pub(super) shadows: ShadowReads,
+    /// The tile's light (its place plus one; 0 none) that is the frame's
+    /// hard sun, where `shadows.hard_sun`: its shadow is placed by the
+    /// vertex shader (mesh_shadow.wgsl's `sun_slot`).
+    pub(super) sun: u8,
     /// How many lights the tile drawn has (see `tiles`): the shader's
     /// light loop is compiled for that count. A count in a uniform would
     /// be one too, by lavapipe, but afresh (and slowly) whenever it
@@ -83,6 +87,9 @@ pub(super) struct ShadowReads {
     pub spot_maps: bool,
     /// The frame has point light cube faces.
     pub point_maps: bool,
+    /// The frame has a hard sun (see `shadow_plan::hard_sun`), read by
+    /// its own path, not by `maps`.
+    pub hard_sun: bool,
 }
 
 impl ShadowReads {
@@ -170,21 +177,44 @@ impl MeshPass {
             ("contact_on", f64::from(u8::from(key.shadows.contact))),
             #[cfg(feature = "shadows")]
             ("map_kinds", f64::from(key.shadows.map_kinds())),
+            #[cfg(feature = "shadows")]
+            ("sun_slot", f64::from(key.sun)),
         ];
+        // The vertex stage reads only the hard sun's place.
+        #[cfg(feature = "shadows")]
+        let vertex_constants = [("sun_slot", f64::from(key.sun))];
+        #[cfg(not(feature = "shadows"))]
+        let vertex_constants: [(&str, f64); 0] = [];
         // Each pipeline fetches and hands on only what its material and
         // instances use (see mesh.wgsl's BareIn): without vertex
         // colours, a normal map or a second uv set no colour, tangent or
         // second uv; untinted and unhighlighted, no tint or highlight;
         // without textures no uv either. A declared attribute is fetched,
         // read or not.
-        let (vs, fs, attributes): (_, _, &[wgpu::VertexAttribute]) = if extras {
-            ("mesh_vs", "mesh_fs", &VERTEX_ATTRIBUTES)
-        } else if key.look {
-            ("mesh_plain_vs", "mesh_plain_fs", &VERTEX_ATTRIBUTES[..3])
-        } else if key.features & TEXTURES != 0 {
-            ("mesh_uv_vs", "mesh_uv_fs", &VERTEX_ATTRIBUTES[..3])
-        } else {
-            ("mesh_bare_vs", "mesh_bare_fs", &VERTEX_ATTRIBUTES[..2])
+        // A tile with the hard sun hands on its places too
+        // (mesh_shadow.wgsl's `_sun` entry points).
+        let sun = key.sun > 0;
+        let (vs, fs, attributes): (_, _, &[wgpu::VertexAttribute]) = match () {
+            _ if extras && sun => ("mesh_sun_vs", "mesh_sun_fs", &VERTEX_ATTRIBUTES),
+            _ if extras => ("mesh_vs", "mesh_fs", &VERTEX_ATTRIBUTES),
+            _ if key.look && sun => (
+                "mesh_plain_sun_vs",
+                "mesh_plain_sun_fs",
+                &VERTEX_ATTRIBUTES[..3],
+            ),
+            _ if key.look => ("mesh_plain_vs", "mesh_plain_fs", &VERTEX_ATTRIBUTES[..3]),
+            _ if key.features & TEXTURES != 0 && sun => {
+                ("mesh_uv_sun_vs", "mesh_uv_sun_fs", &VERTEX_ATTRIBUTES[..3])
+            }
+            _ if key.features & TEXTURES != 0 => {
+                ("mesh_uv_vs", "mesh_uv_fs", &VERTEX_ATTRIBUTES[..3])
+            }
+            _ if sun => (
+                "mesh_bare_sun_vs",
+                "mesh_bare_sun_fs",
+                &VERTEX_ATTRIBUTES[..2],
+            ),
+            _ => ("mesh_bare_vs", "mesh_bare_fs", &VERTEX_ATTRIBUTES[..2]),
         };
         // The rows, and the tint and highlight where they are read.
         let per_instance = &INSTANCE_ATTRIBUTES[..if looked { 5 } else { 3 }];
@@ -194,7 +224,10 @@ impl MeshPass {
             vertex: wgpu::VertexState {
                 module: &self.shader,
                 entry_point: Some(vs),
-                compilation_options: Default::default(),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &vertex_constants,
+                    ..Default::default()
+                },
                 buffers: &[
                     Some(wgpu::VertexBufferLayout {
                         array_stride: std::mem::size_of::<Vertex>() as u64,

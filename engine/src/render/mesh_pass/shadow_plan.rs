@@ -3,11 +3,17 @@
 //! on the CPU from the camera, the lights and the casters' bounds. No
 //! GPU here, so the fitting is tested without a device.
 //!
-//! A directional light gets a cascade of orthographic maps, each fitted
-//! round a slice of the camera's view by a sphere (so turning the camera
-//! does not resize it) and moved in whole texels (so moving the camera
-//! does not make its edges crawl). A spot light gets one perspective
-//! map over its cone, a point light six, one per cube face.
+//! A directional light gets a cascade of orthographic maps over the view
+//! depths the scene's box spans, as few as give the nearest shadowed
+//! pixels fine enough texels. Each is fitted round a slice of the
+//! camera's view by a sphere (so turning the camera does not resize it),
+//! cut to the casters' outline seen from the light (outside it no shadow
+//! falls), sized in quarter-octave steps and moved in whole texels (so
+//! moving the camera, or casters that turn, do not make its edges
+//! crawl). A sun whose penumbra is under PCSS's narrowest filter is
+//! marked hard ([`hard_sun`]): its map places are worked out per vertex.
+//! A spot light gets one perspective map over its cone, a point light
+//! six, one per cube face.
 
 use bytemuck::{Pod, Zeroable};
 use glam::camera::rh::proj::directx;
@@ -41,7 +47,11 @@ pub struct Shadows3d {
     /// side: sixteen maps then take the texels (and about the time) of
     /// four.
     pub map_size: u32,
-    /// A directional light's cascades (4 by default; 1 to 4).
+    /// A directional light's cascades at most (4 by default; 1 to 4).
+    /// A frame uses fewer when fewer give its nearest shadowed pixels
+    /// texels at most two pixels wide (a small scene seen whole, or a
+    /// few casters: each cascade is cut to the casters' outline seen
+    /// from the sun, so a crate on a lawn fits one fine map).
     pub cascades: u32,
     /// How far from the camera directional shadows reach, world units
     /// (40 by default; the camera's far plane if nearer).
@@ -124,6 +134,10 @@ pub(crate) struct ShadowsGpu {
     pub depth_from_ndc: [f32; 4],
     pub contact: [f32; 4],
     pub map: [f32; 4],
+    /// The hard sun (see [`hard_sun`]): its place in the frame's lights,
+    /// first layer, cascades, and those no shadow falls in (set by the 3D
+    /// pass). All 0 without one.
+    pub sun: [u32; 4],
 }
 
 /// A frame's shadow maps: what the shader reads and how many layers to
@@ -139,19 +153,35 @@ pub(crate) struct ShadowPlan {
 
 /// Plans the maps of `lights` (the first [`MAX_LIGHTS`]) for `camera` on
 /// a `size` target; `casters` bounds everything that casts, in world
-/// space (its depth range sets the maps').
+/// space (the maps are fitted to it), `scene` every mesh (no shadow
+/// falls outside it).
 pub(crate) fn plan(
     settings: &Shadows3d,
     camera: &Camera3d,
     size: UVec2,
     lights: &[LightDraw],
     casters: Aabb,
+    scene: Aabb,
 ) -> ShadowPlan {
     let mut s = settings.clamped();
+    let aspect = size.x as f32 / size.y.max(1) as f32;
+    let range = view_range(&s, camera, scene);
+    // As few cascades as give every sun's nearest one the texels the view
+    // needs (each costs a software rasterizer a clear and a draw).
+    s.cascades = lights
+        .iter()
+        .take(MAX_LIGHTS)
+        .filter(|l| l.light.kind == LightKind::Directional)
+        .map(|l| {
+            let dir = l.direction();
+            let outline = Outline::of(casters, sun_tan(l), dir, scene);
+            cascades_needed(&s, camera, size, range, dir, outline)
+        })
+        .max()
+        .unwrap_or(s.cascades);
     if layers_wanted(&s, lights) > FULL_SIZE_MAPS {
         s.map_size = (s.map_size / 2).max(64);
     }
-    let aspect = size.x as f32 / size.y.max(1) as f32;
     let view = camera.view();
     let view_row = -view.row(2);
     let inv = camera.clip_from_view(aspect).inverse();
@@ -180,6 +210,7 @@ pub(crate) fn plan(
             size.x as f32,
             size.y as f32,
         ],
+        sun: [0; 4],
     };
     let mut used = 0;
     if !s.enabled {
@@ -189,7 +220,7 @@ pub(crate) fn plan(
             unread: 0,
         };
     }
-    let slices = cascade_slices(&s, camera);
+    let slices = cascade_slices(range, s.cascades as usize);
     for (i, l) in lights.iter().take(MAX_LIGHTS).enumerate() {
         let radius = if l.light.radius.is_finite() {
             l.light.radius.max(0.0)
@@ -200,11 +231,14 @@ pub(crate) fn plan(
         let dir = l.direction();
         let (kind, layers) = match l.light.kind {
             LightKind::Directional => {
-                let tan = radius.min(1.2).tan();
+                let tan = sun_tan(l);
                 gpu.lights[i].size = [tan, 0.0, 0.0, 0.0];
+                let outline = Outline::of(casters, tan, dir, scene);
                 let layers: Vec<LayerGpu> = slices
                     .iter()
-                    .map(|&(near, far)| cascade(camera, aspect, near, far, dir, casters, &s))
+                    .map(|&(near, far)| {
+                        cascade(camera, aspect, near, far, dir, outline, s.map_size)
+                    })
                     .collect();
                 (1, layers)
             }
@@ -246,10 +280,95 @@ pub(crate) fn plan(
     for (k, &(_, far)) in slices.iter().enumerate() {
         gpu.splits[k] = far;
     }
+    if let Some(i) = hard_sun(&gpu, lights, casters, scene) {
+        let l = gpu.lights[i].index;
+        gpu.sun = [i as u32, l[0], l[2], 0];
+    }
     ShadowPlan {
         gpu,
         layers: used,
         unread: 0,
+    }
+}
+
+/// The first sun with maps whose widest penumbra in the frame is no
+/// wider than the narrowest PCSS draws (its filter's least radius, a
+/// texel and a half of its finest cascade, each way): PCSS would draw
+/// that one filter everywhere, and one bilinear comparison draws as
+/// sharp an edge, with the vertex shader placing it (`ShadowsGpu::sun`).
+/// A sun of radius 0, as `Light::new` makes, always is; the real sun's
+/// quarter degree (`Light::sun`) is over a crate on a lawn.
+pub(crate) fn hard_sun(
+    gpu: &ShadowsGpu,
+    lights: &[LightDraw],
+    casters: Aabb,
+    scene: Aabb,
+) -> Option<usize> {
+    let i = gpu
+        .lights
+        .iter()
+        .take(lights.len().min(MAX_LIGHTS))
+        .position(|l| l.index[1] == 1 && l.index[2] > 0)?;
+    let tan = gpu.lights[i].size[0];
+    if tan <= 0.0 {
+        return Some(i);
+    }
+    let texel = gpu.layers[gpu.lights[i].index[0] as usize].params[0] * gpu.map[1];
+    let width = tan * farthest_fall(lights[i].direction(), casters, scene);
+    (width <= 3.0 * texel).then_some(i)
+}
+
+/// The tangent of a sun's angular radius (clamped to 1.2 radians).
+fn sun_tan(l: &LightDraw) -> f32 {
+    let r = l.light.radius;
+    if r.is_finite() {
+        r.clamp(0.0, 1.2).tan()
+    } else {
+        0.0
+    }
+}
+
+/// The farthest a shadow falls from its caster along `dir`: from a
+/// corner of the casters' box to where `scene`'s box ends that way
+/// (infinite when either box is not a box).
+fn farthest_fall(dir: Vec3, casters: Aabb, scene: Aabb) -> f32 {
+    let boxed = |b: Aabb| !b.is_empty() && b.min.is_finite() && b.max.is_finite();
+    if !boxed(casters) || !boxed(scene) {
+        return f32::INFINITY;
+    }
+    let exit = |p: Vec3| {
+        (0..3)
+            .filter(|&a| dir[a].abs() > 1e-6)
+            .map(|a| {
+                let wall = if dir[a] > 0.0 {
+                    scene.max[a]
+                } else {
+                    scene.min[a]
+                };
+                ((wall - p[a]) / dir[a]).max(0.0)
+            })
+            .fold(f32::INFINITY, f32::min)
+    };
+    casters.corners().into_iter().map(exit).fold(0.0, f32::max)
+}
+
+/// What a sun's cascades are cut to: the casters' box, and how far past
+/// its outline their penumbrae spread (world units).
+#[derive(Clone, Copy, Debug)]
+struct Outline {
+    casters: Aabb,
+    spread: f32,
+}
+
+impl Outline {
+    /// The outline of `casters` under a sun shining along `dir` whose
+    /// angular radius has tangent `tan`, in `scene`.
+    fn of(casters: Aabb, tan: f32, dir: Vec3, scene: Aabb) -> Outline {
+        let fall = farthest_fall(dir, casters, scene);
+        Outline {
+            casters,
+            spread: if fall.is_finite() { tan * fall } else { 0.0 },
+        }
     }
 }
 
@@ -270,15 +389,49 @@ fn layers_wanted(s: &Shadows3d, lights: &[LightDraw]) -> usize {
         .sum()
 }
 
-/// The view-depth ranges of a directional light's cascades: half way
-/// between even and logarithmic splits of [near, distance].
-fn cascade_slices(s: &Shadows3d, camera: &Camera3d) -> Vec<(f32, f32)> {
+/// The view depths a sun's cascades cover: from the camera's near plane
+/// to [`Shadows3d::distance`] (or its far plane), cut to the depths of
+/// `scene`'s box, where every receiver is.
+fn view_range(s: &Shadows3d, camera: &Camera3d, scene: Aabb) -> (f32, f32) {
     let (near, far) = match camera.projection {
         Projection::Perspective { near, far, .. } => (near.max(1e-3), far.unwrap_or(f32::MAX)),
         Projection::Orthographic { near, far, .. } => (near.max(1e-3), far),
     };
     let end = s.distance.min(far).max(near * 2.0);
-    let n = s.cascades as usize;
+    if scene.is_empty() || !scene.min.is_finite() || !scene.max.is_finite() {
+        return (near, end);
+    }
+    let row = -camera.view().row(2);
+    let depths = scene.corners().map(|c| row.dot(c.extend(1.0)));
+    let nearest = depths.iter().copied().fold(f32::INFINITY, f32::min);
+    let farthest = depths.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+    // In steps of a quarter octave, so a moving camera does not change
+    // the cascades' size every frame (their edges would crawl).
+    let (a, b) = (
+        quarter_octave(nearest, f32::floor).max(near),
+        quarter_octave(farthest, f32::ceil).min(end),
+    );
+    // A scene wholly behind the camera or past the end: nothing to fit.
+    if a.is_finite() && b.is_finite() && b > a * 1.001 {
+        (a, b)
+    } else {
+        (near, end)
+    }
+}
+
+/// `x` (positive) rounded by `round` to a power of 2^(1/4); 0 or less
+/// stays.
+fn quarter_octave(x: f32, round: fn(f32) -> f32) -> f32 {
+    if x > 0.0 {
+        (round(x.log2() * 4.0) / 4.0).exp2()
+    } else {
+        x
+    }
+}
+
+/// `range` cut into `n` cascades: half way between even and logarithmic
+/// splits.
+fn cascade_slices((near, end): (f32, f32), n: usize) -> Vec<(f32, f32)> {
     let split = |k: usize| {
         if k == 0 {
             return near;
@@ -291,17 +444,49 @@ fn cascade_slices(s: &Shadows3d, camera: &Camera3d) -> Vec<(f32, f32)> {
     (0..n).map(|k| (split(k), split(k + 1))).collect()
 }
 
+/// How wide a pixel is in the world at view depth `d`.
+fn pixel_at(camera: &Camera3d, size: UVec2, d: f32) -> f32 {
+    let rows = size.y.max(1) as f32;
+    match camera.projection {
+        Projection::Perspective { yfov, .. } => 2.0 * d * (yfov * 0.5).tan() / rows,
+        Projection::Orthographic { ymag, .. } => 2.0 * ymag / rows,
+    }
+}
+
+/// The fewest cascades (up to `s.cascades`) whose first has texels at
+/// most two pixels wide where it begins: a small scene seen whole, or
+/// a few casters, fit one map.
+fn cascades_needed(
+    s: &Shadows3d,
+    camera: &Camera3d,
+    size: UVec2,
+    range: (f32, f32),
+    dir: Vec3,
+    outline: Outline,
+) -> u32 {
+    let aspect = size.x as f32 / size.y.max(1) as f32;
+    (1..s.cascades)
+        .find(|&n| {
+            let (near, far) = cascade_slices(range, n as usize)[0];
+            let layer = cascade(camera, aspect, near, far, dir, outline, s.map_size);
+            layer.params[0] / s.map_size as f32 <= 2.0 * pixel_at(camera, size, near)
+        })
+        .unwrap_or(s.cascades)
+}
+
 /// An orthographic map round the camera's view between view depths
-/// `near` and `far`, looking down `dir`.
+/// `near` and `far`, looking down `dir`, cut to the casters' `outline`:
+/// outside it seen from the light no shadow falls.
 fn cascade(
     camera: &Camera3d,
     aspect: f32,
     near: f32,
     far: f32,
     dir: Vec3,
-    casters: Aabb,
-    s: &Shadows3d,
+    outline: Outline,
+    map_size: u32,
 ) -> LayerGpu {
+    let casters = outline.casters;
     // The slice's half diagonal at a view depth.
     let half = |d: f32| match camera.projection {
         Projection::Perspective {
@@ -319,18 +504,43 @@ fn cascade(
     let forward = (camera.target - camera.eye).normalize_or(Vec3::NEG_Z);
     let centre = camera.eye + forward * c;
 
+    // The sphere's square in the light's view, cut to the casters'
+    // outline (with a margin for filter taps near its edge).
+    let basis = look_to_mat4(Vec3::ZERO, dir, up_for(dir));
+    let local = basis.transform_point3(centre);
+    let (mut lo, mut hi) = (local.truncate() - radius, local.truncate() + radius);
+    let mut side = radius;
+    if !casters.is_empty() && casters.min.is_finite() && casters.max.is_finite() {
+        let seen = casters
+            .corners()
+            .map(|p| basis.transform_point3(p).truncate());
+        let (cmin, cmax) = seen
+            .iter()
+            .fold((seen[0], seen[0]), |(a, b), &p| (a.min(p), b.max(p)));
+        let pad = (cmax - cmin).max_element() * 0.02 + outline.spread + 1e-3;
+        let (a, b) = (lo.max(cmin - pad), hi.min(cmax + pad));
+        if a.cmplt(b).all() {
+            (lo, hi) = (a, b);
+            // In steps of a quarter octave, so casters that turn or walk
+            // do not change the texels' size every frame.
+            let need = ((b - a) * 0.5).max_element();
+            side = quarter_octave(need, f32::ceil).min(radius).max(need);
+        }
+    }
     // Snapped to whole texels in the light's view, so the map's grid
     // stays put under the scene while the camera moves.
-    let basis = look_to_mat4(Vec3::ZERO, dir, up_for(dir));
-    let texel = 2.0 * radius / s.map_size as f32;
-    let local = basis.transform_point3(centre);
+    let texel = 2.0 * side / map_size as f32;
+    let mid = (lo + hi) * 0.5;
     let snapped = Vec3::new(
-        (local.x / texel).round() * texel,
-        (local.y / texel).round() * texel,
+        (mid.x / texel).round() * texel,
+        (mid.y / texel).round() * texel,
         local.z,
     );
     let centre = basis.inverse().transform_point3(snapped);
-    // Back far enough towards the light to take in every caster.
+    // Back far enough towards the light to take in every caster, and no
+    // farther: the map's near plane is then the casters' top, where
+    // PCSS measures a receiver's depth from (a receiver above every
+    // caster is lit, its depth under the plane's).
     let behind = if casters.is_empty() {
         radius
     } else {
@@ -342,8 +552,8 @@ fn cascade(
     let eye = centre - dir * back;
     let view = look_to_mat4(eye, dir, up_for(dir));
     let depth = back + radius;
-    let proj = directx::orthographic(-radius, radius, -radius, radius, 0.0, depth);
-    layer(proj * view, [2.0 * radius, 0.0, 0.0, depth])
+    let proj = directx::orthographic(-side, side, -side, side, 0.0, depth);
+    layer(proj * view, [2.0 * side, 0.0, 0.0, depth])
 }
 
 /// A perspective map from `pos` down `dir` with a half-angle of
@@ -418,7 +628,7 @@ pub(super) mod tests {
         let probe = Vec3::new(0.3, 0.0, 0.2);
         let frac = |eye: Vec3| {
             let cam = Camera3d::perspective(eye, eye + Vec3::new(0.0, -0.5, -1.0), 1.0);
-            let p = plan(&s, &cam, size, &light, bounds());
+            let p = plan(&s, &cam, size, &light, bounds(), bounds());
             assert_eq!(p.layers, 4);
             (0..4)
                 .map(|k| {
@@ -438,48 +648,106 @@ pub(super) mod tests {
         }
     }
 
-    /// Every point of a cascade's slice of the view lies in its map.
+    /// Every point of the casters' box in a cascade's slice of the view
+    /// lies in its map, and a small scene seen whole takes one cascade.
     #[test]
     fn cascades_cover_their_slices() {
         let s = Shadows3d::default();
         let size = UVec2::new(640, 360);
         let cam = Camera3d::perspective(Vec3::new(0.0, 3.0, 6.0), Vec3::ZERO, 1.0);
-        let p = plan(
-            &s,
-            &cam,
-            size,
-            &[sun(Vec3::new(-0.3, -1.0, -0.5))],
-            bounds(),
+        let dir = Vec3::new(-0.3, -1.0, -0.5);
+        let b = bounds();
+        let p = plan(&s, &cam, size, &[sun(dir)], b, b);
+        assert_eq!(
+            p.layers, 4,
+            "a camera inside the scene's reach needs them all"
         );
-        let slices = cascade_slices(&s, &cam);
-        let inv = cam.clip_from_world(size).inverse();
-        let view = cam.view();
-        for (k, &(near, far)) in slices.iter().enumerate() {
-            let m = Mat4::from_cols_array_2d(&p.gpu.layers[k].clip_from_world);
-            for &(x, y) in &[
-                (-1.0, -1.0),
-                (1.0, -1.0),
-                (-1.0, 1.0),
-                (1.0, 1.0),
-                (0.0, 0.0),
-            ] {
-                for d in [near, far] {
-                    // The point at view depth d through this ndc corner.
-                    let on_ray = inv.project_point3(Vec3::new(x, y, 0.5));
-                    let eye = cam.eye;
-                    let dir = (on_ray - eye).normalize();
-                    let along = -view.transform_vector3(dir).z;
-                    let q = eye + dir * (d / along);
+        let range = view_range(&s, &cam, b);
+        let slices = cascade_slices(range, 4);
+        let clip = cam.clip_from_world(size);
+        let row = -cam.view().row(2);
+        let mut seen = [0; 4];
+        for i in 0..=20 {
+            for j in 0..=6 {
+                for k in 0..=20 {
+                    let q = b.min
+                        + (b.max - b.min) * Vec3::new(i as f32, j as f32, k as f32)
+                            / Vec3::new(20.0, 6.0, 20.0);
+                    let on_screen = clip.project_point3(q);
+                    let d = row.dot(q.extend(1.0));
+                    if on_screen.x.abs() > 1.0 || on_screen.y.abs() > 1.0 || d <= 0.0 {
+                        continue;
+                    }
+                    let Some(c) = slices.iter().position(|&(n, f)| (n..=f).contains(&d)) else {
+                        continue;
+                    };
+                    seen[c] += 1;
+                    let m = Mat4::from_cols_array_2d(&p.gpu.layers[c].clip_from_world);
                     let ndc = m.project_point3(q);
                     assert!(
                         ndc.x.abs() <= 1.0 + 1e-4 && ndc.y.abs() <= 1.0 + 1e-4,
-                        "cascade {k}: {q} at {ndc}"
+                        "cascade {c}: {q} at {ndc}"
                     );
-                    assert!((0.0..=1.0).contains(&ndc.z), "cascade {k}: depth {}", ndc.z);
+                    assert!((0.0..=1.0).contains(&ndc.z), "cascade {c}: depth {}", ndc.z);
                 }
             }
         }
+        assert!(seen.iter().all(|&n| n > 0), "{seen:?}");
         assert!(p.gpu.splits[3] <= s.distance + 1e-3);
+
+        // The same box farther off, a crate among it casting: one map,
+        // cut to the crate's outline, is fine enough.
+        let far = Camera3d::perspective(Vec3::new(0.0, 12.0, 24.0), Vec3::ZERO, 1.0);
+        let crate_box = Aabb {
+            min: Vec3::new(-0.5, 0.0, -0.5),
+            max: Vec3::new(0.5, 1.0, 0.5),
+        };
+        let p = plan(&s, &far, size, &[sun(dir)], crate_box, b);
+        assert_eq!(p.layers, 1);
+        let side = p.gpu.layers[0].params[0];
+        assert!((1.4..3.0).contains(&side), "a map {side} wide");
+        let m = Mat4::from_cols_array_2d(&p.gpu.layers[0].clip_from_world);
+        for c in crate_box.corners() {
+            let ndc = m.project_point3(c);
+            assert!(ndc.x.abs() < 1.0 && ndc.y.abs() < 1.0, "{c} at {ndc}");
+        }
+    }
+
+    /// A shadow falls from a crate's top to the lawn under it; a sun of
+    /// radius 0 is hard, the real sun's quarter degree over that crate
+    /// (a penumbra of 5 mm, under three texels of a map cut to it) too,
+    /// a wide sun is not; no sun, no hard sun.
+    #[test]
+    fn hard_suns_are_those_whose_penumbra_is_under_the_filter() {
+        let crate_box = Aabb {
+            min: Vec3::new(-0.5, 0.0, -0.5),
+            max: Vec3::new(0.5, 1.0, 0.5),
+        };
+        let lawn = Aabb {
+            min: Vec3::new(-12.0, -0.01, -12.0),
+            max: Vec3::new(12.0, 1.0, 12.0),
+        };
+        assert!((farthest_fall(Vec3::NEG_Y, crate_box, lawn) - 1.01).abs() < 1e-5);
+        let slant = Vec3::new(0.6, -0.8, 0.0);
+        assert!((farthest_fall(slant, crate_box, lawn) - 1.01 / 0.8).abs() < 1e-4);
+        assert_eq!(farthest_fall(slant, Aabb::EMPTY, lawn), f32::INFINITY);
+
+        let s = Shadows3d::default();
+        let cam = Camera3d::perspective(Vec3::new(0.0, 4.0, 6.0), Vec3::ZERO, 1.0);
+        let size = UVec2::new(640, 360);
+        let hard = |radius: f32| {
+            let mut l = sun(slant);
+            l.light.radius = radius;
+            let p = plan(&s, &cam, size, &[l], crate_box, lawn);
+            (p.gpu.sun[2] > 0).then_some(p.gpu.sun)
+        };
+        // The light first in the frame, its cascades from layer 0 (four:
+        // the camera is over the lawn, its nearest pixels close).
+        assert_eq!(hard(0.0), Some([0, 0, 4, 0]));
+        assert!(hard(0.0047).is_some());
+        assert_eq!(hard(0.1), None);
+        let p = plan(&s, &cam, size, &[], crate_box, lawn);
+        assert_eq!(p.gpu.sun, [0; 4]);
     }
 
     /// Settings out of range or not numbers, and lights with NaN sizes,
@@ -496,7 +764,14 @@ pub(super) mod tests {
         };
         let mut sick = sun(Vec3::new(0.2, -1.0, 0.1));
         sick.light.radius = f32::NAN;
-        let p = plan(&s, &cam, UVec2::new(0, 0), &[sick], Aabb::EMPTY);
+        let p = plan(
+            &s,
+            &cam,
+            UVec2::new(0, 0),
+            &[sick],
+            Aabb::EMPTY,
+            Aabb::EMPTY,
+        );
         assert_eq!(p.layers, 4);
         assert_eq!(p.gpu.map[0], 64.0);
         assert_eq!(p.gpu.contact[0], 0.25);
@@ -521,7 +796,7 @@ pub(super) mod tests {
             world: Affine3A::from_translation(Vec3::new(x, 2.0, 0.0)),
         };
         let lights = [point(0.0), point(1.0), point(2.0), sun(Vec3::NEG_Y)];
-        let p = plan(&s, &cam, UVec2::splat(100), &lights, bounds());
+        let p = plan(&s, &cam, UVec2::splat(100), &lights, bounds(), bounds());
         let kinds: Vec<[u32; 4]> = p.gpu.lights[..4].iter().map(|l| l.index).collect();
         assert_eq!(
             kinds,
@@ -542,7 +817,7 @@ pub(super) mod tests {
                 Vec3::new(0.0, 4.0, 0.0),
             ),
         };
-        let p = plan(&s, &cam, UVec2::splat(100), &[spot], bounds());
+        let p = plan(&s, &cam, UVec2::splat(100), &[spot], bounds(), bounds());
         let m = Mat4::from_cols_array_2d(&p.gpu.layers[0].clip_from_world);
         // The cone's edge on the ground (half-angle 0.5 from 4 up).
         let edge = Vec3::new(4.0 * 0.5f32.tan(), 0.0, 0.0);
@@ -553,7 +828,7 @@ pub(super) mod tests {
             ..Shadows3d::default()
         };
         assert_eq!(
-            plan(&off, &cam, UVec2::splat(100), &[spot], bounds()).layers,
+            plan(&off, &cam, UVec2::splat(100), &[spot], bounds(), bounds()).layers,
             0
         );
     }
@@ -576,7 +851,7 @@ pub(super) mod tests {
                 * Affine3A::from_quat(Quat::from_rotation_arc(Vec3::NEG_Z, Vec3::NEG_Y)),
         };
         let side = |lights: &[LightDraw]| {
-            let p = plan(&s, &cam, UVec2::splat(100), lights, bounds());
+            let p = plan(&s, &cam, UVec2::splat(100), lights, bounds(), bounds());
             (p.layers, p.gpu.map[0], p.gpu.map[1])
         };
         assert_eq!(side(&[sun(Vec3::NEG_Y)]), (4, 1024.0, 1.0 / 1024.0));
@@ -587,7 +862,7 @@ pub(super) mod tests {
         assert_eq!(side(&[sun(Vec3::NEG_Y), spot(0.0)]).1, 512.0);
         // The smallest side stays the smallest.
         let tiny = Shadows3d { map_size: 64, ..s };
-        let p = plan(&tiny, &cam, UVec2::splat(100), &eight, bounds());
+        let p = plan(&tiny, &cam, UVec2::splat(100), &eight, bounds(), bounds());
         assert_eq!(p.gpu.map[0], 64.0);
     }
 }
