@@ -804,3 +804,34 @@ fn a_hard_sun_casts_near_and_far_beside_a_spot() {
     println!("near crate's edge: {edge} pixels between {dark} and {open}");
     assert!(edge <= 4, "{edge} pixels in the edge");
 }
+
+/// A mesh is drawn only in the tiles it can land in: a lone crate on a
+/// lawn under a sun cuts the frame into five tiles round its shadow's
+/// rectangle; the lawn is drawn in all five, the crate only in the one
+/// over it, and its shadow map once: 7 draw calls (11 if every tile drew
+/// every mesh), the crate and its shadow drawn all the same.
+#[test]
+fn meshes_are_drawn_only_in_the_tiles_they_reach() {
+    let mut s = Scene::new(SKY);
+    let lawn = Model::of_part("lawn", MeshPart::plane(12.0, 12.0), Color::rgb(96, 150, 70));
+    s.renderer.place_model(&lawn, &mut s.file, "lawn").unwrap();
+    add_crates(&mut s, &[("crate", Vec3::new(0.0, 0.5, 0.0))]);
+    add_light(
+        &mut s,
+        "sun",
+        sun(0.0, 3.0),
+        aimed(Vec3::new(2.0, 5.0, 1.0), Vec3::ZERO),
+    );
+    let camera = Camera3d::perspective(Vec3::new(0.0, 5.0, 6.0), Vec3::ZERO, 0.9);
+    s.renderer.camera_3d = Some(camera);
+    let target = zoetrope::Offscreen::new(&s.gpu, SIZE);
+    let (calls, img) = frame_into(&mut s, &target);
+    assert_eq!(calls, 7);
+    // The crate's shadow on the lawn, away from the sun, and the lawn
+    // beyond it.
+    let shade = luma(&img, pixel_of(&camera, Vec3::new(-0.7, 0.0, -0.4)));
+    let open = luma(&img, pixel_of(&camera, Vec3::new(-3.0, 0.0, -2.0)));
+    assert!(shade < open * 0.8, "{shade} vs {open}");
+    let top = luma(&img, pixel_of(&camera, Vec3::new(0.0, 1.0, 0.0)));
+    assert!(top > open * 0.5, "the crate's top {top}");
+}

@@ -55,7 +55,6 @@ impl MeshPass {
         let mut bounds = crate::mesh::Aabb::EMPTY;
         #[cfg(feature = "shadows")]
         let mut caster_of: Vec<Option<shadow_reach::Caster>> = Vec::with_capacity(draws.len());
-        #[cfg(feature = "shadows")]
         let mut boxes: Vec<crate::mesh::Aabb> = Vec::with_capacity(draws.len());
         for d in draws {
             let mut caster = None;
@@ -78,10 +77,10 @@ impl MeshPass {
                     flat,
                     shadows_itself,
                 }));
-                boxes.push(b);
             }
             #[cfg(not(feature = "shadows"))]
-            let _ = (caster, b);
+            let _ = caster;
+            boxes.push(b);
         }
         let clip = camera.clip_from_world(size);
         // Which casters throw a shadow (the maps hold them, and are fitted
@@ -249,6 +248,28 @@ impl MeshPass {
                 .push((start as u32..end as u32, pipeline, mesh_id));
             start = end;
         }
+        // Where on the target each run can land: a tile it misses does
+        // not draw it (the tiles round a shadowed rectangle are thin
+        // bands most meshes miss; each draw's vertices and triangles
+        // would be set up again in each).
+        let run_rects: Vec<Option<[f32; 4]>> = self
+            .runs
+            .iter()
+            .map(|(range, _, _)| {
+                let b = self.scratch[range.start as usize..range.end as usize]
+                    .iter()
+                    .map(|&(_, _, i)| boxes[i])
+                    .fold(crate::mesh::Aabb::EMPTY, crate::mesh::Aabb::union);
+                if !(b.min.is_finite() && b.max.is_finite()) {
+                    return None;
+                }
+                match tiles::pixel_rect(b.corners(), &clip, size) {
+                    Some(rect) => rect,
+                    // Off the target: in no tile.
+                    None => Some([0.0; 4]),
+                }
+            })
+            .collect();
         #[cfg(feature = "shadows")]
         {
             // A run casts when one of its instances throws a shadow.
@@ -359,7 +380,10 @@ impl MeshPass {
             let [x, y, w, h] = tile.rect;
             pass.set_scissor_rect(x, y, w, h);
             pass.set_bind_group(0, &self.scene_groups[k], &[]);
-            for (range, pipeline, mesh_id) in &self.runs {
+            for ((range, pipeline, mesh_id), rect) in self.runs.iter().zip(&run_rects) {
+                if rect.is_some_and(|r| !tiles::overlaps(&r, [x, y, x + w, y + h])) {
+                    continue;
+                }
                 let Some(Some(mesh)) = self.meshes.get(mesh_id.0 as usize) else {
                     continue;
                 };

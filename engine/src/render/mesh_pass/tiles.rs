@@ -117,6 +117,12 @@ pub(super) fn pixel_rect(
     Some(Some([lo.x, lo.y, hi.x, hi.y]))
 }
 
+/// True when the pixel rectangle `r` (x0, y0, x1, y1) overlaps the
+/// pixels `x0..x1`, `y0..y1`.
+pub(super) fn overlaps(r: &[f32; 4], [x0, y0, x1, y1]: [u32; 4]) -> bool {
+    r[0] < x1 as f32 && r[2] > x0 as f32 && r[1] < y1 as f32 && r[3] > y0 as f32
+}
+
 /// The tiles of a `size` target for `lights` (the first [`MAX_LIGHTS`])
 /// seen through `clip`, `scene` bounding every mesh, shadows falling
 /// only inside the pixel rectangle `shadowed` (`None`: nowhere). With no
@@ -152,9 +158,6 @@ pub(super) fn tiles(
         }
         gpu.count[0] = n as u32;
         gpu
-    };
-    let overlaps = |r: &[f32; 4], [x0, y0, x1, y1]: [u32; 4]| {
-        r[0] < x1 as f32 && r[2] > x0 as f32 && r[1] < y1 as f32 && r[3] > y0 as f32
     };
     let in_shadow = |edges: [u32; 4]| shadowed.is_some_and(|r| overlaps(&r, edges));
     let bounded = reaches.iter().any(|r| !matches!(r, Some(None)));
