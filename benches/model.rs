@@ -349,6 +349,7 @@ fn skinned_strip(n: usize, joints: usize) -> Model {
         meshes: vec![Mesh {
             name: "strip".into(),
             parts: vec![part],
+            weights: Vec::new(),
         }],
         roots: vec![0, joints],
         skins: vec![Skin {

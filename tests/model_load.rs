@@ -561,8 +561,9 @@ proptest::proptest! {
 }
 
 /// Files with morph targets, skins and animations load and stand at
-/// rest: the mesh's default weights applied, the skin read (its mesh
-/// binds no vertex to it), the weights animation left out.
+/// rest: the mesh's default weights applied (and kept for a pose), the
+/// skin read (its mesh binds no vertex to it), the weights animation
+/// read.
 #[test]
 fn morphs_skins_animations_at_rest() {
     let mut w = Writer::new();
@@ -593,6 +594,11 @@ fn morphs_skins_animations_at_rest() {
         p.positions
     );
     assert_eq!(model.nodes[body].mesh, Some(0));
+    assert_eq!(model.meshes[0].weights, [0.5]);
+    assert!(matches!(
+        model.animations[0].channels[0].property,
+        zoetrope::model::Property::Weights(_)
+    ));
 }
 
 /// A small file can describe far more than it holds: an accessor with no

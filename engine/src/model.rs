@@ -26,11 +26,13 @@
 //! ```
 
 mod animation;
+mod animator;
 mod error;
 mod geometry;
 mod instance;
 mod load;
 mod material;
+mod pose;
 mod shapes;
 mod skin;
 
@@ -40,10 +42,14 @@ use crate::mesh::Aabb;
 use crate::primitive::Light;
 use crate::view::Projection;
 
-pub use animation::{Animation, Channel, Interpolation, Keyed, Keys, Property};
+pub use animation::{Animation, Channel, Interpolation, Keyed, Keys, Mark, MorphKeys, Property};
+pub use animator::{
+    Animator, Blend, BlendSpace, ClipEvent, Mask, Motion, Play, Repeat, RootMotion,
+};
 pub use error::ModelError;
 pub use instance::ModelMeshes;
 pub use material::{AlphaMode, Filter, Material, Sampler, TextureRef, UvTransform, Wrap};
+pub use pose::{MAX_POSE_WEIGHTS, Pose};
 pub(crate) use skin::posed_parts;
 pub use skin::{MAX_SKIN_JOINTS, Skin};
 
@@ -120,6 +126,9 @@ pub struct Mesh {
     pub name: String,
     /// Its triangle lists.
     pub parts: Vec<MeshPart>,
+    /// One weight a morph target, as the file sets them: where an
+    /// [`Animator`] starts (empty without morph targets).
+    pub weights: Vec<f32>,
 }
 
 /// A list of triangles with one material. Attributes are per vertex, all
@@ -189,6 +198,7 @@ impl Model {
             meshes: vec![Mesh {
                 name: name.to_owned(),
                 parts,
+                weights: Vec::new(),
             }],
             materials: vec![material],
             nodes: vec![Node {

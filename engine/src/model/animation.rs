@@ -6,8 +6,8 @@ use gltf::accessor::{DataType, Dimensions};
 
 // Outputs are floats or, for rotations (and with `KHR_mesh_quantization`
 // any property), integers: the types a vertex attribute may have.
-use super::geometry::{self, VEC3 as VEC3_OUT, VEC4 as VEC4_OUT};
-use super::{MAX_ANIMATION_KEYS, Model, ModelError};
+use super::geometry::{self, SCALAR as SCALAR_OUT, VEC3 as VEC3_OUT, VEC4 as VEC4_OUT};
+use super::{MAX_ANIMATION_KEYS, Model, ModelError, Pose};
 use crate::segment::{DisplayFile, SegmentError};
 
 /// How a [`Keys`] track goes from one key to the next (glTF's sampler
@@ -44,6 +44,8 @@ pub enum Property {
     Rotation(Keys<Quat>),
     /// The node's scale.
     Scale(Keys<Vec3>),
+    /// The morph-target weights of the node's mesh.
+    Weights(MorphKeys),
 }
 
 /// One node's property over time.
@@ -62,6 +64,20 @@ pub struct Animation {
     pub name: String,
     /// The channels, in file order.
     pub channels: Vec<Channel>,
+    /// Named moments of the clip (a foot down), which an
+    /// [`Animator`](super::Animator) reports as [`ClipEvent`](super::ClipEvent)s
+    /// on the tick that reaches them; none from the file, the game marks
+    /// them ([`Animation::mark`]).
+    pub marks: Vec<Mark>,
+}
+
+/// A named moment of an [`Animation`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mark {
+    /// When, in seconds from the clip's start.
+    pub time: f32,
+    /// What happens then (`"left foot"`).
+    pub name: String,
 }
 
 /// Values that key frames in-between: translations and scales
@@ -119,38 +135,105 @@ fn hermite(s: f32) -> [f32; 4] {
     ]
 }
 
+impl Keyed for f32 {
+    fn linear(a: Self, b: Self, t: f32) -> Self {
+        a + (b - a) * t
+    }
+    fn times(self, by: f32) -> Self {
+        self * by
+    }
+    fn cubic(v0: Self, out0: Self, in1: Self, v1: Self, s: f32) -> Self {
+        let [a, b, c, d] = hermite(s);
+        v0 * a + out0 * b + v1 * c + in1 * d
+    }
+}
+
+/// Where a time falls among a track's keys.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Span {
+    /// On key `k`, or before the first, or past the last: its value.
+    Key(usize),
+    /// Between keys `k` and `k + 1`, `s` of the way, `dt` seconds apart.
+    Between { k: usize, s: f32, dt: f32 },
+}
+
+/// Where `time` falls among `times`; `None` when there are none.
+pub(super) fn span(times: &[f32], time: f32) -> Option<Span> {
+    let (first, last) = (*times.first()?, times.len() - 1);
+    // Before the first key, or not a number: the first key.
+    if time.partial_cmp(&first) != Some(std::cmp::Ordering::Greater) {
+        return Some(Span::Key(0));
+    }
+    if time >= times[last] {
+        return Some(Span::Key(last));
+    }
+    // The key at or before `time`; the next is after it.
+    let k = times.partition_point(|&t| t <= time).checked_sub(1)?;
+    let (t0, t1) = (times[k], *times.get(k + 1)?);
+    Some(Span::Between {
+        k,
+        s: (time - t0) / (t1 - t0),
+        dt: t1 - t0,
+    })
+}
+
 impl<T: Keyed> Keys<T> {
     /// The value at `time` seconds: the first key's before it, the last
     /// key's after it. `None` when there are no keys, or too few values
     /// for them (keys read from a file always have enough).
     pub fn sample(&self, time: f32) -> Option<T> {
+        self.sample_at(span(&self.times, time)?, 1, 0)
+    }
+
+    /// Element `j` of the `width` values a key holds (a morph channel's
+    /// weights lie side by side), at `span`.
+    pub(super) fn sample_at(&self, span: Span, width: usize, j: usize) -> Option<T> {
         let cubic = self.interpolation == Interpolation::CubicSpline;
-        // The value of key k (the middle of its three for a spline), and
-        // a spline's in- and out-tangent.
-        let value = |k: usize| self.values.get(if cubic { 3 * k + 1 } else { k }).copied();
-        let tangent = |i: usize| self.values.get(i).copied();
-        let (first, last) = (*self.times.first()?, self.times.len() - 1);
-        // Before the first key, or not a number: the first key.
-        if time.partial_cmp(&first) != Some(std::cmp::Ordering::Greater) {
-            return value(0);
+        let per_key = if cubic { 3 } else { 1 };
+        // Part 0, 1, 2 of key k: a spline's in-tangent, value, out-tangent.
+        let at = |k: usize, part: usize| {
+            let i = (k.checked_mul(per_key)?.checked_add(part)?).checked_mul(width)?;
+            self.values.get(i.checked_add(j)?).copied()
+        };
+        let value = |k: usize| at(k, usize::from(cubic));
+        match span {
+            Span::Key(k) => value(k),
+            Span::Between { k, s, dt } => Some(match self.interpolation {
+                Interpolation::Step => value(k)?,
+                Interpolation::Linear => T::linear(value(k)?, value(k + 1)?, s),
+                Interpolation::CubicSpline => {
+                    let out0 = at(k, 2)?.times(dt);
+                    let in1 = at(k + 1, 0)?.times(dt);
+                    T::cubic(value(k)?, out0, in1, value(k + 1)?, s)
+                }
+            }),
         }
-        if time >= self.times[last] {
-            return value(last);
-        }
-        // The key at or before `time`; the next is after it.
-        let k = self.times.partition_point(|&t| t <= time).checked_sub(1)?;
-        let (t0, t1) = (self.times[k], *self.times.get(k + 1)?);
-        let s = (time - t0) / (t1 - t0);
-        Some(match self.interpolation {
-            Interpolation::Step => value(k)?,
-            Interpolation::Linear => T::linear(value(k)?, value(k + 1)?, s),
-            Interpolation::CubicSpline => {
-                let dt = t1 - t0;
-                let out0 = tangent(3 * k + 2)?.times(dt);
-                let in1 = tangent(3 * (k + 1))?.times(dt);
-                T::cubic(value(k)?, out0, in1, value(k + 1)?, s)
+    }
+}
+
+/// A morph channel's keys: each key holds one weight a morph target of
+/// the node's mesh, side by side (for a spline, the targets' in-tangents,
+/// then their values, then their out-tangents).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MorphKeys {
+    /// How many weights a key holds: the mesh's morph targets.
+    pub targets: usize,
+    /// The keys, `targets` values a key (three times that for a spline).
+    pub keys: Keys<f32>,
+}
+
+impl MorphKeys {
+    /// Writes the weights at `time` seconds into `out` (one a target; a
+    /// shorter `out` takes the first, a longer keeps the rest).
+    pub fn sample_into(&self, time: f32, out: &mut [f32]) {
+        let Some(span) = span(&self.keys.times, time) else {
+            return;
+        };
+        for (j, w) in out.iter_mut().enumerate().take(self.targets) {
+            if let Some(v) = self.keys.sample_at(span, self.targets, j) {
+                *w = v;
             }
-        })
+        }
     }
 }
 
@@ -160,6 +243,7 @@ impl Property {
         match self {
             Property::Translation(k) | Property::Scale(k) => &k.times,
             Property::Rotation(k) => &k.times,
+            Property::Weights(w) => &w.keys.times,
         }
     }
 }
@@ -173,34 +257,33 @@ impl Animation {
             .fold(0.0, f32::max)
     }
 
+    /// Marks the moment `time` seconds in as `name` (a footstep), for
+    /// the animators that play this clip to report.
+    pub fn mark(&mut self, time: f32, name: &str) {
+        self.marks.push(Mark {
+            time,
+            name: name.to_owned(),
+        });
+    }
+
+    /// Sets every property its channels move, at `time` seconds, in
+    /// `pose`; what they do not move stays as it is. Channels naming a
+    /// node `pose` does not have are passed over.
+    pub fn sample(&self, time: f32, pose: &mut Pose) {
+        for c in &self.channels {
+            c.sample(time, pose);
+        }
+    }
+
     /// The local transform at `time` seconds of every node it moves, by
     /// node index: the animated properties at `time`, the rest as the
     /// node stands in the file.
     pub fn pose(&self, model: &Model, time: f32) -> Vec<(usize, Affine3A)> {
-        // Each moved node's translation, rotation and scale, from rest,
-        // and where in `poses` each node's is (a lookup a channel: files
-        // may hold millions of channels over thousands of nodes).
-        let mut poses: Vec<(usize, Vec3, Quat, Vec3)> = Vec::new();
-        let mut slot: Vec<Option<usize>> = vec![None; model.nodes.len()];
-        for c in &self.channels {
-            let (Some(node), Some(at)) = (model.nodes.get(c.node), slot.get_mut(c.node)) else {
-                continue;
-            };
-            let at = *at.get_or_insert_with(|| {
-                let (s, r, t) = node.transform.to_scale_rotation_translation();
-                poses.push((c.node, t, r, s));
-                poses.len() - 1
-            });
-            let pose = &mut poses[at];
-            match &c.property {
-                Property::Translation(k) => pose.1 = k.sample(time).unwrap_or(pose.1),
-                Property::Rotation(k) => pose.2 = k.sample(time).unwrap_or(pose.2),
-                Property::Scale(k) => pose.3 = k.sample(time).unwrap_or(pose.3),
-            }
-        }
-        poses
-            .into_iter()
-            .map(|(i, t, r, s)| (i, Affine3A::from_scale_rotation_translation(s, r, t)))
+        let mut pose = Pose::rest(model);
+        self.sample(time, &mut pose);
+        (0..model.nodes.len())
+            .filter(|&i| pose.is_moved(i))
+            .map(|i| (i, pose.local(model, i)))
             .collect()
     }
 
@@ -208,7 +291,9 @@ impl Animation {
     /// [`ModelMeshes::instantiate`](super::ModelMeshes::instantiate) with
     /// the same `root`) at `time` seconds: each moved node's segment gets
     /// its transform then. Nodes outside the scene have no segment and
-    /// are passed over. For a loop, pass `time % duration()`.
+    /// are passed over. For a loop, pass `time % duration()`; an
+    /// [`Animator`](super::Animator) plays, loops, blends and
+    /// cross-fades clips on the tick.
     ///
     /// ```
     /// use zoetrope::DisplayFile;
@@ -236,32 +321,47 @@ impl Animation {
         root: Affine3A,
         time: f32,
     ) -> Result<(), SegmentError> {
-        let mut name = String::new();
-        for (i, local) in self.pose(model, time) {
-            let node = &model.nodes[i];
-            name.clear();
-            name.push_str(prefix);
-            name.push('/');
-            name.push_str(&node.name);
-            if file.row(&name).is_none() {
-                continue;
+        let mut pose = Pose::rest(model);
+        self.sample(time, &mut pose);
+        pose.apply(model, file, prefix, root)
+    }
+}
+
+impl Channel {
+    /// Sets the property it moves at `time` seconds in `pose`.
+    pub(super) fn sample(&self, time: f32, pose: &mut Pose) {
+        let n = self.node;
+        match &self.property {
+            Property::Translation(k) => {
+                if let Some(v) = k.sample(time) {
+                    pose.set_translation(n, v);
+                }
             }
-            let t = match node.parent {
-                Some(_) => local,
-                None => root * local,
-            };
-            file.set_transform(&name, t)?;
+            Property::Rotation(k) => {
+                if let Some(v) = k.sample(time) {
+                    pose.set_rotation(n, v);
+                }
+            }
+            Property::Scale(k) => {
+                if let Some(v) = k.sample(time) {
+                    pose.set_scale(n, v);
+                }
+            }
+            Property::Weights(w) => {
+                if let Some(out) = pose.weights_mut(n) {
+                    w.sample_into(time, out);
+                }
+            }
         }
-        Ok(())
     }
 }
 
 const TIMES: &[(DataType, Dimensions)] = &[(DataType::F32, Dimensions::Scalar)];
 
 /// Every animation of `doc`, its accessors checked and its keys counted
-/// against [`MAX_ANIMATION_KEYS`] before they are read. Channels that
-/// move morph-target weights are left out (the weights are fixed at
-/// load), with a warning.
+/// against [`MAX_ANIMATION_KEYS`] before they are read. A channel moving
+/// the morph weights of a node whose mesh has no morph targets moves
+/// nothing, and is left out with a warning.
 pub(super) fn read(
     doc: &gltf::Document,
     buffers: &[Vec<u8>],
@@ -281,16 +381,26 @@ pub(super) fn read(
             let sampler = c.sampler();
             let (input, output) = (sampler.input(), sampler.output());
             let property = target.property();
-            if property == gltf::animation::Property::MorphTargetWeights {
-                log::warn!(
-                    "{path}: animation {} channel {j} moves morph target weights, which are \
-                     fixed at load: left out",
-                    a.index()
-                );
-                continue;
-            }
+            let node = target.node().index();
+            // How many values a key holds: one, or a weight a morph target.
+            let width = match property {
+                gltf::animation::Property::MorphTargetWeights => {
+                    let targets = morph_targets(&target.node());
+                    if targets == 0 {
+                        log::warn!(
+                            "{path}: animation {} channel {j} moves the morph weights of node \
+                             {node}, which has no morph targets: left out",
+                            a.index()
+                        );
+                        continue;
+                    }
+                    targets
+                }
+                _ => 1,
+            };
             let want = match property {
                 gltf::animation::Property::Rotation => VEC4_OUT,
+                gltf::animation::Property::MorphTargetWeights => SCALAR_OUT,
                 _ => VEC3_OUT,
             };
             geometry::check(&input, TIMES, buffers).map_err(what)?;
@@ -307,6 +417,24 @@ pub(super) fn read(
                 gltf::animation::Interpolation::Step => Interpolation::Step,
                 gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
             };
+            let per_key = if interpolation == Interpolation::CubicSpline {
+                3
+            } else {
+                1
+            };
+            // Checked before the times are read: the counts are the
+            // accessors', and a lie is found without reading either.
+            let want_values = (input.count() as u64)
+                .saturating_mul(per_key)
+                .saturating_mul(width as u64);
+            if output.count() as u64 != want_values {
+                return Err(what(format!(
+                    "{} values for {} keys ({} a key)",
+                    output.count(),
+                    input.count(),
+                    per_key * width as u64
+                )));
+            }
             let times = geometry::scalars(&input, buffers)
                 .ok_or_else(|| what("its times cannot be read".to_owned()))?;
             if let Some(k) = (1..times.len())
@@ -322,19 +450,6 @@ pub(super) fn read(
             if !times[0].is_finite() || !times[times.len() - 1].is_finite() {
                 return Err(what("a key's time is not a finite number".to_owned()));
             }
-            let per_key = if interpolation == Interpolation::CubicSpline {
-                3
-            } else {
-                1
-            };
-            if output.count() != times.len() * per_key {
-                return Err(what(format!(
-                    "{} values for {} keys ({per_key} a key)",
-                    output.count(),
-                    times.len()
-                )));
-            }
-            let node = target.node().index();
             let property = match property {
                 gltf::animation::Property::Rotation => {
                     // Rotations are normalised integers in the core spec.
@@ -352,6 +467,22 @@ pub(super) fn read(
                         times,
                         values: values.iter().enumerate().map(unit).collect(),
                         interpolation,
+                    })
+                }
+                gltf::animation::Property::MorphTargetWeights => {
+                    // Weights are normalised integers in the core spec.
+                    let values = geometry::unit_scalars(&output, buffers)
+                        .ok_or_else(|| what("its weights cannot be read".to_owned()))?;
+                    if values.iter().any(|v| !v.is_finite()) {
+                        return Err(what("a weight is not finite".to_owned()));
+                    }
+                    Property::Weights(MorphKeys {
+                        targets: width,
+                        keys: Keys {
+                            times,
+                            values,
+                            interpolation,
+                        },
                     })
                 }
                 p => {
@@ -379,9 +510,19 @@ pub(super) fn read(
                 .name()
                 .map_or_else(|| format!("animation{}", a.index()), str::to_owned),
             channels,
+            marks: Vec::new(),
         });
     }
     Ok(out)
+}
+
+/// How many morph targets the mesh `node` shows has: its first
+/// primitive's (glTF asks every primitive of a mesh for the same number),
+/// none without a mesh.
+pub(super) fn morph_targets(node: &gltf::Node<'_>) -> usize {
+    node.mesh()
+        .and_then(|m| m.primitives().next())
+        .map_or(0, |p| p.morph_targets().len())
 }
 
 /// What the `gltf` crate unwraps when it walks an animation and its

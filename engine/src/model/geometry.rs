@@ -110,6 +110,8 @@ macro_rules! quantized {
 const VEC2: &[(DataType, Dimensions)] = quantized!(Dimensions::Vec2);
 pub(super) const VEC3: &[(DataType, Dimensions)] = quantized!(Dimensions::Vec3);
 pub(super) const VEC4: &[(DataType, Dimensions)] = quantized!(Dimensions::Vec4);
+/// Morph-target weights in an animation: floats, or quantized integers.
+pub(super) const SCALAR: &[(DataType, Dimensions)] = quantized!(Dimensions::Scalar);
 const COLOR: &[(DataType, Dimensions)] = &[
     (F32, Dimensions::Vec3),
     (F32, Dimensions::Vec4),
@@ -399,6 +401,33 @@ where
     let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(Vec::as_slice);
     let elements = gltf::accessor::Iter::<[T; N]>::new(acc.clone(), data)?;
     Some(elements.map(|e| O::from(e.map(&f))).collect())
+}
+
+/// A scalar accessor's elements (morph weights in an animation) as
+/// floats: floats as they are, integers normalised as the core spec has
+/// them (signed onto -1..1, the most negative clamped; unsigned onto
+/// 0..1).
+pub(super) fn unit_scalars(acc: &gltf::Accessor<'_>, buffers: &[Vec<u8>]) -> Option<Vec<f32>> {
+    fn each<T: Item + Copy>(
+        acc: &gltf::Accessor<'_>,
+        buffers: &[Vec<u8>],
+        f: impl Fn(T) -> f32,
+    ) -> Option<Vec<f32>> {
+        let data = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(Vec::as_slice);
+        Some(
+            gltf::accessor::Iter::<T>::new(acc.clone(), data)?
+                .map(f)
+                .collect(),
+        )
+    }
+    match acc.data_type() {
+        F32 => each(acc, buffers, |x: f32| x),
+        DataType::I8 => each(acc, buffers, |x: i8| (f32::from(x) / 127.0).max(-1.0)),
+        DataType::U8 => each(acc, buffers, |x: u8| f32::from(x) / 255.0),
+        DataType::I16 => each(acc, buffers, |x: i16| (f32::from(x) / 32767.0).max(-1.0)),
+        DataType::U16 => each(acc, buffers, |x: u16| f32::from(x) / 65535.0),
+        _ => None,
+    }
 }
 
 /// A float scalar accessor's elements (animation times).

@@ -186,6 +186,7 @@ pub(super) fn from_bytes<R: Send>(
         skins,
     };
     super::skin::check_joints(&model).map_err(|w| ModelError::data(path, w))?;
+    super::pose::check_weights(&model).map_err(|w| ModelError::data(path, w))?;
     Ok((model, handed))
 }
 
@@ -216,11 +217,24 @@ fn meshes(
                 })?;
             parts.extend(part);
         }
+        // One weight a morph target, as the file sets them (zero where
+        // it does not).
+        let targets = m.primitives().next().map_or(0, |p| p.morph_targets().len());
+        let weights = (0..targets)
+            .map(|i| {
+                weights
+                    .get(i)
+                    .copied()
+                    .filter(|w| w.is_finite())
+                    .unwrap_or(0.0)
+            })
+            .collect();
         meshes.push(Mesh {
             name: m
                 .name()
                 .map_or_else(|| format!("mesh{}", m.index()), str::to_owned),
             parts,
+            weights,
         });
     }
     Ok(meshes)

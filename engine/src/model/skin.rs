@@ -125,6 +125,46 @@ fn world_of(file: &DisplayFile, name: &str) -> Option<Affine3A> {
     Some(world)
 }
 
+/// Every node's segment's transform composed with its ancestors' as
+/// they stand this tick (hidden or not), by node index; `None` where the
+/// segment is gone. Each is composed once from its parent's: a segment
+/// still under its node's parent's costs one lookup, and only the top
+/// nodes (and any the game moved elsewhere) walk their chain.
+fn node_worlds(model: &Model, file: &DisplayFile, prefix: &str) -> Vec<Option<Affine3A>> {
+    let names: Vec<String> = model
+        .nodes
+        .iter()
+        .map(|n| format!("{prefix}/{}", n.name))
+        .collect();
+    let mut world: Vec<Option<Affine3A>> = vec![None; model.nodes.len()];
+    let mut stack: Vec<usize> = model.roots.clone();
+    // A tree read from a file has no cycle; the bound guards one built
+    // in code.
+    let mut left = model.nodes.len();
+    while let Some(i) = stack.pop() {
+        let (Some(node), Some(name)) = (model.nodes.get(i), names.get(i)) else {
+            continue;
+        };
+        if left == 0 {
+            break;
+        }
+        left -= 1;
+        stack.extend(&node.children);
+        let Some(row) = file.row(name) else {
+            continue;
+        };
+        let under_parent = node.parent.and_then(|p| {
+            let parent = world.get(p).copied().flatten()?;
+            (row.parent == Some(names[p].as_str())).then_some(parent)
+        });
+        world[i] = match under_parent {
+            Some(parent) => Some(parent * row.attributes.transform),
+            None => world_of(file, name),
+        };
+    }
+    world
+}
+
 /// The parts of an instance's skinned meshes, bent as its joints'
 /// segments stand in `file`: per node with a skin and a mesh, its mesh's
 /// index and each part posed. A mesh that several skinned nodes show is
@@ -136,8 +176,11 @@ pub(crate) fn posed_parts(
     file: &DisplayFile,
     prefix: &str,
 ) -> Vec<(usize, Vec<MeshPart>)> {
-    let segment = |node: usize| format!("{prefix}/{}", model.nodes[node].name);
     let mut posed = Vec::new();
+    if model.skins.is_empty() {
+        return posed;
+    }
+    let world = node_worlds(model, file, prefix);
     let mut done = vec![false; model.meshes.len()];
     for (i, node) in model.nodes.iter().enumerate() {
         let (Some(skin), Some(mesh)) = (
@@ -147,15 +190,13 @@ pub(crate) fn posed_parts(
         ) else {
             continue;
         };
-        let Some(mesh_world) = world_of(file, &segment(i)) else {
+        let Some(mesh_world) = world[i] else {
             continue;
         };
         if std::mem::replace(&mut done[mesh.0], true) {
             continue;
         }
-        let matrices = skin.joint_matrices(mesh_world, |j| {
-            model.nodes.get(j).and_then(|_| world_of(file, &segment(j)))
-        });
+        let matrices = skin.joint_matrices(mesh_world, |j| world.get(j).copied().flatten());
         let parts = mesh.1.parts.iter().map(|p| p.skinned(&matrices)).collect();
         posed.push((mesh.0, parts));
     }
@@ -310,6 +351,7 @@ mod tests {
             meshes: vec![Mesh {
                 name: "m".into(),
                 parts: vec![part],
+                weights: Vec::new(),
             }],
             roots: (0..nodes.len()).collect(),
             nodes,
