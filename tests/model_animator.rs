@@ -860,3 +860,42 @@ fn a_long_run_repeats_bit_for_bit() {
     assert!(steps > 50, "{steps} steps");
     assert_eq!(hash_run(), (first, steps));
 }
+
+/// On segments: every node of the instance takes its pose, and a node a
+/// clip lets go of (faded out) goes back to where the file has it.
+#[test]
+fn a_pose_on_segments_lets_go_of_what_no_clip_moves() {
+    use zoetrope::DisplayFile;
+    use zoetrope::model::ModelMeshes;
+    let (mut w, [body, _, _, leg]) = figure();
+    slide_x(&mut w, "sway", body, 1.0, 3.0, 3.0);
+    clip(
+        &mut w,
+        "kick",
+        &[slide(leg, &[0.0, 1.0], &[0.0, -1.0, 1.0, 0.0, -1.0, 1.0])],
+    );
+    let model = load(&w, "letgo.glb");
+    let mut file = DisplayFile::new();
+    let root = Affine3A::from_translation(Vec3::new(0.0, 0.0, -5.0));
+    ModelMeshes::default()
+        .instantiate(&model, &mut file, "m", root)
+        .unwrap();
+    let mut a = Animator::new(&model, HZ);
+    a.play(0, Play::clip(0), 0).unwrap();
+    a.tick(&model);
+    a.pose().apply(&model, &mut file, "m", root).unwrap();
+    let at = |file: &DisplayFile, name: &str| -> Vec3 {
+        file.row(name)
+            .unwrap()
+            .attributes
+            .transform
+            .translation
+            .into()
+    };
+    assert_eq!(at(&file, "m/body"), Vec3::new(3.0, 0.0, -5.0));
+    a.play(0, Play::clip(1), 0).unwrap();
+    a.tick(&model);
+    a.pose().apply(&model, &mut file, "m", root).unwrap();
+    assert_eq!(at(&file, "m/body"), Vec3::new(0.0, 0.0, -5.0), "back");
+    assert_eq!(at(&file, "m/leg"), Vec3::new(0.0, -1.0, 1.0));
+}

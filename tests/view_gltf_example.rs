@@ -190,6 +190,25 @@ fn a_skinned_file_bends_as_it_plays() {
     let again = run(&["--tick", "0"], "t0.png");
     assert!(differing(&straight, &bent) > 5_000, "the strip bent");
     assert_eq!(differing(&straight, &again), 0, "at rest at the start");
+    // `J` shows the two joints: yellow markers where there were none.
+    let replay = dir.join("j.replay");
+    std::fs::write(
+        &replay,
+        "0 window 1280 720 1\n1 press KeyJ\n2 release KeyJ\n",
+    )
+    .unwrap();
+    let replay = replay.to_str().unwrap();
+    let joints = run(
+        &["--tick", "60", "--replay", replay, "--frames", "61"],
+        "j.png",
+    );
+    let yellow = |img: &image::RgbaImage| {
+        img.pixels()
+            .filter(|p| p[0] > 200 && p[1] > 150 && p[2] < 120)
+            .count()
+    };
+    assert_eq!(yellow(&bent), 0);
+    assert!(yellow(&joints) > 20, "{} marker pixels", yellow(&joints));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -218,6 +237,91 @@ fn the_files_animation_plays() {
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(
         err.contains("AnimatedTriangle.gltf: no animation 3"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A file that splits one motion over two animations (one moves the
+/// left cube up, the other the right one): the viewer plays both, as
+/// glTF viewers do; `--clip NAME` plays one alone; a name the file
+/// lacks is one line listing the names it has.
+#[test]
+fn split_animations_play_together() {
+    use serde_json::json;
+    let dir = std::env::temp_dir().join(format!("zoetrope-viewer-split-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut w = gltf_writer::Writer::new();
+    let mesh = w.cube(0.4, None);
+    let left = w.node(json!({"name": "left", "mesh": mesh, "translation": [-1.0, 0.0, 0.0]}));
+    let right = w.node(json!({"name": "right", "mesh": mesh, "translation": [1.0, 0.0, 0.0]}));
+    w.root(left);
+    w.root(right);
+    let times = w.floats(&[0.0, 1.0], "SCALAR");
+    let rise = |w: &mut gltf_writer::Writer, x: f32| w.floats(&[x, 0.0, 0.0, x, 1.0, 0.0], "VEC3");
+    let (up_left, up_right) = (rise(&mut w, -1.0), rise(&mut w, 1.0));
+    let anim = |name: &str, node: usize, output: usize| {
+        json!({"name": name, "samplers": [{"input": times, "output": output}],
+            "channels": [{"sampler": 0, "target": {"node": node, "path": "translation"}}]})
+    };
+    w.doc["animations"] = json!([anim("lift", left, up_left), anim("raise", right, up_right)]);
+    let path = dir.join("split.gltf");
+    std::fs::write(&path, w.embedded()).unwrap();
+    let file = path.to_str().unwrap();
+    let run = |extra: &[&str], name: &str| {
+        let (out, img) = screenshot(file, &dir.join(name), extra);
+        img.unwrap_or_else(|| panic!("{}", String::from_utf8_lossy(&out.stderr)))
+    };
+    let still = run(&["--tick", "40", "--still"], "still.png");
+    let both = run(&["--tick", "40"], "both.png");
+    let lift = run(&["--tick", "40", "--clip", "lift"], "lift.png");
+    let raise = run(&["--tick", "40", "--clip", "raise"], "raise.png");
+    let half = (still.width() / 2) as usize;
+    // Pixels that differ from the still frame, in the left and the right
+    // half of the image.
+    let moved = |img: &image::RgbaImage| {
+        let mut sides = [0usize; 2];
+        for (x, y, p) in img.enumerate_pixels() {
+            if p != still.get_pixel(x, y) {
+                sides[usize::from(x as usize >= half)] += 1;
+            }
+        }
+        sides
+    };
+    let (b, l, r) = (moved(&both), moved(&lift), moved(&raise));
+    assert!(b[0] > 1_000 && b[1] > 1_000, "both moved: {b:?}");
+    assert!(l[0] > 1_000 && l[1] == 0, "only the left: {l:?}");
+    assert!(r[0] == 0 && r[1] > 1_000, "only the right: {r:?}");
+    // Key 2 cross-fades to the second clip alone: the left cube back at
+    // rest, the right one raised.
+    let replay = dir.join("two.replay");
+    std::fs::write(
+        &replay,
+        "0 window 1280 720 1\n1 press Digit2\n2 release Digit2\n",
+    )
+    .unwrap();
+    let keyed = run(
+        &[
+            "--tick",
+            "40",
+            "--replay",
+            replay.to_str().unwrap(),
+            "--frames",
+            "41",
+        ],
+        "keyed.png",
+    );
+    let k = moved(&keyed);
+    assert!(
+        k[0] == 0 && k[1] > 1_000,
+        "crossed to the right alone: {k:?}"
+    );
+    let (out, img) = screenshot(file, &dir.join("none.png"), &["--clip", "swim"]);
+    assert!(img.is_none());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains(r#"split.gltf: no clip "swim" (it has ["lift", "raise"])"#),
         "{err}"
     );
     let _ = std::fs::remove_dir_all(&dir);

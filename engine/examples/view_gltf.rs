@@ -5,9 +5,11 @@
 //! the frame at tick N; `--camera N` looks through the file's camera N
 //! instead (orbit and zoom go on from there). `--cubes N` draws N lit
 //! unit cubes on a grid, each turning a step a tick, one sun, a 60-degree
-//! camera: the scene other engines' 3D stress tests draw. A file's first
-//! animation plays in a loop (`--animation N` picks another, `--still`
-//! none), its skinned meshes bending with their joints.
+//! camera: the scene other engines' 3D stress tests draw. A file's
+//! animations all play together, looping, as glTF viewers do (a file may
+//! split one motion over several); `--clip NAME` or `--animation N` plays
+//! one, `--still` none. Keys 1 to 9 cross-fade to that clip; `J` shows
+//! the joints. Skinned meshes bend with their joints.
 
 use std::path::PathBuf;
 
@@ -15,7 +17,7 @@ use zoetrope::Camera3d;
 use zoetrope::app::{AppConfig, Game, RunOptions};
 use zoetrope::clap::Parser;
 use zoetrope::glam::{Affine3A, Quat, UVec2, Vec2, Vec3};
-use zoetrope::model::{Material, MeshPart, Model, ModelMeshes};
+use zoetrope::model::{Animator, Material, MeshPart, Model, ModelMeshes, Play};
 use zoetrope::profile::FrameTimes;
 use zoetrope::{
     Attributes, Camera2d, Color, DisplayFile, Input, Primitive, RenderError, Renderer, Tick,
@@ -34,9 +36,13 @@ struct Args {
     /// instead of framing the model
     #[arg(long, value_name = "N")]
     camera: Option<usize>,
-    /// Play the file's animation N in a loop (default: its first)
-    #[arg(long, value_name = "N", conflicts_with = "still")]
+    /// Play only the file's animation N, in a loop (default: all of
+    /// them together)
+    #[arg(long, value_name = "N", conflicts_with_all = ["still", "clip"])]
     animation: Option<usize>,
+    /// Play only the animation named NAME, in a loop
+    #[arg(long, value_name = "NAME", conflicts_with = "still")]
+    clip: Option<String>,
     /// Play no animation: the model as it stands in the file
     #[arg(long)]
     still: bool,
@@ -60,24 +66,47 @@ struct Viewer {
     /// Segments that turn a step a tick (the cubes).
     turning: Vec<(String, Affine3A)>,
     cubes: Option<u32>,
-    /// The animation playing, an index into the model's.
-    animation: Option<usize>,
+    /// What plays: the model's clips on their layers.
+    animator: Animator,
+    /// The joints of the model's skins, each once, and whether their
+    /// markers show.
+    joints: Vec<usize>,
+    show_joints: bool,
     last_cursor: Vec2,
     times: FrameTimes,
     measure: Option<usize>,
 }
 
 impl Viewer {
+    /// A viewer of `model` playing `clips` (each on a layer of its
+    /// own, so clips that split one motion all play).
     fn new(
         model: Model,
         cubes: Option<u32>,
-        animation: Option<usize>,
+        clips: &[usize],
         measure: Option<usize>,
+        step_hz: u32,
     ) -> Viewer {
         let mut camera =
             Camera3d::perspective(Vec3::new(1.0, 0.8, 2.0), Vec3::ZERO, 60f32.to_radians());
         camera.frame(&model.bounds());
+        let mut animator = Animator::new(&model, step_hz);
+        for (i, &clip) in clips.iter().enumerate() {
+            let layer = if i == 0 {
+                0
+            } else {
+                animator.add_layer(zoetrope::model::Blend::Override, None)
+            };
+            // Both exist: the clips were checked, the layer just made.
+            let _ = animator.play(layer, Play::clip(clip), 0);
+        }
+        let mut joints: Vec<usize> = model.skins.iter().flat_map(|s| s.joints.clone()).collect();
+        joints.sort_unstable();
+        joints.dedup();
         Viewer {
+            animator,
+            joints,
+            show_joints: false,
             model,
             meshes: ModelMeshes::default(),
             file: DisplayFile::new(),
@@ -85,10 +114,45 @@ impl Viewer {
             camera,
             turning: Vec::new(),
             cubes,
-            animation,
             last_cursor: Vec2::ZERO,
             times: FrameTimes::new(60),
             measure,
+        }
+    }
+}
+
+impl Viewer {
+    /// Keys 1 to 9 cross-fade the base layer to that clip over a quarter
+    /// of a second, the other layers fading out; `J` shows or hides the
+    /// joints.
+    fn switch_clip(&mut self, input: &Input) {
+        use zoetrope::winit::keyboard::KeyCode;
+        const DIGITS: [KeyCode; 9] = [
+            KeyCode::Digit1,
+            KeyCode::Digit2,
+            KeyCode::Digit3,
+            KeyCode::Digit4,
+            KeyCode::Digit5,
+            KeyCode::Digit6,
+            KeyCode::Digit7,
+            KeyCode::Digit8,
+            KeyCode::Digit9,
+        ];
+        for (clip, key) in DIGITS.into_iter().enumerate() {
+            if input.pressed(key) && clip < self.model.animations.len() {
+                let _ = self.animator.play(0, Play::clip(clip), 15);
+                for layer in 1..self.animator.layers() {
+                    let _ = self.animator.stop(layer, 15);
+                }
+            }
+        }
+        if input.pressed(KeyCode::KeyJ) {
+            self.show_joints = !self.show_joints;
+            for &j in &self.joints {
+                let _ = self
+                    .file
+                    .set_visibility(&format!("joint{j}"), self.show_joints);
+            }
         }
     }
 }
@@ -126,6 +190,25 @@ impl Game for Viewer {
                 self.meshes
                     .instantiate(&self.model, &mut self.file, "model", Affine3A::IDENTITY)
                     .map_err(fail)?;
+                // A small bright cube at each joint, hidden until `J`.
+                let b = self.model.bounds();
+                let side = (b.max - b.min).max_element().max(1e-3) * 0.015;
+                let marker =
+                    Model::of_part("joint", MeshPart::cube(side), Color::rgb(250, 210, 60));
+                let marker = renderer.add_model(&marker)?;
+                for &j in &self.joints {
+                    let name = format!("joint{j}");
+                    self.file.put(
+                        &name,
+                        marker.parts[0].iter().map(|&mesh| Primitive::Mesh {
+                            mesh,
+                            transform: Affine3A::IDENTITY,
+                            tint: Color::WHITE,
+                        }),
+                    );
+                    let _ = self.file.set_visibility(&name, false);
+                    let _ = self.file.set_casts_shadow(&name, false);
+                }
             }
         }
         if self.model.lights.is_empty() {
@@ -165,16 +248,18 @@ impl Game for Viewer {
         if wheel != 0.0 {
             self.camera.zoom(0.9f32.powf(wheel));
         }
-        if let Some(a) = self.animation.and_then(|a| self.model.animations.get(a)) {
-            let time = tick.index as f32 * tick.dt_secs();
-            let looped = time % a.duration().max(tick.dt_secs());
-            let _ = a.apply(
-                &self.model,
-                &mut self.file,
-                "model",
-                Affine3A::IDENTITY,
-                looped,
-            );
+        self.switch_clip(input);
+        if self.cubes.is_none() {
+            self.animator.tick(&self.model);
+            let pose = self.animator.pose();
+            let _ = pose.apply(&self.model, &mut self.file, "model", Affine3A::IDENTITY);
+            if self.show_joints {
+                let world = pose.world(&self.model);
+                for &j in &self.joints {
+                    let at = Affine3A::from_translation(world[j].translation.into());
+                    let _ = self.file.set_transform(&format!("joint{j}"), at);
+                }
+            }
         }
         let angle = tick.index as f32 * 0.02;
         for (name, at) in &self.turning {
@@ -259,9 +344,9 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         vsync: args.measure.is_none(),
         ..AppConfig::default()
     };
-    let animation = match (args.still, args.animation) {
-        (true, _) => None,
-        (false, Some(n)) if n >= model.animations.len() => {
+    let clips: Vec<usize> = match (args.still, args.animation, &args.clip) {
+        (true, ..) => Vec::new(),
+        (false, Some(n), _) if n >= model.animations.len() => {
             return Err(format!(
                 "{}: no animation {n} (the file has {})",
                 model.path,
@@ -269,10 +354,19 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             )
             .into());
         }
-        (false, Some(n)) => Some(n),
-        (false, None) => (!model.animations.is_empty()).then_some(0),
+        (false, Some(n), _) => vec![n],
+        (false, None, Some(name)) => {
+            let found = model.animations.iter().position(|a| &a.name == name);
+            let Some(n) = found else {
+                let names: Vec<&str> = model.animations.iter().map(|a| a.name.as_str()).collect();
+                return Err(format!("{}: no clip {name:?} (it has {names:?})", model.path).into());
+            };
+            vec![n]
+        }
+        (false, None, None) => (0..model.animations.len()).collect(),
     };
-    let mut viewer = Viewer::new(model, args.cubes, animation, args.measure);
+    let step_hz = config.step_hz;
+    let mut viewer = Viewer::new(model, args.cubes, &clips, args.measure, step_hz);
     if let Some(c) = camera {
         viewer.camera = c;
     }

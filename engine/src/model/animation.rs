@@ -167,8 +167,14 @@ pub(super) fn span(times: &[f32], time: f32) -> Option<Span> {
     if time >= times[last] {
         return Some(Span::Key(last));
     }
-    // The key at or before `time`; the next is after it.
-    let k = times.partition_point(|&t| t <= time).checked_sub(1)?;
+    // The key at or before `time`; the next is after it. Most clips are
+    // keyed at a fixed rate, where the key is where the time's fraction
+    // of the whole puts it: tried first, then searched for.
+    let guess = ((time - first) / (times[last] - first) * last as f32) as usize;
+    let k = match times.get(guess..guess + 2) {
+        Some(&[t0, t1]) if t0 <= time && time < t1 => guess,
+        _ => times.partition_point(|&t| t <= time).checked_sub(1)?,
+    };
     let (t0, t1) = (times[k], *times.get(k + 1)?);
     Some(Span::Between {
         k,
@@ -323,7 +329,7 @@ impl Animation {
     ) -> Result<(), SegmentError> {
         let mut pose = Pose::rest(model);
         self.sample(time, &mut pose);
-        pose.apply(model, file, prefix, root)
+        pose.apply_nodes(model, file, prefix, root, true)
     }
 }
 

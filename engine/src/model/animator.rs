@@ -1019,6 +1019,17 @@ impl Animator {
             return;
         }
         let parts: Vec<(Part, f32)> = self.shown_parts(layer).map(|(_, p, w)| (p, w)).collect();
+        // One clip wholly over all of the pose: what it moves is its
+        // sample, sampled straight into the pose (most ticks of most
+        // characters).
+        if let ([(part, w)], None) = (parts.as_slice(), &layer.mask)
+            && *w >= 1.0
+            && layer.weight >= 1.0
+            && let Some(clip) = model.animations.get(part.clip)
+        {
+            clip.sample(fold(part.raw, part.len, part.repeat) as f32, &mut self.pose);
+            return;
+        }
         for (part, w) in &parts {
             let w = *w;
             self.sample(model, part, false);

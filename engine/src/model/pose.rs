@@ -223,9 +223,10 @@ impl Pose {
 
     /// Sets the segments of the instance of `model` named `prefix` (made
     /// by [`ModelMeshes::instantiate`](super::ModelMeshes::instantiate)
-    /// with the same `root`) to this pose: each moved node's segment gets
-    /// its local transform (its parent's segment carries the rest), a
-    /// top node's after `root`. A segment already so is left alone, so
+    /// with the same `root`) to this pose: each node's segment gets its
+    /// local transform (its parent's segment carries the rest), a top
+    /// node's after `root`, and a node nothing moved the file's, so one a
+    /// clip let go of goes back. A segment already so is left alone, so
     /// what did not move is not drawn anew. Nodes without a segment are
     /// passed over.
     pub fn apply(
@@ -235,9 +236,23 @@ impl Pose {
         prefix: &str,
         root: Affine3A,
     ) -> Result<(), SegmentError> {
+        self.apply_nodes(model, file, prefix, root, false)
+    }
+
+    /// [`apply`](Self::apply), to the moved nodes alone where
+    /// `only_moved` (what [`Animation::apply`](super::Animation::apply)
+    /// promises: the nodes its channels do not move are the game's).
+    pub(super) fn apply_nodes(
+        &self,
+        model: &Model,
+        file: &mut DisplayFile,
+        prefix: &str,
+        root: Affine3A,
+        only_moved: bool,
+    ) -> Result<(), SegmentError> {
         let mut name = String::new();
         for (i, node) in model.nodes.iter().enumerate() {
-            if !self.is_moved(i) {
+            if only_moved && !self.is_moved(i) {
                 continue;
             }
             name.clear();
