@@ -310,6 +310,121 @@ fn lying_skins_are_refused_naming_the_file_and_skin() {
     // A skin of no joints, and a node naming a skin past the list.
     assert!(refused(|w| w.doc["skins"][0]["joints"] = json!([])).contains("arm.glb"));
     assert!(refused(|w| w.doc["nodes"][2]["skin"] = json!(3)).contains("arm.glb"));
+
+    // A million joints in a file of three nodes: as many nodes named
+    // again and again, or past the last; no cap of its own, and nothing
+    // allocated for them before they are found out.
+    let e = refused(|w| w.doc["skins"][0]["joints"] = json!(vec![0; 1_000_000]));
+    assert!(e.ends_with("skin 0 names node 0 twice"), "{e}");
+    let million: Vec<usize> = (0..1_000_000).collect();
+    let e = refused(|w| w.doc["skins"][0]["joints"] = json!(million));
+    assert!(e.len() < 400, "a line, not a list: {} bytes", e.len());
+    assert!(
+        e.contains("skins[0].joints[3]: Index out of bounds") && e.ends_with("and 999993 more"),
+        "{e}"
+    );
+}
+
+/// No joint cap: 10,000 joints, a hundred chains of a hundred from one
+/// root, each bound by its own vertex, load and bend; the tip of every
+/// chain follows its whole chain.
+#[test]
+fn ten_thousand_joints_load_and_bend() {
+    let (chains, long) = (100usize, 100usize);
+    let n = chains * long;
+    let mut w = Writer::new();
+    // Joint c * long + k is k steps up chain c, which stands at x = c.
+    let place = |c: usize, k: usize| Vec3::new(c as f32, k as f32 * 0.01, 0.0);
+    let mut pos = Vec::new();
+    let mut joints: Vec<[u16; 4]> = Vec::new();
+    for c in 0..chains {
+        for k in 0..long {
+            pos.extend(place(c, k).to_array());
+            joints.push([(c * long + k) as u16, 0, 0, 0]);
+        }
+    }
+    let pos = w.floats(&pos, "VEC3");
+    let view = w.view(bytemuck::cast_slice(&joints));
+    let joints = accessor(
+        &mut w,
+        json!({"bufferView": view, "componentType": 5123, "count": n, "type": "VEC4"}),
+    );
+    let weights = w.floats(&[1.0, 0.0, 0.0, 0.0].repeat(n), "VEC4");
+    // Normals given, so the vertices stay shared (one a joint).
+    let normals = w.floats(&[0.0, 0.0, 1.0].repeat(n), "VEC3");
+    let idx: Vec<u16> = (0..n as u16 - 2).flat_map(|i| [i, i + 1, i + 2]).collect();
+    let tris = w.indices(&idx);
+    let mesh = w.mesh(
+        json!({"POSITION": pos, "NORMAL": normals, "JOINTS_0": joints, "WEIGHTS_0": weights}),
+        Some(tris),
+        None,
+    );
+    // Binds that undo each joint's place.
+    let ibm: Vec<f32> = (0..n)
+        .flat_map(|j| {
+            let p = place(j / long, j % long);
+            Mat4Cols::of(Affine3A::from_translation(-p))
+        })
+        .collect();
+    let ibm = w.floats(&ibm, "MAT4");
+    let first = w.doc["nodes"].as_array().unwrap().len();
+    let root = first + n;
+    for c in 0..chains {
+        for k in 0..long {
+            let at = if k == 0 {
+                place(c, 0)
+            } else {
+                Vec3::new(0.0, 0.01, 0.0)
+            };
+            let mut node = json!({"name": format!("j{c}_{k}"), "translation": at.to_array()});
+            if k + 1 < long {
+                node["children"] = json!([first + c * long + k + 1]);
+            }
+            w.node(node);
+        }
+    }
+    let heads: Vec<usize> = (0..chains).map(|c| first + c * long).collect();
+    w.node(json!({"name": "root", "children": heads}));
+    let body = w.node(json!({"name": "body", "mesh": mesh, "skin": 0}));
+    w.doc["skins"] =
+        json!([{"joints": (first..first + n).collect::<Vec<_>>(), "inverseBindMatrices": ibm}]);
+    w.root(root);
+    w.root(body);
+    let model = Model::from_bytes(&w.glb(), "forest.glb", None).unwrap();
+    assert_eq!(model.skins[0].joints.len(), n);
+    // Every joint turned a hair about +Z: each chain curls; its tip
+    // goes where walking the chain's turns takes it.
+    let turn = Affine3A::from_rotation_z(0.02);
+    let mut world = vec![Affine3A::IDENTITY; n];
+    for c in 0..chains {
+        let mut at = Affine3A::from_translation(place(c, 0)) * turn;
+        world[c * long] = at;
+        for k in 1..long {
+            at = at * Affine3A::from_translation(Vec3::new(0.0, 0.01, 0.0)) * turn;
+            world[c * long + k] = at;
+        }
+    }
+    let m = model.skins[0].joint_matrices(Affine3A::IDENTITY, |j| world.get(j - first).copied());
+    let bent = model.meshes[0].parts[0].skinned(&m);
+    for c in [0, 37, 99] {
+        let tip = c * long + long - 1;
+        let want: Vec3 = world[tip].translation.into();
+        assert!(
+            close(bent.positions[tip], want),
+            "chain {c}: {} for {want}",
+            bent.positions[tip]
+        );
+        assert!(bent.positions[tip].x < c as f32 - 0.3, "curled");
+    }
+}
+
+/// A matrix as glTF writes it: sixteen floats, column by column.
+struct Mat4Cols;
+
+impl Mat4Cols {
+    fn of(a: Affine3A) -> [f32; 16] {
+        zoetrope::glam::Mat4::from(a).to_cols_array()
+    }
 }
 
 /// Weights that are negative, not numbers or nothing at all bend
@@ -376,4 +491,90 @@ fn reshaping_checks_the_mesh_and_its_size() {
     let bounds = zoetrope::mesh::Aabb::of(&moved.positions);
     assert_ne!(bounds, part.bounds);
     assert_eq!((g.positions.clone(), g.bounds), (moved.positions, bounds));
+}
+
+/// Eight influences: the arm's middle row bound through both sets, the
+/// shoulder by JOINTS_0 and the elbow by JOINTS_1 (weights 3 and 1,
+/// made 0.75 and 0.25 across the two sets), blends the two joints'
+/// matrices as four influences would.
+#[test]
+fn eight_influences_blend_across_both_sets() {
+    let mut w = arm();
+    let set = |w: &mut Writer, data: &[[u8; 4]; 6]| {
+        let view = w.view(bytemuck::cast_slice(data));
+        accessor(
+            w,
+            json!({"bufferView": view, "componentType": 5121, "count": 6, "type": "VEC4"}),
+        )
+    };
+    let first = [
+        [0, 0, 0, 0],
+        [0, 0, 0, 0],
+        [0, 0, 0, 0],
+        [0, 0, 0, 0],
+        [1, 0, 0, 0],
+        [1, 0, 0, 0],
+    ];
+    let more = [
+        [0, 0, 0, 0],
+        [0, 0, 0, 0],
+        [1, 0, 0, 0],
+        [1, 0, 0, 0],
+        [0, 0, 0, 0],
+        [0, 0, 0, 0],
+    ];
+    let (j0, j1) = (set(&mut w, &first), set(&mut w, &more));
+    #[rustfmt::skip]
+    let w0 = w.floats(&[
+        1.0, 0.0, 0.0, 0.0,  1.0, 0.0, 0.0, 0.0,
+        3.0, 0.0, 0.0, 0.0,  3.0, 0.0, 0.0, 0.0,
+        1.0, 0.0, 0.0, 0.0,  1.0, 0.0, 0.0, 0.0,
+    ], "VEC4");
+    #[rustfmt::skip]
+    let w1 = w.floats(&[
+        0.0, 0.0, 0.0, 0.0,  0.0, 0.0, 0.0, 0.0,
+        1.0, 0.0, 0.0, 0.0,  1.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 0.0,  0.0, 0.0, 0.0, 0.0,
+    ], "VEC4");
+    set_attribute(&mut w, "JOINTS_0", j0);
+    set_attribute(&mut w, "WEIGHTS_0", w0);
+    set_attribute(&mut w, "JOINTS_1", j1);
+    set_attribute(&mut w, "WEIGHTS_1", w1);
+    let model = load(&w).unwrap();
+    let part = &model.meshes[0].parts[0];
+    assert_eq!(part.weights[2], Vec4::new(0.75, 0.0, 0.0, 0.0));
+    assert_eq!(
+        (part.joints1[2], part.weights1[2]),
+        ([1, 0, 0, 0], Vec4::new(0.25, 0.0, 0.0, 0.0))
+    );
+    // The elbow a quarter turn about +Z at (0, 1): the middle row's
+    // vertex (-0.5, 1) is 0.75 of itself and 0.25 of (0, 0.5).
+    let turn = Affine3A::from_translation(Vec3::Y)
+        * Affine3A::from_rotation_z(std::f32::consts::FRAC_PI_2);
+    let world = [Affine3A::IDENTITY, turn];
+    let m = model.skins[0].joint_matrices(Affine3A::IDENTITY, |j| world.get(j).copied());
+    let bent = part.skinned(&m);
+    let want = Vec3::new(-0.5, 1.0, 0.0) * 0.75 + Vec3::new(0.0, 0.5, 0.0) * 0.25;
+    assert!(
+        close(bent.positions[2], want),
+        "{} for {want}",
+        bent.positions[2]
+    );
+    assert!(close(bent.positions[4], Vec3::new(-1.0, 0.5, 0.0)));
+    // A second set naming a joint the skin lacks is refused.
+    let bad = [
+        [0, 0, 0, 0],
+        [0, 0, 0, 0],
+        [7, 0, 0, 0],
+        [7, 0, 0, 0],
+        [0, 0, 0, 0],
+        [0, 0, 0, 0],
+    ];
+    let j = set(&mut w, &bad);
+    set_attribute(&mut w, "JOINTS_1", j);
+    let msg = load(&w).unwrap_err().to_string();
+    assert!(
+        msg.contains("is bound to joint 7, but skin 0 has 2"),
+        "{msg}"
+    );
 }

@@ -32,6 +32,7 @@ mod geometry;
 mod instance;
 mod load;
 mod material;
+mod morph;
 mod pose;
 mod shapes;
 mod skin;
@@ -50,8 +51,9 @@ pub use error::ModelError;
 pub use instance::ModelMeshes;
 pub use material::{AlphaMode, Filter, Material, Sampler, TextureRef, UvTransform, Wrap};
 pub use pose::{MAX_POSE_WEIGHTS, Pose};
+
+pub use skin::Skin;
 pub(crate) use skin::posed_parts;
-pub use skin::{MAX_SKIN_JOINTS, Skin};
 
 /// The largest model file (`.gltf`, `.glb`, `.bin`) read: 512 MiB.
 pub const MAX_FILE_BYTES: u64 = 512 << 20;
@@ -155,15 +157,43 @@ pub struct MeshPart {
     /// into the [`Skin::joints`] of the node showing the part (empty when
     /// the part is not skinned; see [`MeshPart::skinned`]).
     pub joints: Vec<[u16; 4]>,
-    /// How much each of those joints moves it (`WEIGHTS_0`), summing to 1
-    /// (made so on load; all zero leaves the vertex unbent).
+    /// How much each of those joints moves it (`WEIGHTS_0`); with
+    /// [`weights1`](MeshPart::weights1) summing to 1 (made so on load;
+    /// all zero leaves the vertex unbent).
     pub weights: Vec<Vec4>,
+    /// Four more joints a vertex (`JOINTS_1`: eight in all), empty when
+    /// the part has none.
+    pub joints1: Vec<[u16; 4]>,
+    /// How much those move it (`WEIGHTS_1`).
+    pub weights1: Vec<Vec4>,
+    /// Its morph targets: what each adds to the vertices at weight 1.
+    pub targets: MorphTargets,
     /// Three vertex indices a triangle.
     pub indices: Vec<u32>,
     /// Index into [`Model::materials`], `None` for the default material.
     pub material: Option<usize>,
     /// Bounds of `positions`.
     pub bounds: Aabb,
+}
+
+/// A mesh part's morph targets, each a change to every vertex's position
+/// (and normal and tangent, where the file gives them) at weight 1, held
+/// target after target: target `t`'s change to vertex `v` is at
+/// `t * vertices + v`. glTF's answer to the seed's polygon morphing
+/// ([`anim::Morph`](crate::anim::Morph)): where that equalises two key
+/// outlines and moves each vertex between them, a mesh carries its key
+/// shapes as offsets of the same vertices, and any number of them blend
+/// by weight at once.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MorphTargets {
+    /// How many targets.
+    pub count: usize,
+    /// The position changes (empty when no target moves positions).
+    pub positions: Vec<Vec3>,
+    /// The normal changes (empty when none changes normals).
+    pub normals: Vec<Vec3>,
+    /// The tangent changes (empty when none changes tangents).
+    pub tangents: Vec<Vec3>,
 }
 
 impl Model {

@@ -6,7 +6,7 @@
 use glam::{Vec2, Vec3, Vec4};
 use gltf::accessor::{DataType, Dimensions, Item};
 
-use super::{Aabb, MAX_MODEL_INDICES, MAX_MODEL_VERTICES, MeshPart};
+use super::{Aabb, MAX_MODEL_INDICES, MAX_MODEL_VERTICES, MeshPart, MorphTargets};
 
 /// Why an accessor cannot be read, for the message.
 type Why = String;
@@ -203,8 +203,10 @@ pub(super) fn read(
     attr(&Semantic::TexCoords(0), VEC2)?;
     attr(&Semantic::TexCoords(1), VEC2)?;
     attr(&Semantic::Colors(0), COLOR)?;
-    attr(&Semantic::Joints(0), JOINTS)?;
-    attr(&Semantic::Weights(0), WEIGHTS)?;
+    for set in [0, 1] {
+        attr(&Semantic::Joints(set), JOINTS)?;
+        attr(&Semantic::Weights(set), WEIGHTS)?;
+    }
     if let Some(i) = prim.indices() {
         check(&i, INDEX, buffers)?;
     }
@@ -236,16 +238,19 @@ pub(super) fn read(
     same_length(prim.get(&Semantic::Colors(0)), "COLOR_0")?;
     same_length(prim.get(&Semantic::Joints(0)), "JOINTS_0")?;
     same_length(prim.get(&Semantic::Weights(0)), "WEIGHTS_0")?;
-    // What this primitive reads, counted before any of it is: the
-    // morph targets applied (non-zero weights), and the triangles'
-    // indices (a list is kept as read; a strip or fan of k indices is
-    // also made into k - 2 triangles).
-    let applied = |i: usize| weights.get(i).is_some_and(|w| *w != 0.0 && w.is_finite());
+    same_length(prim.get(&Semantic::Joints(1)), "JOINTS_1")?;
+    same_length(prim.get(&Semantic::Weights(1)), "WEIGHTS_1")?;
+    // What this primitive reads, counted before any of it is: every
+    // morph target's changes (kept, to morph by animated weights), and
+    // the triangles' indices (a list is kept as read; a strip or fan of
+    // k indices is also made into k - 2 triangles).
     let target_reads: u64 = prim
         .morph_targets()
-        .enumerate()
-        .filter(|(i, _)| applied(*i))
-        .map(|(_, t)| u64::from(t.positions().is_some()) + u64::from(t.normals().is_some()))
+        .map(|t| {
+            u64::from(t.positions().is_some())
+                + u64::from(t.normals().is_some())
+                + u64::from(t.tangents().is_some())
+        })
         .sum();
     let index_count = prim.indices().map_or(n, |i| i.count()) as u64;
     let index_reads = match prim.mode() {
@@ -259,17 +264,19 @@ pub(super) fn read(
         |a: Option<gltf::Accessor<'_>>| a.and_then(|a| floats::<3, Vec3>(&a, buffers, quantized));
     let mut positions = vec3s(prim.get(&Semantic::Positions)).ok_or("POSITION cannot be read")?;
     let mut normals = vec3s(prim.get(&Semantic::Normals)).unwrap_or_default();
-    for (i, t) in prim.morph_targets().enumerate() {
-        if !applied(i) {
+    let targets = morph_targets(prim, n, &vec3s)?;
+    // At the mesh's default weights: what is drawn without an animator.
+    for (t, &w) in weights.iter().enumerate().take(targets.count) {
+        if w == 0.0 || !w.is_finite() {
             continue;
         }
-        let w = weights[i];
-        if let Some(d) = vec3s(t.positions()) {
+        let of = |d: &[Vec3]| d.get(t * n..(t + 1) * n).map(<[Vec3]>::to_vec);
+        if let Some(d) = of(&targets.positions) {
             for (v, d) in positions.iter_mut().zip(d) {
                 *v += d * w;
             }
         }
-        if let Some(d) = vec3s(t.normals()) {
+        if let Some(d) = of(&targets.normals) {
             for (v, d) in normals.iter_mut().zip(d) {
                 *v += d * w;
             }
@@ -293,14 +300,21 @@ pub(super) fn read(
         .map(|it| it.into_rgba_f32().map(Vec4::from).collect())
         .unwrap_or_default();
     // Joints and weights come as a pair: one without the other binds
-    // nothing.
-    let (joints, weights) = match (reader.read_joints(0), reader.read_weights(0)) {
+    // nothing. The second set only adds to the first.
+    let set = |k: u32| match (reader.read_joints(k), reader.read_weights(k)) {
         (Some(j), Some(w)) => (
-            j.into_u16().collect(),
-            w.into_f32().map(|w| normalised(Vec4::from(w))).collect(),
+            j.into_u16().collect::<Vec<_>>(),
+            w.into_f32().map(Vec4::from).collect::<Vec<_>>(),
         ),
         _ => (Vec::new(), Vec::new()),
     };
+    let (joints, mut weights) = set(0);
+    let (joints1, mut weights1) = if joints.is_empty() {
+        (Vec::new(), Vec::new())
+    } else {
+        set(1)
+    };
+    normalise_all(&mut weights, &mut weights1);
     let listed: Vec<u32> = match reader.read_indices() {
         Some(i) => i.into_u32().collect(),
         None => (0..n as u32).collect(),
@@ -327,6 +341,9 @@ pub(super) fn read(
         colors,
         joints,
         weights,
+        joints1,
+        weights1,
+        targets,
         indices,
         material: prim.material().index(),
     };
@@ -506,8 +523,29 @@ fn flat_normals(part: &mut MeshPart) {
                 part.joints.push(*j);
                 part.weights.push(*w);
             }
+            if let (Some(j), Some(w)) = (old.joints1.get(i as usize), old.weights1.get(i as usize))
+            {
+                part.joints1.push(*j);
+                part.weights1.push(*w);
+            }
         }
     }
+    // Each target's changes follow the vertices they were split into.
+    let (n, split) = (old.positions.len(), &old.indices);
+    let follow = |d: &[Vec3]| -> Vec<Vec3> {
+        if d.is_empty() {
+            return Vec::new();
+        }
+        (0..old.targets.count)
+            .flat_map(|t| split.iter().map(move |&i| d[t * n + i as usize]))
+            .collect()
+    };
+    part.targets = MorphTargets {
+        count: old.targets.count,
+        positions: follow(&old.targets.positions),
+        normals: follow(&old.targets.normals),
+        tangents: follow(&old.targets.tangents),
+    };
     part.material = old.material;
     part.bounds = old.bounds;
 }
@@ -553,6 +591,81 @@ fn tangents_from_uvs(part: &MeshPart, uvs: &[Vec2]) -> Vec<Vec4> {
             t.extend(w)
         })
         .collect()
+}
+
+/// Every target's changes of `prim` (`n` vertices), flat, target by
+/// target; a target without an attribute others have changes it by
+/// nothing. The sizes were counted against the budget.
+fn morph_targets(
+    prim: &gltf::Primitive<'_>,
+    n: usize,
+    vec3s: &dyn Fn(Option<gltf::Accessor<'_>>) -> Option<Vec<Vec3>>,
+) -> Result<MorphTargets, Why> {
+    let count = prim.morph_targets().len();
+    let mut out = MorphTargets {
+        count,
+        ..MorphTargets::default()
+    };
+    let has = |f: fn(&gltf::mesh::MorphTarget<'_>) -> bool| prim.morph_targets().any(|t| f(&t));
+    let wanted = [
+        has(|t| t.positions().is_some()),
+        has(|t| t.normals().is_some()),
+        has(|t| t.tangents().is_some()),
+    ];
+    for (k, flat) in [&mut out.positions, &mut out.normals, &mut out.tangents]
+        .into_iter()
+        .enumerate()
+    {
+        if !wanted[k] {
+            continue;
+        }
+        flat.reserve_exact(count * n);
+        for t in prim.morph_targets() {
+            let acc = [t.positions(), t.normals(), t.tangents()][k].clone();
+            match acc {
+                Some(a) => {
+                    let d = vec3s(Some(a)).ok_or("a morph target cannot be read")?;
+                    if d.len() != n || d.iter().any(|v| !v.is_finite()) {
+                        return Err(
+                            "a morph target holds a value that is not a finite number".into()
+                        );
+                    }
+                    flat.extend(d);
+                }
+                None => flat.extend(std::iter::repeat_n(Vec3::ZERO, n)),
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Both sets of a vertex's weights made to sum to 1 together (see
+/// [`normalised`]); a second set as long as the first, or none.
+fn normalise_all(first: &mut [Vec4], second: &mut Vec<Vec4>) {
+    if second.len() != first.len() {
+        second.clear();
+    }
+    if second.is_empty() {
+        for w in first.iter_mut() {
+            *w = normalised(*w);
+        }
+        return;
+    }
+    let clean = |w: Vec4| {
+        Vec4::from_array(
+            w.to_array()
+                .map(|x| if x.is_finite() { x.max(0.0) } else { 0.0 }),
+        )
+    };
+    for (a, b) in first.iter_mut().zip(second.iter_mut()) {
+        let (x, y) = (clean(*a), clean(*b));
+        let sum = x.element_sum() + y.element_sum();
+        (*a, *b) = if sum > 0.0 && sum.is_finite() {
+            (x / sum, y / sum)
+        } else {
+            (Vec4::ZERO, Vec4::ZERO)
+        };
+    }
 }
 
 /// A vertex's weights made to sum to 1: a weight that is negative or not

@@ -46,7 +46,7 @@ pub(super) fn from_bytes<R: Send>(
 ) -> Result<(Model, R), ModelError> {
     let format = |reason: String| ModelError::Format {
         path: path.to_owned(),
-        reason,
+        reason: first_problems(reason),
     };
     // The gltf crate subtracts the header's size from the length a GLB
     // header gives without checking it (an overflow panic): checked here.
@@ -188,6 +188,22 @@ pub(super) fn from_bytes<R: Send>(
     super::skin::check_joints(&model).map_err(|w| ModelError::data(path, w))?;
     super::pose::check_weights(&model).map_err(|w| ModelError::data(path, w))?;
     Ok((model, handed))
+}
+
+/// The gltf crate's validation lists every problem, joined by "; ": a
+/// skin of a million bad joints makes a message of tens of megabytes.
+/// The first few are kept, and how many more there were.
+fn first_problems(reason: String) -> String {
+    const KEEP: usize = 4;
+    let problems: Vec<&str> = reason.split("; ").collect();
+    if problems.len() <= KEEP {
+        return reason;
+    }
+    format!(
+        "{}; and {} more",
+        problems[..KEEP].join("; "),
+        problems.len() - KEEP
+    )
 }
 
 /// Every mesh's triangle parts, in file order; `quantized` when the file

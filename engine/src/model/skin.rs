@@ -13,9 +13,6 @@ use gltf::accessor::{DataType, Dimensions};
 use super::{Aabb, MeshPart, Model, ModelError, geometry};
 use crate::segment::DisplayFile;
 
-/// The most joints one skin may name.
-pub const MAX_SKIN_JOINTS: usize = 1024;
-
 /// A glTF skin.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Skin {
@@ -69,8 +66,11 @@ impl MeshPart {
         if self.joints.len() != self.positions.len() || self.weights.len() != self.positions.len() {
             return out;
         }
+        let eight = self.joints1.len() == self.positions.len()
+            && self.weights1.len() == self.positions.len();
         for (i, (joints, weights)) in self.joints.iter().zip(&self.weights).enumerate() {
-            let Some(m) = blend(matrices, joints, *weights) else {
+            let more = eight.then(|| (&self.joints1[i], self.weights1[i]));
+            let Some(m) = blend(matrices, joints, *weights, more) else {
                 continue;
             };
             let p = m.transform_point3(self.positions[i]);
@@ -94,12 +94,23 @@ impl MeshPart {
     }
 }
 
-/// The weighted sum of a vertex's joint matrices; `None` where its
-/// weights are nothing or a weighted joint is past `matrices`.
-fn blend(matrices: &[Affine3A], joints: &[u16; 4], weights: Vec4) -> Option<Affine3A> {
+/// The weighted sum of a vertex's joint matrices (its first four joints,
+/// and `more` where it has eight); `None` where its weights are nothing
+/// or a weighted joint is past `matrices`.
+fn blend(
+    matrices: &[Affine3A],
+    joints: &[u16; 4],
+    weights: Vec4,
+    more: Option<(&[u16; 4], Vec4)>,
+) -> Option<Affine3A> {
     let mut sum = Mat4::ZERO;
     let mut total = 0.0;
-    for (&j, w) in joints.iter().zip(weights.to_array()) {
+    let second = more.map(|(j, w)| j.iter().zip(w.to_array()));
+    for (&j, w) in joints
+        .iter()
+        .zip(weights.to_array())
+        .chain(second.into_iter().flatten())
+    {
         if w == 0.0 {
             continue;
         }
@@ -165,40 +176,65 @@ fn node_worlds(model: &Model, file: &DisplayFile, prefix: &str) -> Vec<Option<Af
     world
 }
 
-/// The parts of an instance's skinned meshes, bent as its joints'
-/// segments stand in `file`: per node with a skin and a mesh, its mesh's
-/// index and each part posed. A mesh that several skinned nodes show is
-/// posed by the first (their segments share it): bending it for each
-/// would cost a node's worth of vertices for every node. For
-/// [`Renderer::pose_skins`](crate::Renderer::pose_skins).
+/// The parts of an instance's skinned and morphing meshes, as its
+/// joints' segments stand in `file` and (with a `pose`) its nodes' morph
+/// weights: per node with a mesh that a skin bends or `pose` morphs, the
+/// mesh's index and each part posed, morphed first. A mesh that several
+/// such nodes show is posed by the first (their segments share it):
+/// bending it for each would cost a node's worth of vertices for every
+/// node. For [`Renderer::pose_skins`](crate::Renderer::pose_skins) and
+/// [`Renderer::pose_model`](crate::Renderer::pose_model).
 pub(crate) fn posed_parts(
     model: &Model,
     file: &DisplayFile,
     prefix: &str,
+    pose: Option<&super::Pose>,
 ) -> Vec<(usize, Vec<MeshPart>)> {
     let mut posed = Vec::new();
-    if model.skins.is_empty() {
+    let morphs = |m: &super::Mesh| pose.is_some() && !m.weights.is_empty();
+    if model.skins.is_empty() && !model.meshes.iter().any(morphs) {
         return posed;
     }
     let world = node_worlds(model, file, prefix);
     let mut done = vec![false; model.meshes.len()];
     for (i, node) in model.nodes.iter().enumerate() {
-        let (Some(skin), Some(mesh)) = (
-            node.skin.and_then(|s| model.skins.get(s)),
-            node.mesh
-                .and_then(|m| model.meshes.get(m).map(|mesh| (m, mesh))),
-        ) else {
+        let Some((m, mesh)) = node
+            .mesh
+            .and_then(|m| model.meshes.get(m).map(|mesh| (m, mesh)))
+        else {
             continue;
         };
-        let Some(mesh_world) = world[i] else {
-            continue;
-        };
-        if std::mem::replace(&mut done[mesh.0], true) {
+        let skin = node.skin.and_then(|s| model.skins.get(s));
+        if skin.is_none() && !morphs(mesh) || world[i].is_none() {
             continue;
         }
-        let matrices = skin.joint_matrices(mesh_world, |j| world.get(j).copied().flatten());
-        let parts = mesh.1.parts.iter().map(|p| p.skinned(&matrices)).collect();
-        posed.push((mesh.0, parts));
+        if std::mem::replace(&mut done[m], true) {
+            continue;
+        }
+        let matrices = match (skin, world[i]) {
+            (Some(skin), Some(mesh_world)) => {
+                Some(skin.joint_matrices(mesh_world, |j| world.get(j).copied().flatten()))
+            }
+            _ => None,
+        };
+        let weights = pose.map(|p| p.weights(i));
+        let parts = mesh
+            .parts
+            .iter()
+            .map(|p| {
+                let morphed = match weights {
+                    Some(w) if p.targets.count > 0 => {
+                        std::borrow::Cow::Owned(p.morphed(w, &mesh.weights))
+                    }
+                    _ => std::borrow::Cow::Borrowed(p),
+                };
+                match &matrices {
+                    Some(m) => morphed.skinned(m),
+                    None => morphed.into_owned(),
+                }
+            })
+            .collect();
+        posed.push((m, parts));
     }
     posed
 }
@@ -214,18 +250,25 @@ pub(super) fn read(
     let bad = |what: String| ModelError::data(path, what);
     let mut skins = Vec::new();
     for (i, s) in root.skins.iter().enumerate() {
-        if s.joints.is_empty() || s.joints.len() > MAX_SKIN_JOINTS {
-            return Err(bad(format!(
-                "skin {i} has {} joints (1 to {MAX_SKIN_JOINTS})",
-                s.joints.len()
-            )));
+        // No cap but the file's: each joint is a node of its own, so a
+        // skin has no more joints than the file has nodes.
+        if s.joints.is_empty() {
+            return Err(bad(format!("skin {i} has no joints")));
         }
-        let joints: Vec<usize> = s.joints.iter().map(|j| j.value()).collect();
-        if let Some(j) = joints.iter().find(|&&j| j >= root.nodes.len()) {
-            return Err(bad(format!(
-                "skin {i} names node {j} of {} as a joint",
-                root.nodes.len()
-            )));
+        let mut named = vec![false; root.nodes.len()];
+        let mut joints = Vec::with_capacity(s.joints.len().min(root.nodes.len()));
+        for j in s.joints.iter().map(|j| j.value()) {
+            match named.get_mut(j) {
+                None => {
+                    return Err(bad(format!(
+                        "skin {i} names node {j} of {} as a joint",
+                        root.nodes.len()
+                    )));
+                }
+                Some(true) => return Err(bad(format!("skin {i} names node {j} twice"))),
+                Some(seen) => *seen = true,
+            }
+            joints.push(j);
         }
         let inverse_binds = match s.inverse_bind_matrices {
             None => vec![Affine3A::IDENTITY; joints.len()],
@@ -309,7 +352,8 @@ pub(super) fn check_joints(model: &Model) -> Result<(), String> {
 fn highest_joint(mesh: &super::Mesh) -> Option<(usize, usize)> {
     let mut top: Option<(usize, usize)> = None;
     for (k, part) in mesh.parts.iter().enumerate() {
-        for (joints, weights) in part.joints.iter().zip(&part.weights) {
+        let sets = part.joints.iter().zip(&part.weights);
+        for (joints, weights) in sets.chain(part.joints1.iter().zip(&part.weights1)) {
             for (&j, w) in joints.iter().zip(weights.to_array()) {
                 if w != 0.0 && top.is_none_or(|(_, t)| usize::from(j) > t) {
                     top = Some((k, usize::from(j)));
@@ -372,12 +416,12 @@ mod tests {
         ModelMeshes::default()
             .instantiate(&model, &mut file, "m", Affine3A::IDENTITY)
             .unwrap();
-        let posed = posed_parts(&model, &file, "m");
+        let posed = posed_parts(&model, &file, "m", None);
         assert_eq!(posed.len(), 1, "three nodes, one mesh");
         assert_eq!(posed[0].0, 0);
         // The first body's segment gone, the next poses it.
         file.delete("m/body0").unwrap();
-        assert_eq!(posed_parts(&model, &file, "m").len(), 1);
+        assert_eq!(posed_parts(&model, &file, "m", None).len(), 1);
         let bad = shared(3, 4);
         assert_eq!(
             check_joints(&bad),

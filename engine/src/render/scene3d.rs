@@ -130,7 +130,34 @@ impl Renderer {
         file: &crate::DisplayFile,
         prefix: &str,
     ) -> Result<(), RenderError> {
-        for (mesh, parts) in crate::model::posed_parts(model, file, prefix) {
+        self.pose_parts(model, meshes, file, prefix, None)
+    }
+
+    /// [`pose_skins`](Self::pose_skins), and the morph targets of every
+    /// mesh at `pose`'s weights (an
+    /// [`Animator`](crate::model::Animator)'s, which also sets the
+    /// joints' segments: [`Pose::apply`](crate::model::Pose::apply)).
+    /// Meshes are morphed, then bent.
+    pub fn pose_model(
+        &mut self,
+        model: &crate::model::Model,
+        meshes: &crate::model::ModelMeshes,
+        file: &crate::DisplayFile,
+        prefix: &str,
+        pose: &crate::model::Pose,
+    ) -> Result<(), RenderError> {
+        self.pose_parts(model, meshes, file, prefix, Some(pose))
+    }
+
+    fn pose_parts(
+        &mut self,
+        model: &crate::model::Model,
+        meshes: &crate::model::ModelMeshes,
+        file: &crate::DisplayFile,
+        prefix: &str,
+        pose: Option<&crate::model::Pose>,
+    ) -> Result<(), RenderError> {
+        for (mesh, parts) in crate::model::posed_parts(model, file, prefix, pose) {
             let ids = meshes.parts.get(mesh).map_or(&[][..], Vec::as_slice);
             for (&id, part) in ids.iter().zip(&parts) {
                 self.reshape_mesh(id, part)?;
