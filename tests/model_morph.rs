@@ -163,6 +163,12 @@ fn a_morph_in_between_golden() {
     let size = UVec2::new(96, 96);
     let shot = |weight: f32| {
         let mut s = Scene::new(Color::rgb(20, 24, 32));
+        // The same picture with the feature and without: the morph is
+        // what is looked at, not its shadow on itself.
+        #[cfg(feature = "shadows")]
+        {
+            s.renderer.shadows_3d.enabled = false;
+        }
         let meshes = s.renderer.add_model(&model).unwrap();
         meshes
             .instantiate(&model, &mut s.file, "b", Affine3A::IDENTITY)

@@ -53,7 +53,7 @@ pub use material::{AlphaMode, Filter, Material, Sampler, TextureRef, UvTransform
 pub use pose::{MAX_POSE_WEIGHTS, Pose};
 
 pub use skin::Skin;
-pub(crate) use skin::posed_parts;
+pub(crate) use skin::posings;
 
 /// The largest model file (`.gltf`, `.glb`, `.bin`) read: 512 MiB.
 pub const MAX_FILE_BYTES: u64 = 512 << 20;

@@ -245,3 +245,73 @@ pub fn cube(h: f32) -> (Vec<f32>, Vec<f32>, Vec<f32>, Vec<u16>) {
     }
     (p, n, uv, idx)
 }
+
+/// An arm two units long up +Y, half a unit wide: rows of two vertices
+/// at y = 0, 1 and 2. The shoulder (joint 0, at the origin) holds the
+/// bottom row, the elbow (joint 1, at y = 1, its child) the top, and the
+/// middle row is half each (weights given as 2 and 2, made 0.5 on load).
+/// The mesh hangs on its own node, placed 10 along +X: glTF ignores a
+/// skinned mesh's node transform, and so must the posing.
+pub fn arm() -> Writer {
+    let mut w = Writer::new();
+    #[rustfmt::skip]
+    let pos = w.floats(&[
+        -0.5, 0.0, 0.0,  0.5, 0.0, 0.0,
+        -0.5, 1.0, 0.0,  0.5, 1.0, 0.0,
+        -0.5, 2.0, 0.0,  0.5, 2.0, 0.0,
+    ], "VEC3");
+    // Normals given, so the vertices stay shared (without them each
+    // triangle gets its own, flat).
+    let normals = w.floats(&[0.0, 0.0, 1.0].repeat(6), "VEC3");
+    let joints: [[u8; 4]; 6] = [
+        [0, 0, 0, 0],
+        [0, 0, 0, 0],
+        [0, 1, 0, 0],
+        [0, 1, 0, 0],
+        [1, 0, 0, 0],
+        [1, 0, 0, 0],
+    ];
+    let view = w.view(bytemuck::cast_slice(&joints));
+    let joints = accessor(
+        &mut w,
+        json!({"bufferView": view, "componentType": 5121, "count": 6, "type": "VEC4"}),
+    );
+    #[rustfmt::skip]
+    let weights = w.floats(&[
+        1.0, 0.0, 0.0, 0.0,  1.0, 0.0, 0.0, 0.0,
+        2.0, 2.0, 0.0, 0.0,  2.0, 2.0, 0.0, 0.0,
+        1.0, 0.0, 0.0, 0.0,  1.0, 0.0, 0.0, 0.0,
+    ], "VEC4");
+    let tris = w.indices(&[0, 1, 3, 0, 3, 2, 2, 3, 5, 2, 5, 4]);
+    let mat = w.material(
+        json!({"pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1]},
+        "emissiveFactor": [1, 1, 1]}),
+    );
+    let mesh = w.mesh(
+        json!({"POSITION": pos, "NORMAL": normals, "JOINTS_0": joints, "WEIGHTS_0": weights}),
+        Some(tris),
+        Some(mat),
+    );
+    #[rustfmt::skip]
+    let ibm = w.floats(&[
+        1.0, 0.0, 0.0, 0.0,  0.0, 1.0, 0.0, 0.0,  0.0, 0.0, 1.0, 0.0,  0.0, 0.0, 0.0, 1.0,
+        1.0, 0.0, 0.0, 0.0,  0.0, 1.0, 0.0, 0.0,  0.0, 0.0, 1.0, 0.0,  0.0, -1.0, 0.0, 1.0,
+    ], "MAT4");
+    let shoulder = w.node(json!({"name": "shoulder"}));
+    let elbow = w.node(json!({"name": "elbow", "translation": [0.0, 1.0, 0.0]}));
+    w.doc["nodes"][shoulder]["children"] = json!([elbow]);
+    let body =
+        w.node(json!({"name": "body", "mesh": mesh, "skin": 0, "translation": [10.0, 0.0, 0.0]}));
+    w.doc["skins"] =
+        json!([{"name": "arm", "joints": [shoulder, elbow], "inverseBindMatrices": ibm}]);
+    w.root(shoulder);
+    w.root(body);
+    w
+}
+
+/// Adds accessor `a` as written; returns its index.
+pub fn accessor(w: &mut Writer, a: Value) -> usize {
+    let list = w.doc["accessors"].as_array_mut().unwrap();
+    list.push(a);
+    list.len() - 1
+}

@@ -7,7 +7,7 @@
 //! the meshes to follow. Posing on the CPU keeps the mesh pass one kind
 //! of draw; a small game's characters have a few thousand vertices.
 
-use glam::{Affine3A, Mat4, Vec4};
+use glam::{Affine3A, Mat4, Vec3, Vec4};
 use gltf::accessor::{DataType, Dimensions};
 
 use super::{Aabb, MeshPart, Model, ModelError, geometry};
@@ -176,24 +176,34 @@ fn node_worlds(model: &Model, file: &DisplayFile, prefix: &str) -> Vec<Option<Af
     world
 }
 
-/// The parts of an instance's skinned and morphing meshes, as its
+/// How one mesh of an instance is posed this frame: what bends it and
+/// what morphs it.
+pub(crate) struct Posing<'a> {
+    /// The mesh (an index into [`Model::meshes`]).
+    pub(crate) mesh: usize,
+    /// Its skin's matrices (see [`Skin::joint_matrices`]), for a skinned
+    /// mesh.
+    pub(crate) matrices: Option<Vec<Affine3A>>,
+    /// Its morph weights, for a mesh a pose morphs.
+    pub(crate) weights: Option<&'a [f32]>,
+}
+
+/// How an instance's skinned and morphing meshes are posed, as its
 /// joints' segments stand in `file` and (with a `pose`) its nodes' morph
-/// weights: per node with a mesh that a skin bends or `pose` morphs, the
-/// mesh's index and each part posed, morphed first. A mesh that several
-/// such nodes show is posed by the first (their segments share it):
-/// bending it for each would cost a node's worth of vertices for every
-/// node. For [`Renderer::pose_skins`](crate::Renderer::pose_skins) and
-/// [`Renderer::pose_model`](crate::Renderer::pose_model).
-pub(crate) fn posed_parts(
+/// weights: one a mesh that a skin bends or `pose` morphs. A mesh that
+/// several such nodes show is posed by the first (their segments share
+/// it): bending it for each would cost a node's worth of vertices for
+/// every node.
+pub(crate) fn posings<'a>(
     model: &Model,
     file: &DisplayFile,
     prefix: &str,
-    pose: Option<&super::Pose>,
-) -> Vec<(usize, Vec<MeshPart>)> {
-    let mut posed = Vec::new();
+    pose: Option<&'a super::Pose>,
+) -> Vec<Posing<'a>> {
+    let mut out = Vec::new();
     let morphs = |m: &super::Mesh| pose.is_some() && !m.weights.is_empty();
     if model.skins.is_empty() && !model.meshes.iter().any(morphs) {
-        return posed;
+        return out;
     }
     let world = node_worlds(model, file, prefix);
     let mut done = vec![false; model.meshes.len()];
@@ -205,38 +215,91 @@ pub(crate) fn posed_parts(
             continue;
         };
         let skin = node.skin.and_then(|s| model.skins.get(s));
-        if skin.is_none() && !morphs(mesh) || world[i].is_none() {
+        let Some(mesh_world) = world[i] else {
             continue;
-        }
-        if std::mem::replace(&mut done[m], true) {
-            continue;
-        }
-        let matrices = match (skin, world[i]) {
-            (Some(skin), Some(mesh_world)) => {
-                Some(skin.joint_matrices(mesh_world, |j| world.get(j).copied().flatten()))
-            }
-            _ => None,
         };
-        let weights = pose.map(|p| p.weights(i));
-        let parts = mesh
-            .parts
-            .iter()
-            .map(|p| {
-                let morphed = match weights {
-                    Some(w) if p.targets.count > 0 => {
-                        std::borrow::Cow::Owned(p.morphed(w, &mesh.weights))
-                    }
-                    _ => std::borrow::Cow::Borrowed(p),
-                };
-                match &matrices {
-                    Some(m) => morphed.skinned(m),
-                    None => morphed.into_owned(),
-                }
-            })
-            .collect();
-        posed.push((m, parts));
+        if skin.is_none() && !morphs(mesh) || std::mem::replace(&mut done[m], true) {
+            continue;
+        }
+        out.push(Posing {
+            mesh: m,
+            matrices: skin
+                .map(|skin| skin.joint_matrices(mesh_world, |j| world.get(j).copied().flatten())),
+            weights: pose.filter(|_| morphs(mesh)).map(|p| p.weights(i)),
+        });
     }
-    posed
+    out
+}
+
+impl MeshPart {
+    /// This part as `posing` poses it: morphed, then bent.
+    pub(crate) fn posed(&self, posing: &Posing<'_>, defaults: &[f32]) -> MeshPart {
+        let morphed = match posing.weights {
+            Some(w) if self.targets.count > 0 => std::borrow::Cow::Owned(self.morphed(w, defaults)),
+            _ => std::borrow::Cow::Borrowed(self),
+        };
+        match &posing.matrices {
+            Some(m) => morphed.skinned(m),
+            None => morphed.into_owned(),
+        }
+    }
+
+    /// Only the places of [`posed`](Self::posed)'s vertices (what picking
+    /// needs), where the GPU poses the rest.
+    pub(crate) fn posed_positions(&self, posing: &Posing<'_>, defaults: &[f32]) -> Vec<Vec3> {
+        let mut positions = self.positions.clone();
+        let n = positions.len();
+        if let Some(w) = posing.weights {
+            for (k, w) in w.iter().enumerate().take(self.targets.count) {
+                let by = w - defaults.get(k).copied().unwrap_or(0.0);
+                let Some(delta) = self.targets.positions.get(k * n..(k + 1) * n) else {
+                    continue;
+                };
+                if by != 0.0 && by.is_finite() {
+                    for (p, d) in positions.iter_mut().zip(delta) {
+                        *p += *d * by;
+                    }
+                }
+            }
+        }
+        let (Some(m), true) = (
+            &posing.matrices,
+            self.joints.len() == n && self.weights.len() == n,
+        ) else {
+            return positions;
+        };
+        let eight = self.joints1.len() == n && self.weights1.len() == n;
+        for (i, p) in positions.iter_mut().enumerate() {
+            let more = eight.then(|| (&self.joints1[i], self.weights1[i]));
+            if let Some(b) = blend(m, &self.joints[i], self.weights[i], more) {
+                let q = b.transform_point3(*p);
+                if q.is_finite() {
+                    *p = q;
+                }
+            }
+        }
+        positions
+    }
+}
+
+/// The parts of an instance's skinned and morphing meshes, posed on the
+/// CPU (see [`posings`]): per mesh, its index and each part posed. For
+/// the tests here; the renderer poses from the posings.
+#[cfg(test)]
+fn posed_parts(model: &Model, file: &DisplayFile, prefix: &str) -> Vec<(usize, Vec<MeshPart>)> {
+    posings(model, file, prefix, None)
+        .into_iter()
+        .map(|p| {
+            let mesh = &model.meshes[p.mesh];
+            (
+                p.mesh,
+                mesh.parts
+                    .iter()
+                    .map(|part| part.posed(&p, &mesh.weights))
+                    .collect(),
+            )
+        })
+        .collect()
 }
 
 /// Every skin of `doc`, its joints and inverse bind matrices checked,
@@ -416,12 +479,12 @@ mod tests {
         ModelMeshes::default()
             .instantiate(&model, &mut file, "m", Affine3A::IDENTITY)
             .unwrap();
-        let posed = posed_parts(&model, &file, "m", None);
+        let posed = posed_parts(&model, &file, "m");
         assert_eq!(posed.len(), 1, "three nodes, one mesh");
         assert_eq!(posed[0].0, 0);
         // The first body's segment gone, the next poses it.
         file.delete("m/body0").unwrap();
-        assert_eq!(posed_parts(&model, &file, "m", None).len(), 1);
+        assert_eq!(posed_parts(&model, &file, "m").len(), 1);
         let bad = shared(3, 4);
         assert_eq!(
             check_joints(&bad),

@@ -192,11 +192,12 @@ impl Gpu {
             }
         }
         let adapter = adapter.ok_or(RenderError::NoAdapter)?;
-        // The 2D shadow pass is compute work over storage buffers: asked
-        // for where the adapter has them (the pass is skipped where not).
+        // The 2D shadow pass and the deforming of skinned meshes are
+        // compute work over storage buffers: asked for where the adapter
+        // has them (they are skipped, or done on the CPU, where not).
         let mut limits = wgpu::Limits::downlevel_webgl2_defaults();
         let compute = wgpu::Limits::downlevel_defaults();
-        if cfg!(feature = "shadows") && compute.check_limits(&adapter.limits()) {
+        if compute.check_limits(&adapter.limits()) {
             limits = compute;
         }
         let (device, queue) = adapter

@@ -10,6 +10,7 @@ use std::collections::HashMap;
 
 use glam::{UVec2, Vec3, Vec4};
 
+mod deform;
 mod draw;
 mod gpu_types;
 mod material;
@@ -90,6 +91,12 @@ pub(crate) struct MeshPass {
     /// shadow maps' key, as the draws alone do not show it.
     #[cfg(feature = "shadows")]
     reshapes: u64,
+    /// Whether the device deforms skinned and morphing parts (made with
+    /// the first one that needs it), and the parts posed since the last
+    /// frame, to deform before it draws.
+    gpu_deform: bool,
+    deformer: Option<deform::Deformer>,
+    deforms: Vec<MeshId>,
 }
 
 impl MeshPass {
@@ -226,6 +233,122 @@ impl MeshPass {
             shadows: ShadowReads::default(),
             #[cfg(feature = "shadows")]
             reshapes: 0,
+            gpu_deform: deform::supported(&device.limits()),
+            deformer: None,
+            deforms: Vec::new(),
+        }
+    }
+
+    /// The places and normals of deformed mesh `id`'s vertices as the GPU
+    /// holds them, its pending deforming run first.
+    pub(crate) fn read_deformed(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        id: MeshId,
+    ) -> Result<Vec<(Vec3, Vec3)>, String> {
+        let mut encoder = device.create_command_encoder(&Default::default());
+        self.run_deforms(device, &mut encoder);
+        let mesh = self
+            .meshes
+            .get(id.0 as usize)
+            .and_then(Option::as_ref)
+            .filter(|m| m.deform.is_some())
+            .ok_or("no such mesh is deformed on the GPU")?;
+        let size = mesh.vertices.size();
+        let out = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("deformed readback"),
+            size,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        encoder.copy_buffer_to_buffer(&mesh.vertices, 0, &out, 0, size);
+        queue.submit([encoder.finish()]);
+        let slice = out.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| e.to_string())?;
+        rx.recv()
+            .map_err(|e| e.to_string())?
+            .map_err(|e| e.to_string())?;
+        let mapped = slice.get_mapped_range().map_err(|e| e.to_string())?;
+        let vertices: &[Vertex] = bytemuck::cast_slice(&mapped);
+        Ok(vertices
+            .iter()
+            .map(|v| (Vec3::from(v.position), Vec3::from(v.normal)))
+            .collect())
+    }
+
+    /// Whether mesh `id` is deformed on the GPU.
+    pub(crate) fn deforms_on_gpu(&self, id: MeshId) -> bool {
+        self.meshes
+            .get(id.0 as usize)
+            .and_then(Option::as_ref)
+            .is_some_and(|m| m.deform.is_some())
+    }
+
+    /// Poses mesh `id` on the GPU before the next frame draws: bent by
+    /// `matrices` (a skin's, from `Skin::joint_matrices`) and morphed by
+    /// `weights` (the file's read at `defaults`), into the shape whose
+    /// bounds, flatness and convexity the CPU found. False where the
+    /// mesh is not deformed on the GPU (the caller reshapes it then).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn deform(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        id: MeshId,
+        matrices: Option<&[glam::Affine3A]>,
+        weights: &[f32],
+        defaults: &[f32],
+        shape: (crate::mesh::Aabb, bool, bool),
+    ) -> bool {
+        let Some(mesh) = self.meshes.get_mut(id.0 as usize).and_then(Option::as_mut) else {
+            return false;
+        };
+        let Some(d) = mesh.deform.as_mut() else {
+            return false;
+        };
+        d.set(device, queue, matrices, weights, defaults);
+        (mesh.bounds, mesh.flat, mesh.convex) = shape;
+        if !self.deforms.contains(&id) {
+            self.deforms.push(id);
+        }
+        // Shadow maps drawn from the old shape are stale.
+        #[cfg(feature = "shadows")]
+        {
+            self.reshapes += 1;
+        }
+        true
+    }
+
+    /// Records the deforming of every part posed since the last frame.
+    pub(crate) fn run_deforms(
+        &mut self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+    ) {
+        if self.deforms.is_empty() {
+            return;
+        }
+        let deformer = self
+            .deformer
+            .get_or_insert_with(|| deform::Deformer::new(device));
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("deform"),
+            timestamp_writes: None,
+        });
+        for id in self.deforms.drain(..) {
+            if let Some(mesh) = self.meshes.get_mut(id.0 as usize).and_then(Option::as_mut)
+                && let Some(mut d) = mesh.deform.take()
+            {
+                d.record(device, deformer, mesh, &mut pass);
+                mesh.deform = Some(d);
+            }
         }
     }
 
@@ -283,21 +406,25 @@ impl MeshPass {
                     pipeline.features |= VERTEX_COLOURS;
                 }
                 self.make_pipeline(device, pipeline);
-                let gpu = GpuMesh {
+                let usage = deform::vertex_usage(part);
+                let extras = pipeline.features & EXTRA_FEATURES != 0;
+                let mut gpu = GpuMesh {
                     vertices: interleaved(
                         device,
                         queue,
                         "mesh vertices",
                         part.positions.len(),
+                        usage,
                         vertex_of(part),
                     ),
                     // Colours (white where it has none) and tangents.
-                    extras: (pipeline.features & EXTRA_FEATURES != 0).then(|| {
+                    extras: extras.then(|| {
                         interleaved(
                             device,
                             queue,
                             "mesh colours, tangents and second uvs",
                             part.positions.len(),
+                            usage,
                             extra_of(part),
                         )
                     }),
@@ -314,7 +441,11 @@ impl MeshPass {
                     flat: crate::mesh::is_flat(&part.positions),
                     convex: crate::mesh::is_convex(&part.positions, &part.indices),
                     pipeline,
+                    deform: None,
                 };
+                if self.gpu_deform {
+                    gpu.deform = deform::Deform::new(device, queue, part, extras);
+                }
                 // Picking's copy, made here too: it is the rest of a
                 // part's cost.
                 let geometry = crate::mesh::MeshGeometry {

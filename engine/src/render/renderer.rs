@@ -103,6 +103,12 @@ pub struct Renderer {
     /// before every frame's `prepare`, so a game reads it there to draw its
     /// own state in between ticks. 1.0 (the default) draws the current state.
     pub alpha: f32,
+    /// Skinned and morphing meshes are posed on the GPU (a compute pass
+    /// writes their vertices before the frame draws), where the device
+    /// has compute shaders; picking's copy of their places is still made
+    /// on the CPU. False poses them wholly on the CPU, as devices
+    /// without compute shaders do. True by default.
+    pub gpu_deform: bool,
     /// Lights and soft shadows of 2D frames (the `shadows` feature).
     #[cfg(feature = "shadows")]
     pub shadows: Shadows2d,
@@ -314,6 +320,7 @@ impl Renderer {
             occlusion_culling: gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu,
             letterbox_color: Color::BLACK,
             alpha: 1.0,
+            gpu_deform: true,
             #[cfg(feature = "shadows")]
             shadows: Shadows2d::default(),
             #[cfg(feature = "shadows")]
@@ -462,6 +469,9 @@ impl Renderer {
                 label: Some("zoetrope frame"),
             });
         let timed = self.time_gpu && self.timer.as_mut().is_some_and(timer::GpuTimer::ready);
+        if let Some(pass) = self.mesh_pass.as_mut() {
+            pass.run_deforms(&self.device, &mut encoder);
+        }
         let drew_3d = self.draw_3d(&mut encoder, target, target_size);
         #[cfg(feature = "shadows")]
         let shadows = self.plan_shadows(camera, target_size);

@@ -157,13 +157,64 @@ impl Renderer {
         prefix: &str,
         pose: Option<&crate::model::Pose>,
     ) -> Result<(), RenderError> {
-        for (mesh, parts) in crate::model::posed_parts(model, file, prefix, pose) {
-            let ids = meshes.parts.get(mesh).map_or(&[][..], Vec::as_slice);
-            for (&id, part) in ids.iter().zip(&parts) {
-                self.reshape_mesh(id, part)?;
+        for posing in crate::model::posings(model, file, prefix, pose) {
+            let Some(mesh) = model.meshes.get(posing.mesh) else {
+                continue;
+            };
+            let ids = meshes.parts.get(posing.mesh).map_or(&[][..], Vec::as_slice);
+            for (&id, part) in ids.iter().zip(&mesh.parts) {
+                let on_gpu = self.gpu_deform
+                    && self
+                        .mesh_pass
+                        .as_ref()
+                        .is_some_and(|pass| pass.deforms_on_gpu(id));
+                if !on_gpu {
+                    self.reshape_mesh(id, &part.posed(&posing, &mesh.weights))?;
+                    continue;
+                }
+                // The GPU poses what is drawn; the CPU only the places,
+                // for picking and for the shape's bounds (which tiles
+                // and shadow maps it reaches).
+                let positions = part.posed_positions(&posing, &mesh.weights);
+                let shape = (
+                    crate::mesh::Aabb::of(&positions),
+                    crate::mesh::is_flat(&positions),
+                    crate::mesh::is_convex(&positions, &part.indices),
+                );
+                if let Some(pass) = self.mesh_pass.as_mut() {
+                    pass.deform(
+                        &self.device,
+                        &self.queue,
+                        id,
+                        posing.matrices.as_deref(),
+                        posing.weights.unwrap_or(&[]),
+                        &mesh.weights,
+                        shape,
+                    );
+                }
+                if let Some(geometry) = self.mesh_store.get_mut(id) {
+                    geometry.bounds = shape.0;
+                    geometry.positions = positions;
+                }
             }
         }
         Ok(())
+    }
+
+    /// The places and normals of mesh `id`'s vertices as the GPU posed
+    /// them ([`gpu_deform`](Self::gpu_deform)), for tests that hold them
+    /// against the CPU's; an error for a mesh the GPU does not pose.
+    #[doc(hidden)]
+    pub fn read_deformed(
+        &mut self,
+        id: crate::MeshId,
+    ) -> Result<Vec<(glam::Vec3, glam::Vec3)>, RenderError> {
+        let pass = self
+            .mesh_pass
+            .as_mut()
+            .ok_or_else(|| RenderError::Readback("no 3D pass".into()))?;
+        pass.read_deformed(&self.device, &self.queue, id)
+            .map_err(RenderError::Readback)
     }
 
     /// An error naming the first image of `model` larger than the device

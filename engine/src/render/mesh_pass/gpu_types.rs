@@ -98,6 +98,9 @@ pub(super) struct GpuMesh {
     /// The material's pipeline, with the vertex-colour bit when the part
     /// has `COLOR_0`.
     pub(super) pipeline: Pipeline,
+    /// Where joints or morph targets move it on the GPU, its vertices as
+    /// read and what moves them.
+    pub(super) deform: Option<super::deform::Deform>,
 }
 
 /// A model's mesh parts on the GPU with their picking geometry, mesh by

@@ -39,18 +39,21 @@ pub(super) fn extra_of(part: &crate::model::MeshPart) -> impl Fn(usize) -> Verte
 
 /// A vertex buffer of `count` items of `item`, written straight into
 /// the queue's staging memory (no list of their own in between).
+/// `usage` adds to the vertex and copy usages (storage, for a part the
+/// GPU deforms).
 pub(super) fn interleaved<T: Pod>(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     label: &str,
     count: usize,
+    usage: wgpu::BufferUsages,
     item: impl Fn(usize) -> T,
 ) -> wgpu::Buffer {
     let bytes = (count * std::mem::size_of::<T>()) as u64;
     let b = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
         size: bytes.max(4),
-        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST | usage,
         mapped_at_creation: false,
     });
     let Some(size) = std::num::NonZeroU64::new(bytes) else {
