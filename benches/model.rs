@@ -22,6 +22,7 @@
 #[path = "../tests/support/gltf.rs"]
 mod gltf_writer;
 mod minimal_mesh;
+mod skeleton;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use serde_json::json;
@@ -400,5 +401,70 @@ fn skin(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, load, meshes, mesh_encode, skin);
+/// 100 characters of 60 joints and 2,016 vertices each on a 10x10 grid,
+/// each playing its clip from its own start, at 1280x720 with a sun:
+/// drawn as bound (`unskinned`: the frame alone), and animated and posed
+/// each frame on the GPU (`gpu`) and on the CPU (`cpu`: bent and
+/// uploaded as before).
+fn characters(c: &mut Criterion) {
+    use zoetrope::model::{Animator, Play};
+    let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+    let mut group = c.benchmark_group("characters");
+    group.sample_size(10);
+    let model = skeleton::character(60);
+    let target = Offscreen::new(&gpu, SIZE);
+    let hud = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
+    for (name, deform) in [
+        ("unskinned", None),
+        ("gpu", Some(true)),
+        ("cpu", Some(false)),
+    ] {
+        let mut r = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+        r.gpu_deform = deform.unwrap_or(true);
+        let mut file = DisplayFile::new();
+        let mut people = Vec::new();
+        for i in 0..100 {
+            let meshes = r.add_model(&model).unwrap();
+            let at = Vec3::new(
+                (i % 10) as f32 * 6.0 - 27.0,
+                0.0,
+                (i / 10) as f32 * 6.0 - 27.0,
+            );
+            let root = Affine3A::from_translation(at);
+            let prefix = format!("c{i}");
+            meshes
+                .instantiate(&model, &mut file, &prefix, root)
+                .unwrap();
+            let mut a = Animator::new(&model, 60);
+            a.play(0, Play::clip(0).from(i as f32 * 0.01), 0).unwrap();
+            people.push((prefix, root, meshes, a));
+        }
+        let (l, t) = (Light::new(LightKind::Directional, 3.0), sun_dir());
+        file.put("sun", [Primitive::Light(l)]);
+        let sun = zoetrope::glam::Quat::from_rotation_arc(Vec3::NEG_Z, t);
+        file.set_transform("sun", Affine3A::from_quat(sun)).unwrap();
+        r.camera_3d = Some(Camera3d::perspective(
+            Vec3::new(0.0, 45.0, 75.0),
+            Vec3::new(0.0, 5.0, 0.0),
+            50f32.to_radians(),
+        ));
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                if deform.is_some() {
+                    for (prefix, root, meshes, a) in &mut people {
+                        a.tick(&model);
+                        a.pose().apply(&model, &mut file, prefix, *root).unwrap();
+                        r.pose_model(&model, meshes, &file, prefix, a.pose())
+                            .unwrap();
+                    }
+                }
+                r.render(&file, &hud, target.view(), SIZE);
+                wait(&gpu);
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, load, meshes, mesh_encode, skin, characters);
 criterion_main!(benches);

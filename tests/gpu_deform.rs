@@ -231,6 +231,8 @@ fn a_quarter_turned_elbow_on_the_gpu() {
     let w = gltf_writer::arm();
     let model = Model::from_bytes(&w.glb(), "arm.glb", None).unwrap();
     let mut s = Scene::new(Color::BLACK);
+    // (Off by default where the rasterizer is the CPU.)
+    s.renderer.gpu_deform = true;
     let meshes = s.renderer.add_model(&model).unwrap();
     meshes
         .instantiate(&model, &mut s.file, "arm", Affine3A::IDENTITY)

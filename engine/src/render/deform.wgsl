@@ -29,6 +29,7 @@ const SKINNED: u32 = 1u;
 const NORMAL_DELTAS: u32 = 2u;
 const TANGENT_DELTAS: u32 = 4u;
 const EXTRAS: u32 = 8u;
+const EIGHT: u32 = 16u;
 
 @group(0) @binding(0) var<uniform> params: Params;
 // What stays, in one buffer (four storage buffers in all, what every
@@ -83,21 +84,29 @@ fn deform(@builtin(global_invocation_id) id: vec3<u32>) {
         }
     }
     if (params.flags & SKINNED) != 0u {
-        var r0 = vec4<f32>(0.0);
-        var r1 = vec4<f32>(0.0);
-        var r2 = vec4<f32>(0.0);
-        var total = 0.0;
+        // Four joints, or eight: their indices and weights in four
+        // words each (a joint past the skin's counts for nothing).
         let b = params.influence_at + i * 16u;
-        for (var k = 0u; k < 8u; k = k + 1u) {
-            let w = bitcast<f32>(statics[b + 8u + k]);
-            let j = statics[b + k];
-            if w != 0.0 && j < params.joints {
-                let m = params.joints_at + j * 12u;
-                r0 = r0 + row(m) * w;
-                r1 = r1 + row(m + 4u) * w;
-                r2 = r2 + row(m + 8u) * w;
-                total = total + w;
-            }
+        let last = max(params.joints, 1u) - 1u;
+        let j0 = min(vec4<u32>(statics[b], statics[b + 1u], statics[b + 2u], statics[b + 3u]), vec4<u32>(last));
+        let w0 = bitcast<vec4<f32>>(vec4<u32>(statics[b + 8u], statics[b + 9u], statics[b + 10u], statics[b + 11u]));
+        var r0 = row(params.joints_at + j0.x * 12u) * w0.x + row(params.joints_at + j0.y * 12u) * w0.y
+            + row(params.joints_at + j0.z * 12u) * w0.z + row(params.joints_at + j0.w * 12u) * w0.w;
+        var r1 = row(params.joints_at + j0.x * 12u + 4u) * w0.x + row(params.joints_at + j0.y * 12u + 4u) * w0.y
+            + row(params.joints_at + j0.z * 12u + 4u) * w0.z + row(params.joints_at + j0.w * 12u + 4u) * w0.w;
+        var r2 = row(params.joints_at + j0.x * 12u + 8u) * w0.x + row(params.joints_at + j0.y * 12u + 8u) * w0.y
+            + row(params.joints_at + j0.z * 12u + 8u) * w0.z + row(params.joints_at + j0.w * 12u + 8u) * w0.w;
+        var total = dot(w0, vec4<f32>(1.0));
+        if (params.flags & EIGHT) != 0u {
+            let j1 = min(vec4<u32>(statics[b + 4u], statics[b + 5u], statics[b + 6u], statics[b + 7u]), vec4<u32>(last));
+            let w1 = bitcast<vec4<f32>>(vec4<u32>(statics[b + 12u], statics[b + 13u], statics[b + 14u], statics[b + 15u]));
+            r0 = r0 + row(params.joints_at + j1.x * 12u) * w1.x + row(params.joints_at + j1.y * 12u) * w1.y
+                + row(params.joints_at + j1.z * 12u) * w1.z + row(params.joints_at + j1.w * 12u) * w1.w;
+            r1 = r1 + row(params.joints_at + j1.x * 12u + 4u) * w1.x + row(params.joints_at + j1.y * 12u + 4u) * w1.y
+                + row(params.joints_at + j1.z * 12u + 4u) * w1.z + row(params.joints_at + j1.w * 12u + 4u) * w1.w;
+            r2 = r2 + row(params.joints_at + j1.x * 12u + 8u) * w1.x + row(params.joints_at + j1.y * 12u + 8u) * w1.y
+                + row(params.joints_at + j1.z * 12u + 8u) * w1.z + row(params.joints_at + j1.w * 12u + 8u) * w1.w;
+            total = total + dot(w1, vec4<f32>(1.0));
         }
         if total > 0.0 {
             r0 = r0 / total;

@@ -107,7 +107,11 @@ pub struct Renderer {
     /// writes their vertices before the frame draws), where the device
     /// has compute shaders; picking's copy of their places is still made
     /// on the CPU. False poses them wholly on the CPU, as devices
-    /// without compute shaders do. True by default.
+    /// without compute shaders do. On by default on GPUs; off where the
+    /// rasterizer is the CPU (lavapipe), where the compute pass is the
+    /// same CPU's work at a driver's extra cost: 100 characters of 2,016
+    /// vertices took 1.5x their unposed frame so and 1.1x posed on the
+    /// CPU (benches/README.md, `characters`).
     pub gpu_deform: bool,
     /// Lights and soft shadows of 2D frames (the `shadows` feature).
     #[cfg(feature = "shadows")]
@@ -320,7 +324,7 @@ impl Renderer {
             occlusion_culling: gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu,
             letterbox_color: Color::BLACK,
             alpha: 1.0,
-            gpu_deform: true,
+            gpu_deform: gpu.adapter.get_info().device_type != wgpu::DeviceType::Cpu,
             #[cfg(feature = "shadows")]
             shadows: Shadows2d::default(),
             #[cfg(feature = "shadows")]

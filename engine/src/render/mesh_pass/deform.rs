@@ -14,6 +14,7 @@ const SKINNED: u32 = 1;
 const NORMAL_DELTAS: u32 = 2;
 const TANGENT_DELTAS: u32 = 4;
 const EXTRAS: u32 = 8;
+const EIGHT: u32 = 16;
 const WORKGROUP: u32 = 64;
 
 #[repr(C)]
@@ -203,6 +204,9 @@ impl Deform {
         }
         if extras {
             flags |= EXTRAS;
+        }
+        if eight {
+            flags |= EIGHT;
         }
         let params_cpu = Params {
             vertices: n as u32,
