@@ -106,9 +106,24 @@ impl Keyed for Vec3 {
     }
 }
 
+/// Below this dot product of two unit quaternions (keys more than 0.098
+/// rad of turn apart) a rotation in-between is a slerp; above it, a
+/// normalised lerp, whose quaternion stays within 2e-6 of the slerp's
+/// there (about 4e-6 rad; the test below measures it) at a fraction of
+/// the cost: clips keyed at a frame rate mostly turn less than that from
+/// key to key.
+const NLERP_ABOVE: f32 = 0.9988;
+
 impl Keyed for Quat {
     fn linear(a: Self, b: Self, t: f32) -> Self {
-        a.slerp(b, t)
+        let d = a.dot(b);
+        if d.abs() < NLERP_ABOVE {
+            return a.slerp(b, t);
+        }
+        // The shorter way round, as slerp goes.
+        let b = if d < 0.0 { -b } else { b };
+        let v = Vec4::from(a).lerp(Vec4::from(b), t);
+        Quat::from_vec4(v.normalize_or(Vec4::from(a)))
     }
     // A rotation's tangent is a plain 4-vector, not a rotation.
     fn times(self, by: f32) -> Self {
@@ -158,6 +173,7 @@ pub(super) enum Span {
 }
 
 /// Where `time` falls among `times`; `None` when there are none.
+#[inline]
 pub(super) fn span(times: &[f32], time: f32) -> Option<Span> {
     let (first, last) = (*times.first()?, times.len() - 1);
     // Before the first key, or not a number: the first key.
@@ -193,6 +209,7 @@ impl<T: Keyed> Keys<T> {
 
     /// Element `j` of the `width` values a key holds (a morph channel's
     /// weights lie side by side), at `span`.
+    #[inline]
     pub(super) fn sample_at(&self, span: Span, width: usize, j: usize) -> Option<T> {
         let cubic = self.interpolation == Interpolation::CubicSpline;
         let per_key = if cubic { 3 } else { 1 };
@@ -559,6 +576,30 @@ fn check_targets(root: &gltf::json::Root) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Where keys are near enough for a normalised lerp, its quaternion
+    /// stays within 2e-6 of the slerp's at every fraction of the way; and
+    /// a wide step still slerps exactly.
+    #[test]
+    fn near_keys_in_between_as_slerp_does() {
+        let mut worst = 0.0f32;
+        for k in 0..200 {
+            let axis = Vec3::new((k as f32).sin(), 1.0, (k as f32 * 0.7).cos()).normalize();
+            let a = Quat::from_axis_angle(axis.cross(Vec3::X).normalize(), k as f32 * 0.03);
+            // Just inside the bound: a turn of 0.0979 rad.
+            let b = a * Quat::from_axis_angle(axis, 0.0979);
+            assert!(a.dot(b) >= NLERP_ABOVE);
+            for i in 0..=20 {
+                let t = i as f32 / 20.0;
+                let (got, want) = (Quat::linear(a, b, t), a.slerp(b, t));
+                let off = (Vec4::from(got) - Vec4::from(want)).abs().max_element();
+                worst = worst.max(off);
+            }
+        }
+        assert!(worst < 2e-6, "{worst}");
+        let (a, b) = (Quat::IDENTITY, Quat::from_rotation_z(1.0));
+        assert_eq!(Quat::linear(a, b, 0.3), a.slerp(b, 0.3));
+    }
 
     /// Keys built by hand may be empty, short of values or out of order:
     /// sampling them gives `None` or some key's value, never a panic.

@@ -1014,10 +1014,6 @@ impl Animator {
     /// property no clip moves stays as below), then mixed into the pose
     /// by the layer's weight and mask.
     fn override_layer(&mut self, model: &Model, layer: &Layer) {
-        self.gather(layer);
-        if self.union.is_empty() {
-            return;
-        }
         let parts: Vec<(Part, f32)> = self.shown_parts(layer).map(|(_, p, w)| (p, w)).collect();
         // One clip wholly over all of the pose: what it moves is its
         // sample, sampled straight into the pose (most ticks of most
@@ -1028,6 +1024,10 @@ impl Animator {
             && let Some(clip) = model.animations.get(part.clip)
         {
             clip.sample(fold(part.raw, part.len, part.repeat) as f32, &mut self.pose);
+            return;
+        }
+        self.gather(layer);
+        if self.union.is_empty() {
             return;
         }
         for (part, w) in &parts {

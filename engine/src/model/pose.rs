@@ -48,6 +48,9 @@ pub struct Pose {
     /// keeps the file's matrix, which a translation, rotation and scale
     /// cannot always say (a shear).
     moved: Vec<bool>,
+    /// The scene's nodes, each after its parent: the order world
+    /// transforms are composed in.
+    order: Vec<usize>,
 }
 
 impl Pose {
@@ -62,7 +65,21 @@ impl Pose {
             weights: Vec::new(),
             starts: Vec::with_capacity(n + 1),
             moved: vec![false; n],
+            order: Vec::with_capacity(n),
         };
+        // Down from the top nodes; a tree read from a file has no cycle,
+        // the bound guards one built in code.
+        let mut stack: Vec<usize> = model.roots.iter().rev().copied().collect();
+        while let Some(i) = stack.pop() {
+            let Some(node) = model.nodes.get(i) else {
+                continue;
+            };
+            if pose.order.len() == n {
+                break;
+            }
+            pose.order.push(i);
+            stack.extend(node.children.iter().rev());
+        }
         for node in &model.nodes {
             let (s, r, t) = node.transform.to_scale_rotation_translation();
             pose.translations.push(t);
@@ -203,21 +220,14 @@ impl Pose {
     pub fn world_into(&self, model: &Model, root: Affine3A, out: &mut Vec<Affine3A>) {
         out.clear();
         out.resize(model.nodes.len(), Affine3A::IDENTITY);
-        let mut stack: Vec<(usize, Affine3A)> = model.roots.iter().map(|&r| (r, root)).collect();
-        // A tree read from a file has no cycle; the bound only guards a
-        // model built in code.
-        let mut left = model.nodes.len();
-        while let Some((i, parent)) = stack.pop() {
-            let Some(node) = model.nodes.get(i) else {
-                continue;
+        for &i in &self.order {
+            let parent = match model.nodes.get(i).and_then(|n| n.parent) {
+                Some(p) => out.get(p).copied().unwrap_or(root),
+                None => root,
             };
-            if left == 0 {
-                break;
+            if let Some(w) = out.get_mut(i) {
+                *w = parent * self.local(model, i);
             }
-            left -= 1;
-            let w = parent * self.local(model, i);
-            out[i] = w;
-            stack.extend(node.children.iter().map(|&c| (c, w)));
         }
     }
 
