@@ -899,3 +899,45 @@ fn a_pose_on_segments_lets_go_of_what_no_clip_moves() {
     assert_eq!(at(&file, "m/body"), Vec3::new(0.0, 0.0, -5.0), "back");
     assert_eq!(at(&file, "m/leg"), Vec3::new(0.0, -1.0, 1.0));
 }
+
+/// A script starts a clip: its `PLAY "hero", "kick"` statement's event,
+/// handed to the animator by name; and a key-frame `Track` drives a
+/// layer's weight tick by tick.
+#[test]
+fn a_script_plays_a_clip_and_a_track_drives_a_weight() {
+    use zoetrope::anim::{Ease, Script, ScriptEvent, Track};
+    let (mut w, [body, _, _, leg]) = figure();
+    slide_x(&mut w, "sway", body, 1.0, 3.0, 3.0);
+    clip(
+        &mut w,
+        "kick",
+        &[slide(leg, &[0.0, 1.0], &[0.0, -1.0, 2.0, 0.0, -1.0, 2.0])],
+    );
+    let model = load(&w, "script.glb");
+    let script = Script::parse("hero.script", "10, 20 PLAY \"hero\", \"kick\"\n").unwrap();
+    let mut a = Animator::new(&model, HZ);
+    a.play(0, Play::clip(0), 0).unwrap();
+    let layer = a.add_layer(Blend::Override, None);
+    // The weight of the upper layer: 0 to 1 over ticks 10 to 30.
+    let weight = Track::new()
+        .key(10, 0.0f32, Ease::Linear)
+        .key(30, 1.0, Ease::Linear);
+    let mut legs = Vec::new();
+    for frame in 0..40u32 {
+        for event in script.events(frame) {
+            if let ScriptEvent::Play { object, clip } = event {
+                assert_eq!(object, "hero");
+                a.play_named(&model, layer, &clip, 0).unwrap();
+            }
+        }
+        a.set_weight(layer, weight.sample(f64::from(frame)).unwrap_or(0.0))
+            .unwrap();
+        a.tick(&model);
+        legs.push(a.pose().translations[leg].z);
+    }
+    // Nothing before tick 10; then the kick at the track's weight: a
+    // quarter of the way at frame 15, whole from frame 30.
+    assert!(legs[..10].iter().all(|&z| z == 0.0), "{legs:?}");
+    assert!((legs[15] - 0.5).abs() < 1e-5, "{}", legs[15]);
+    assert!(legs[30..].iter().all(|&z| (z - 2.0).abs() < 1e-5));
+}

@@ -511,3 +511,43 @@ fn eight_influences_blend_across_both_sets() {
         "{msg}"
     );
 }
+
+/// An interpolated elbow turned a quarter this tick: a frame drawn half
+/// way through the tick (`Renderer::alpha` 0.5) bends the arm as the
+/// elbow is drawn then, an eighth of a turn, not where the tick left it.
+#[test]
+fn a_skinned_mesh_is_posed_at_the_drawn_in_between() {
+    let model = load(&arm()).unwrap();
+    let id_at = |turn: f32, alpha: f32, interpolated: bool| {
+        let mut s = Scene::new(Color::BLACK);
+        let meshes = s.renderer.add_model(&model).unwrap();
+        meshes
+            .instantiate(&model, &mut s.file, "arm", Affine3A::IDENTITY)
+            .unwrap();
+        s.file.set_interpolated("arm/elbow", interpolated).unwrap();
+        s.file.begin_tick();
+        let t = Affine3A::from_translation(Vec3::Y) * Affine3A::from_rotation_z(turn);
+        s.file.set_transform("arm/elbow", t).unwrap();
+        s.renderer.alpha = alpha;
+        s.renderer
+            .pose_skins(&model, &meshes, &s.file, "arm")
+            .unwrap();
+        s.renderer
+            .meshes()
+            .get(meshes.parts[0][0])
+            .unwrap()
+            .positions
+            .clone()
+    };
+    let quarter = std::f32::consts::FRAC_PI_2;
+    let half_way = id_at(quarter, 0.5, true);
+    let eighth = id_at(quarter / 2.0, 1.0, false);
+    let at_tick = id_at(quarter, 0.5, false);
+    for (i, (got, want)) in half_way.iter().zip(&eighth).enumerate() {
+        assert!(close(*got, *want), "vertex {i}: {got} for {want}");
+    }
+    assert!(
+        !close(half_way[4], at_tick[4]),
+        "not where the tick left it"
+    );
+}

@@ -662,7 +662,7 @@ impl DisplayFile {
 
 impl Segment {
     /// Its own transform as drawn `alpha` of the way through a tick.
-    fn drawn_transform(&self, alpha: f32) -> Affine3A {
+    pub(super) fn drawn_transform(&self, alpha: f32) -> Affine3A {
         match self.previous {
             Some(from) if self.attributes.interpolated => {
                 lerp_transform(&from, &self.attributes.transform, alpha)

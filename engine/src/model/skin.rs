@@ -120,28 +120,36 @@ fn blend(
     (total > 0.0).then(|| Affine3A::from_mat4(sum * total.recip()))
 }
 
-/// A segment's transform composed with its ancestors' as they stand this
-/// tick (hidden or not), `None` when there is no such segment.
-fn world_of(file: &DisplayFile, name: &str) -> Option<Affine3A> {
+/// A segment's transform composed with its ancestors' as frames draw
+/// them `alpha` of the way through the tick (hidden or not), `None` when
+/// there is no such segment.
+fn world_of(file: &DisplayFile, name: &str, alpha: f32) -> Option<Affine3A> {
     let mut row = file.row(name)?;
-    let mut world = row.attributes.transform;
+    let mut world = file.drawn_transform(name, alpha)?;
     // Parents form no cycle; the bound only guards that.
     for _ in 0..file.len() {
         let Some(parent) = row.parent else {
             return Some(world);
         };
         row = file.row(parent)?;
-        world = row.attributes.transform * world;
+        world = file.drawn_transform(parent, alpha)? * world;
     }
     Some(world)
 }
 
 /// Every node's segment's transform composed with its ancestors' as
-/// they stand this tick (hidden or not), by node index; `None` where the
+/// frames draw them `alpha` of the way through the tick (an interpolated
+/// joint between where the tick found it and where it is; hidden or
+/// not), by node index; `None` where the
 /// segment is gone. Each is composed once from its parent's: a segment
 /// still under its node's parent's costs one lookup, and only the top
 /// nodes (and any the game moved elsewhere) walk their chain.
-fn node_worlds(model: &Model, file: &DisplayFile, prefix: &str) -> Vec<Option<Affine3A>> {
+fn node_worlds(
+    model: &Model,
+    file: &DisplayFile,
+    prefix: &str,
+    alpha: f32,
+) -> Vec<Option<Affine3A>> {
     let names: Vec<String> = model
         .nodes
         .iter()
@@ -168,9 +176,9 @@ fn node_worlds(model: &Model, file: &DisplayFile, prefix: &str) -> Vec<Option<Af
             let parent = world.get(p).copied().flatten()?;
             (row.parent == Some(names[p].as_str())).then_some(parent)
         });
-        world[i] = match under_parent {
-            Some(parent) => Some(parent * row.attributes.transform),
-            None => world_of(file, name),
+        world[i] = match (under_parent, file.drawn_transform(name, alpha)) {
+            (Some(parent), Some(own)) => Some(parent * own),
+            _ => world_of(file, name, alpha),
         };
     }
     world
@@ -189,8 +197,8 @@ pub(crate) struct Posing<'a> {
 }
 
 /// How an instance's skinned and morphing meshes are posed, as its
-/// joints' segments stand in `file` and (with a `pose`) its nodes' morph
-/// weights: one a mesh that a skin bends or `pose` morphs. A mesh that
+/// joints' segments are drawn in `file` `alpha` of the way through the
+/// tick and (with a `pose`) by its nodes' morph weights: one a mesh that a skin bends or `pose` morphs. A mesh that
 /// several such nodes show is posed by the first (their segments share
 /// it): bending it for each would cost a node's worth of vertices for
 /// every node.
@@ -199,13 +207,14 @@ pub(crate) fn posings<'a>(
     file: &DisplayFile,
     prefix: &str,
     pose: Option<&'a super::Pose>,
+    alpha: f32,
 ) -> Vec<Posing<'a>> {
     let mut out = Vec::new();
     let morphs = |m: &super::Mesh| pose.is_some() && !m.weights.is_empty();
     if model.skins.is_empty() && !model.meshes.iter().any(morphs) {
         return out;
     }
-    let world = node_worlds(model, file, prefix);
+    let world = node_worlds(model, file, prefix, alpha);
     let mut done = vec![false; model.meshes.len()];
     for (i, node) in model.nodes.iter().enumerate() {
         let Some((m, mesh)) = node
@@ -287,7 +296,7 @@ impl MeshPart {
 /// the tests here; the renderer poses from the posings.
 #[cfg(test)]
 fn posed_parts(model: &Model, file: &DisplayFile, prefix: &str) -> Vec<(usize, Vec<MeshPart>)> {
-    posings(model, file, prefix, None)
+    posings(model, file, prefix, None, 1.0)
         .into_iter()
         .map(|p| {
             let mesh = &model.meshes[p.mesh];

@@ -115,8 +115,9 @@ impl Renderer {
         reshaped.map_err(|reason| RenderError::Reshape { id: id.0, reason })
     }
 
-    /// Bends an instance's skinned meshes as its joints' segments stand in
-    /// `file` now (after [`Animation::apply`](crate::model::Animation::apply)
+    /// Bends an instance's skinned meshes as its joints' segments are drawn
+    /// from `file` now ([`alpha`](Self::alpha) of the way through the tick
+    /// for interpolated ones) (after [`Animation::apply`](crate::model::Animation::apply)
     /// has moved them, say): every node of `model` with a skin and a mesh,
     /// instantiated under `prefix` with `meshes`, has its parts reshaped
     /// ([`Renderer::reshape_mesh`]). Instances that share `meshes` share
@@ -157,7 +158,9 @@ impl Renderer {
         prefix: &str,
         pose: Option<&crate::model::Pose>,
     ) -> Result<(), RenderError> {
-        for posing in crate::model::posings(model, file, prefix, pose) {
+        // At the in-between frames draw: joints that are interpolated
+        // segments pose the mesh where they are drawn, not at the tick.
+        for posing in crate::model::posings(model, file, prefix, pose, self.alpha) {
             let Some(mesh) = model.meshes.get(posing.mesh) else {
                 continue;
             };

@@ -181,6 +181,14 @@ impl DisplayFile {
         }
     }
 
+    /// Segment `name`'s own transform as frames draw it `alpha` of the
+    /// way through the tick (see [`begin_tick`](Self::begin_tick)): where
+    /// it is, unless it is interpolated. `None` for no such segment.
+    pub fn drawn_transform(&self, name: &str, alpha: f32) -> Option<Affine3A> {
+        let slot = self.lookup(name).ok()?;
+        Some(self.seg(slot).drawn_transform(alpha))
+    }
+
     /// Draws a segment where it is until the next tick, not on its way
     /// there: call it after a teleport, so frames do not show the jump.
     pub fn snap(&mut self, name: &str) -> Result<()> {
