@@ -29,7 +29,9 @@ mod animation;
 mod animator;
 mod error;
 mod geometry;
+mod ik;
 mod instance;
+mod limits;
 mod load;
 mod material;
 mod morph;
@@ -48,7 +50,9 @@ pub use animator::{
     Animator, Blend, BlendSpace, ClipEvent, Mask, Motion, Play, Repeat, RootMotion,
 };
 pub use error::ModelError;
+pub use ik::{Reach, look_at, two_bone};
 pub use instance::ModelMeshes;
+pub use limits::{Limit, Limits};
 pub use material::{AlphaMode, Filter, Material, Sampler, TextureRef, UvTransform, Wrap};
 pub use pose::{MAX_POSE_WEIGHTS, Pose};
 

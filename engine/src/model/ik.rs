@@ -1,0 +1,158 @@
+//! Inverse kinematics on a pose: a two-joint limb (hip, knee, foot;
+//! shoulder, elbow, hand) reaching for a point, bending towards a pole,
+//! and a joint turned to look at a point; each joint then held inside its
+//! [`Limits`], so no solution leaves one outside them.
+
+use glam::{Affine3A, Quat, Vec3};
+
+use super::{Limits, Model, Pose};
+
+/// How near a solve came to its target.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reach {
+    /// The end's place afterwards, in the space `root` puts the model in.
+    pub end: Vec3,
+    /// How far the end is from the target.
+    pub miss: f32,
+    /// Whether it is on the target (within a thousandth of the limb's
+    /// length): false when the target is out of reach, or the limits
+    /// hold the limb short of it.
+    pub reached: bool,
+}
+
+/// A node's rotation in the world `world` holds (scale taken out).
+fn rotation_of(world: &Affine3A) -> Quat {
+    world.to_scale_rotation_translation().1
+}
+
+/// Node `node`'s parent's world rotation in `world`, `root`'s for a top
+/// node.
+fn parent_rotation(model: &Model, world: &[Affine3A], node: usize, root: Affine3A) -> Quat {
+    match model.nodes.get(node).and_then(|n| n.parent) {
+        Some(p) => world.get(p).map_or(Quat::IDENTITY, rotation_of),
+        None => rotation_of(&root),
+    }
+}
+
+/// Turns node `node` in `pose` by the world turn `by` (applied after its
+/// world rotation in `world`).
+fn turn_world(
+    model: &Model,
+    pose: &mut Pose,
+    world: &[Affine3A],
+    node: usize,
+    by: Quat,
+    root: Affine3A,
+) {
+    let Some(w) = world.get(node) else {
+        return;
+    };
+    let parent = parent_rotation(model, world, node, root);
+    let local = parent.inverse() * by * rotation_of(w);
+    pose.set_rotation(node, local.normalize());
+}
+
+/// Moves the limb `joints` (the upper joint, the lower, and the end: a
+/// hip, a knee and a foot) of `pose` so the end reaches `target`, the
+/// limb bending in the plane towards `pole` (where the knee or elbow
+/// points), all in the space `root` puts the model in. The upper and
+/// lower joints turn; then both are held inside `limits`. A target past
+/// the limb's length is pointed at, the limb straight.
+#[allow(clippy::too_many_arguments)]
+pub fn two_bone(
+    model: &Model,
+    pose: &mut Pose,
+    limits: &Limits,
+    joints: [usize; 3],
+    target: Vec3,
+    pole: Vec3,
+    root: Affine3A,
+) -> Reach {
+    let [upper, lower, end] = joints;
+    let mut world = Vec::new();
+    pose.world_into(model, root, &mut world);
+    let at = |w: &[Affine3A], n: usize| w.get(n).map_or(Vec3::ZERO, |t| t.translation.into());
+    let (a, b, c) = (at(&world, upper), at(&world, lower), at(&world, end));
+    let (la, lb) = (a.distance(b), b.distance(c));
+    let reach = |w: &[Affine3A]| {
+        let e = at(w, end);
+        let miss = e.distance(target);
+        Reach {
+            end: e,
+            miss,
+            reached: miss <= (la + lb) * 1e-3,
+        }
+    };
+    if la <= f32::EPSILON || lb <= f32::EPSILON || !target.is_finite() {
+        return reach(&world);
+    }
+    let to = target - a;
+    let dir = to.try_normalize().unwrap_or((c - a).normalize_or(Vec3::Y));
+    // Short of straight and of folded double, so the knee has a place.
+    let d = to.length().clamp((la - lb).abs() + 1e-5, la + lb - 1e-5);
+    // The bend: towards the pole, across the reach.
+    let side = |v: Vec3| v - dir * v.dot(dir);
+    let bend = side(pole - a)
+        .try_normalize()
+        .or_else(|| side(b - a).try_normalize())
+        .unwrap_or_else(|| dir.any_orthonormal_vector());
+    let cos_a = ((la * la + d * d - lb * lb) / (2.0 * la * d)).clamp(-1.0, 1.0);
+    let knee = a + (dir * cos_a + bend * (1.0 - cos_a * cos_a).sqrt()) * la;
+    let foot = a + dir * d;
+    // The upper joint turns the lower one to its new place...
+    let first = Quat::from_rotation_arc((b - a).normalize(), (knee - a).normalize());
+    turn_world(model, pose, &world, upper, first, root);
+    pose.world_into(model, root, &mut world);
+    // ...and the lower joint the end to its.
+    let (b1, c1) = (at(&world, lower), at(&world, end));
+    if let (Some(from), Some(to)) = ((c1 - b1).try_normalize(), (foot - b1).try_normalize()) {
+        turn_world(
+            model,
+            pose,
+            &world,
+            lower,
+            Quat::from_rotation_arc(from, to),
+            root,
+        );
+    }
+    limits.hold(pose, upper);
+    limits.hold(pose, lower);
+    pose.world_into(model, root, &mut world);
+    reach(&world)
+}
+
+/// Turns node `joint` of `pose` so its axis `forward` (in its own space:
+/// a head's face) points at `target`, in the space `root` puts the model
+/// in, then holds it inside `limits`. Returns where the axis points
+/// afterwards, as a unit vector.
+pub fn look_at(
+    model: &Model,
+    pose: &mut Pose,
+    limits: &Limits,
+    joint: usize,
+    forward: Vec3,
+    target: Vec3,
+    root: Affine3A,
+) -> Vec3 {
+    let mut world = Vec::new();
+    pose.world_into(model, root, &mut world);
+    let Some(w) = world.get(joint).copied() else {
+        return forward;
+    };
+    let facing = (rotation_of(&w) * forward).normalize_or(Vec3::Z);
+    if let Some(want) = (target - Vec3::from(w.translation)).try_normalize() {
+        turn_world(
+            model,
+            pose,
+            &world,
+            joint,
+            Quat::from_rotation_arc(facing, want),
+            root,
+        );
+        limits.hold(pose, joint);
+    }
+    pose.world_into(model, root, &mut world);
+    world
+        .get(joint)
+        .map_or(facing, |w| (rotation_of(w) * forward).normalize_or(facing))
+}

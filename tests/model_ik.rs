@@ -1,0 +1,263 @@
+//! Joint limits and IK: a hinge keeps only its axis's turn, in range; a
+//! ball its swing inside the cone; a leg reaches a point, its knee
+//! towards the pole; out of reach it points straight at it; and a knee
+//! limited to a small bend stops short, inside its limit, saying so.
+
+use zoetrope::glam::{Affine3A, Quat, Vec3};
+use zoetrope::model::{Limit, Limits, Model, Node, Pose, look_at, two_bone};
+
+/// A hip a metre up, a knee half a metre below it, a foot half a metre
+/// below that, and a head on the hip (nodes 0, 1, 2, 3).
+fn leg() -> Model {
+    let node = |name: &str, parent, at: Vec3, children| Node {
+        name: name.into(),
+        parent,
+        children,
+        transform: Affine3A::from_translation(at),
+        mesh: None,
+        camera: None,
+        light: None,
+        skin: None,
+    };
+    Model {
+        nodes: vec![
+            node("hip", None, Vec3::Y, vec![1, 3]),
+            node("knee", Some(0), Vec3::new(0.0, -0.5, 0.0), vec![2]),
+            node("foot", Some(1), Vec3::new(0.0, -0.5, 0.0), vec![]),
+            node("head", Some(0), Vec3::new(0.0, 0.6, 0.0), vec![]),
+        ],
+        roots: vec![0],
+        ..Model::default()
+    }
+}
+
+fn foot(model: &Model, pose: &Pose) -> Vec3 {
+    pose.world(model)[2].translation.into()
+}
+
+#[test]
+fn a_hinge_keeps_its_axis_in_range() {
+    let hinge = Limit::Hinge {
+        axis: Vec3::X,
+        min: 0.0,
+        max: 1.0,
+    };
+    let rest = Quat::IDENTITY;
+    // Inside: as it is.
+    let r = Quat::from_rotation_x(0.5);
+    assert!(hinge.clamp(rest, r).abs_diff_eq(r, 1e-6));
+    // Past the end: at the end; the other way: at the start.
+    assert!(
+        hinge
+            .clamp(rest, Quat::from_rotation_x(1.4))
+            .abs_diff_eq(Quat::from_rotation_x(1.0), 1e-6)
+    );
+    assert!(
+        hinge
+            .clamp(rest, Quat::from_rotation_x(-0.3))
+            .abs_diff_eq(rest, 1e-6)
+    );
+    // A turn about another axis as well: only the hinge's part is kept.
+    let mixed = Quat::from_rotation_y(0.4) * Quat::from_rotation_x(0.6);
+    let held = hinge.clamp(rest, mixed);
+    let (axis, angle) = held.to_axis_angle();
+    assert!(
+        axis.abs_diff_eq(Vec3::X, 1e-5) && (angle - 0.6).abs() < 0.05,
+        "{axis} {angle}"
+    );
+    // Relative to the rest rotation, not to none.
+    let rest = Quat::from_rotation_z(0.3);
+    let held = hinge.clamp(rest, rest * Quat::from_rotation_x(2.0));
+    assert!(held.abs_diff_eq(rest * Quat::from_rotation_x(1.0), 1e-6));
+    assert_eq!(Limit::Fixed.clamp(rest, Quat::from_rotation_y(1.0)), rest);
+}
+
+#[test]
+fn a_ball_keeps_its_swing_in_the_cone() {
+    let ball = Limit::Ball {
+        axis: Vec3::NEG_Y,
+        cone: 0.5,
+        twist_min: -0.2,
+        twist_max: 0.2,
+    };
+    let rest = Quat::IDENTITY;
+    // A swing of 1.2 about X, twisted 0.6 about the bone: the swing held
+    // to the cone's 0.5, the twist to 0.2.
+    let r = Quat::from_rotation_x(1.2) * Quat::from_axis_angle(Vec3::NEG_Y, 0.6);
+    let held = ball.clamp(rest, r);
+    let want = Quat::from_rotation_x(0.5) * Quat::from_axis_angle(Vec3::NEG_Y, 0.2);
+    assert!(held.abs_diff_eq(want, 1e-5), "{held} for {want}");
+    let bone = held * Vec3::NEG_Y;
+    assert!((bone.angle_between(Vec3::NEG_Y) - 0.5).abs() < 1e-5);
+    let small = Quat::from_rotation_z(0.3);
+    assert!(ball.clamp(rest, small).abs_diff_eq(small, 1e-6));
+    assert!(ball.allows(rest, small, 1e-4) && !ball.allows(rest, r, 1e-4));
+}
+
+/// A target in reach: the foot lands on it, the knee bent towards the
+/// pole in front (+Z), the limb's lengths kept.
+#[test]
+fn a_leg_reaches_a_point_with_its_knee_to_the_pole() {
+    let model = leg();
+    let mut pose = Pose::rest(&model);
+    let limits = Limits::new(&model);
+    let target = Vec3::new(0.3, 0.35, 0.1);
+    let pole = Vec3::new(0.0, 0.5, 2.0);
+    let r = two_bone(
+        &model,
+        &mut pose,
+        &limits,
+        [0, 1, 2],
+        target,
+        pole,
+        Affine3A::IDENTITY,
+    );
+    assert!(r.reached && r.miss < 1e-4, "{r:?}");
+    assert!(foot(&model, &pose).abs_diff_eq(target, 1e-4));
+    let world = pose.world(&model);
+    let (hip, knee) = (
+        Vec3::from(world[0].translation),
+        Vec3::from(world[1].translation),
+    );
+    assert!((hip.distance(knee) - 0.5).abs() < 1e-5);
+    assert!(knee.z > 0.2, "the knee forward: {knee}");
+    // Under an instance placed elsewhere: the same in its space.
+    let mut pose = Pose::rest(&model);
+    let root =
+        Affine3A::from_rotation_translation(Quat::from_rotation_y(1.0), Vec3::new(5.0, 0.0, 2.0));
+    let r = two_bone(
+        &model,
+        &mut pose,
+        &limits,
+        [0, 1, 2],
+        root.transform_point3(target),
+        root.transform_point3(pole),
+        root,
+    );
+    assert!(r.reached, "{r:?}");
+}
+
+/// Out of reach: the leg points straight at the target and says it
+/// missed, by the distance past its length.
+#[test]
+fn out_of_reach_points_straight_and_fails() {
+    let model = leg();
+    let mut pose = Pose::rest(&model);
+    let limits = Limits::new(&model);
+    let target = Vec3::new(0.0, 1.0, 4.0);
+    let r = two_bone(
+        &model,
+        &mut pose,
+        &limits,
+        [0, 1, 2],
+        target,
+        Vec3::Y * 3.0,
+        Affine3A::IDENTITY,
+    );
+    assert!(!r.reached);
+    assert!((r.miss - 3.0).abs() < 1e-3, "{r:?}");
+    assert!(r.end.abs_diff_eq(Vec3::new(0.0, 1.0, 1.0), 1e-3), "{r:?}");
+}
+
+/// A knee that bends back by half a radian at most cannot fold the leg
+/// up to a target near the hip: the solve stops with the knee at its
+/// limit, every joint inside its limits, and says it missed.
+#[test]
+fn limits_hold_the_solution_and_the_miss_is_reported() {
+    let model = leg();
+    let mut limits = Limits::new(&model);
+    limits.set(
+        1,
+        Limit::Hinge {
+            axis: Vec3::X,
+            min: -0.5,
+            max: 0.0,
+        },
+    );
+    limits.set(
+        0,
+        Limit::Ball {
+            axis: Vec3::NEG_Y,
+            cone: 1.6,
+            twist_min: -0.1,
+            twist_max: 0.1,
+        },
+    );
+    let mut free = Pose::rest(&model);
+    let target = Vec3::new(0.0, 0.7, 0.3);
+    let pole = Vec3::new(0.0, 0.8, 2.0);
+    let solved = two_bone(
+        &model,
+        &mut free,
+        &Limits::new(&model),
+        [0, 1, 2],
+        target,
+        pole,
+        Affine3A::IDENTITY,
+    );
+    assert!(solved.reached, "reachable without limits: {solved:?}");
+    assert!(
+        !limits.broken(&free, 1e-4).is_empty(),
+        "the free knee bends past the limit"
+    );
+    let mut pose = Pose::rest(&model);
+    let r = two_bone(
+        &model,
+        &mut pose,
+        &limits,
+        [0, 1, 2],
+        target,
+        pole,
+        Affine3A::IDENTITY,
+    );
+    assert!(!r.reached && r.miss > 0.05, "{r:?}");
+    assert_eq!(limits.broken(&pose, 1e-4), Vec::<usize>::new());
+    let knee = pose.rotations[1];
+    let bend = 2.0 * knee.x.atan2(knee.w);
+    assert!((-0.5 - 1e-4..=1e-4).contains(&bend), "{bend}");
+}
+
+/// The head turns to look at a point, within its limit.
+#[test]
+fn a_head_looks_at_a_point_within_its_limit() {
+    let model = leg();
+    let mut pose = Pose::rest(&model);
+    let mut limits = Limits::new(&model);
+    let target = Vec3::new(3.0, 1.6, 3.0);
+    let facing = look_at(
+        &model,
+        &mut pose,
+        &limits,
+        3,
+        Vec3::Z,
+        target,
+        Affine3A::IDENTITY,
+    );
+    assert!(
+        facing.abs_diff_eq(Vec3::new(1.0, 0.0, 1.0).normalize(), 1e-4),
+        "{facing}"
+    );
+    // Held to a turn of 0.4 about +Y.
+    limits.set(
+        3,
+        Limit::Hinge {
+            axis: Vec3::Y,
+            min: -0.4,
+            max: 0.4,
+        },
+    );
+    let mut pose = Pose::rest(&model);
+    let facing = look_at(
+        &model,
+        &mut pose,
+        &limits,
+        3,
+        Vec3::Z,
+        target,
+        Affine3A::IDENTITY,
+    );
+    assert!(
+        facing.abs_diff_eq(Quat::from_rotation_y(0.4) * Vec3::Z, 1e-4),
+        "{facing}"
+    );
+}
