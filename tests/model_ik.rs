@@ -261,3 +261,55 @@ fn a_head_looks_at_a_point_within_its_limit() {
         "{facing}"
     );
 }
+
+/// A limits file: one joint a line, read into limits; mistakes are
+/// errors at their line and column.
+#[test]
+fn limits_files_are_read_and_their_mistakes_placed() {
+    let model = leg();
+    let text = "# the leg\nhinge knee axis 1 0 0 range -2.4 0\nball hip axis 0 -1 0 cone 1.2 twist -0.3 0.3\nfixed \"head\"\n";
+    let limits = Limits::parse(&model, "leg.limits", text).unwrap();
+    assert_eq!(
+        limits.get(1),
+        Some(Limit::Hinge {
+            axis: Vec3::X,
+            min: -2.4,
+            max: 0.0
+        })
+    );
+    assert!(matches!(limits.get(0), Some(Limit::Ball { cone, .. }) if cone == 1.2));
+    assert_eq!(limits.get(3), Some(Limit::Fixed));
+    assert_eq!(limits.get(2), None);
+    let err = |text: &str| {
+        Limits::parse(&model, "bad.limits", text)
+            .unwrap_err()
+            .to_string()
+    };
+    let e = err("hinge shin axis 1 0 0 range 0 1\n");
+    assert!(
+        e.contains("bad.limits:1:7") && e.contains("has no node named \"shin\""),
+        "{e}"
+    );
+    let e = err("\nhinge knee axis 1 0 0 range 1 0\n");
+    assert!(
+        e.contains("bad.limits:2:1") && e.contains("least turn is past its most"),
+        "{e}"
+    );
+    let e = err("fixed knee\nfixed knee\n");
+    assert!(
+        e.contains("bad.limits:2:7") && e.contains("limited twice"),
+        "{e}"
+    );
+    let e = err("twist knee\n");
+    assert!(
+        e.contains("bad.limits:1:1") && e.contains("expected `hinge`, `ball` or `fixed`"),
+        "{e}"
+    );
+    let e = err("ball hip axis 0 -1 0 cone\n");
+    assert!(
+        e.contains("bad.limits:1:") && e.contains("the cone's angle"),
+        "{e}"
+    );
+    let e = err("hinge knee axis 0 0 0 range 0 1 extra\n");
+    assert!(e.contains("bad.limits:1:"), "{e}");
+}

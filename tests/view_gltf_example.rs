@@ -326,3 +326,39 @@ fn split_animations_play_together() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--check-limits FILE`: SimpleSkin's clip swings its upper joint a
+/// quarter turn about +Z; a hinge of half a radian each way is left a
+/// little after a quarter of the clip (exit 1, the joint and the time
+/// named), one of two radians never.
+#[test]
+fn check_limits_names_where_a_clip_leaves_them() {
+    let dir = std::env::temp_dir().join(format!("zoetrope-viewer-limits-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/models/SimpleSkin.gltf");
+    let run = |range: &str| {
+        let limits = dir.join(format!("{range}.limits"));
+        std::fs::write(&limits, format!("hinge node2 axis 0 0 1 range {range}\n")).unwrap();
+        Command::new(example())
+            .arg(file)
+            .arg("--check-limits")
+            .arg(&limits)
+            .output()
+            .unwrap()
+    };
+    let tight = run("-0.5 0.5");
+    assert!(!tight.status.success());
+    let said = String::from_utf8_lossy(&tight.stdout);
+    assert!(
+        said.contains(r#"SimpleSkin.gltf: clip "animation0" holds "node2" outside its limit from"#),
+        "{said}"
+    );
+    let loose = run("-2 2");
+    assert!(
+        loose.status.success(),
+        "{}",
+        String::from_utf8_lossy(&loose.stderr)
+    );
+    assert!(String::from_utf8_lossy(&loose.stdout).contains("every clip keeps its joints inside"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -46,6 +46,11 @@ struct Args {
     /// Play no animation: the model as it stands in the file
     #[arg(long)]
     still: bool,
+    /// Check every clip against the joint limits in FILE (see
+    /// `model::Limits::parse`): print where each leaves them, and stop
+    /// (exit 1 when any does)
+    #[arg(long, value_name = "FILE")]
+    check_limits: Option<PathBuf>,
     /// Instead of a file: N lit unit cubes on a grid, each turning
     #[arg(long, value_name = "N")]
     cubes: Option<u32>,
@@ -327,6 +332,10 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         (Some(path), None) => Model::load(path)?,
         (None, None) => return Err("give a .gltf or .glb file, or --cubes N".into()),
     };
+    if let Some(path) = &args.check_limits {
+        let limits = zoetrope::model::Limits::load(&model, path)?;
+        return check_limits(&model, &limits);
+    }
     let camera = match args.camera {
         Some(n) => Some(file_camera(&model, n)?),
         None => None,
@@ -371,6 +380,45 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         viewer.camera = c;
     }
     args.run.run(config, viewer)?;
+    Ok(())
+}
+
+/// Plays every clip of `model` at 60 ticks a second and prints, per clip
+/// and joint, when it first holds the joint outside its limit (a
+/// thousandth of a radian of slack); an error when any does.
+fn check_limits(
+    model: &Model,
+    limits: &zoetrope::model::Limits,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let mut broken = 0;
+    for a in &model.animations {
+        let ticks = (a.duration() * 60.0).ceil() as u32;
+        let mut first: Vec<Option<f32>> = vec![None; model.nodes.len()];
+        for k in 0..=ticks {
+            let t = k as f32 / 60.0;
+            let mut pose = zoetrope::model::Pose::rest(model);
+            a.sample(t, &mut pose);
+            for n in limits.broken(&pose, 1e-3) {
+                first[n].get_or_insert(t);
+            }
+        }
+        for (n, t) in first.iter().enumerate() {
+            if let Some(t) = t {
+                broken += 1;
+                println!(
+                    "{}: clip {:?} holds {:?} outside its limit from {t:.3} s",
+                    model.path, a.name, model.nodes[n].name
+                );
+            }
+        }
+    }
+    if broken > 0 {
+        return Err(format!("{broken} of the clips' joints leave their limits").into());
+    }
+    println!(
+        "{}: every clip keeps its joints inside their limits",
+        model.path
+    );
     Ok(())
 }
 

@@ -174,3 +174,134 @@ impl Limits {
             .collect()
     }
 }
+
+impl Limits {
+    /// Reads a limits file for `model` (the format is on
+    /// [`parse`](Self::parse)).
+    pub fn load(
+        model: &Model,
+        path: impl AsRef<std::path::Path>,
+    ) -> Result<Limits, crate::source::SourceError> {
+        let (name, text) = crate::source::read(path.as_ref())?;
+        Limits::parse(model, &name, &text)
+    }
+
+    /// Parses the text of a limits file named `file` for `model`: one
+    /// joint a line, named as the file names its node (a word, or a
+    /// quoted string for a name with other characters), angles in
+    /// radians, axes in the joint's own space at rest; `#` comments,
+    /// errors by line and column (a joint the model lacks, a reversed
+    /// range, a joint named twice).
+    ///
+    /// ```text
+    /// # kind  joint     what
+    /// hinge   knee_l    axis 1 0 0   range -2.4 0
+    /// ball    hip_l     axis 0 -1 0  cone 1.2   twist -0.3 0.3
+    /// fixed   "jaw.001"
+    /// ```
+    pub fn parse(
+        model: &Model,
+        file: &str,
+        text: &str,
+    ) -> Result<Limits, crate::source::SourceError> {
+        use crate::source::{Cursor, Diagnostics, Tok, lex};
+        let mut errors = Diagnostics::default();
+        let mut limits = Limits::new(model);
+        for (i, line) in crate::source::lines(text) {
+            let tokens = lex(i + 1, line, &mut errors);
+            let Some(kind) = tokens.first() else {
+                continue;
+            };
+            let mut c = Cursor::new(&tokens, i + 1, line);
+            c.next();
+            let Some(joint) = c.next() else {
+                c.expected("the joint's name", &mut errors);
+                continue;
+            };
+            let name = match &joint.tok {
+                Tok::Word(w) | Tok::Str(w) => w.as_str(),
+                _ => {
+                    errors.at(
+                        joint,
+                        format!("expected the joint's name, found {}", joint.describe()),
+                    );
+                    continue;
+                }
+            };
+            let Some(node) = model.nodes.iter().position(|n| n.name == name) else {
+                errors.at(joint, format!("{} has no node named {name:?}", model.path));
+                continue;
+            };
+            if limits.get(node).is_some() {
+                errors.at(joint, format!("{name:?} is limited twice"));
+                continue;
+            }
+            let mut numbers = |c: &mut Cursor<'_>, word: &str, what: &str, n: usize| {
+                c.keyword(word, &mut errors)?;
+                let mut out = [0.0f32; 3];
+                for slot in out.iter_mut().take(n) {
+                    *slot = c.number(what, &mut errors)? as f32;
+                }
+                Some(out)
+            };
+            let limit = match kind.keyword().as_deref() {
+                Some("FIXED") => Some(Limit::Fixed),
+                Some("HINGE") => (|| {
+                    let axis = numbers(&mut c, "AXIS", "the axis's x, y and z", 3)?;
+                    let [min, max, _] = numbers(&mut c, "RANGE", "the least and most turn", 2)?;
+                    Some(Limit::Hinge {
+                        axis: Vec3::from(axis),
+                        min,
+                        max,
+                    })
+                })(),
+                Some("BALL") => (|| {
+                    let axis = numbers(&mut c, "AXIS", "the bone's x, y and z", 3)?;
+                    let [cone, _, _] = numbers(&mut c, "CONE", "the cone's angle", 1)?;
+                    let [twist_min, twist_max, _] =
+                        numbers(&mut c, "TWIST", "the least and most twist", 2)?;
+                    Some(Limit::Ball {
+                        axis: Vec3::from(axis),
+                        cone,
+                        twist_min,
+                        twist_max,
+                    })
+                })(),
+                _ => {
+                    errors.at(
+                        kind,
+                        format!(
+                            "expected `hinge`, `ball` or `fixed`, found {}",
+                            kind.describe()
+                        ),
+                    );
+                    continue;
+                }
+            };
+            let Some(limit) = limit else {
+                continue;
+            };
+            c.end(&mut errors);
+            let bad = match limit {
+                Limit::Hinge { axis, min, max } => (axis.length_squared() == 0.0)
+                    .then_some("the axis is no direction")
+                    .or((min > max).then_some("the range's least turn is past its most")),
+                Limit::Ball {
+                    axis,
+                    cone,
+                    twist_min,
+                    twist_max,
+                } => (axis.length_squared() == 0.0)
+                    .then_some("the axis is no direction")
+                    .or((cone < 0.0).then_some("the cone's angle is below 0"))
+                    .or((twist_min > twist_max).then_some("the least twist is past the most")),
+                Limit::Fixed => None,
+            };
+            match bad {
+                Some(why) => errors.at(kind, why),
+                None => limits.set(node, limit),
+            }
+        }
+        errors.finish(file, text, limits)
+    }
+}
