@@ -313,3 +313,104 @@ fn limits_files_are_read_and_their_mistakes_placed() {
     let e = err("hinge knee axis 0 0 0 range 0 1 extra\n");
     assert!(e.contains("bad.limits:1:"), "{e}");
 }
+
+/// A tail of five joints half a unit apart up +Y (nodes 0 to 4).
+fn tail() -> Model {
+    let nodes = (0..5usize)
+        .map(|i| Node {
+            name: format!("t{i}"),
+            parent: i.checked_sub(1),
+            children: if i < 4 { vec![i + 1] } else { vec![] },
+            transform: Affine3A::from_translation(if i == 0 { Vec3::ZERO } else { Vec3::Y * 0.5 }),
+            mesh: None,
+            camera: None,
+            light: None,
+            skin: None,
+        })
+        .collect();
+    Model {
+        nodes,
+        roots: vec![0],
+        ..Model::default()
+    }
+}
+
+/// An N-joint chain (FABRIK): the end reaches a point in reach, every
+/// bone keeping its length, bending towards the pole; points straight at
+/// one out of reach; and under limits stops short, inside them.
+#[test]
+fn a_chain_of_joints_reaches_under_its_limits() {
+    use zoetrope::model::chain;
+    let model = tail();
+    let joints = [0, 1, 2, 3, 4];
+    let free = Limits::new(&model);
+    let mut pose = Pose::rest(&model);
+    let target = Vec3::new(0.9, 1.1, 0.4);
+    let r = chain(
+        &model,
+        &mut pose,
+        &free,
+        &joints,
+        target,
+        Some(Vec3::new(3.0, 1.0, 0.0)),
+        Affine3A::IDENTITY,
+    );
+    assert!(r.reached && r.miss < 2e-3, "{r:?}");
+    let world = pose.world(&model);
+    for i in 0..4 {
+        let d = Vec3::from(world[i].translation).distance(world[i + 1].translation.into());
+        assert!((d - 0.5).abs() < 1e-4, "bone {i}: {d}");
+    }
+    let mid: Vec3 = world[2].translation.into();
+    assert!(mid.x > 0.0, "bent towards the pole: {mid}");
+    // Out of reach: straight at it, two units long.
+    let mut pose = Pose::rest(&model);
+    let r = chain(
+        &model,
+        &mut pose,
+        &free,
+        &joints,
+        Vec3::new(0.0, 0.0, 10.0),
+        None,
+        Affine3A::IDENTITY,
+    );
+    assert!(!r.reached && (r.miss - 8.0).abs() < 1e-2, "{r:?}");
+    assert!(r.end.abs_diff_eq(Vec3::new(0.0, 0.0, 2.0), 1e-2), "{r:?}");
+    // Each joint bends 0.3 rad at most about +Z: the end cannot curl
+    // down beside the root.
+    let mut limits = Limits::new(&model);
+    for j in 1..4 {
+        limits.set(
+            j,
+            Limit::Hinge {
+                axis: Vec3::Z,
+                min: -0.3,
+                max: 0.3,
+            },
+        );
+    }
+    let mut pose = Pose::rest(&model);
+    let low = Vec3::new(0.8, 0.2, 0.0);
+    let r = chain(
+        &model,
+        &mut pose,
+        &limits,
+        &joints,
+        low,
+        None,
+        Affine3A::IDENTITY,
+    );
+    assert!(!r.reached && r.miss > 0.1, "{r:?}");
+    assert_eq!(limits.broken(&pose, 1e-4), Vec::<usize>::new());
+    let mut unlimited = Pose::rest(&model);
+    let r = chain(
+        &model,
+        &mut unlimited,
+        &free,
+        &joints,
+        low,
+        None,
+        Affine3A::IDENTITY,
+    );
+    assert!(r.reached, "reachable without the limits: {r:?}");
+}

@@ -50,7 +50,7 @@ pub use animator::{
     Animator, Blend, BlendSpace, ClipEvent, Mask, Motion, Play, Repeat, RootMotion,
 };
 pub use error::ModelError;
-pub use ik::{Reach, look_at, two_bone};
+pub use ik::{Reach, chain, look_at, two_bone};
 pub use instance::ModelMeshes;
 pub use limits::{Limit, Limits};
 pub use material::{AlphaMode, Filter, Material, Sampler, TextureRef, UvTransform, Wrap};

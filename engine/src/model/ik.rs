@@ -156,3 +156,115 @@ pub fn look_at(
         .get(joint)
         .map_or(facing, |w| (rotation_of(w) * forward).normalize_or(facing))
 }
+
+/// The most rounds [`chain`] takes: each is a FABRIK solve of the
+/// chain's points, turned into joint rotations and held to the limits.
+const ROUNDS: usize = 8;
+/// FABRIK passes a round.
+const PASSES: usize = 12;
+
+/// Moves the chain `joints` of `pose` (parent to child, the last its
+/// end: a spine and head, a tail, an arm of several bones) so the end
+/// reaches `target`, by FABRIK: the chain's points are pulled to the
+/// target and back to the root in turn, keeping each bone's length, then
+/// each joint is turned to point its bone at its new place and held
+/// inside `limits`, and so again while that brings the end nearer. A
+/// `pole` turns the chain's first bend towards it. All in the space
+/// `root` puts the model in. A chain of fewer than two joints, or whose
+/// joints are not each the child of the one before, moves nothing.
+pub fn chain(
+    model: &Model,
+    pose: &mut Pose,
+    limits: &Limits,
+    joints: &[usize],
+    target: Vec3,
+    pole: Option<Vec3>,
+    root: Affine3A,
+) -> Reach {
+    let mut world = Vec::new();
+    pose.world_into(model, root, &mut world);
+    let at = |w: &[Affine3A], n: usize| w.get(n).map_or(Vec3::ZERO, |t| t.translation.into());
+    let linked = joints
+        .windows(2)
+        .all(|p| model.nodes.get(p[1]).and_then(|n| n.parent) == Some(p[0]));
+    let points: Vec<Vec3> = joints.iter().map(|&j| at(&world, j)).collect();
+    let lengths: Vec<f32> = points.windows(2).map(|p| p[0].distance(p[1])).collect();
+    let total: f32 = lengths.iter().sum();
+    let end = *joints.last().unwrap_or(&0);
+    let reach = |w: &[Affine3A]| {
+        let e = at(w, end);
+        let miss = e.distance(target);
+        Reach {
+            end: e,
+            miss,
+            reached: miss <= total * 1e-3,
+        }
+    };
+    if joints.len() < 2 || !linked || total <= f32::EPSILON || !target.is_finite() {
+        return reach(&world);
+    }
+    let mut best = f32::INFINITY;
+    for round in 0..ROUNDS {
+        pose.world_into(model, root, &mut world);
+        let mut p: Vec<Vec3> = joints.iter().map(|&j| at(&world, j)).collect();
+        let base = p[0];
+        // The first round bends towards the pole: the points turned
+        // about the root-to-target line until the first bend faces it.
+        if let (0, Some(pole), Some(axis)) = (round, pole, (target - base).try_normalize()) {
+            let side = |v: Vec3| v - axis * v.dot(axis);
+            if let (Some(from), Some(to)) = (
+                side(p[1] - base).try_normalize(),
+                side(pole - base).try_normalize(),
+            ) {
+                let turn = Quat::from_rotation_arc(from, to);
+                for q in p.iter_mut().skip(1) {
+                    *q = base + turn * (*q - base);
+                }
+            }
+        }
+        for _ in 0..PASSES {
+            // To the target from the end...
+            let last = p.len() - 1;
+            p[last] = target;
+            for i in (0..last).rev() {
+                let dir = (p[i] - p[i + 1]).try_normalize().unwrap_or(Vec3::Y);
+                p[i] = p[i + 1] + dir * lengths[i];
+            }
+            // ...and back to the root.
+            p[0] = base;
+            for i in 0..last {
+                let dir = (p[i + 1] - p[i]).try_normalize().unwrap_or(Vec3::Y);
+                p[i + 1] = p[i] + dir * lengths[i];
+            }
+            if p[last].distance(target) <= total * 1e-5 {
+                break;
+            }
+        }
+        // Each joint turned, root first, to point its bone at its place.
+        for (i, &j) in joints.iter().enumerate().take(joints.len() - 1) {
+            pose.world_into(model, root, &mut world);
+            let (here, next) = (at(&world, j), at(&world, joints[i + 1]));
+            if let (Some(from), Some(to)) = (
+                (next - here).try_normalize(),
+                (p[i + 1] - here).try_normalize(),
+            ) {
+                turn_world(
+                    model,
+                    pose,
+                    &world,
+                    j,
+                    Quat::from_rotation_arc(from, to),
+                    root,
+                );
+            }
+            limits.hold(pose, j);
+        }
+        pose.world_into(model, root, &mut world);
+        let miss = at(&world, end).distance(target);
+        if miss <= total * 1e-4 || miss >= best - total * 1e-5 {
+            break;
+        }
+        best = miss;
+    }
+    reach(&world)
+}
