@@ -56,6 +56,7 @@ pub use limits::{Limit, Limits};
 pub use material::{AlphaMode, Filter, Material, Sampler, TextureRef, UvTransform, Wrap};
 pub use pose::{MAX_POSE_WEIGHTS, Pose};
 
+pub(crate) use morph::morph_steps;
 pub use skin::Skin;
 pub(crate) use skin::posings;
 

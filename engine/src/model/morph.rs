@@ -6,6 +6,23 @@ use glam::Vec3;
 
 use super::MeshPart;
 
+/// The morph targets (of `count`) that `weights` move from the
+/// `defaults` the vertices were read at, and by how much each: `(target,
+/// weight - default)`, those that do not move (or whose change is not a
+/// number) left out, and none past the targets there are.
+pub(crate) fn morph_steps<'a>(
+    count: usize,
+    weights: &'a [f32],
+    defaults: &'a [f32],
+) -> impl Iterator<Item = (usize, f32)> + 'a {
+    weights
+        .iter()
+        .take(count)
+        .enumerate()
+        .map(|(k, w)| (k, w - defaults.get(k).copied().unwrap_or(0.0)))
+        .filter(|(_, by)| *by != 0.0 && by.is_finite())
+}
+
 impl MeshPart {
     /// This part at morph `weights` (one a target; missing ones at the
     /// file's), given the `defaults` its vertices were read at (the
@@ -18,12 +35,7 @@ impl MeshPart {
         let t = &self.targets;
         let n = self.positions.len();
         let mut changed = false;
-        for k in 0..t.count {
-            let (w, d) = (weights.get(k), defaults.get(k).copied().unwrap_or(0.0));
-            let by = w.map_or(0.0, |w| w - d);
-            if by == 0.0 || !by.is_finite() {
-                continue;
-            }
+        for (k, by) in morph_steps(t.count, weights, defaults) {
             changed = true;
             let add = |to: &mut [Vec3], from: &[Vec3]| {
                 if let Some(delta) = from.get(k * n..(k + 1) * n) {

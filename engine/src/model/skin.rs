@@ -259,12 +259,8 @@ impl MeshPart {
         let mut positions = self.positions.clone();
         let n = positions.len();
         if let Some(w) = posing.weights {
-            for (k, w) in w.iter().enumerate().take(self.targets.count) {
-                let by = w - defaults.get(k).copied().unwrap_or(0.0);
-                let Some(delta) = self.targets.positions.get(k * n..(k + 1) * n) else {
-                    continue;
-                };
-                if by != 0.0 && by.is_finite() {
+            for (k, by) in super::morph::morph_steps(self.targets.count, w, defaults) {
+                if let Some(delta) = self.targets.positions.get(k * n..(k + 1) * n) {
                     for (p, d) in positions.iter_mut().zip(delta) {
                         *p += *d * by;
                     }

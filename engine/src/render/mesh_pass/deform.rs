@@ -110,6 +110,8 @@ pub(super) struct Deform {
     spare: wgpu::Buffer,
     group: Option<wgpu::BindGroup>,
     params_cpu: Params,
+    /// How many morph targets the part has.
+    targets: usize,
 }
 
 /// The storage usage a deformable part's vertex buffers need (and the
@@ -231,6 +233,7 @@ impl Deform {
             spare: storage("deform spare", &[0; 16]),
             group: None,
             params_cpu,
+            targets: t.count,
         })
     }
 
@@ -244,13 +247,10 @@ impl Deform {
         weights: &[f32],
         defaults: &[f32],
     ) {
-        let active: Vec<[u32; 2]> = weights
-            .iter()
-            .enumerate()
-            .filter_map(|(k, w)| {
-                let by = w - defaults.get(k).copied().unwrap_or(0.0);
-                (by != 0.0 && by.is_finite()).then_some([k as u32, by.to_bits()])
-            })
+        // Only targets the part has: a longer list (a mesh whose parts
+        // hold fewer targets than its first) would read past the changes.
+        let active: Vec<[u32; 2]> = crate::model::morph_steps(self.targets, weights, defaults)
+            .map(|(k, by)| [k as u32, by.to_bits()])
             .collect();
         let rows: Vec<[f32; 4]> = matrices
             .unwrap_or(&[])
