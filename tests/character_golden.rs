@@ -107,20 +107,13 @@ fn walker() -> Model {
         })
     });
     let stand = clip("stand", |_, _| Some(0.0));
-    let mut nodes: Vec<Node> = REST
+    let names = ["hips", "thigh_l", "shin_l", "thigh_r", "shin_r", "chest"];
+    let joints: Vec<_> = REST
         .iter()
         .enumerate()
-        .map(|(j, (parent, at))| Node {
-            name: ["hips", "thigh_l", "shin_l", "thigh_r", "shin_r", "chest"][j].into(),
-            parent: *parent,
-            children: (0..REST.len()).filter(|&c| REST[c].0 == Some(j)).collect(),
-            transform: Affine3A::from_translation(Vec3::from(*at)),
-            mesh: None,
-            camera: None,
-            light: None,
-            skin: None,
-        })
+        .map(|(j, (parent, at))| (names[j], *parent, Vec3::from(*at)))
         .collect();
+    let mut nodes = Model::skeleton(&joints).nodes;
     nodes.push(Node {
         name: "body".into(),
         parent: None,

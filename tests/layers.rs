@@ -25,7 +25,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("input", 5),
     ("anim", 5),
     ("motion", 5),
-    ("behaviour", 6),
+    ("behaviour", 7),
     ("model", 6),
     ("audio", 7),
     ("profile", 7),

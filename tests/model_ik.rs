@@ -4,31 +4,33 @@
 //! limited to a small bend stops short, inside its limit, saying so.
 
 use zoetrope::glam::{Affine3A, Quat, Vec3};
-use zoetrope::model::{Limit, Limits, Model, Node, Pose, look_at, two_bone};
+use zoetrope::model::{Limit, Limits, Model, Pose, Reach, look_at, two_bone};
 
 /// A hip a metre up, a knee half a metre below it, a foot half a metre
 /// below that, and a head on the hip (nodes 0, 1, 2, 3).
 fn leg() -> Model {
-    let node = |name: &str, parent, at: Vec3, children| Node {
-        name: name.into(),
-        parent,
-        children,
-        transform: Affine3A::from_translation(at),
-        mesh: None,
-        camera: None,
-        light: None,
-        skin: None,
-    };
-    Model {
-        nodes: vec![
-            node("hip", None, Vec3::Y, vec![1, 3]),
-            node("knee", Some(0), Vec3::new(0.0, -0.5, 0.0), vec![2]),
-            node("foot", Some(1), Vec3::new(0.0, -0.5, 0.0), vec![]),
-            node("head", Some(0), Vec3::new(0.0, 0.6, 0.0), vec![]),
-        ],
-        roots: vec![0],
-        ..Model::default()
-    }
+    Model::skeleton(&[
+        ("hip", None, Vec3::Y),
+        ("knee", Some(0), Vec3::new(0.0, -0.5, 0.0)),
+        ("foot", Some(1), Vec3::new(0.0, -0.5, 0.0)),
+        ("head", Some(0), Vec3::new(0.0, 0.6, 0.0)),
+    ])
+}
+
+/// The leg of `model` from rest reaching `target`, its knee towards
+/// `pole`, under `limits`.
+fn leg_reach(model: &Model, limits: &Limits, target: Vec3, pole: Vec3) -> (Pose, Reach) {
+    let mut pose = Pose::rest(model);
+    let r = two_bone(
+        model,
+        &mut pose,
+        limits,
+        [0, 1, 2],
+        target,
+        pole,
+        Affine3A::IDENTITY,
+    );
+    (pose, r)
 }
 
 fn foot(model: &Model, pose: &Pose) -> Vec3 {
@@ -137,6 +139,47 @@ fn a_leg_reaches_a_point_with_its_knee_to_the_pole() {
     assert!(r.reached, "{r:?}");
 }
 
+/// A knee that bends about one axis only reaches a point off to the
+/// side: the hip twists so the knee's axis crosses the bend, rather than
+/// the knee bending in the pole's plane and its limit cutting that back.
+#[test]
+fn a_hinged_knee_reaches_aside_with_the_hip_twisted() {
+    let model = leg();
+    for (target, pole) in [
+        (Vec3::new(0.3, 0.35, 0.1), Vec3::new(0.0, 0.5, 2.0)),
+        (Vec3::new(-0.4, 0.5, 0.3), Vec3::new(-1.0, 0.8, 1.0)),
+    ] {
+        let mut limits = Limits::new(&model);
+        limits.set(
+            0,
+            Limit::Ball {
+                axis: Vec3::NEG_Y,
+                cone: 2.0,
+                twist_min: -1.2,
+                twist_max: 1.2,
+            },
+        );
+        limits.set(
+            1,
+            Limit::Hinge {
+                axis: Vec3::X,
+                min: 0.0,
+                max: 2.5,
+            },
+        );
+        let (pose, r) = leg_reach(&model, &limits, target, pole);
+        assert!(r.reached, "{target}: {r:?}");
+        assert!(foot(&model, &pose).abs_diff_eq(target, 1e-3));
+        assert_eq!(limits.broken(&pose, 1e-4), Vec::<usize>::new());
+        // The knee's turn is about its own X alone.
+        let (axis, angle) = pose.rotations[1].to_axis_angle();
+        assert!(
+            angle < 1e-4 || axis.abs().abs_diff_eq(Vec3::X, 1e-4),
+            "{axis}"
+        );
+    }
+}
+
 /// Out of reach: the leg points straight at the target and says it
 /// missed, by the distance past its length.
 #[test]
@@ -200,16 +243,7 @@ fn limits_hold_the_solution_and_the_miss_is_reported() {
         !limits.broken(&free, 1e-4).is_empty(),
         "the free knee bends past the limit"
     );
-    let mut pose = Pose::rest(&model);
-    let r = two_bone(
-        &model,
-        &mut pose,
-        &limits,
-        [0, 1, 2],
-        target,
-        pole,
-        Affine3A::IDENTITY,
-    );
+    let (pose, r) = leg_reach(&model, &limits, target, pole);
     assert!(!r.reached && r.miss > 0.05, "{r:?}");
     assert_eq!(limits.broken(&pose, 1e-4), Vec::<usize>::new());
     let knee = pose.rotations[1];
@@ -316,23 +350,14 @@ fn limits_files_are_read_and_their_mistakes_placed() {
 
 /// A tail of five joints half a unit apart up +Y (nodes 0 to 4).
 fn tail() -> Model {
-    let nodes = (0..5usize)
-        .map(|i| Node {
-            name: format!("t{i}"),
-            parent: i.checked_sub(1),
-            children: if i < 4 { vec![i + 1] } else { vec![] },
-            transform: Affine3A::from_translation(if i == 0 { Vec3::ZERO } else { Vec3::Y * 0.5 }),
-            mesh: None,
-            camera: None,
-            light: None,
-            skin: None,
+    let names = ["t0", "t1", "t2", "t3", "t4"];
+    let joints: Vec<_> = (0..5usize)
+        .map(|i| {
+            let at = if i == 0 { Vec3::ZERO } else { Vec3::Y * 0.5 };
+            (names[i], i.checked_sub(1), at)
         })
         .collect();
-    Model {
-        nodes,
-        roots: vec![0],
-        ..Model::default()
-    }
+    Model::skeleton(&joints)
 }
 
 /// An N-joint chain (FABRIK): the end reaches a point in reach, every

@@ -9,7 +9,13 @@
 //! and interface code. The stage is plain data: a replay of the same
 //! commands gives the same state tick for tick. Walkers keep
 //! [`Actor::radius`] apart, sliding round whoever stands in the way.
+//!
+//! Actors of a 3D game stand on the ground the floor lies on (floor
+//! point (x, y) is world (x, 0, y)); one with an [`Arm`] reaches for
+//! points there ([`Goal::ReachFor`]), stepping closer first, its joints
+//! kept in their [`Limits`](crate::model::Limits).
 
+mod arm;
 mod commands;
 mod crowd;
 mod floor;
@@ -17,9 +23,10 @@ mod goal;
 mod id;
 mod stage;
 
+pub use arm::{Arm, ground_root};
 pub(crate) use commands::input_lines;
 pub use commands::{Command, Commands, Expectation};
 pub use floor::{Floor, FloorError, Gate, Route, WalkBox};
 pub use goal::{Event, Goal, GoalFailure, Status};
 pub use id::{ActorId, BoxId, ItemId};
-pub use stage::{Actor, Item, Stage};
+pub use stage::{Actor, Item, REACH_TICKS, Reaching, Stage};

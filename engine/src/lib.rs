@@ -65,8 +65,9 @@
 //! 3. `view`: the 2D and 3D cameras, plain maths;
 //! 4. `segment` (the display file) and [`raster`];
 //! 5. `input`, [`anim`] and [`motion`];
-//! 6. [`behaviour`] and [`model`] (glTF read into the layers below);
-//! 7. [`audio`] and [`profile`];
+//! 6. [`model`]: glTF read into the layers below, poses, limits and IK;
+//! 7. [`behaviour`] (goals, which move models' arms), [`audio`] and
+//!    [`profile`];
 //! 8. [`render`], on wgpu;
 //! 9. [`editor`]: in-game overlays;
 //! 10. [`app`]: the window, the loop, the headless driver;

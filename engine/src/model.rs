@@ -250,6 +250,53 @@ impl Model {
             ..Model::default()
         }
     }
+
+    /// A model of bare nodes, a skeleton made in code (a procedural rig,
+    /// a test): `joints` each named, under the parent given by its index
+    /// in `joints` (`None` for a top node), at its place from that
+    /// parent. A parent index that is not an earlier joint makes a top
+    /// node, so the tree has no cycle.
+    ///
+    /// ```
+    /// use zoetrope::glam::Vec3;
+    /// use zoetrope::model::Model;
+    ///
+    /// let arm = Model::skeleton(&[
+    ///     ("shoulder", None, Vec3::new(0.2, 1.4, 0.0)),
+    ///     ("elbow", Some(0), Vec3::new(0.0, -0.3, 0.0)),
+    ///     ("hand", Some(1), Vec3::new(0.0, -0.3, 0.0)),
+    /// ]);
+    /// assert_eq!(arm.nodes[1].children, [2]);
+    /// assert_eq!(arm.roots, [0]);
+    /// ```
+    pub fn skeleton(joints: &[(&str, Option<usize>, Vec3)]) -> Model {
+        let parent = |j: usize| joints[j].1.filter(|&p| p < j);
+        let mut nodes: Vec<Node> = joints
+            .iter()
+            .enumerate()
+            .map(|(j, (name, _, at))| Node {
+                name: (*name).to_owned(),
+                parent: parent(j),
+                children: Vec::new(),
+                transform: Affine3A::from_translation(*at),
+                mesh: None,
+                camera: None,
+                light: None,
+                skin: None,
+            })
+            .collect();
+        for j in 0..nodes.len() {
+            if let Some(p) = parent(j) {
+                nodes[p].children.push(j);
+            }
+        }
+        Model {
+            path: "skeleton".to_owned(),
+            nodes,
+            roots: (0..joints.len()).filter(|&j| parent(j).is_none()).collect(),
+            ..Model::default()
+        }
+    }
 }
 
 /// A decoded image.

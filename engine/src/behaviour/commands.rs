@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use glam::{UVec2, Vec2};
+use glam::{UVec2, Vec2, Vec3};
 
 use super::goal::Goal;
 use super::stage::Stage;
@@ -51,6 +51,7 @@ pub struct Expectation {
 /// 300  hero  give apple farmer
 /// 320  hero  face north
 /// 330  hero  say "Hello!" 90
+/// 420  hero  reach 12 1.6 4      # a 3D point: x, height, and the floor's y
 /// # tick  input (what the app records: physical pixels of the window)
 /// 0    window 1280 720 1     # inner size and scale factor
 /// 30   cursor 320 492
@@ -304,7 +305,10 @@ fn command(
     c: &mut Cursor<'_>,
     errors: &mut Diagnostics,
 ) -> Option<Command> {
-    let verb = c.word("a goal (walk, run, face, pickup, use, give, say)", errors)?;
+    let verb = c.word(
+        "a goal (walk, run, face, pickup, use, give, say, reach)",
+        errors,
+    )?;
     let point = |c: &mut Cursor<'_>, errors: &mut Diagnostics| -> Option<Vec2> {
         let x = c.number("x", errors)?;
         let y = c.number("y", errors)?;
@@ -340,6 +344,11 @@ fn command(
             let to = name(c.word("who gets it", errors)?);
             Goal::Give { item, to }
         }
+        "REACH" => {
+            let (x, y) = (c.number("x", errors)?, c.number("height", errors)?);
+            let z = c.number("the floor's y", errors)?;
+            Goal::ReachFor(Vec3::new(x as f32, y as f32, z as f32))
+        }
         "SAY" => {
             let text = c.string("the words in quotes", errors)?.to_owned();
             let ticks = c.integer("for how many ticks", 1..=i64::from(u32::MAX), errors)? as u32;
@@ -349,7 +358,7 @@ fn command(
             errors.at(
                 verb,
                 format!(
-                    "unknown goal {}; expected walk, run, face, pickup, use, give or say",
+                    "unknown goal {}; expected walk, run, face, pickup, use, give, say or reach",
                     verb.describe()
                 ),
             );

@@ -1,7 +1,7 @@
 //! What an actor is asked to do, how it went, and what happened on the
 //! way.
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 
 use thiserror::Error;
 
@@ -36,6 +36,15 @@ pub enum Goal {
         /// Who gets it.
         to: String,
     },
+    /// Reach for a point with the actor's [`Arm`](super::Arm), in the 3D
+    /// world whose ground is the floor (floor point (x, y) is world
+    /// (x, 0, y), +Y up): step to where the hand reaches it under the
+    /// arm's limits, face it, and raise the hand to it over
+    /// [`REACH_TICKS`](super::REACH_TICKS). The hand stays there
+    /// ([`Actor::reaching`](super::Actor::reaching)) until the next
+    /// command. Fails with [`GoalFailure::OutOfReach`] at once when no
+    /// stance on the floor reaches it.
+    ReachFor(Vec3),
     /// Show a line of speech for some ticks.
     Say {
         /// What is said.
@@ -99,6 +108,13 @@ pub enum GoalFailure {
     /// Others stood in the way too long.
     #[error("blocked by {0}")]
     BlockedBy(String),
+    /// No place on the floor lets the hand reach the point, its joints
+    /// kept in their limits.
+    #[error("out of reach")]
+    OutOfReach,
+    /// The actor has no [`Arm`](super::Arm) to reach with.
+    #[error("{0} has nothing to reach with")]
+    NoArm(String),
     /// The walk went as near as the floor allows, short of the target.
     #[error("stopped short: {0}")]
     StoppedShort(FloorError),
@@ -120,6 +136,13 @@ pub enum Event {
         actor: ActorId,
         /// Where.
         at: Vec2,
+    },
+    /// A hand reached the point it was sent to.
+    Reached {
+        /// Who.
+        actor: ActorId,
+        /// The point, in the 3D world.
+        at: Vec3,
     },
     /// An item went into an actor's inventory.
     PickedUp {

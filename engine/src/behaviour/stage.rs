@@ -1,13 +1,15 @@
 //! The stage: the floor, its actors and items, and the goals that move
 //! them, carried out a tick at a time.
 
-use glam::Vec2;
+use glam::{Affine3A, Vec2, Vec3};
 
+use super::arm::{Arm, ground_root};
 use super::crowd::{Crowd, Standing};
 use super::floor::Floor;
 use super::goal::{Event, Goal, Status};
 use super::id::{ActorId, BoxId, ItemId, typed_index};
 use crate::anim::{CostumePlayer, Direction};
+use crate::model::Pose;
 use crate::segment::DisplayFile;
 
 mod active_goal;
@@ -63,6 +65,11 @@ pub struct Actor {
     pub pos: Vec2,
     /// Which way it faces.
     pub facing: Direction,
+    /// Which way it faces exactly, as an angle in radians from the
+    /// floor's +x towards its +y: set by each step it walks, by facing and
+    /// by reaching. What a 3D actor's model turns by
+    /// ([`Actor::root`]).
+    pub heading: f32,
     /// Walking speed at scale 1, world units per tick.
     pub walk_speed: f32,
     /// Running speed at scale 1, world units per tick.
@@ -83,6 +90,11 @@ pub struct Actor {
     /// The segment that draws it, about its feet: [`Stage::sync`] moves
     /// it to where the actor stands.
     pub segment: Option<String>,
+    /// The arm a 3D actor reaches with ([`Goal::ReachFor`]).
+    pub arm: Option<Arm>,
+    /// Where its hand is reaching, and how far it has come: set by
+    /// [`Goal::ReachFor`], kept until the next command.
+    pub reaching: Option<Reaching>,
     box_hint: Option<BoxId>,
     task: Option<ActiveGoal>,
 }
@@ -94,6 +106,7 @@ impl Actor {
             name: name.to_owned(),
             pos,
             facing: Direction::South,
+            heading: heading_of(Direction::South),
             walk_speed: 1.5,
             run_speed: 3.0,
             costume: None,
@@ -102,8 +115,32 @@ impl Actor {
             speech: None,
             status: Status::Succeeded,
             segment: None,
+            arm: None,
+            reaching: None,
             box_hint: None,
             task: None,
+        }
+    }
+
+    /// The actor, reaching with `arm` (see [`Goal::ReachFor`]).
+    pub fn with_arm(mut self, arm: Arm) -> Self {
+        self.arm = Some(arm);
+        self
+    }
+
+    /// Where a 3D actor's model stands: its feet at [`pos`](Self::pos) on
+    /// the ground (floor point (x, y) is world (x, 0, y), +Y up), its +Z
+    /// turned to [`heading`](Self::heading).
+    pub fn root(&self) -> Affine3A {
+        ground_root(self.pos, self.heading)
+    }
+
+    /// Bends `pose` (the model's pose this tick, after its clips) as far
+    /// as the actor's reach has come, each joint of its arm in its
+    /// limits. Nothing without an arm or a reach.
+    pub fn pose_reach(&self, pose: &mut Pose) {
+        if let (Some(arm), Some(r)) = (&self.arm, &self.reaching) {
+            arm.reach_part(pose, self.root(), r.point, r.weight);
         }
     }
 
@@ -118,6 +155,15 @@ impl Actor {
         self.task.is_some()
     }
 
+    /// Turns to face floor point `to` (no turn when it stands there).
+    fn face_point(&mut self, to: Vec2) {
+        let v = to - self.pos;
+        if let Some(d) = Direction::of(v) {
+            self.facing = d;
+            self.heading = v.y.atan2(v.x);
+        }
+    }
+
     fn animate(&mut self, animation: &str) {
         let facing = self.facing;
         if let Some(c) = &mut self.costume
@@ -126,6 +172,30 @@ impl Actor {
         {
             c.play("walk", facing);
         }
+    }
+}
+
+/// How many ticks a hand takes to rise to what it reaches for.
+pub const REACH_TICKS: u32 = 20;
+
+/// Where an actor's hand reaches.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reaching {
+    /// The point, in the 3D world.
+    pub point: Vec3,
+    /// How far the hand has come: 0 where the clips hold it, 1 on the
+    /// point.
+    pub weight: f32,
+}
+
+/// The heading of a compass direction (floor +x is east, +y south).
+pub(super) fn heading_of(d: Direction) -> f32 {
+    use std::f32::consts::{FRAC_PI_2, PI};
+    match d {
+        Direction::East => 0.0,
+        Direction::South => FRAC_PI_2,
+        Direction::West => PI,
+        Direction::North => -FRAC_PI_2,
     }
 }
 
@@ -209,6 +279,7 @@ impl Stage {
         if let Some(a) = self.actors.get_mut(actor.index()) {
             a.task = Some(ActiveGoal::new(goal));
             a.status = Status::Running;
+            a.reaching = None;
         }
     }
 

@@ -5,7 +5,7 @@
 
 use glam::{Affine3A, Quat, Vec3};
 
-use super::{Limits, Model, Pose};
+use super::{Limit, Limits, Model, Pose};
 
 /// How near a solve came to its target.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -101,24 +101,115 @@ pub fn two_bone(
     let foot = a + dir * d;
     // The upper joint turns the lower one to its new place...
     let first = Quat::from_rotation_arc((b - a).normalize(), (knee - a).normalize());
-    turn_world(model, pose, &world, upper, first, root);
-    pose.world_into(model, root, &mut world);
-    // ...and the lower joint the end to its.
-    let (b1, c1) = (at(&world, lower), at(&world, end));
-    if let (Some(from), Some(to)) = ((c1 - b1).try_normalize(), (foot - b1).try_normalize()) {
-        turn_world(
-            model,
-            pose,
-            &world,
+    let hinge = match limits.get(lower) {
+        Some(Limit::Hinge { min, max, .. }) => Some((min, max)),
+        _ => None,
+    };
+    let twists = hinge_twists(
+        pose,
+        limits,
+        &world,
+        [upper, lower, end],
+        first,
+        [knee, foot],
+    );
+    if let (Some((min, max)), Some([plus, minus])) = (hinge, twists)
+        && (plus.1.is_finite() || minus.1.is_finite())
+    {
+        // ...twisted about its bone so a hinged lower joint's axis
+        // crosses the bend, which it then makes about that axis alone:
+        // a hinge turned any other way would be cut back to its axis's
+        // part of the turn and stop short. Of the two ways round, the
+        // one whose angle the hinge allows (or comes nearer).
+        let off = |angle: f32| {
+            if angle.is_nan() {
+                f32::INFINITY
+            } else {
+                (angle.clamp(min, max) - angle).abs()
+            }
+        };
+        let (by, angle) = if off(plus.1) <= off(minus.1) {
+            plus
+        } else {
+            minus
+        };
+        let h = match limits.get(lower) {
+            Some(Limit::Hinge { axis, .. }) => axis.normalize_or(Vec3::X),
+            _ => Vec3::X,
+        };
+        turn_world(model, pose, &world, upper, by * first, root);
+        pose.set_rotation(
             lower,
-            Quat::from_rotation_arc(from, to),
-            root,
+            (limits.rest(lower) * Quat::from_axis_angle(h, angle)).normalize(),
         );
+    } else {
+        turn_world(model, pose, &world, upper, first, root);
+        pose.world_into(model, root, &mut world);
+        // ...and the lower joint the end to its.
+        let (b1, c1) = (at(&world, lower), at(&world, end));
+        if let (Some(from), Some(to)) = ((c1 - b1).try_normalize(), (foot - b1).try_normalize()) {
+            turn_world(
+                model,
+                pose,
+                &world,
+                lower,
+                Quat::from_rotation_arc(from, to),
+                root,
+            );
+        }
     }
     limits.hold(pose, upper);
     limits.hold(pose, lower);
     pose.world_into(model, root, &mut world);
     reach(&world)
+}
+
+/// For a limb whose lower joint is a hinge, whose upper joint swings
+/// by the world turn `first` to put the lower at `knee`: the two twists
+/// about the upper bone that lay the hinge's axis across the bend to
+/// `foot` (one each way round), each with the hinge angle that then
+/// brings the end there. `None` without a hinge or the limb's nodes.
+fn hinge_twists(
+    pose: &Pose,
+    limits: &Limits,
+    world: &[Affine3A],
+    [upper, lower, end]: [usize; 3],
+    first: Quat,
+    [knee, foot]: [Vec3; 2],
+) -> Option<[(Quat, f32); 2]> {
+    let Some(Limit::Hinge { axis, .. }) = limits.get(lower) else {
+        return None;
+    };
+    let h = axis.try_normalize()?;
+    let rest = limits.rest(lower);
+    let upper_rot = first * rotation_of(world.get(upper)?);
+    // The end's offset from the lower joint, in the lower joint's space.
+    let bone = *pose.translations.get(end)? * *pose.scales.get(lower)?;
+    let a: Vec3 = world.get(upper)?.translation.into();
+    let u = (knee - a).normalize_or(Vec3::Y);
+    let want = (foot - knee).normalize_or(u);
+    let hinge_world = upper_rot * rest * h;
+    let across = u.cross(want);
+    let pick = |n: Vec3| -> (Quat, f32) {
+        let (Some(from), Some(to)) = (side_of(hinge_world, u), n.try_normalize()) else {
+            return (Quat::IDENTITY, f32::NAN);
+        };
+        let by = Quat::from_rotation_arc(from, to);
+        // The end at the hinge's zero, then the turn about the axis that
+        // brings it to the foot.
+        let frame = by * upper_rot * rest;
+        let axis = (frame * h).normalize();
+        let (Some(zero), Some(goal)) = (side_of(frame * bone, axis), side_of(want, axis)) else {
+            return (by, f32::NAN);
+        };
+        (by, axis.dot(zero.cross(goal)).atan2(zero.dot(goal)))
+    };
+    Some([pick(across), pick(-across)])
+}
+
+/// `v`'s part across unit `axis`, made unit (`None` when along it).
+fn side_of(v: Vec3, axis: Vec3) -> Option<Vec3> {
+    (v - axis * v.dot(axis)).try_normalize()
 }
 
 /// Turns node `joint` of `pose` so its axis `forward` (in its own space:

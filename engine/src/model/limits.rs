@@ -105,7 +105,10 @@ impl Limit {
     /// Whether `rotation` is inside this limit (within `slack` radians).
     pub fn allows(&self, rest: Quat, rotation: Quat, slack: f32) -> bool {
         let held = self.clamp(rest, rotation);
-        held.angle_between(rotation) <= slack
+        // The angle from the vector part of the difference: the arc
+        // cosine of a dot product near 1 is off by some 1e-4 in f32.
+        let d = held.inverse() * rotation;
+        2.0 * Vec3::new(d.x, d.y, d.z).length().min(1.0).asin() <= slack
     }
 }
 
@@ -138,6 +141,11 @@ impl Limits {
     /// Node `node`'s limit.
     pub fn get(&self, node: usize) -> Option<Limit> {
         self.by_node.get(node).copied().flatten()
+    }
+
+    /// Node `node`'s rest rotation, what its limit is relative to.
+    pub(super) fn rest(&self, node: usize) -> Quat {
+        self.rest.get(node).copied().unwrap_or(Quat::IDENTITY)
     }
 
     /// Node `node`'s rotation in `pose` held inside its limit.

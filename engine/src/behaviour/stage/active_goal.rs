@@ -1,10 +1,11 @@
 //! A goal being carried out: walks round others and along the floor's
 //! routes, the acts at the end of them, speech, sequences.
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 
-use super::Stage;
+use super::{REACH_TICKS, Reaching, Stage, heading_of};
 use crate::anim::{CostumePlayer, Direction};
+use crate::behaviour::arm::{Arm, ground_root, on_floor};
 use crate::behaviour::floor::FloorError;
 use crate::behaviour::goal::{Event, Goal, GoalFailure, Status};
 use crate::behaviour::id::{ActorId, ItemId};
@@ -16,6 +17,7 @@ pub(super) enum ActiveGoal {
     Done,
     Walk(Walk),
     ItemAction(ItemAction),
+    ReachFor(ReachFor),
     Say(u32),
     Sequence {
         rest: Vec<Goal>,
@@ -37,6 +39,16 @@ pub(super) struct Walk {
     slid: bool,
     /// Ticks in a row it has barely moved.
     stuck: u32,
+}
+
+/// A reach: the walk to a stance the hand reaches from, then the hand
+/// raised over [`REACH_TICKS`].
+#[derive(Clone, Debug)]
+pub(super) struct ReachFor {
+    point: Vec3,
+    walk: Option<Walk>,
+    /// Ticks since the hand began to rise (0 while walking).
+    raised: u32,
 }
 
 /// Ticks a walker may stand blocked by others before it gives up.
@@ -90,6 +102,7 @@ impl ActiveGoal {
             ActiveGoal::Start(_) | ActiveGoal::Done => Status::Succeeded,
             ActiveGoal::Walk(w) => w.tick(stage, id, events),
             ActiveGoal::ItemAction(a) => a.tick(stage, id, grabbed, events),
+            ActiveGoal::ReachFor(r) => r.tick(stage, id, events),
             ActiveGoal::Say(left) => {
                 *left = left.saturating_sub(1);
                 if *left == 0 {
@@ -155,6 +168,7 @@ fn start(
         Goal::Face(d) => {
             let a = &mut stage.actors[id];
             a.facing = d;
+            a.heading = heading_of(d);
             a.animate("idle");
             ActiveGoal::Done
         }
@@ -208,6 +222,7 @@ fn start(
                 them,
             )?)
         }
+        Goal::ReachFor(point) => ActiveGoal::ReachFor(ReachFor::new(stage, id, point)?),
         Goal::Say { text, ticks } => {
             stage.actors[id].speech = Some((text.clone(), ticks.max(1)));
             events.push(Event::Said { actor: id, text });
@@ -391,6 +406,9 @@ impl Walk {
         if let Some(dir) = heading {
             a.facing = dir;
         }
+        if at != from {
+            a.heading = (at.y - from.y).atan2(at.x - from.x);
+        }
         a.pos = at;
         // Where the tick found it: next tick's search starts there.
         a.box_hint = hint;
@@ -475,9 +493,7 @@ impl ItemAction {
         if !self.playing {
             self.playing = true;
             let a = &mut stage.actors[id];
-            if let Some(d) = Direction::of(self.face - a.pos) {
-                a.facing = d;
-            }
+            a.face_point(self.face);
             let clip = match self.kind {
                 ItemActionKind::PickUp(_) => "pickup",
                 ItemActionKind::Use { .. } => "use",
@@ -564,4 +580,103 @@ impl ItemAction {
             Status::Succeeded
         }
     }
+}
+
+/// Fractions of the arm's length, nearest the comfortable first, that a
+/// stance may stand its shoulder from the point: a bent arm first, a
+/// straight one and one right under the point last.
+const STANCES: [f32; 6] = [0.7, 0.5, 0.85, 0.3, 0.95, 0.1];
+
+impl ReachFor {
+    fn new(stage: &Stage, id: ActorId, point: Vec3) -> Result<ReachFor, GoalFailure> {
+        let a = &stage.actors[id];
+        let arm = a
+            .arm
+            .as_ref()
+            .ok_or_else(|| GoalFailure::NoArm(a.name.clone()))?;
+        if !point.is_finite() {
+            return Err(GoalFailure::OutOfReach);
+        }
+        let stance = stance(stage, id, arm, point).ok_or(GoalFailure::OutOfReach)?;
+        let walk = if stance == a.pos {
+            None
+        } else {
+            Some(Walk::new(stage, id, stance, false)?)
+        };
+        Ok(ReachFor {
+            point,
+            walk,
+            raised: 0,
+        })
+    }
+
+    fn tick(&mut self, stage: &mut Stage, id: ActorId, events: &mut Vec<Event>) -> Status {
+        if let Some(w) = &mut self.walk {
+            match w.tick(stage, id, events) {
+                Status::Running => return Status::Running,
+                // Short of the stance (someone stood there): the reach is
+                // judged from where the walk ended.
+                Status::Succeeded | Status::Failed(GoalFailure::StoppedShort(_)) => {
+                    self.walk = None;
+                }
+                failed => return failed,
+            }
+        }
+        let a = &mut stage.actors[id];
+        if self.raised == 0 {
+            a.face_point(on_floor(self.point));
+            a.animate("idle");
+            let reaches = a
+                .arm
+                .as_ref()
+                .is_some_and(|arm| arm.reaches(a.root(), self.point));
+            if !reaches {
+                return Status::Failed(GoalFailure::OutOfReach);
+            }
+        }
+        self.raised += 1;
+        a.reaching = Some(Reaching {
+            point: self.point,
+            weight: self.raised as f32 / REACH_TICKS as f32,
+        });
+        if self.raised < REACH_TICKS {
+            return Status::Running;
+        }
+        events.push(Event::Reached {
+            actor: id,
+            at: self.point,
+        });
+        Status::Succeeded
+    }
+}
+
+/// Where actor `id` should stand for `arm` to reach `point`: where it
+/// stands, when the hand reaches from there facing the point; else the
+/// first of [`STANCES`] on the line from the point back towards the actor
+/// (as near as the floor lets it come) that reaches; `None` when none
+/// does.
+fn stance(stage: &Stage, id: ActorId, arm: &Arm, point: Vec3) -> Option<Vec2> {
+    let a = &stage.actors[id];
+    let target = on_floor(point);
+    let reaches_from = |feet: Vec2| {
+        let v = target - feet;
+        let heading = if v.length_squared() > 0.0 {
+            v.y.atan2(v.x)
+        } else {
+            a.heading
+        };
+        arm.reaches(ground_root(feet, heading), point)
+    };
+    if reaches_from(a.pos) {
+        return Some(a.pos);
+    }
+    let (length, shoulder) = (arm.length(), arm.shoulder());
+    let back = (a.pos - target).normalize_or(Vec2::X);
+    STANCES.iter().find_map(|f| {
+        // The shoulder is `shoulder.z` in front of the feet.
+        let want = target + back * (length * f + shoulder.z).max(0.0);
+        let route = stage.floor.route(a.pos, want).ok()?;
+        let end = route.waypoints.last().copied().unwrap_or(a.pos);
+        reaches_from(end).then_some(end)
+    })
 }
