@@ -7,7 +7,7 @@
 #[path = "support/gltf.rs"]
 mod gltf_writer;
 
-use gltf_writer::Writer;
+use gltf_writer::{Keyed, Writer, clip};
 use serde_json::{Value, json};
 use zoetrope::glam::{Affine3A, Quat, Vec3};
 use zoetrope::model::{
@@ -18,35 +18,6 @@ const HZ: u32 = 60;
 
 fn close(a: Vec3, b: Vec3, eps: f32) -> bool {
     (a - b).abs().max_element() <= eps
-}
-
-/// A sampler and its channel, for [`clip`].
-struct Keyed<'a> {
-    node: usize,
-    path: &'a str,
-    times: &'a [f32],
-    values: &'a [f32],
-    kind: &'a str,
-    interpolation: &'a str,
-}
-
-/// Adds an animation named `name` of these channels to `w`.
-fn clip(w: &mut Writer, name: &str, channels: &[Keyed<'_>]) {
-    let mut samplers = Vec::new();
-    let mut chans = Vec::new();
-    for (i, c) in channels.iter().enumerate() {
-        let input = w.floats(c.times, "SCALAR");
-        let output = w.floats(c.values, c.kind);
-        samplers.push(json!({"input": input, "output": output, "interpolation": c.interpolation}));
-        chans.push(json!({"sampler": i, "target": {"node": c.node, "path": c.path}}));
-    }
-    if w.doc.get("animations").is_none() {
-        w.doc["animations"] = json!([]);
-    }
-    w.doc["animations"]
-        .as_array_mut()
-        .unwrap()
-        .push(json!({"name": name, "samplers": samplers, "channels": chans}));
 }
 
 /// A node's translation going straight from `from` to `to` over `secs`.

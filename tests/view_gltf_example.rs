@@ -362,3 +362,117 @@ fn check_limits_names_where_a_clip_leaves_them() {
     assert!(String::from_utf8_lossy(&loose.stdout).contains("every clip keeps its joints inside"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The skinned, morphing ball of `gpu_deform.rs` (twelve joints, eight a
+/// vertex, three targets), with a clip turning and moving its joints and
+/// one of its weights, of different lengths so their phases keep moving.
+fn swaying_ball(dir: &std::path::Path) -> PathBuf {
+    use gltf_writer::{Keyed, clip};
+    let mut w = gltf_writer::skinned_ball(12);
+    let q = |a: f32| [0.0, (a * 0.5).sin(), 0.0, (a * 0.5).cos()];
+    let turn: Vec<f32> = [q(-0.4), q(0.5), q(-0.4)].concat();
+    let lift = [0.0, 0.0, 0.0, 0.0, 0.3, 0.0, 0.0, 0.0, 0.0];
+    let rot = |node| Keyed {
+        node,
+        path: "rotation",
+        times: &[0.0, 0.65, 1.3],
+        values: &turn,
+        kind: "VEC4",
+        interpolation: "LINEAR",
+    };
+    let mut sway = vec![rot(0), rot(3), rot(6)];
+    sway.push(Keyed {
+        node: 1,
+        path: "translation",
+        times: &[0.0, 0.35, 0.7],
+        values: &lift,
+        kind: "VEC3",
+        interpolation: "LINEAR",
+    });
+    clip(&mut w, "sway", &sway);
+    let body = w.doc["nodes"].as_array().unwrap().len() - 1;
+    clip(
+        &mut w,
+        "breathe",
+        &[Keyed {
+            node: body,
+            path: "weights",
+            times: &[0.0, 0.45, 0.9],
+            values: &[0.0, 0.25, 0.0, 1.0, 0.0, 0.5, 0.0, 0.25, 0.0],
+            kind: "SCALAR",
+            interpolation: "LINEAR",
+        }],
+    );
+    let path = dir.join("ball.glb");
+    std::fs::write(&path, w.glb()).unwrap();
+    path
+}
+
+/// Determinism: the swaying ball played for 10,000 ticks hashes its
+/// joint matrices and morph weights alike every tick, headless and in a
+/// window (Xvfb), ten ticks a frame, and the hashes change as it plays.
+/// Without Xvfb the window half fails under CI and is skipped elsewhere.
+#[test]
+fn ten_thousand_ticks_hash_alike_headless_and_in_a_window() {
+    let dir = std::env::temp_dir().join(format!("zoetrope-viewer-hash-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ball = swaying_ball(&dir);
+    let (headless, window) = (dir.join("headless.txt"), dir.join("window.txt"));
+    let out = Command::new(example())
+        .arg(&ball)
+        .args(["--headless", "--frames", "1000", "--steps-per-frame", "10"])
+        .arg("--hash-ticks")
+        .arg(&headless)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lines = std::fs::read_to_string(&headless).unwrap();
+    assert_eq!(lines.lines().count(), 10_000);
+    let distinct: std::collections::HashSet<&str> = lines
+        .lines()
+        .map(|l| l.split(' ').nth(1).unwrap())
+        .collect();
+    assert!(distinct.len() > 500, "{} distinct hashes", distinct.len());
+    if !support::window_tools(&["Xvfb"]) {
+        return;
+    }
+    let (display, _xvfb) = support::xvfb(73, "1400x800x24");
+    let mut app = support::Killed(
+        Command::new(example())
+            .env("DISPLAY", &display)
+            .env_remove("WAYLAND_DISPLAY")
+            .arg(&ball)
+            .args([
+                "--fixed-frames",
+                "--steps-per-frame",
+                "10",
+                "--frames",
+                "1000",
+            ])
+            .arg("--hash-ticks")
+            .arg(&window)
+            .spawn()
+            .unwrap(),
+    );
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    let status = loop {
+        if let Some(status) = app.0.try_wait().unwrap() {
+            break status;
+        }
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the window ran past 120 s"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(200));
+    };
+    assert!(status.success());
+    let in_window = std::fs::read_to_string(&window).unwrap();
+    assert_eq!(in_window.lines().count(), 10_000);
+    let first_apart = lines.lines().zip(in_window.lines()).find(|(a, b)| a != b);
+    assert_eq!(first_apart, None, "the window's ticks differ from headless");
+    std::fs::remove_dir_all(&dir).ok();
+}

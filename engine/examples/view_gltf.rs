@@ -58,6 +58,11 @@ struct Args {
     /// frame times, and stop
     #[arg(long, value_name = "N")]
     measure: Option<usize>,
+    /// Write a line a tick to FILE when the run ends: the tick and a
+    /// hash of every skin's joint matrices and every morph weight (two
+    /// runs that play alike write the same file)
+    #[arg(long, value_name = "FILE")]
+    hash_ticks: Option<PathBuf>,
     #[command(flatten)]
     run: RunOptions,
 }
@@ -80,6 +85,8 @@ struct Viewer {
     last_cursor: Vec2,
     times: FrameTimes,
     measure: Option<usize>,
+    /// Where `--hash-ticks` writes, and the lines so far.
+    hashes: Option<(PathBuf, String)>,
 }
 
 impl Viewer {
@@ -122,6 +129,7 @@ impl Viewer {
             last_cursor: Vec2::ZERO,
             times: FrameTimes::new(60),
             measure,
+            hashes: None,
         }
     }
 }
@@ -258,6 +266,15 @@ impl Game for Viewer {
             self.animator.tick(&self.model);
             let pose = self.animator.pose();
             let _ = pose.apply(&self.model, &mut self.file, "model", Affine3A::IDENTITY);
+            if let Some((_, lines)) = &mut self.hashes {
+                use std::fmt::Write as _;
+                let _ = writeln!(
+                    lines,
+                    "{} {:016x}",
+                    tick.index,
+                    tick_hash(&self.model, pose)
+                );
+            }
             if self.show_joints {
                 let world = pose.world(&self.model);
                 for &j in &self.joints {
@@ -275,9 +292,14 @@ impl Game for Viewer {
 
     fn prepare(&mut self, renderer: &mut Renderer) {
         renderer.camera_3d = Some(self.camera);
-        if !self.model.skins.is_empty() {
-            // The joints have moved: the skinned meshes follow.
-            if let Err(e) = renderer.pose_skins(&self.model, &self.meshes, &self.file, "model") {
+        let morphs = self.model.meshes.iter().any(|m| !m.weights.is_empty());
+        if self.cubes.is_none() && (morphs || !self.model.skins.is_empty()) {
+            // The joints have moved and the weights changed: the meshes
+            // follow, morphed, then bent.
+            let pose = self.animator.pose();
+            if let Err(e) =
+                renderer.pose_model(&self.model, &self.meshes, &self.file, "model", pose)
+            {
                 log::warn!("{e}");
             }
         }
@@ -289,6 +311,11 @@ impl Game for Viewer {
     }
 
     fn stopped(&mut self, _: &zoetrope::profile::Profiler) {
+        if let Some((path, lines)) = &self.hashes
+            && let Err(e) = std::fs::write(path, lines)
+        {
+            eprintln!("view_gltf: {}: {e}", path.display());
+        }
         if let (Some(_), Some(s)) = (self.measure, self.times.summary()) {
             println!(
                 "view_gltf: mean {:.2} ms p50 {:.2} ms p99 {:.2} ms ({} frames)",
@@ -379,8 +406,33 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(c) = camera {
         viewer.camera = c;
     }
+    viewer.hashes = args.hash_ticks.map(|p| (p, String::new()));
     args.run.run(config, viewer)?;
     Ok(())
+}
+
+/// FNV-1a over the bits of every skin's joint matrices (each skinned
+/// mesh's node's) and every morph weight of `pose`.
+fn tick_hash(model: &Model, pose: &zoetrope::model::Pose) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: f32| {
+        for b in x.to_bits().to_le_bytes() {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    let world = pose.world(model);
+    for (node, n) in model.nodes.iter().enumerate() {
+        let Some(skin) = n.skin.and_then(|s| model.skins.get(s)) else {
+            continue;
+        };
+        let matrices = skin.joint_matrices(world[node], |j| world.get(j).copied());
+        matrices
+            .iter()
+            .flat_map(|m| m.to_cols_array())
+            .for_each(&mut eat);
+    }
+    pose.all_weights().iter().copied().for_each(&mut eat);
+    h
 }
 
 /// Plays every clip of `model` at 60 ticks a second and prints, per clip

@@ -264,6 +264,10 @@ pub struct AppConfig {
     /// (`--screenshot TICK:PATH`). A path whose folder does not exist is
     /// an error before the run starts.
     pub screenshots: Vec<(u64, PathBuf)>,
+    /// In a window, stop after this many frames (`--frames N`; headless
+    /// runs take their count from [`RunOptions::frames`]). `None`, the
+    /// default, plays until the window closes or the game is finished.
+    pub frames: Option<u32>,
 }
 
 impl Default for AppConfig {
@@ -281,6 +285,7 @@ impl Default for AppConfig {
             linear_blending: false,
             lose_device_at: None,
             screenshots: Vec::new(),
+            frames: None,
         }
     }
 }
@@ -395,13 +400,15 @@ pub fn write_png(
 /// mygame                                   play in a window
 /// mygame --record walk.replay              ... and record the input
 /// mygame --headless --replay walk.replay   replay it offscreen, tick for tick
-///        --frames N                        stop after N frames
+///        --frames N                        stop after N frames (a window too)
 ///        --screenshot 150:walk.png         save the frame of tick 150
 ///                                          (repeatable; window or headless)
 ///        --screenshot last.png             headless: save the last frame
 ///                                          (with --frames N: tick N-1)
 /// mygame --replay walk.replay --fixed-frames  one step a frame: the window
 ///                                          shows the headless frames
+///        --steps-per-frame 10              ... or ten (window or headless):
+///                                          a long run fast-forwarded
 /// mygame --lose-device 300                 destroy the GPU device at tick
 ///                                          300, to see the game survive it
 /// ```
@@ -416,7 +423,7 @@ pub struct RunOptions {
     /// Render offscreen instead of opening a window
     #[arg(long)]
     pub headless: bool,
-    /// Stop after N frames (headless default: a second past the end of
+    /// Stop after N frames, in a window too (headless default: a second past the end of
     /// the replay, so what its last input set going can finish; 300
     /// frames without a replay)
     #[arg(long, value_name = "N")]
@@ -438,6 +445,11 @@ pub struct RunOptions {
     /// clock says, so the window shows the headless frames tick for tick
     #[arg(long)]
     pub fixed_frames: bool,
+    /// With `--fixed-frames`, and headless, advance N fixed steps a frame
+    /// (default 1; at most the steps the clock's 250 ms frame cap holds,
+    /// 15 at 60 Hz): a long run fast-forwarded, tick for tick the same
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub steps_per_frame: u32,
 }
 
 impl RunOptions {
@@ -450,9 +462,12 @@ impl RunOptions {
         }
         config.record = self.record.clone().or(config.record);
         config.lose_device_at = self.lose_device.or(config.lose_device_at);
-        // One step a frame: rounded up, so no frame falls short of a step.
-        let step =
-            Duration::from_nanos(1_000_000_000u64.div_ceil(u64::from(config.step_hz.max(1))));
+        // One step a frame (or N): rounded up, so no frame falls short of
+        // a step; N no more than the clock lets one frame take.
+        let one = 1_000_000_000u64.div_ceil(u64::from(config.step_hz.max(1)));
+        let most = (crate::time::DEFAULT_MAX_FRAME.as_nanos() as u64 / one).max(1);
+        let steps = u64::from(self.steps_per_frame).clamp(1, most);
+        let step = Duration::from_nanos(one * steps);
         if self.fixed_frames {
             config.frame_time = Some(step);
         }
@@ -471,6 +486,7 @@ impl RunOptions {
             screenshots::check_folder(path)?;
         }
         if !self.headless {
+            config.frames = self.frames.or(config.frames);
             return run_window(config, game);
         }
         let frames = self.frames.unwrap_or_else(|| match &config.replay {

@@ -315,3 +315,124 @@ pub fn accessor(w: &mut Writer, a: Value) -> usize {
     list.push(a);
     list.len() - 1
 }
+
+/// A sampler and its channel, for [`clip`].
+pub struct Keyed<'a> {
+    /// The node it moves.
+    pub node: usize,
+    /// `translation`, `rotation`, `scale` or `weights`.
+    pub path: &'a str,
+    /// Key times, seconds.
+    pub times: &'a [f32],
+    /// Key values, flat.
+    pub values: &'a [f32],
+    /// The output accessor's type (`VEC3`, `VEC4`, `SCALAR`).
+    pub kind: &'a str,
+    /// `STEP`, `LINEAR` or `CUBICSPLINE`.
+    pub interpolation: &'a str,
+}
+
+/// Adds an animation named `name` of these channels to `w`.
+pub fn clip(w: &mut Writer, name: &str, channels: &[Keyed<'_>]) {
+    let mut samplers = Vec::new();
+    let mut chans = Vec::new();
+    for (i, c) in channels.iter().enumerate() {
+        let input = w.floats(c.times, "SCALAR");
+        let output = w.floats(c.values, c.kind);
+        samplers.push(json!({"input": input, "output": output, "interpolation": c.interpolation}));
+        chans.push(json!({"sampler": i, "target": {"node": c.node, "path": c.path}}));
+    }
+    if w.doc.get("animations").is_none() {
+        w.doc["animations"] = json!([]);
+    }
+    w.doc["animations"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({"name": name, "samplers": samplers, "channels": chans}));
+}
+
+/// A ball of `joints` joints in a ring about +Y, each vertex bound to all
+/// eight nearest by weights that fall off with distance (JOINTS_0,
+/// JOINTS_1), and three morph targets: a bulge, a squash and a twist.
+pub fn skinned_ball(joints: usize) -> Writer {
+    let ball = zoetrope::model::MeshPart::sphere(1.0, 24);
+    let n = ball.positions.len();
+    let mut w = Writer::new();
+    let flat =
+        |v: &[zoetrope::glam::Vec3]| -> Vec<f32> { v.iter().flat_map(|p| p.to_array()).collect() };
+    let pos = w.floats(&flat(&ball.positions), "VEC3");
+    let normals = w.floats(&flat(&ball.normals), "VEC3");
+    let ring = |j: usize| {
+        let a = j as f32 / joints as f32 * std::f32::consts::TAU;
+        zoetrope::glam::Vec3::new(a.cos(), 0.0, a.sin())
+    };
+    let (mut set0, mut set1) = (Vec::new(), Vec::new());
+    let (mut w0, mut w1) = (Vec::new(), Vec::new());
+    for p in &ball.positions {
+        let mut near: Vec<(f32, usize)> = (0..joints).map(|j| (p.distance(ring(j)), j)).collect();
+        near.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let weight = |d: f32| 1.0 / (0.1 + d * d);
+        for (k, (d, j)) in near.iter().take(8).enumerate() {
+            let (js, ws) = if k < 4 {
+                (&mut set0, &mut w0)
+            } else {
+                (&mut set1, &mut w1)
+            };
+            js.push(*j as u16);
+            ws.push(weight(*d));
+        }
+    }
+    let joints_of = |w: &mut Writer, data: &[u16]| {
+        let view = w.view(bytemuck::cast_slice(data));
+        let list = w.doc["accessors"].as_array_mut().unwrap();
+        list.push(json!({"bufferView": view, "componentType": 5123, "count": n, "type": "VEC4"}));
+        list.len() - 1
+    };
+    let (j0, j1) = (joints_of(&mut w, &set0), joints_of(&mut w, &set1));
+    let (w0, w1) = (w.floats(&w0, "VEC4"), w.floats(&w1, "VEC4"));
+    let bulge: Vec<zoetrope::glam::Vec3> = ball
+        .positions
+        .iter()
+        .map(|p| *p * 0.3 * p.y.max(0.0))
+        .collect();
+    let squash: Vec<zoetrope::glam::Vec3> = ball
+        .positions
+        .iter()
+        .map(|p| zoetrope::glam::Vec3::new(0.2 * p.x, -0.4 * p.y, 0.2 * p.z))
+        .collect();
+    let twist: Vec<zoetrope::glam::Vec3> = ball
+        .positions
+        .iter()
+        .map(|p| zoetrope::glam::Vec3::new(-p.z, 0.0, p.x) * 0.3 * p.y)
+        .collect();
+    let tip: Vec<zoetrope::glam::Vec3> = ball
+        .normals
+        .iter()
+        .map(|n| zoetrope::glam::Vec3::new(n.y, 0.0, 0.0) * 0.5)
+        .collect();
+    let targets: Vec<Value> = vec![
+        json!({"POSITION": w.floats(&flat(&bulge), "VEC3"), "NORMAL": w.floats(&flat(&tip), "VEC3")}),
+        json!({"POSITION": w.floats(&flat(&squash), "VEC3")}),
+        json!({"POSITION": w.floats(&flat(&twist), "VEC3")}),
+    ];
+    let idx: Vec<u16> = ball.indices.iter().map(|&i| i as u16).collect();
+    let tris = w.indices(&idx);
+    let mat = w.material(json!({"pbrMetallicRoughness":
+        {"baseColorFactor": [0.4, 0.7, 0.9, 1.0], "metallicFactor": 0.0}}));
+    w.doc["meshes"] = json!([{"primitives": [{"attributes": {"POSITION": pos, "NORMAL": normals,
+        "JOINTS_0": j0, "WEIGHTS_0": w0, "JOINTS_1": j1, "WEIGHTS_1": w1},
+        "indices": tris, "material": mat, "targets": targets}], "weights": [0.0, 0.25, 0.0]}]);
+    let first = w.doc["nodes"].as_array().unwrap().len();
+    for j in 0..joints {
+        let node = w.node(json!({"name": format!("j{j}"), "translation": ring(j).to_array()}));
+        w.root(node);
+    }
+    let ibm: Vec<f32> = (0..joints)
+        .flat_map(|j| zoetrope::glam::Mat4::from_translation(-ring(j)).to_cols_array())
+        .collect();
+    let ibm = w.floats(&ibm, "MAT4");
+    w.doc["skins"] = json!([{"joints": (first..first + joints).collect::<Vec<_>>(), "inverseBindMatrices": ibm}]);
+    let body = w.node(json!({"name": "body", "mesh": 0, "skin": 0}));
+    w.root(body);
+    w
+}

@@ -24,6 +24,7 @@ pub fn run_window<G: Game>(config: AppConfig, game: G) -> Result<G, AppError> {
         state: None,
         last_frame: None,
         error: None,
+        frames_drawn: 0,
     };
     let ran = event_loop
         .run_app(&mut app)
@@ -128,6 +129,8 @@ pub(super) struct WindowApp<G> {
     pub(super) state: Option<WindowState>,
     pub(super) last_frame: Option<Instant>,
     pub(super) error: Option<AppError>,
+    /// Frames drawn so far, for [`AppConfig::frames`].
+    pub(super) frames_drawn: u32,
 }
 
 impl<G: Game> WindowApp<G> {
@@ -414,9 +417,13 @@ impl<G: Game> ApplicationHandler for WindowApp<G> {
                     self.error = Some(e);
                     self.state = None;
                     event_loop.exit();
-                } else if self.game.finished() {
-                    self.state = None;
-                    event_loop.exit();
+                } else {
+                    self.frames_drawn = self.frames_drawn.saturating_add(1);
+                    let enough = self.config.frames.is_some_and(|n| self.frames_drawn >= n);
+                    if enough || self.game.finished() {
+                        self.state = None;
+                        event_loop.exit();
+                    }
                 }
             }
             _ => {}
