@@ -331,6 +331,7 @@ fn skinned_strip(n: usize, joints: usize) -> Model {
         camera: None,
         light: None,
         skin: None,
+        weights: None,
     };
     let mut nodes: Vec<Node> = (0..joints)
         .map(|i| {

@@ -123,6 +123,7 @@ fn walker() -> Model {
         camera: None,
         light: None,
         skin: Some(0),
+        weights: None,
     });
     let paint = Material {
         base_color: Vec4::new(0.85, 0.55, 0.3, 1.0),

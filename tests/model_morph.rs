@@ -93,6 +93,40 @@ fn three_targets_blend_at_chosen_weights() {
     assert!(close(m.positions[2], Vec3::new(1.5, 1.0, 1.0)));
 }
 
+/// A node's own weights (glTF `node.weights`) start its pose there, a
+/// second node showing the same mesh without them at the mesh's; a node
+/// with a weight too few is refused, naming the file and the node.
+#[test]
+fn a_nodes_own_weights_override_the_meshes() {
+    let mut w = square();
+    let other = w.node(json!({"name": "own", "mesh": 0, "weights": [1.0, 0.0, 0.25]}));
+    w.root(other);
+    let model = Model::from_bytes(&w.glb(), "two.glb", None).unwrap();
+    assert_eq!(
+        model.nodes[1].weights.as_deref(),
+        Some(&[1.0, 0.0, 0.25][..])
+    );
+    let pose = zoetrope::model::Pose::rest(&model);
+    assert_eq!(pose.weights(0), [0.0, 0.5, 0.0]);
+    assert_eq!(pose.weights(1), [1.0, 0.0, 0.25]);
+    // Posed, the node's part takes its own shape.
+    let part = &model.meshes[0].parts[0];
+    let m = part.morphed(pose.weights(1), &model.meshes[0].weights);
+    for (got, want) in m.positions.iter().zip(by_hand([1.0, 0.0, 0.25])) {
+        assert!(close(*got, want), "{got} for {want}");
+    }
+    let mut w = square();
+    let short = w.node(json!({"name": "short", "mesh": 0, "weights": [1.0, 0.0]}));
+    w.root(short);
+    let err = Model::from_bytes(&w.glb(), "short.glb", None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("short.glb") && err.contains("node 1 has 2 morph weights for a mesh of 3"),
+        "{err}"
+    );
+}
+
 /// A channel takes the third target from 0 to 1 over a second: tick 31
 /// of an animator shows it halfway, on the renderer's mesh, which is
 /// drawn and picked there.

@@ -50,6 +50,7 @@ pub fn skeleton(joints: usize) -> Model {
             camera: None,
             light: None,
             skin: None,
+            weights: None,
         })
         .collect();
     for i in 1..joints {
@@ -129,6 +130,7 @@ pub fn character(joints: usize) -> Model {
         camera: None,
         light: None,
         skin: Some(0),
+        weights: None,
     });
     model.roots.push(joints);
     model

@@ -245,6 +245,7 @@ impl Model {
                 camera: None,
                 light: None,
                 skin: None,
+                weights: None,
             }],
             roots: vec![0],
             ..Model::default()
@@ -283,6 +284,7 @@ impl Model {
                 camera: None,
                 light: None,
                 skin: None,
+                weights: None,
             })
             .collect();
         for j in 0..nodes.len() {
@@ -328,6 +330,12 @@ pub struct Node {
     pub light: Option<usize>,
     /// The skin that bends its mesh (an index into [`Model::skins`]).
     pub skin: Option<usize>,
+    /// Its own morph weights for its mesh, one a target, where the file
+    /// gives them (glTF's `node.weights`, which override the mesh's
+    /// [`Mesh::weights`] for this node): where [`Pose::rest`] starts it.
+    /// A mesh drawn without a pose ([`Renderer::pose_model`](crate::Renderer::pose_model))
+    /// shows the mesh's own.
+    pub weights: Option<Vec<f32>>,
 }
 
 impl Model {

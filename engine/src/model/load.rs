@@ -448,6 +448,30 @@ fn nodes(doc: &gltf::Document, path: &str) -> Result<(Vec<Node>, Vec<usize>), Mo
                 format!("node {} has a transform that is not finite", n.index()),
             ));
         }
+        let weights = match (n.weights(), n.mesh()) {
+            (Some(w), Some(mesh)) => {
+                let targets = mesh
+                    .primitives()
+                    .next()
+                    .map_or(0, |p| p.morph_targets().len());
+                if w.len() != targets {
+                    return Err(ModelError::data(
+                        path,
+                        format!(
+                            "node {} has {} morph weights for a mesh of {targets} targets",
+                            n.index(),
+                            w.len()
+                        ),
+                    ));
+                }
+                Some(
+                    w.iter()
+                        .map(|&x| if x.is_finite() { x } else { 0.0 })
+                        .collect(),
+                )
+            }
+            _ => None,
+        };
         nodes.push(Node {
             name,
             parent: None,
@@ -457,6 +481,7 @@ fn nodes(doc: &gltf::Document, path: &str) -> Result<(Vec<Node>, Vec<usize>), Mo
             camera: n.camera().map(|c| c.index()),
             light: n.light().map(|l| l.index()),
             skin: None,
+            weights,
         });
     }
     for i in 0..nodes.len() {

@@ -89,7 +89,12 @@ impl Pose {
             // At most MAX_POSE_WEIGHTS in all: checked at load, and a
             // model built in code holds what it was given.
             if let Some(mesh) = node.mesh.and_then(|m| model.meshes.get(m)) {
-                pose.weights.extend_from_slice(&mesh.weights);
+                // The node's own weights where it has as many as the mesh
+                // has targets (a file's are checked at load).
+                match &node.weights {
+                    Some(w) if w.len() == mesh.weights.len() => pose.weights.extend_from_slice(w),
+                    _ => pose.weights.extend_from_slice(&mesh.weights),
+                }
             }
         }
         pose.starts.push(pose.weights.len());

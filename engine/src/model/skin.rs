@@ -456,6 +456,7 @@ mod tests {
             camera: None,
             light: None,
             skin,
+            weights: None,
         };
         let mut nodes = vec![node("joint".into(), None, None)];
         nodes.extend((0..shows).map(|i| node(format!("body{i}"), Some(0), Some(0))));
