@@ -30,7 +30,7 @@ pub const MAX_POSE_WEIGHTS: usize = 1 << 24;
 /// let world = pose.world(&model);
 /// assert_eq!(world[0].translation, Vec3::new(0.0, 2.0, 0.0).into());
 /// ```
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct Pose {
     /// Per node, its translation from its parent.
     pub translations: Vec<Vec3>,
@@ -48,9 +48,36 @@ pub struct Pose {
     /// keeps the file's matrix, which a translation, rotation and scale
     /// cannot always say (a shear).
     moved: Vec<bool>,
-    /// The scene's nodes, each after its parent: the order world
-    /// transforms are composed in.
-    order: Vec<usize>,
+    /// The scene's nodes, each after its parent, with its parent: the
+    /// order world transforms are composed in.
+    order: Vec<(usize, Option<usize>)>,
+}
+
+impl Clone for Pose {
+    fn clone(&self) -> Self {
+        Pose {
+            translations: self.translations.clone(),
+            rotations: self.rotations.clone(),
+            scales: self.scales.clone(),
+            weights: self.weights.clone(),
+            starts: self.starts.clone(),
+            moved: self.moved.clone(),
+            order: self.order.clone(),
+        }
+    }
+
+    // Field by field, into the room already held: an animator resets
+    // its pose from the rest pose every tick, and a derived `clone_from`
+    // would allocate all seven lists anew each time.
+    fn clone_from(&mut self, from: &Self) {
+        self.translations.clone_from(&from.translations);
+        self.rotations.clone_from(&from.rotations);
+        self.scales.clone_from(&from.scales);
+        self.weights.clone_from(&from.weights);
+        self.starts.clone_from(&from.starts);
+        self.moved.clone_from(&from.moved);
+        self.order.clone_from(&from.order);
+    }
 }
 
 impl Pose {
@@ -77,7 +104,7 @@ impl Pose {
             if pose.order.len() == n {
                 break;
             }
-            pose.order.push(i);
+            pose.order.push((i, node.parent));
             stack.extend(node.children.iter().rev());
         }
         for node in &model.nodes {
@@ -225,13 +252,23 @@ impl Pose {
     pub fn world_into(&self, model: &Model, root: Affine3A, out: &mut Vec<Affine3A>) {
         out.clear();
         out.resize(model.nodes.len(), Affine3A::IDENTITY);
-        for &i in &self.order {
-            let parent = match model.nodes.get(i).and_then(|n| n.parent) {
-                Some(p) => out.get(p).copied().unwrap_or(root),
-                None => root,
+        for &(i, parent) in &self.order {
+            let parent = parent.and_then(|p| out.get(p)).copied().unwrap_or(root);
+            let local = match (self.moved.get(i), model.nodes.get(i)) {
+                (Some(false), Some(n)) => n.transform,
+                _ => match (
+                    self.scales.get(i),
+                    self.rotations.get(i),
+                    self.translations.get(i),
+                ) {
+                    (Some(&s), Some(&r), Some(&t)) => {
+                        Affine3A::from_scale_rotation_translation(s, r, t)
+                    }
+                    _ => Affine3A::IDENTITY,
+                },
             };
             if let Some(w) = out.get_mut(i) {
-                *w = parent * self.local(model, i);
+                *w = parent * local;
             }
         }
     }
