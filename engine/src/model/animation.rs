@@ -204,7 +204,15 @@ impl<T: Keyed> Keys<T> {
     /// key's after it. `None` when there are no keys, or too few values
     /// for them (keys read from a file always have enough).
     pub fn sample(&self, time: f32) -> Option<T> {
-        self.sample_at(span(&self.times, time)?, 1, 0)
+        let span = span(&self.times, time)?;
+        // Straight between two keys, the commonest case, without the
+        // general path's strides.
+        if let (Interpolation::Linear, Span::Between { k, s, .. }) = (self.interpolation, span)
+            && let Some(&[a, b]) = self.values.get(k..k + 2)
+        {
+            return Some(T::linear(a, b, s));
+        }
+        self.sample_at(span, 1, 0)
     }
 
     /// Element `j` of the `width` values a key holds (a morph channel's
