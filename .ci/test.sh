@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite: formatting, lints, docs, every test, and a build of
-# the benches so they never rot. Installs what is missing first.
+# the benches and fuzz targets so they never rot. Installs what is missing first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source .ci/setup.sh
@@ -25,4 +25,10 @@ echo "== stress example, headless, a short run"
 cargo run --quiet --example stress -- --sprites 1000 --frames 10 --headless | grep -q "^stress: 1000 sprites, mean"
 echo "== cargo bench --no-run"
 cargo bench --workspace --no-run --quiet
+echo "== the fuzz targets build (they are their own workspace, on nightly)"
+if cargo +nightly --version >/dev/null 2>&1; then
+  (cd fuzz && cargo +nightly check --quiet --bins)
+else
+  echo "no nightly toolchain here: the fuzz targets are not checked"
+fi
 echo "== all checks passed"

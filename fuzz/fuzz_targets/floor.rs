@@ -10,8 +10,9 @@ fuzz_target!(|data: &[u8]| {
     match zoetrope::behaviour::Floor::parse("fuzz.floor", &text) {
         Ok(mut floor) => {
             let _ = floor.route(Vec2::ZERO, Vec2::new(300.0, 200.0));
-            if !floor.boxes().is_empty() {
-                floor.set_locked(0, true);
+            let first = floor.boxes().first().map(|b| b.name.clone());
+            if let Some(id) = first.and_then(|name| floor.find(&name)) {
+                floor.set_locked(id, true);
                 let _ = floor.route(Vec2::new(10.0, 10.0), Vec2::new(-50.0, 400.0));
             }
         }
