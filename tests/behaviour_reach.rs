@@ -108,6 +108,12 @@ fn a_point_in_reach_is_reached_where_it_stands() {
     }
     let hero = &stage.actors[0];
     assert_eq!(hero.pos, Vec2::ZERO, "no step needed");
+    // Printed, the arm names its model and joints, not all it holds.
+    let printed = format!("{:?}", hero.arm.as_ref().unwrap());
+    assert!(
+        printed.starts_with("Arm { model: \"skeleton\", joints: [1, 2, 3]"),
+        "{printed}"
+    );
     assert_eq!(hero.status, Status::Succeeded);
     let (at, pose) = hand(&stage);
     assert!(at.distance(point) < 1e-3, "hand at {at}");

@@ -3,6 +3,9 @@
 //! towards the pole; out of reach it points straight at it; and a knee
 //! limited to a small bend stops short, inside its limit, saying so.
 
+#[path = "support/gltf.rs"]
+mod gltf_writer;
+
 use zoetrope::glam::{Affine3A, Quat, Vec3};
 use zoetrope::model::{Limit, Limits, Model, Pose, Reach, look_at, two_bone};
 
@@ -438,4 +441,57 @@ fn a_chain_of_joints_reaches_under_its_limits() {
         Affine3A::IDENTITY,
     );
     assert!(r.reached, "reachable without the limits: {r:?}");
+}
+
+/// A leg written as a file, its knee's limit in the node's extras (and
+/// the hip's extras saying something else): read into `Model::limits`,
+/// where `Limits::new` starts; a limits file's line for the knee replaces
+/// it; a mistake in the extras is an error naming the node, at its
+/// column.
+#[test]
+fn limits_are_read_from_node_extras() {
+    use serde_json::json;
+    let leg = |knee_extras: serde_json::Value| {
+        let mut w = gltf_writer::Writer::new();
+        let foot = w.node(json!({"name": "foot", "translation": [0.0, -0.5, 0.0]}));
+        let knee = w.node(json!({"name": "knee", "translation": [0.0, -0.5, 0.0],
+            "children": [foot], "extras": knee_extras}));
+        let hip = w.node(json!({"name": "hip", "translation": [0.0, 1.0, 0.0],
+            "children": [knee], "extras": {"note": "not a limit"}}));
+        w.root(hip);
+        Model::from_bytes(&w.glb(), "leg.glb", None)
+    };
+    let model = leg(json!({"limit": "hinge axis 1 0 0 range -2.4 0"})).unwrap();
+    let hinge = Limit::Hinge {
+        axis: Vec3::X,
+        min: -2.4,
+        max: 0.0,
+    };
+    assert_eq!(model.limits, [(1, hinge)]);
+    assert_eq!(Limits::new(&model).get(1), Some(hinge));
+    assert_eq!(
+        Limits::new(&model).get(2),
+        None,
+        "the hip's extras hold none"
+    );
+    // A limits file's line replaces it, and is not "limited twice".
+    let file = Limits::parse(&model, "leg.limits", "hinge knee axis 1 0 0 range -1 0\n").unwrap();
+    assert_eq!(
+        file.get(1),
+        Some(Limit::Hinge {
+            axis: Vec3::X,
+            min: -1.0,
+            max: 0.0
+        })
+    );
+    let err = |extras| leg(extras).unwrap_err().to_string();
+    let e = err(json!({"limit": "hinge axis 0 0 0 range 0 1"}));
+    assert!(
+        e.contains("leg.glb: node 1's extras.limit:1:1") && e.contains("the axis is no direction"),
+        "{e}"
+    );
+    let e = err(json!({"limit": "hinge axis 1 0 0 range 0"}));
+    assert!(e.contains("node 1's extras.limit:1:"), "{e}");
+    let e = err(json!({"limit": 3}));
+    assert!(e.contains("node 1's extras.limit is not a string"), "{e}");
 }

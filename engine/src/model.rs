@@ -124,6 +124,11 @@ pub struct Model {
     /// the nodes that name them
     /// ([`Renderer::pose_skins`](crate::Renderer::pose_skins)).
     pub skins: Vec<Skin>,
+    /// Joint limits the file declares in its nodes' `extras`
+    /// (`{"limit": "hinge axis 1 0 0 range -2.4 0"}`, a limits file's
+    /// line without the joint's name: see [`Limits::parse`]), by node
+    /// index: where [`Limits::new`] starts.
+    pub limits: Vec<(usize, Limit)>,
 }
 
 /// A glTF mesh: parts that each have their own material.

@@ -14,7 +14,7 @@ use crate::model::{self, Limits, Model, Pose, Reach};
 /// The stage judges from the arm's [`rest`](Arm::rest) pose whether a
 /// stance reaches a point; the game bends its animated pose the same way
 /// each tick with [`Actor::pose_reach`](super::Actor::pose_reach).
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct Arm {
     /// The actor's model, in its own frame: the feet at the origin,
     /// facing +Z, +Y up (glTF's way).
@@ -29,6 +29,18 @@ pub struct Arm {
     pub pole: Vec3,
     /// The pose reaches are judged from: the model at rest unless set.
     pub rest: Pose,
+}
+
+// By hand: an actor (and a stage) printed for a message should not
+// print the whole model and its rest pose.
+impl std::fmt::Debug for Arm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Arm")
+            .field("model", &self.model.path)
+            .field("joints", &self.joints)
+            .field("pole", &self.pole)
+            .finish_non_exhaustive()
+    }
 }
 
 impl Arm {

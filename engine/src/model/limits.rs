@@ -122,13 +122,18 @@ pub struct Limits {
 }
 
 impl Limits {
-    /// No limits yet, for `model`'s nodes.
+    /// The limits `model`'s file declares in its nodes' extras
+    /// ([`Model::limits`]; none for most files), for its nodes.
     pub fn new(model: &Model) -> Limits {
         let rest = Pose::rest(model);
-        Limits {
+        let mut limits = Limits {
             by_node: vec![None; model.nodes.len()],
             rest: rest.rotations,
+        };
+        for &(node, limit) in &model.limits {
+            limits.set(node, limit);
         }
+        limits
     }
 
     /// Limits node `node` (nothing for a node the model lacks).
@@ -199,7 +204,8 @@ impl Limits {
     /// quoted string for a name with other characters), angles in
     /// radians, axes in the joint's own space at rest; `#` comments,
     /// errors by line and column (a joint the model lacks, a reversed
-    /// range, a joint named twice).
+    /// range, a joint named twice). What it says of a joint replaces what
+    /// the file's extras said ([`Model::limits`]).
     ///
     /// ```text
     /// # kind  joint     what
@@ -215,6 +221,7 @@ impl Limits {
         use crate::source::{Cursor, Diagnostics, Tok, lex};
         let mut errors = Diagnostics::default();
         let mut limits = Limits::new(model);
+        let mut named = vec![false; model.nodes.len()];
         for (i, line) in crate::source::lines(text) {
             let tokens = lex(i + 1, line, &mut errors);
             let Some(kind) = tokens.first() else {
@@ -240,76 +247,113 @@ impl Limits {
                 errors.at(joint, format!("{} has no node named {name:?}", model.path));
                 continue;
             };
-            if limits.get(node).is_some() {
+            if std::mem::replace(&mut named[node], true) {
                 errors.at(joint, format!("{name:?} is limited twice"));
                 continue;
             }
-            let mut numbers = |c: &mut Cursor<'_>, word: &str, what: &str, n: usize| {
-                c.keyword(word, &mut errors)?;
-                let mut out = [0.0f32; 3];
-                for slot in out.iter_mut().take(n) {
-                    *slot = c.number(what, &mut errors)? as f32;
-                }
-                Some(out)
-            };
-            let limit = match kind.keyword().as_deref() {
-                Some("FIXED") => Some(Limit::Fixed),
-                Some("HINGE") => (|| {
-                    let axis = numbers(&mut c, "AXIS", "the axis's x, y and z", 3)?;
-                    let [min, max, _] = numbers(&mut c, "RANGE", "the least and most turn", 2)?;
-                    Some(Limit::Hinge {
-                        axis: Vec3::from(axis),
-                        min,
-                        max,
-                    })
-                })(),
-                Some("BALL") => (|| {
-                    let axis = numbers(&mut c, "AXIS", "the bone's x, y and z", 3)?;
-                    let [cone, _, _] = numbers(&mut c, "CONE", "the cone's angle", 1)?;
-                    let [twist_min, twist_max, _] =
-                        numbers(&mut c, "TWIST", "the least and most twist", 2)?;
-                    Some(Limit::Ball {
-                        axis: Vec3::from(axis),
-                        cone,
-                        twist_min,
-                        twist_max,
-                    })
-                })(),
-                _ => {
-                    errors.at(
-                        kind,
-                        format!(
-                            "expected `hinge`, `ball` or `fixed`, found {}",
-                            kind.describe()
-                        ),
-                    );
-                    continue;
-                }
-            };
-            let Some(limit) = limit else {
-                continue;
-            };
-            c.end(&mut errors);
-            let bad = match limit {
-                Limit::Hinge { axis, min, max } => (axis.length_squared() == 0.0)
-                    .then_some("the axis is no direction")
-                    .or((min > max).then_some("the range's least turn is past its most")),
-                Limit::Ball {
-                    axis,
-                    cone,
-                    twist_min,
-                    twist_max,
-                } => (axis.length_squared() == 0.0)
-                    .then_some("the axis is no direction")
-                    .or((cone < 0.0).then_some("the cone's angle is below 0"))
-                    .or((twist_min > twist_max).then_some("the least twist is past the most")),
-                Limit::Fixed => None,
-            };
-            match bad {
-                Some(why) => errors.at(kind, why),
-                None => limits.set(node, limit),
+            if let Some(limit) = read_limit(kind, &mut c, &mut errors) {
+                limits.set(node, limit);
             }
         }
         errors.finish(file, text, limits)
     }
+}
+
+/// One limit from the words after its kind (`kind`, then `c` at what
+/// follows the joint: `axis 1 0 0 range -2.4 0`), checked; `None`, with
+/// the mistake in `errors`, when it is not one.
+fn read_limit(
+    kind: &crate::source::Token,
+    c: &mut crate::source::Cursor<'_>,
+    errors: &mut crate::source::Diagnostics,
+) -> Option<Limit> {
+    use crate::source::Cursor;
+    let mut numbers = |c: &mut Cursor<'_>, word: &str, what: &str, n: usize| {
+        c.keyword(word, errors)?;
+        let mut out = [0.0f32; 3];
+        for slot in out.iter_mut().take(n) {
+            *slot = c.number(what, errors)? as f32;
+        }
+        Some(out)
+    };
+    let limit = match kind.keyword().as_deref() {
+        Some("FIXED") => Some(Limit::Fixed),
+        Some("HINGE") => (|| {
+            let axis = numbers(c, "AXIS", "the axis's x, y and z", 3)?;
+            let [min, max, _] = numbers(c, "RANGE", "the least and most turn", 2)?;
+            Some(Limit::Hinge {
+                axis: Vec3::from(axis),
+                min,
+                max,
+            })
+        })(),
+        Some("BALL") => (|| {
+            let axis = numbers(c, "AXIS", "the bone's x, y and z", 3)?;
+            let [cone, _, _] = numbers(c, "CONE", "the cone's angle", 1)?;
+            let [twist_min, twist_max, _] = numbers(c, "TWIST", "the least and most twist", 2)?;
+            Some(Limit::Ball {
+                axis: Vec3::from(axis),
+                cone,
+                twist_min,
+                twist_max,
+            })
+        })(),
+        _ => {
+            errors.at(
+                kind,
+                format!(
+                    "expected `hinge`, `ball` or `fixed`, found {}",
+                    kind.describe()
+                ),
+            );
+            return None;
+        }
+    }?;
+    c.end(errors);
+    let bad = match limit {
+        Limit::Hinge { axis, min, max } => (axis.length_squared() == 0.0)
+            .then_some("the axis is no direction")
+            .or((min > max).then_some("the range's least turn is past its most")),
+        Limit::Ball {
+            axis,
+            cone,
+            twist_min,
+            twist_max,
+        } => (axis.length_squared() == 0.0)
+            .then_some("the axis is no direction")
+            .or((cone < 0.0).then_some("the cone's angle is below 0"))
+            .or((twist_min > twist_max).then_some("the least twist is past the most")),
+        Limit::Fixed => None,
+    };
+    match bad {
+        Some(why) => {
+            errors.at(kind, why);
+            None
+        }
+        None => Some(limit),
+    }
+}
+
+/// The limit a node's glTF `extras` declare (`{"limit": "hinge axis 1 0
+/// 0 range -2.4 0"}`: a limits file's line without the joint's name),
+/// its mistakes placed in `text` as a limits file's are, under the name
+/// `place`.
+pub(super) fn parse_extra(place: &str, text: &str) -> Result<Limit, crate::source::SourceError> {
+    use crate::source::{Cursor, Diagnostics, lex};
+    let mut errors = Diagnostics::default();
+    let tokens = lex(1, text, &mut errors);
+    let limit = match tokens.first() {
+        Some(kind) => {
+            let mut c = Cursor::new(&tokens, 1, text);
+            c.next();
+            read_limit(kind, &mut c, &mut errors)
+        }
+        None => {
+            Cursor::new(&tokens, 1, text).expected("`hinge`, `ball` or `fixed`", &mut errors);
+            None
+        }
+    };
+    errors
+        .finish(place, text, limit)
+        .map(|l| l.unwrap_or(Limit::Fixed))
 }

@@ -184,6 +184,7 @@ pub(super) fn from_bytes<R: Send>(
         lights,
         animations,
         skins,
+        limits: joint_limits(doc, path)?,
     };
     super::skin::check_joints(&model).map_err(|w| ModelError::data(path, w))?;
     super::pose::check_weights(&model).map_err(|w| ModelError::data(path, w))?;
@@ -422,6 +423,39 @@ fn percent_decode(s: &str) -> String {
         }
     }
     String::from_utf8_lossy(&out).into_owned()
+}
+
+/// The joint limits the nodes' `extras` declare (`{"limit": "hinge axis
+/// 1 0 0 range -2.4 0"}`), by node; a mistake in one is an error naming
+/// the node, at its column.
+fn joint_limits(
+    doc: &gltf::Document,
+    path: &str,
+) -> Result<Vec<(usize, super::Limit)>, ModelError> {
+    let mut out = Vec::new();
+    for n in doc.nodes() {
+        let Some(raw) = n.extras() else {
+            continue;
+        };
+        let place = format!("node {}'s extras.limit", n.index());
+        // Extras are the file's own business: only a `limit` member is
+        // read, and extras that are not an object say nothing to us.
+        let value: gltf::json::Value =
+            gltf::json::deserialize::from_str(raw.get()).unwrap_or_default();
+        let Some(limit) = value.get("limit") else {
+            continue;
+        };
+        let Some(text) = limit.as_str() else {
+            return Err(ModelError::data(
+                path,
+                format!("{place} is not a string like \"hinge axis 1 0 0 range -2.4 0\""),
+            ));
+        };
+        let limit = super::limits::parse_extra(&place, text)
+            .map_err(|e| ModelError::data(path, e.to_string()))?;
+        out.push((n.index(), limit));
+    }
+    Ok(out)
 }
 
 /// The node tree: names made unique, parents set, cycles and nodes with
