@@ -197,3 +197,36 @@ fn started_sounds_are_a_bounded_history() {
         "{n}"
     );
 }
+
+/// Spatial sound on the mock backend: a listener at the camera, emitters
+/// placed and moved, sounds played from them (through kira's spatial
+/// tracks) and, from an emitter never placed, as plain sounds.
+#[test]
+fn sounds_play_from_their_emitters() {
+    use zoetrope::glam::{Quat, Vec3};
+    let mut audio = mock();
+    audio.load_bytes("step", "step.wav", beep(300.0)).unwrap();
+    // An emitter placed before the listener exists gets its track once
+    // it is placed again.
+    audio.set_emitter("hero", Vec3::new(3.0, 0.0, 0.0));
+    audio.set_listener(Vec3::new(0.0, 4.0, 8.0), Quat::from_rotation_y(0.3));
+    assert_eq!(
+        audio.listener(),
+        Some((Vec3::new(0.0, 4.0, 8.0), Quat::from_rotation_y(0.3)))
+    );
+    for tick in 0..30 {
+        let x = 3.0 - tick as f32 * 0.1;
+        audio.set_emitter("hero", Vec3::new(x, 0.0, 0.0));
+        if tick % 10 == 0 {
+            assert!(audio.play_at("step", "hero"));
+        }
+        let backend = audio.backend_mut().unwrap();
+        backend.on_start_processing();
+        backend.process();
+    }
+    assert!((audio.emitter("hero").unwrap() - Vec3::new(0.1, 0.0, 0.0)).length() < 1e-5);
+    assert!(audio.play_at("step", "nobody"));
+    assert!(!audio.play_at("never loaded", "hero"));
+    assert_eq!(audio.emitter("nobody"), None);
+    assert_eq!(audio.started(), ["step", "step", "step", "step"]);
+}

@@ -239,3 +239,58 @@ fn commands_read_a_reach() {
     let err = "10 hero reach 12 1.6\n".parse::<Commands>().unwrap_err();
     assert!(err.to_string().contains("1:"), "{err}");
 }
+
+/// On a stage in metres, a gift is handed over a step apart — both radii
+/// and two-thirds of them again — not the 20 units Meadow's pixel-sized
+/// people keep; and `sync_ground` stands each actor's segment on the
+/// ground, turned to its heading, and hides a carried item's.
+#[test]
+fn a_metre_stage_gives_at_arm_s_length_and_stands_on_the_ground() {
+    use zoetrope::DisplayFile;
+    use zoetrope::behaviour::Item;
+    let mut stage = stage(human);
+    stage.actors[0].radius = 0.35;
+    stage.actors[0].inventory.push("apple".into());
+    let mut farmer = Actor::new("farmer", Vec2::new(5.0, 0.0)).drawn_by("farmer");
+    farmer.radius = 0.35;
+    stage.add_actor(farmer);
+    stage.add_item(Item::new("apple", Vec2::new(9.0, 9.0), Vec2::new(9.0, 9.0)).drawn_by("apple"));
+    stage.actors[0].segment = Some("hero".into());
+    let hero = stage.actor("hero").unwrap();
+    stage.command(
+        hero,
+        Goal::Give {
+            item: "apple".into(),
+            to: "farmer".into(),
+        },
+    );
+    let mut events = Vec::new();
+    for _ in 0..400 {
+        stage.tick(&mut events);
+    }
+    assert_eq!(stage.actors[1].inventory, ["apple"], "{events:?}");
+    let apart = stage.actors[0].pos.distance(stage.actors[1].pos);
+    assert!((apart - 0.7 * 5.0 / 3.0).abs() < 0.05, "{apart}");
+
+    let mut file = DisplayFile::new();
+    for name in ["hero", "farmer", "apple"] {
+        file.put(name, []);
+    }
+    stage.actors[0].pos = Vec2::new(2.0, 3.0);
+    stage.actors[0].heading = 0.0;
+    stage.items[0].holder = None;
+    stage.sync_ground(&mut file);
+    let placed = file.row("hero").unwrap().attributes.transform;
+    assert!((Vec3::from(placed.translation) - Vec3::new(2.0, 0.0, 3.0)).length() < 1e-6);
+    // Heading 0 is the floor's +x: the model's +Z turns to the world's +X.
+    assert!((placed.transform_vector3(Vec3::Z) - Vec3::X).length() < 1e-6);
+    let apple = file.row("apple").unwrap();
+    assert!(apple.attributes.visible);
+    assert!(
+        (Vec3::from(apple.attributes.transform.translation) - Vec3::new(9.0, 0.0, 9.0)).length()
+            < 1e-6
+    );
+    stage.items[0].holder = Some(hero);
+    stage.sync_ground(&mut file);
+    assert!(!file.row("apple").unwrap().attributes.visible);
+}

@@ -393,6 +393,34 @@ pub fn write_png(
     write_file(path, &bytes.into_inner())
 }
 
+/// Saves `image` (the frame of `tick`) as every screenshot in `due`
+/// whose tick has come, making their folders, and keeps the rest in
+/// `due`: what a game's [`Game::captured`] does with the shots it asked
+/// for (F12). Returns each saved path, or why it could not be.
+pub fn save_due_screenshots(
+    due: &mut Vec<(u64, PathBuf)>,
+    tick: u64,
+    image: &image::RgbaImage,
+) -> Vec<Result<PathBuf, AppError>> {
+    let (now, later): (Vec<_>, Vec<_>) = std::mem::take(due)
+        .into_iter()
+        .partition(|(t, _)| *t <= tick);
+    *due = later;
+    now.into_iter()
+        .map(|(_, path)| {
+            let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
+            folder
+                .map_or(Ok(()), std::fs::create_dir_all)
+                .map_err(|source| AppError::Write {
+                    path: path.display().to_string(),
+                    source,
+                })
+                .and_then(|()| write_png(&path, image))
+                .map(|()| path)
+        })
+        .collect()
+}
+
 /// The command line every game gets, for [`RunOptions::run`]: play in a
 /// window, or headless; replay recorded input; record this run's.
 ///

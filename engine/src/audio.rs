@@ -9,8 +9,11 @@
 use std::collections::HashMap;
 use std::path::Path;
 
+use glam::{Quat, Vec3};
 use kira::backend::{Backend, DefaultBackend};
+use kira::listener::ListenerHandle;
 use kira::sound::static_sound::{StaticSoundData, StaticSoundHandle};
+use kira::track::{SpatialTrackBuilder, SpatialTrackDistances, SpatialTrackHandle};
 use kira::{AudioManager, AudioManagerSettings, Decibels, Tween};
 use thiserror::Error;
 
@@ -76,7 +79,17 @@ pub struct Audio<B: Backend = DefaultBackend> {
     music_volume: f32,
     muted: bool,
     started: Vec<String>,
+    /// Where the ears are, and kira's listener there once one is made.
+    listener: Option<(Vec3, Quat)>,
+    kira_listener: Option<ListenerHandle>,
+    /// Named places sounds come from, and kira's spatial track at each.
+    emitters: HashMap<String, (Vec3, Option<SpatialTrackHandle>)>,
 }
+
+/// How far, in world units, an emitter is heard at full volume, and
+/// where it falls silent (spatial sound, [`Audio::play_at`]): a person's
+/// footsteps across a small garden.
+pub const HEARD_WITHIN: (f32, f32) = (2.0, 40.0);
 
 impl Audio<DefaultBackend> {
     /// Audio on the default output device, or silent (one warning logged)
@@ -161,6 +174,9 @@ impl<B: Backend> Audio<B> {
             music_volume: 1.0,
             muted: false,
             started: Vec::new(),
+            listener: None,
+            kira_listener: None,
+            emitters: HashMap::new(),
         }
     }
 
@@ -228,6 +244,88 @@ impl<B: Backend> Audio<B> {
             Some(m) => m.play(data.clone()).is_ok(),
             None => true,
         }
+    }
+
+    /// Puts the ears at `position`, turned by `orientation` (a camera's:
+    /// looking along its −Z, its +X to the right): what
+    /// [`play_at`](Self::play_at)'s sounds are heard from. Set it each
+    /// tick the camera moves.
+    pub fn set_listener(&mut self, position: Vec3, orientation: Quat) {
+        self.listener = Some((position, orientation));
+        match (&mut self.kira_listener, &mut self.manager) {
+            (Some(l), _) => {
+                l.set_position(position, Tween::default());
+                l.set_orientation(orientation, Tween::default());
+            }
+            (None, Some(m)) => match m.add_listener(position, orientation) {
+                Ok(l) => self.kira_listener = Some(l),
+                Err(e) => log::warn!("zoetrope: no spatial sound ({e})"),
+            },
+            (None, None) => {}
+        }
+    }
+
+    /// Where the ears are ([`set_listener`](Self::set_listener)).
+    pub fn listener(&self) -> Option<(Vec3, Quat)> {
+        self.listener
+    }
+
+    /// Places emitter `name` (a person, a gate) at `position`, making it
+    /// the first time: sounds [`play_at`](Self::play_at) it come from
+    /// there, louder nearer the listener and to the side they are on.
+    pub fn set_emitter(&mut self, name: &str, position: Vec3) {
+        let listener = self.kira_listener.as_ref().map(ListenerHandle::id);
+        let emitter = self
+            .emitters
+            .entry(name.to_owned())
+            .or_insert((position, None));
+        emitter.0 = position;
+        match (&mut emitter.1, &mut self.manager, listener) {
+            (Some(track), _, _) => track.set_position(position, Tween::default()),
+            (None, Some(m), Some(listener)) => {
+                let builder = SpatialTrackBuilder::new().distances(SpatialTrackDistances {
+                    min_distance: HEARD_WITHIN.0,
+                    max_distance: HEARD_WITHIN.1,
+                });
+                match m.add_spatial_sub_track(listener, position, builder) {
+                    Ok(track) => emitter.1 = Some(track),
+                    Err(e) => log::warn!("zoetrope: no spatial track for {name} ({e})"),
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// Where emitter `name` is, if placed.
+    pub fn emitter(&self, name: &str) -> Option<Vec3> {
+        self.emitters.get(name).map(|e| e.0)
+    }
+
+    /// Plays sound `sound` once from emitter `emitter`
+    /// ([`set_emitter`](Self::set_emitter)), heard from the listener;
+    /// without a listener or that emitter (or silent) it plays as
+    /// [`play`](Self::play) does. Returns true when it was started.
+    ///
+    /// ```
+    /// use zoetrope::audio::{Audio, wav_bytes};
+    /// use zoetrope::glam::{Quat, Vec3};
+    ///
+    /// let mut audio: Audio = Audio::silent();
+    /// audio.load_bytes("step", "step.wav", wav_bytes(&[0.0; 441], 44_100))?;
+    /// audio.set_listener(Vec3::new(0.0, 4.0, 8.0), Quat::IDENTITY);
+    /// audio.set_emitter("hero", Vec3::new(1.0, 0.0, 0.0));
+    /// assert!(audio.play_at("step", "hero"));
+    /// assert_eq!(audio.emitter("hero"), Some(Vec3::X));
+    /// assert_eq!(audio.started(), ["step"]);
+    /// # Ok::<(), zoetrope::audio::AudioError>(())
+    /// ```
+    pub fn play_at(&mut self, sound: &str, emitter: &str) -> bool {
+        let track = self.emitters.get_mut(emitter).and_then(|e| e.1.as_mut());
+        let (Some(track), Some(data)) = (track, self.sounds.get(sound)) else {
+            return self.play(sound);
+        };
+        note_started(&mut self.started, sound);
+        track.play(data.clone()).is_ok()
     }
 
     /// Plays sound `sound` whenever [`react`](Self::react) is told of

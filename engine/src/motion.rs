@@ -22,8 +22,10 @@ mod dynamics;
 mod ground;
 pub mod ik;
 mod kinematic;
+mod orbit;
 
 pub use direct::{BouncingBall, Direct, SinePath};
 pub use dynamics::{Body, Force};
 pub use ground::{Follow, GroundMover, move_towards, turn_towards, yaw_of};
 pub use kinematic::Kinematic;
+pub use orbit::Orbit;

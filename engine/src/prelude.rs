@@ -9,7 +9,7 @@ pub use crate::app::{AppConfig, Game, RunOptions};
 pub use crate::asset;
 pub use crate::behaviour::{Actor, ActorId, Floor, Goal, Stage};
 pub use crate::model::{Material, MeshPart, Model};
-pub use crate::motion::{Follow, GroundMover};
+pub use crate::motion::{Follow, GroundMover, Orbit};
 pub use crate::{
     Attributes, Camera2d, Camera3d, Color, DisplayFile, FixedClock, Input, KeyCode, Light,
     LightKind, MouseButton, Primitive, RenderError, Renderer, SegmentError, Sprite, Text, Tick,

@@ -6,6 +6,16 @@ mod profiler;
 
 pub use profiler::{FrameRecord, GpuTiming, Profiler, RING_FRAMES, Span};
 
+/// This process's resident memory in KiB, from `/proc/self/statm`
+/// (Linux; `None` elsewhere): what a soak test prints every so many
+/// frames to see memory stay flat.
+pub fn resident_kib() -> Option<u64> {
+    let statm = std::fs::read_to_string("/proc/self/statm").ok()?;
+    let pages: u64 = statm.split_whitespace().nth(1)?.parse().ok()?;
+    // Pages are 4 KiB on the x86_64 and aarch64 Linux machines games run on.
+    Some(pages * 4)
+}
+
 use std::fmt;
 use std::time::{Duration, Instant};
 

@@ -438,21 +438,13 @@ impl Game for Meadow {
 
     fn captured(&mut self, image: image::RgbaImage) {
         let tick = self.tick;
-        for (_, path) in self.screenshots.iter().filter(|(t, _)| *t <= tick) {
-            let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
-            let saved = folder
-                .map_or(Ok(()), std::fs::create_dir_all)
-                .map_err(|source| zoetrope::app::AppError::Write {
-                    path: path.display().to_string(),
-                    source,
-                })
-                .and_then(|()| zoetrope::app::write_png(path, &image));
+        for saved in zoetrope::app::save_due_screenshots(&mut self.screenshots, tick, &image) {
             match saved {
                 // F12's toast said where; the log and stdout say it too.
-                Ok(()) if folder == Some(Path::new(SCREENSHOTS)) => {
+                Ok(path) if path.parent() == Some(Path::new(SCREENSHOTS)) => {
                     println!("meadow: saved {}", path.display())
                 }
-                Ok(()) => {
+                Ok(path) => {
                     if std::env::var_os("MEADOW_LOG").is_some() {
                         println!("meadow: {tick} saved {}", path.display());
                     }
@@ -460,28 +452,23 @@ impl Game for Meadow {
                 Err(e) => eprintln!("meadow: {e}"),
             }
         }
-        self.screenshots.retain(|(t, _)| *t > tick);
     }
 
     fn frame_done(&mut self, profiler: &Profiler) {
         self.frames += 1;
         if self.soak && self.frames.is_multiple_of(1000) {
-            match resident_kib() {
+            match zoetrope::profile::resident_kib() {
                 Some(kib) => println!("meadow: frame {} rss {kib} KiB", self.frames),
                 None => println!("meadow: frame {} rss unknown", self.frames),
             }
         }
-        if self.overlay {
-            let _ = profiler.overlay(
-                &mut self.file,
-                "overlay",
-                Vec2::new(420.0, 24.0),
-                Vec2::new(210.0, 60.0),
-            );
-            let _ = self.file.set_visibility("overlay", true);
-        } else if self.file.row("overlay").is_some() {
-            let _ = self.file.set_visibility("overlay", false);
-        }
+        let _ = profiler.show_overlay(
+            &mut self.file,
+            "overlay",
+            Vec2::new(420.0, 24.0),
+            Vec2::new(210.0, 60.0),
+            self.overlay,
+        );
     }
 
     fn stopped(&mut self, profiler: &Profiler) {
@@ -489,13 +476,4 @@ impl Game for Meadow {
             self.last_profile = Some((profiler.chrome_trace(), profiler.csv()));
         }
     }
-}
-
-/// This process's resident memory in KiB, from `/proc/self/statm` (Linux;
-/// `None` elsewhere).
-fn resident_kib() -> Option<u64> {
-    let statm = std::fs::read_to_string("/proc/self/statm").ok()?;
-    let pages: u64 = statm.split_whitespace().nth(1)?.parse().ok()?;
-    // Pages are 4 KiB on the x86_64 and aarch64 Linux machines games run on.
-    Some(pages * 4)
 }

@@ -11,28 +11,11 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn meadow(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_meadow"))
-        .current_dir(dir)
-        .args(args)
-        .env("MEADOW_LOG", "1") // the story's steps, one a line
-        .output()
-        .expect("meadow runs");
-    let stderr = String::from_utf8_lossy(&out.stderr)
-        .lines()
-        .filter(|l| !l.starts_with("ALSA lib")) // alsa-lib's own noise without a sound card
-        .collect::<Vec<_>>()
-        .join("\n");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr,
-    )
+    support::run_logged(env!("CARGO_BIN_EXE_meadow"), dir, args, "MEADOW_LOG")
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("meadow-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    support::scratch_dir("meadow", name)
 }
 
 fn repo() -> PathBuf {
@@ -524,17 +507,7 @@ fn short_run_writes_its_profile() {
 fn memory_stays_flat_in_a_long_run() {
     let (code, out, err) = meadow(&repo(), &["--headless", "--frames", "4000", "--soak"]);
     assert_eq!(code, 0, "{out}\n{err}");
-    let rss: Vec<(u64, u64)> = out
-        .lines()
-        .filter_map(|l| l.strip_prefix("meadow: frame "))
-        .filter_map(|l| {
-            let (frame, rest) = l.split_once(" rss ")?;
-            Some((
-                frame.parse().ok()?,
-                rest.strip_suffix(" KiB")?.parse().ok()?,
-            ))
-        })
-        .collect();
+    let rss = support::soak_lines("meadow", &out);
     assert_eq!(
         rss.iter().map(|r| r.0).collect::<Vec<_>>(),
         [1000, 2000, 3000, 4000],

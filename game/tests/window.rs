@@ -288,6 +288,79 @@ fn a_lost_device_in_a_window_is_replaced() {
     window_frames_match(110, "lost", &[600, 700], &["--lose-device", "590"]);
 }
 
+/// Orchard's window shows what its headless run shows: the walkthrough
+/// in a 1280x720 window, one step a frame, gives at the start, the reach
+/// for the apple and the end screen the frames of Orchard's headless
+/// references (checked by game/tests/orchard.rs) within the golden
+/// tolerance; and the run ends by itself at the end screen.
+#[test]
+fn orchard_window_frames_are_the_headless_frames() {
+    if !window_tools(&["Xvfb", "xdotool"]) {
+        return;
+    }
+    let _one = one_window();
+    let (display, _xvfb) = xvfb(130, "1400x800x24");
+    let _ = Command::new("xdotool")
+        .env("DISPLAY", &display)
+        .args(["mousemove", "1390", "790"])
+        .status();
+    let work = std::env::temp_dir().join(format!("orchard-window-{}", std::process::id()));
+    std::fs::create_dir_all(&work).unwrap();
+    let replay = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../assets/orchard/walkthrough.replay"
+    );
+    let ticks = [
+        (10, "orchard_start"),
+        (258, "orchard_reach"),
+        (1247, "orchard_end"),
+    ];
+    let mut args = vec![
+        "--replay".to_owned(),
+        replay.to_owned(),
+        "--fixed-frames".into(),
+    ];
+    for (t, _) in ticks {
+        args.extend(["--screenshot".into(), format!("{t}:window{t}.png")]);
+    }
+    let mut app = Killed(
+        Command::new(env!("CARGO_BIN_EXE_orchard"))
+            .current_dir(&work)
+            .args(&args)
+            .env("DISPLAY", &display)
+            .env_remove("WAYLAND_DISPLAY")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("start orchard"),
+    );
+    let deadline = Instant::now() + Duration::from_secs(300);
+    let status = loop {
+        if let Some(status) = app.0.try_wait().unwrap() {
+            break status;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "orchard's window run did not end"
+        );
+        std::thread::sleep(Duration::from_millis(200));
+    };
+    let mut said = String::new();
+    if let Some(mut out) = app.0.stdout.take() {
+        let _ = std::io::Read::read_to_string(&mut out, &mut said);
+    }
+    assert!(status.success(), "{said}");
+    // It ran in the window, not the headless fallback.
+    assert!(!said.contains("no display"), "{said}");
+    for (t, name) in ticks {
+        let shot = image::open(work.join(format!("window{t}.png")))
+            .unwrap_or_else(|e| panic!("tick {t}: {e}; orchard said: {said}"))
+            .to_rgba8();
+        support::check(name, &shot);
+    }
+    std::fs::remove_dir_all(&work).ok();
+}
+
 /// Plays the walkthrough in a window on display `:first` (or the next
 /// free one), one 1/60 s step a frame, with `extra` options, and checks
 /// its frames at `ticks` against the headless references.

@@ -263,3 +263,55 @@ pub fn xvfb(first: u32, screen: &str) -> (String, Killed) {
     std::thread::sleep(std::time::Duration::from_millis(500));
     (display, server)
 }
+
+/// Runs the program `exe` in `dir` with `args` and the environment
+/// variable `log` set (a game's story log, one step a line): its exit
+/// code, stdout and stderr (without alsa-lib's own noise when there is
+/// no sound card).
+pub fn run_logged(
+    exe: &str,
+    dir: &std::path::Path,
+    args: &[&str],
+    log: &str,
+) -> (i32, String, String) {
+    let out = Command::new(exe)
+        .current_dir(dir)
+        .args(args)
+        .env(log, "1")
+        .output()
+        .unwrap_or_else(|e| panic!("{exe} runs: {e}"));
+    let stderr = String::from_utf8_lossy(&out.stderr)
+        .lines()
+        .filter(|l| !l.starts_with("ALSA lib"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr,
+    )
+}
+
+/// A fresh folder `{prefix}-{name}-{pid}` under the system's temporary
+/// folder.
+pub fn scratch_dir(prefix: &str, name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("{prefix}-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The `{game}: frame N rss K KiB` lines a game's `--soak` run prints:
+/// (frame, resident KiB) in order.
+pub fn soak_lines(game: &str, out: &str) -> Vec<(u64, u64)> {
+    let prefix = format!("{game}: frame ");
+    out.lines()
+        .filter_map(|l| l.strip_prefix(prefix.as_str()))
+        .filter_map(|l| {
+            let (frame, rest) = l.split_once(" rss ")?;
+            Some((
+                frame.parse().ok()?,
+                rest.strip_suffix(" KiB")?.parse().ok()?,
+            ))
+        })
+        .collect()
+}

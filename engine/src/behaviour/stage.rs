@@ -341,6 +341,25 @@ impl Stage {
         }
     }
 
+    /// [`sync`](Self::sync) for a 3D stage whose floor is the ground
+    /// (floor point (x, y) is world (x, 0, y), +Y up): actors' segments
+    /// stand at [`Actor::root`], turned to their heading; items' lie on
+    /// the ground where they are, hidden while carried. Segments that do
+    /// not exist are skipped.
+    pub fn sync_ground(&self, file: &mut DisplayFile) {
+        for item in &self.items {
+            if let Some(seg) = &item.segment {
+                let _ = file.set_visibility(seg, item.holder.is_none());
+                let _ = file.set_transform(seg, ground_root(item.pos, std::f32::consts::FRAC_PI_2));
+            }
+        }
+        for actor in &self.actors {
+            if let Some(seg) = &actor.segment {
+                let _ = file.set_transform(seg, actor.root());
+            }
+        }
+    }
+
     fn item_index(&self, name: &str) -> Option<ItemId> {
         self.items
             .iter()

@@ -49,6 +49,9 @@ fn ellipse_points(
         .collect()
 }
 
+/// The backing of a [`Primitive::caption`]: a dark, mostly opaque blue.
+const CAPTION_BACKING: Color = Color::rgba(20, 20, 30, 190);
+
 impl Primitive {
     /// A filled circle about `center`, with as many sides as keep its
     /// outline within a quarter unit of round.
@@ -86,6 +89,41 @@ impl Primitive {
             ellipse_points(center, Vec2::splat(radius), rotation, TAU, n, true),
             color,
         )
+    }
+
+    /// A line of text on a rounded dark backing, centred on `x` with its
+    /// top at `y`, `height` units tall, moved sideways as little as keeps
+    /// it 4 units inside a screen `width` wide: speech over a head, a
+    /// label over a thing. The backing first, then the text.
+    ///
+    /// ```
+    /// use zoetrope::{Color, Primitive};
+    ///
+    /// // Spoken at the screen's right edge: kept inside it.
+    /// let [_, text] = Primitive::caption("Hello!", 318.0, 20.0, 8.0, Color::WHITE, 320.0);
+    /// let Primitive::Text(t) = text else { unreachable!() };
+    /// assert_eq!(t.transform.translation.x, 320.0 - 4.0 - 6.0 * 8.0);
+    /// ```
+    pub fn caption(
+        text: &str,
+        x: f32,
+        y: f32,
+        height: f32,
+        color: Color,
+        width: f32,
+    ) -> [Primitive; 2] {
+        let w = text.chars().count() as f32 * height;
+        let left = (x - w / 2.0).clamp(4.0, (width - 4.0 - w).max(4.0));
+        let pad = height / 2.0;
+        [
+            Primitive::rounded_rect(
+                Vec2::new(left - pad, y - pad),
+                Vec2::new(w + 2.0 * pad, height + 2.0 * pad),
+                3.0,
+                CAPTION_BACKING,
+            ),
+            Primitive::text(text, Vec2::new(left, y), height, color),
+        ]
     }
 
     /// A filled rectangle (top-left `pos`, `size`) with corners rounded to

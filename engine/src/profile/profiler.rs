@@ -366,6 +366,28 @@ impl Profiler {
         out
     }
 
+    /// [`overlay`](Self::overlay) while `shown`, drawn anew each frame;
+    /// segment `name` hidden otherwise (left alone if it was never
+    /// made): what a game's frame-time key (F3) does, from
+    /// [`Game::frame_done`](crate::app::Game::frame_done).
+    pub fn show_overlay(
+        &self,
+        file: &mut DisplayFile,
+        name: &str,
+        origin: Vec2,
+        size: Vec2,
+        shown: bool,
+    ) -> Result<(), SegmentError> {
+        if shown {
+            self.overlay(file, name, origin, size)?;
+            file.set_visibility(name, true)
+        } else if file.row(name).is_some() {
+            file.set_visibility(name, false)
+        } else {
+            Ok(())
+        }
+    }
+
     /// Draws the recent frame times as a graph into segment `name` (made or
     /// replaced) in the [screen layer](crate::Attributes::screen): frame
     /// times joined by a line, labelled guides at 16.7 ms (60 Hz) and

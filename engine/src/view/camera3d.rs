@@ -137,6 +137,33 @@ impl Camera3d {
         (near, dir)
     }
 
+    /// Where world point `p` shows in a `size` target, in window pixels
+    /// (y down) — [`ray`](Self::ray)'s inverse: speech over a head, a
+    /// label on a thing. `None` when `p` is behind the eye (or on its
+    /// plane); a point off screen gives pixels outside the target.
+    ///
+    /// ```
+    /// use zoetrope::glam::{UVec2, Vec2, Vec3};
+    /// use zoetrope::Camera3d;
+    ///
+    /// let camera = Camera3d::perspective(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 1.0);
+    /// let size = UVec2::new(200, 100);
+    /// assert!((camera.project(Vec3::ZERO, size).unwrap() - Vec2::new(100.0, 50.0)).length() < 1e-3);
+    /// assert_eq!(camera.project(Vec3::new(0.0, 0.0, 9.0), size), None);
+    /// ```
+    pub fn project(&self, p: Vec3, size: UVec2) -> Option<Vec2> {
+        let clip = self.clip_from_world(size) * p.extend(1.0);
+        if clip.w <= 1e-6 || !clip.is_finite() {
+            return None;
+        }
+        let ndc = clip.truncate() / clip.w;
+        let size = size.max(UVec2::ONE).as_vec2();
+        Some(Vec2::new(
+            (ndc.x + 1.0) * 0.5 * size.x,
+            (1.0 - ndc.y) * 0.5 * size.y,
+        ))
+    }
+
     /// Turns the eye round the target: `yaw` about the up axis, `pitch`
     /// towards it (radians), keeping the distance. Pitch stops short of
     /// straight up or down.

@@ -14,17 +14,7 @@ const BACKING: Color = Color::rgba(20, 20, 30, 190);
 /// `text` centred on `x` at height `y` with a dark box behind it, kept
 /// inside the screen.
 fn line_with_backing(text: &str, x: f32, y: f32, color: Color) -> [Primitive; 2] {
-    let w = text.chars().count() as f32 * CHAR;
-    let left = (x - w / 2.0).clamp(4.0, SCREEN.x - 4.0 - w).max(4.0);
-    [
-        Primitive::rounded_rect(
-            Vec2::new(left - 4.0, y - 4.0),
-            Vec2::new(w + 8.0, CHAR + 8.0),
-            3.0,
-            BACKING,
-        ),
-        Primitive::text(text, Vec2::new(left, y), CHAR, color),
-    ]
+    Primitive::caption(text, x, y, CHAR, color, SCREEN.x)
 }
 
 impl Meadow {

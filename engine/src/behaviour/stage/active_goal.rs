@@ -212,8 +212,12 @@ fn start(
                 .actor(&to)
                 .ok_or_else(|| GoalFailure::NoSuch(to.clone()))?;
             let (me, them) = (stage.actors[id].pos, stage.actors[other].pos);
-            // Stand a step short of them, on our side.
-            let approach = them + (me - them).normalize_or(Vec2::X) * 20.0;
+            // Stand a step short of them, on our side: apart by both
+            // radii and a hand's gap of two-thirds of them again (20
+            // units for Meadow's radius-6 people, 1.2 m for people
+            // 0.35 m round), whatever units the floor is in.
+            let room = stage.actors[id].radius + stage.actors[other].radius;
+            let approach = them + (me - them).normalize_or(Vec2::X) * (room + room * 2.0 / 3.0);
             ActiveGoal::ItemAction(ItemAction::new(
                 stage,
                 id,
@@ -282,7 +286,9 @@ impl Stage {
             if !closing || (from + step).distance(o.pos) >= room {
                 continue;
             }
-            if target.is_some_and(|t| t.distance(o.pos) < room + 1.0) {
+            // A walk ending within a twelfth of the room past touching
+            // them has arrived (1 unit for Meadow's people).
+            if target.is_some_and(|t| t.distance(o.pos) < room + room / 12.0) {
                 return Obstruction::Reached;
             }
             let length = step.length();
@@ -307,8 +313,9 @@ impl Stage {
 
     /// The actor nearest `id` within a step or so of touching, if any.
     fn blocker(&self, id: ActorId) -> Option<ActorId> {
-        let reach = self.actors[id].run_speed.max(self.actors[id].walk_speed) + 1.0;
         let me = &self.actors[id];
+        // A step, and a sixth of its radius more (1 unit for Meadow's).
+        let reach = me.run_speed.max(me.walk_speed) + me.radius / 6.0;
         self.crowd
             .near(me.pos)
             .filter(|&o| o != id && o.index() < self.actors.len())
