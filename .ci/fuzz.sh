@@ -24,11 +24,11 @@ seed() { # seed TARGET FILES...
 }
 seed script assets/meadow/*.script tests/hostile/script-*
 seed anim assets/meadow/*.anim tests/hostile/anim-*
-seed floor assets/meadow/*.floor tests/hostile/floor-*
-seed commands assets/walkthrough.replay tests/hostile/commands-*
+seed floor assets/meadow/*.floor assets/orchard/*.floor tests/hostile/floor-*
+seed commands assets/walkthrough.replay assets/orchard/walkthrough.replay tests/hostile/commands-*
 seed indexed_png assets/meadow/sky.png assets/meadow/river.png tests/hostile/indexed-*
 seed ilbm tests/hostile/ilbm-*
-seed model tests/hostile/model-*
+seed model assets/orchard/*.glb tests/hostile/model-*
 seed sound assets/meadow/*.wav assets/meadow/*.ogg tests/hostile/sound-*
 
 for target in script anim floor commands indexed_png ilbm sound model; do

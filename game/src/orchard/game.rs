@@ -284,6 +284,10 @@ impl Game for Orchard {
         // A bright sky's fill: the sides the sun misses are shaded, not
         // black.
         renderer.lighting.ambient = Vec3::new(0.32, 0.36, 0.42);
+        // The orchard is small and seen whole: one cascade covers it. As
+        // the sun sets, four cascades cost lavapipe 100 ms a frame (the
+        // end screen's, 20 ms with one; benches/README.md).
+        renderer.shadows_3d.cascades = 1;
         let props = scene::build(
             &self.dir,
             renderer,
@@ -335,6 +339,8 @@ impl Game for Orchard {
     fn prepare_profiled(&mut self, renderer: &mut Renderer, p: &mut Profiler) {
         self.times.frame();
         renderer.shadows_3d.enabled = self.shadows;
+        // No 2D lights here: the 3D pass lights and shadows the world.
+        renderer.shadows.enabled = false;
         p.begin("skinning");
         self.hero.draw(renderer, &self.file);
         self.farmer.draw(renderer, &self.file);

@@ -46,7 +46,7 @@ fn tree_root() -> Affine3A {
 /// the ending).
 pub fn sun(t: f32) -> Light {
     let high = Vec3::new(0.35, -1.0, -0.7);
-    let low = Vec3::new(0.9, -0.25, -0.3);
+    let low = Vec3::new(0.75, -0.55, -0.35);
     let mut sun = Light::sun(high.lerp(low, t.clamp(0.0, 1.0)));
     sun.color = Vec3::new(1.0, 0.96, 0.86).lerp(Vec3::new(1.0, 0.6, 0.35), t.clamp(0.0, 1.0));
     sun
