@@ -192,11 +192,7 @@ fn locked_door() {
 fn floor_file_errors() {
     let text = "box a 1  0 0 10 0 10 10 0 10\nbox b 1  0 0 10 10 10 0 0 10\nbox c 1 0 0 5\nwall\nbox a 1 20 0 30 0 30 10\n";
     let err = Floor::parse("bad.floor", text).unwrap_err();
-    let at: Vec<(usize, usize)> = err
-        .diagnostics()
-        .iter()
-        .map(|d| (d.line, d.column))
-        .collect();
+    let at = err.places();
     assert_eq!(at, [(2, 5), (3, 14), (4, 1), (5, 5)], "{err}");
     assert!(
         err.to_string()

@@ -127,11 +127,7 @@ fn bad_input_lines_are_reported() {
         "1 press Hyper\n2 window 0 10 1\n3 cursor 1\n4 window 10 10 0\nexpect\n",
     )
     .unwrap_err();
-    let at: Vec<(usize, usize)> = err
-        .diagnostics()
-        .iter()
-        .map(|d| (d.line, d.column))
-        .collect();
+    let at = err.places();
     assert_eq!(at, [(1, 9), (2, 10), (3, 11), (4, 16), (5, 1)], "{err}");
     assert!(
         err.to_string().contains("`Hyper` is not a button or key"),

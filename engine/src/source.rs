@@ -97,6 +97,15 @@ impl SourceError {
             SourceError::Invalid { diagnostics, .. } => diagnostics,
         }
     }
+
+    /// Where each diagnostic points, as (line, column), in order: what a
+    /// test of a parser's errors compares.
+    pub fn places(&self) -> Vec<(usize, usize)> {
+        self.diagnostics()
+            .iter()
+            .map(|d| (d.line, d.column))
+            .collect()
+    }
 }
 
 /// `file:line:column: message`, the line, and a caret under the token —

@@ -596,11 +596,7 @@ TABLE C = 0, 0
 0, 1 SOUND "a" "b"
 "#;
         let err = Script::parse("bad.script", text).unwrap_err();
-        let at: Vec<(usize, usize)> = err
-            .diagnostics()
-            .iter()
-            .map(|d| (d.line, d.column))
-            .collect();
+        let at = err.places();
         assert_eq!(
             at,
             [

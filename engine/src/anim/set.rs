@@ -450,11 +450,7 @@ cycle 10 5 1
 dance
 ";
         let err = AnimSet::parse("bad.anim", text, Path::new("")).unwrap_err();
-        let got: Vec<(usize, usize)> = err
-            .diagnostics()
-            .iter()
-            .map(|d| (d.line, d.column))
-            .collect();
+        let got = err.places();
         assert_eq!(
             got,
             [

@@ -401,11 +401,7 @@ mod tests {
             "x hero walk 1 2\n5 hero fly 1 2\n5 hero face up\n",
         )
         .unwrap_err();
-        let at: Vec<(usize, usize)> = err
-            .diagnostics()
-            .iter()
-            .map(|d| (d.line, d.column))
-            .collect();
+        let at = err.places();
         assert_eq!(at, [(1, 1), (2, 8), (3, 13)], "{err}");
     }
 }
