@@ -11,7 +11,9 @@
 //! [`Actor::radius`] apart, sliding round whoever stands in the way.
 //!
 //! Actors of a 3D game stand on the ground the floor lies on (floor
-//! point (x, y) is world (x, 0, y)); one with an [`Arm`] reaches for
+//! point (x, y) is world (x, h, y), h the height of its box's plane
+//! there: [`Floor::height_at`], 0 unless boxes carry heights); one with
+//! an [`Arm`] reaches for
 //! points there ([`Goal::ReachFor`]), stepping closer first, its joints
 //! kept in their [`Limits`](crate::model::Limits).
 

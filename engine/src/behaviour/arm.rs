@@ -146,7 +146,10 @@ impl Arm {
 
 /// Where a model stands in a 3D world whose ground is the floor: floor
 /// point (x, y) is world (x, 0, y), +Y up; `heading` is the angle from
-/// the floor's +x towards its +y that the model's +Z faces.
+/// the floor's +x towards its +y that the model's +Z faces. On a floor
+/// whose boxes carry heights, raise it by
+/// [`Floor::height_at`](super::Floor::height_at), as
+/// [`Actor::root`](super::Actor::root) does.
 pub fn ground_root(pos: Vec2, heading: f32) -> Affine3A {
     Affine3A::from_rotation_translation(
         glam::Quat::from_rotation_y(std::f32::consts::FRAC_PI_2 - heading),

@@ -13,14 +13,23 @@
 //! waypoint the walker can see past. Targets off the floor are clamped to
 //! the nearest point of an unlocked box. The file format is on
 //! [`Floor::parse`].
+//!
+//! A box may carry heights, one a corner on one plane: a floor under a
+//! 3D world climbs hills and ramps, and [`Floor::height_at`] says how
+//! high the ground stands under a point. Neighbours must meet at the
+//! same height along their gate, so a walker never jumps.
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 
 use thiserror::Error;
 
+use crate::model::MeshPart;
 use crate::primitive::{Color, Primitive};
 
 mod parse;
+mod slope;
+
+use slope::Slope;
 
 use super::id::{BoxId, typed_index};
 
@@ -40,6 +49,10 @@ pub struct WalkBox {
     pub locked: bool,
     /// Not drawn in debug views; walkable all the same.
     pub invisible: bool,
+    /// The ground's height at each corner, in world units above the
+    /// floor's plane: empty for a flat box at 0, one for a flat box at
+    /// that height, or one a corner, the corners on one plane (a ramp).
+    pub heights: Vec<f32>,
 }
 
 typed_index!(BoxId indexes WalkBox);
@@ -53,7 +66,14 @@ impl WalkBox {
             scale: 1.0,
             locked: false,
             invisible: false,
+            heights: Vec::new(),
         }
+    }
+
+    /// The box with `heights` (see [`heights`](Self::heights)).
+    pub fn with_heights(mut self, heights: Vec<f32>) -> Self {
+        self.heights = heights;
+        self
     }
 
     /// True when `p` is inside or on the edge.
@@ -137,6 +157,32 @@ pub enum FloorError {
     /// Every box is locked, or the floor is empty.
     #[error("there is no unlocked walk box to stand in")]
     NoFloor,
+    /// A box's heights are not one for all or one a corner, not finite,
+    /// or not on one plane.
+    #[error("walk box {name}: {why}")]
+    Heights {
+        /// The box.
+        name: String,
+        /// What is wrong with them.
+        why: String,
+    },
+    /// Two neighbours meet at different heights along their gate: a
+    /// walker crossing it would jump.
+    #[error(
+        "walk boxes {from} and {to} meet at different heights ({from_height} against {to_height} at {at})"
+    )]
+    Step {
+        /// One box.
+        from: String,
+        /// Its neighbour.
+        to: String,
+        /// The first box's height at the gate's point that differs most.
+        from_height: f32,
+        /// The neighbour's height there.
+        to_height: f32,
+        /// The point, on the floor.
+        at: Vec2,
+    },
     /// No route joins the two boxes (a locked box is in the way?).
     #[error("no way from walk box {from} to walk box {to}")]
     Unreachable {
@@ -170,6 +216,8 @@ pub struct Floor {
     towards: Vec<std::sync::OnceLock<Box<[u16]>>>,
     /// Each box's winding (+1 or −1), for containment tests.
     sign: Vec<f32>,
+    /// Each box's ground plane.
+    slopes: Vec<Slope>,
     revision: u64,
 }
 
@@ -188,11 +236,29 @@ impl Floor {
         if let Some(b) = boxes.iter().find(|b| !b.is_convex()) {
             return Err(FloorError::NotConvex(b.name.clone()));
         }
+        let slopes = boxes
+            .iter()
+            .map(|b| {
+                Slope::of(b).map_err(|why| FloorError::Heights {
+                    name: b.name.clone(),
+                    why,
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         let n = boxes.len();
         let mut gates = vec![Vec::new(); n];
         for i in 0..n {
             for j in i + 1..n {
                 if let Some((a, b)) = shared_edge(&boxes[i], &boxes[j]) {
+                    if let Some((at, from_height, to_height)) = slopes[i].step(&slopes[j], a, b) {
+                        return Err(FloorError::Step {
+                            from: boxes[i].name.clone(),
+                            to: boxes[j].name.clone(),
+                            from_height,
+                            to_height,
+                            at,
+                        });
+                    }
                     gates[i].push(Gate {
                         to: BoxId::at(j),
                         a,
@@ -212,6 +278,7 @@ impl Floor {
             gates,
             towards: Vec::new(),
             sign,
+            slopes,
             revision: 0,
         };
         floor.rebuild();
@@ -224,6 +291,7 @@ impl Floor {
             gates: Vec::new(),
             towards: Vec::new(),
             sign: Vec::new(),
+            slopes: Vec::new(),
             revision: 0,
         }
     }
@@ -323,6 +391,61 @@ impl Floor {
     /// Actor scale at `p` (1 off the floor).
     pub fn scale_at(&self, p: Vec2, hint: Option<BoxId>) -> f32 {
         self.box_at(p, hint).map_or(1.0, |b| self.boxes[b].scale)
+    }
+
+    /// How high the ground stands at `p`: the plane of the unlocked box
+    /// holding it (`hint` as in [`box_at`](Self::box_at)), or, off the
+    /// floor, of the box nearest; 0 on a floor with no unlocked box.
+    ///
+    /// ```
+    /// use zoetrope::behaviour::Floor;
+    /// use zoetrope::glam::Vec2;
+    ///
+    /// // A ramp 4 long rising 1, then a landing.
+    /// let floor: Floor = "box ramp 1  0 0  4 0  4 2  0 2  heights 0 1 1 0
+    ///                     box top  1  4 0  6 0  6 2  4 2  heights 1"
+    ///     .parse()?;
+    /// assert_eq!(floor.height_at(Vec2::new(1.0, 1.0), None), 0.25);
+    /// assert_eq!(floor.height_at(Vec2::new(5.0, 1.0), None), 1.0);
+    /// # Ok::<(), zoetrope::source::SourceError>(())
+    /// ```
+    pub fn height_at(&self, p: Vec2, hint: Option<BoxId>) -> f32 {
+        let at = self
+            .box_at(p, hint)
+            .map(|b| (b, p))
+            .or_else(|| self.clamp(p));
+        at.map_or(0.0, |(b, q)| self.slopes[b.index()].at(q))
+    }
+
+    /// The ground of the boxes `keep` chooses, as a mesh in the world of
+    /// [`ground_root`](super::ground_root) (floor point (x, y) at its
+    /// height h is world (x, h, y)): each box a fan of triangles facing
+    /// up, its normal its plane's, uvs one a world unit. What a 3D game
+    /// draws its hills with, so the ground shown is the ground walked on.
+    pub fn mesh(&self, keep: impl Fn(&WalkBox) -> bool) -> MeshPart {
+        let mut part = MeshPart::default();
+        for (b, slope) in self.boxes.iter().zip(&self.slopes) {
+            if !keep(b) {
+                continue;
+            }
+            let first = part.positions.len() as u32;
+            let normal = slope.normal();
+            for &p in &b.points {
+                part.positions.push(Vec3::new(p.x, slope.at(p), p.y));
+                part.normals.push(normal);
+                part.uvs.push(p);
+            }
+            // Counter-clockwise seen from above (+Y) whichever way the
+            // corners wind: floor +y is world +z, so a clockwise floor
+            // polygon faces up.
+            let flip = b.winding() > 0.0;
+            for i in 1..b.points.len() as u32 - 1 {
+                let (j, k) = if flip { (i + 1, i) } else { (i, i + 1) };
+                part.indices.extend([first, first + j, first + k]);
+            }
+        }
+        part.bounds = crate::mesh::Aabb::of(&part.positions);
+        part
     }
 
     /// A route from `from` to as near `to` as can be reached: to `to`

@@ -63,6 +63,11 @@ pub struct Actor {
     pub name: String,
     /// Where its feet are.
     pub pos: Vec2,
+    /// How high the ground is under its feet: the floor's height at
+    /// [`pos`](Self::pos) ([`Floor::height_at`]), kept by the stage as it
+    /// adds and moves the actor and at the start of every tick. A 3D
+    /// actor's model stands on it ([`Actor::root`]).
+    pub height: f32,
     /// Which way it faces.
     pub facing: Direction,
     /// Which way it faces exactly, as an angle in radians from the
@@ -105,6 +110,7 @@ impl Actor {
         Actor {
             name: name.to_owned(),
             pos,
+            height: 0.0,
             facing: Direction::South,
             heading: heading_of(Direction::South),
             walk_speed: 1.5,
@@ -129,10 +135,11 @@ impl Actor {
     }
 
     /// Where a 3D actor's model stands: its feet at [`pos`](Self::pos) on
-    /// the ground (floor point (x, y) is world (x, 0, y), +Y up), its +Z
-    /// turned to [`heading`](Self::heading).
+    /// the ground (floor point (x, y) at [`height`](Self::height) is world
+    /// (x, height, y), +Y up), its +Z turned to
+    /// [`heading`](Self::heading).
     pub fn root(&self) -> Affine3A {
-        ground_root(self.pos, self.heading)
+        lifted(ground_root(self.pos, self.heading), self.height)
     }
 
     /// Bends `pose` (the model's pose this tick, after its clips) as far
@@ -186,6 +193,12 @@ pub struct Reaching {
     /// How far the hand has come: 0 where the clips hold it, 1 on the
     /// point.
     pub weight: f32,
+}
+
+/// `root` raised by `height`.
+pub(super) fn lifted(mut root: Affine3A, height: f32) -> Affine3A {
+    root.translation.y += height;
+    root
 }
 
 /// The heading of a compass direction (floor +x is east, +y south).
@@ -248,8 +261,10 @@ impl Stage {
         }
     }
 
-    /// Adds an actor; returns its id.
-    pub fn add_actor(&mut self, actor: Actor) -> ActorId {
+    /// Adds an actor, standing on the floor's height where it is;
+    /// returns its id.
+    pub fn add_actor(&mut self, mut actor: Actor) -> ActorId {
+        actor.height = self.floor.height_at(actor.pos, None);
         self.actors.push(actor);
         ActorId::at(self.actors.len() - 1)
     }
@@ -285,6 +300,11 @@ impl Stage {
 
     /// One fixed step for every actor; what happened goes into `events`.
     pub fn tick(&mut self, events: &mut Vec<Event>) {
+        // A game may have moved an actor by hand since the last tick.
+        for a in &mut self.actors {
+            a.box_hint = self.floor.box_at(a.pos, a.box_hint);
+            a.height = self.floor.height_at(a.pos, a.box_hint);
+        }
         self.crowd.rebuild(self.actors.iter().map(|a| Standing {
             pos: a.pos,
             radius: a.radius,
@@ -344,13 +364,14 @@ impl Stage {
     /// [`sync`](Self::sync) for a 3D stage whose floor is the ground
     /// (floor point (x, y) is world (x, 0, y), +Y up): actors' segments
     /// stand at [`Actor::root`], turned to their heading; items' lie on
-    /// the ground where they are, hidden while carried. Segments that do
-    /// not exist are skipped.
+    /// the ground where they are (at the floor's height there), hidden
+    /// while carried. Segments that do not exist are skipped.
     pub fn sync_ground(&self, file: &mut DisplayFile) {
         for item in &self.items {
             if let Some(seg) = &item.segment {
                 let _ = file.set_visibility(seg, item.holder.is_none());
-                let _ = file.set_transform(seg, ground_root(item.pos, std::f32::consts::FRAC_PI_2));
+                let root = ground_root(item.pos, std::f32::consts::FRAC_PI_2);
+                let _ = file.set_transform(seg, lifted(root, self.floor.height_at(item.pos, None)));
             }
         }
         for actor in &self.actors {

@@ -3,7 +3,7 @@
 
 use glam::{Vec2, Vec3};
 
-use super::{REACH_TICKS, Reaching, Stage, heading_of};
+use super::{REACH_TICKS, Reaching, Stage, heading_of, lifted};
 use crate::anim::{CostumePlayer, Direction};
 use crate::behaviour::arm::{Arm, ground_root, on_floor};
 use crate::behaviour::floor::FloorError;
@@ -403,6 +403,7 @@ impl Walk {
                 return self.outcome();
             }
         }
+        let height = stage.floor.height_at(at, hint);
         let a = &mut stage.actors[id];
         // Facing the way of the leg walked last (or of the slide).
         let heading = if self.slid {
@@ -417,6 +418,7 @@ impl Walk {
             a.heading = (at.y - from.y).atan2(at.x - from.x);
         }
         a.pos = at;
+        a.height = height;
         // Where the tick found it: next tick's search starts there.
         a.box_hint = hint;
         self.stuck = if at.distance(from) < 0.05 * speed {
@@ -672,7 +674,11 @@ fn stance(stage: &Stage, id: ActorId, arm: &Arm, point: Vec3) -> Option<Vec2> {
         } else {
             a.heading
         };
-        arm.reaches(ground_root(feet, heading), point)
+        let root = lifted(
+            ground_root(feet, heading),
+            stage.floor.height_at(feet, None),
+        );
+        arm.reaches(root, point)
     };
     if reaches_from(a.pos) {
         return Some(a.pos);
