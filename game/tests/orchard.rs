@@ -57,7 +57,7 @@ fn walkthrough_wins_and_its_frames_match() {
             "--screenshot",
             &shot(258),
             "--screenshot",
-            &shot(1247),
+            &shot(1246),
             "--profile-csv",
             csv.to_str().unwrap(),
         ],
@@ -68,6 +68,7 @@ fn walkthrough_wins_and_its_frames_match() {
         .filter(|s| {
             [
                 "took",
+                "on the hill",
                 "gave",
                 "the gate",
                 "on the way",
@@ -83,6 +84,7 @@ fn walkthrough_wins_and_its_frames_match() {
         [
             "took the apple",
             "hero says: The farmer. He looks hungry.",
+            "on the hill, 0.4 m up",
             "gave the apple",
             "the gate opened",
             "on the way home",
@@ -97,7 +99,7 @@ fn walkthrough_wins_and_its_frames_match() {
     for (t, name) in [
         (10, "orchard_start"),
         (258, "orchard_reach"),
-        (1247, "orchard_end"),
+        (1246, "orchard_end"),
     ] {
         support::check(name, &frame(&dir.join(format!("shot{t}.png"))));
     }

@@ -313,7 +313,7 @@ fn orchard_window_frames_are_the_headless_frames() {
     let ticks = [
         (10, "orchard_start"),
         (258, "orchard_reach"),
-        (1247, "orchard_end"),
+        (1246, "orchard_end"),
     ];
     let mut args = vec![
         "--replay".to_owned(),

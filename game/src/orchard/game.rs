@@ -69,6 +69,8 @@ pub struct Orchard {
     pub(super) overlay: bool,
     /// The story's milestones, for `expect` lines.
     pub(super) took_apple: bool,
+    /// The hero has stood on the hill's ridge (said once in the log).
+    pub(super) on_the_hill: bool,
     pub(super) gave_apple: bool,
     pub(super) farmer_to_gate: bool,
     /// A line saying what a key did, and the tick it goes.
@@ -170,6 +172,7 @@ impl Orchard {
             hovered: None,
             overlay: false,
             took_apple: false,
+            on_the_hill: false,
             gave_apple: false,
             farmer_to_gate: false,
             toast: None,
@@ -240,14 +243,13 @@ impl Orchard {
     /// them (the house, the tree's crown): what the cursor's ray from the
     /// eye hits first, if not the hero.
     fn follow(&mut self, input: &Input) {
-        let feet = self.stage.actors[HERO].pos;
+        let feet = self.stage.actors[HERO].root().translation.into();
         let (file, meshes) = (&self.file, input.meshes());
-        self.orbit
-            .track(Vec3::new(feet.x, 0.0, feet.y), DT, |focus, eye| {
-                file.pick_ray(eye, focus - eye, meshes)
-                    .filter(|(name, _)| !name.starts_with("hero"))
-                    .map(|(_, t)| 1.0 - t)
-            });
+        self.orbit.track(feet, DT, |focus, eye| {
+            file.pick_ray(eye, focus - eye, meshes)
+                .filter(|(name, _)| !name.starts_with("hero"))
+                .map(|(_, t)| 1.0 - t)
+        });
     }
 }
 
@@ -292,6 +294,7 @@ impl Game for Orchard {
             &self.dir,
             renderer,
             &mut self.file,
+            &self.stage.floor,
             &mut [&mut self.hero, &mut self.farmer],
         )?;
         self.props = Some(props);
@@ -315,6 +318,7 @@ impl Game for Orchard {
         self.stage.tick(&mut self.events);
         self.story_events();
         self.check_homeward();
+        self.check_hill();
         self.note_speech();
         self.stage.sync_ground(&mut self.file);
         p.end();
@@ -338,7 +342,12 @@ impl Game for Orchard {
 
     fn prepare_profiled(&mut self, renderer: &mut Renderer, p: &mut Profiler) {
         self.times.frame();
+        // Maps and contact shadows are separate switches; shadows off
+        // (L, `--no-shadows`) means both. Contact shadows ground the feet:
+        // a renderer on a CPU adapter starts with them off, but Orchard
+        // can afford them there (benches/README.md, "Orchard").
         renderer.shadows_3d.enabled = self.shadows;
+        renderer.shadows_3d.contact = self.shadows;
         // No 2D lights here: the 3D pass lights and shadows the world.
         renderer.shadows.enabled = false;
         p.begin("skinning");

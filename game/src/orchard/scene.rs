@@ -1,11 +1,11 @@
 //! Where everything stands in the orchard, and putting it into the
 //! display file: the lawn, the sun, the tree with its apple, the house,
-//! the gate in its fence, and the two people. Floor point (x, y) is
-//! world (x, 0, y), in metres (see `orchard.floor`).
+//! the gate in its fence, and the two people. Floor point (x, y) at
+//! height h is world (x, h, y), in metres (see `orchard.floor`).
 
 use std::path::Path;
 
-use zoetrope::behaviour::ground_root;
+use zoetrope::behaviour::{Floor, ground_root};
 use zoetrope::glam::{Affine3A, Quat, Vec2, Vec3};
 use zoetrope::model::{Animator, MeshPart, Model, Play};
 use zoetrope::{Color, DisplayFile, Light, Primitive, RenderError, Renderer};
@@ -28,6 +28,8 @@ pub const BY_THE_GATE: Vec2 = Vec2::new(5.0, -1.4);
 pub const HOME_X: f32 = 6.5;
 /// Where the hero goes through the gate to.
 pub const HOMEWARD: Vec2 = Vec2::new(10.0, 1.0);
+/// The height of the hill's ridge (`orchard.floor`'s `hill_` boxes).
+pub const RIDGE: f32 = 0.4;
 /// The hero's start.
 pub const HERO_START: Vec2 = Vec2::new(-4.5, 3.0);
 /// The farmer's start, before his door.
@@ -67,13 +69,15 @@ pub fn load_person(dir: &Path, name: &str, blink: u64) -> Result<Character, Stri
     Character::new(name, model, blink)
 }
 
-/// Puts the world into `file`: the lawn and the sun, then each model
-/// read from `dir` and uploaded through `renderer`. The people's models
-/// are the characters'.
+/// Puts the world into `file`: the lawn, the hill (the floor's boxes
+/// that carry heights, drawn from the floor itself so the ground shown is
+/// the ground walked on) and the sun, then each model read from `dir` and
+/// uploaded through `renderer`. The people's models are the characters'.
 pub fn build(
     dir: &Path,
     renderer: &mut Renderer,
     file: &mut DisplayFile,
+    floor: &Floor,
     people: &mut [&mut Character],
 ) -> Result<Props, RenderError> {
     let lawn = Model::of_part(
@@ -82,6 +86,12 @@ pub fn build(
         Color::rgb(96, 150, 70),
     );
     renderer.place_model(&lawn, file, "lawn")?;
+    let hill = Model::of_part(
+        "hill",
+        floor.mesh(|b| !b.heights.is_empty()),
+        Color::rgb(96, 150, 70),
+    );
+    renderer.place_model(&hill, file, "hill")?;
     // The road home, past the gate.
     let road = Model::of_part("road", MeshPart::plane(9.0, 3.0), Color::rgb(170, 150, 110));
     renderer.place_model(&road, file, "road")?;

@@ -139,6 +139,16 @@ impl Orchard {
         }
     }
 
+    /// Says in the log when the hero first stands on the hill's ridge:
+    /// the walk boxes' heights carried him up it.
+    pub(super) fn check_hill(&mut self) {
+        let height = self.stage.actors[HERO].height;
+        if !self.on_the_hill && height >= scene::RIDGE - 0.01 {
+            self.on_the_hill = true;
+            self.note(format!("{} on the hill, {height:.1} m up", self.tick));
+        }
+    }
+
     /// The farmer lifts the latch: the gate's box opens and it swings.
     fn open_gate(&mut self) {
         if let Some(gate) = self.stage.floor.find("gate") {
@@ -175,6 +185,7 @@ impl Orchard {
         self.story = Story::Playing;
         self.events.clear();
         self.took_apple = false;
+        self.on_the_hill = false;
         self.gave_apple = false;
         self.farmer_to_gate = false;
         scene::hang_apple(&mut self.file);

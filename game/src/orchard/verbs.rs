@@ -3,7 +3,7 @@
 //! (right-drag or Q and E orbit, the wheel zooms).
 
 use zoetrope::behaviour::Goal;
-use zoetrope::glam::Vec2;
+use zoetrope::glam::{Vec2, Vec3};
 use zoetrope::{Input, KeyCode, MouseButton};
 
 use super::game::{HERO, Orchard, Story};
@@ -98,10 +98,18 @@ impl Orchard {
     /// What the cursor's ray hits: the thing (a segment's first name:
     /// `farmer` for `farmer/body`), or `None` for the sky.
     pub(super) fn thing_under(&self, input: &Input) -> Option<String> {
+        self.hit_under(input).map(|(thing, _)| thing)
+    }
+
+    /// What the cursor's ray hits, and where.
+    fn hit_under(&self, input: &Input) -> Option<(String, Vec3)> {
         let (origin, dir) = input.cursor_ray(&self.camera());
         self.file
             .pick_ray(origin, dir, input.meshes())
-            .map(|(name, _)| name.split('/').next().unwrap_or(name).to_owned())
+            .map(|(name, t)| {
+                let thing = name.split('/').next().unwrap_or(name).to_owned();
+                (thing, origin + dir * t)
+            })
     }
 
     /// Turns a click (or a look) into a goal.
@@ -109,8 +117,14 @@ impl Orchard {
         if !matches!(self.story, Story::Playing | Story::GateOpen) {
             return;
         }
-        let thing = self.thing_under(input);
-        let ground = input.cursor_on_ground(&self.camera(), 0.0);
+        let hit = self.hit_under(input);
+        let thing = hit.as_ref().map(|(thing, _)| thing.clone());
+        // The ground walked to: where the ray meets the lawn, the road or
+        // the hill; behind a house or a tree, the level ground there.
+        let ground = match &hit {
+            Some((thing, at)) if matches!(thing.as_str(), "lawn" | "road" | "hill") => Some(*at),
+            _ => input.cursor_on_ground(&self.camera(), 0.0),
+        };
         self.note(format!(
             "{} {} on {thing:?}",
             self.tick,
@@ -171,6 +185,7 @@ impl Orchard {
             Some("gate") => "The gate home. Latched.",
             Some("hero") => "That's me.",
             Some("road") => "The road home.",
+            Some("hill") => "A low hill. The farmer's garden is over it.",
             _ => "Grass, and the way home past the gate.",
         }
     }
