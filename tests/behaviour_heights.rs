@@ -250,3 +250,108 @@ box d 1  20 0  22 0  22 2  20 2  heights 1 x
         other => panic!("{other:?}"),
     }
 }
+
+/// Hips 0.9 up and two straight legs of two 0.45 bones, 0.1 either
+/// side (nodes: root, hips, then thigh, shin, ankle left and right), each
+/// leg's knee bending forward.
+fn legged() -> (Arc<Model>, Vec<Arm>) {
+    let model = Arc::new(Model::skeleton(&[
+        ("root", None, Vec3::ZERO),
+        ("hips", Some(0), Vec3::new(0.0, 0.9, 0.0)),
+        ("thigh_l", Some(1), Vec3::new(0.1, 0.0, 0.0)),
+        ("shin_l", Some(2), Vec3::new(0.0, -0.45, 0.0)),
+        ("ankle_l", Some(3), Vec3::new(0.0, -0.45, 0.0)),
+        ("thigh_r", Some(1), Vec3::new(-0.1, 0.0, 0.0)),
+        ("shin_r", Some(5), Vec3::new(0.0, -0.45, 0.0)),
+        ("ankle_r", Some(6), Vec3::new(0.0, -0.45, 0.0)),
+    ]));
+    let legs = [(2, 0.1), (5, -0.1)]
+        .map(|(thigh, x)| {
+            Arm::new(
+                model.clone(),
+                vec![thigh, thigh + 1, thigh + 2],
+                Limits::new(&model),
+            )
+            .with_pole(Vec3::new(x, 0.45, 1.0))
+        })
+        .to_vec();
+    (model, legs)
+}
+
+/// Planted feet: on level ground the pose is untouched; on the slope
+/// (rising 0.2 a unit along x) the hips sink by the lower foot's drop
+/// and each ankle stands on the ground under it, the uphill knee bent
+/// forward.
+#[test]
+fn feet_stand_on_the_slope_under_them() {
+    let (model, legs) = legged();
+    let mut stage = Stage::new(hill());
+    // Facing +y (world +z): the left leg (model +x) is uphill at x = 1.1.
+    let mut a = Actor::new("walker", Vec2::new(-3.0, 0.0)).with_legs(legs);
+    a.heading = std::f32::consts::FRAC_PI_2;
+    let id = stage.add_actor(a);
+    let rest = zoetrope::model::Pose::rest(&model);
+
+    let mut pose = rest.clone();
+    stage.plant_feet(id, &mut pose);
+    for node in 0..model.nodes.len() {
+        assert_eq!(
+            pose.local(&model, node),
+            rest.local(&model, node),
+            "node {node} moved"
+        );
+    }
+
+    stage.actors[id].pos = Vec2::new(1.0, 0.0);
+    stage.tick(&mut Vec::new());
+    assert!((stage.actors[id].height - 0.2).abs() < 1e-6);
+    let mut pose = rest.clone();
+    stage.plant_feet(id, &mut pose);
+    let world = {
+        let mut w = Vec::new();
+        pose.world_into(&model, stage.actors[id].root(), &mut w);
+        w
+    };
+    let at = |n: usize| Vec3::from(world[n].translation);
+    // Ground under the feet: 0.22 uphill, 0.18 downhill.
+    assert!(
+        (at(4) - Vec3::new(1.1, 0.22, 0.0)).length() < 1e-3,
+        "{}",
+        at(4)
+    );
+    assert!(
+        (at(7) - Vec3::new(0.9, 0.18, 0.0)).length() < 1e-3,
+        "{}",
+        at(7)
+    );
+    // The hips down 0.02 from 0.9 over the actor's 0.2.
+    assert!((at(1).y - 1.08).abs() < 1e-5, "{}", at(1));
+    // The uphill knee bends forward (+z), the downhill leg stays straight.
+    assert!(at(3).z > 0.05, "{}", at(3));
+    assert!(at(6).z.abs() < 1e-2, "{}", at(6));
+
+    // Knees bent 0.5 rad in the clip: the downhill foot reaches 0.02
+    // lower without the hips sinking at all.
+    let mut bent = rest.clone();
+    for shin in [3, 6] {
+        bent.set_rotation(shin, zoetrope::glam::Quat::from_rotation_x(-0.5));
+    }
+    let ankle_before = {
+        let mut w = Vec::new();
+        bent.world_into(&model, stage.actors[id].root(), &mut w);
+        Vec3::from(w[7].translation)
+    };
+    stage.plant_feet(id, &mut bent);
+    let mut w = Vec::new();
+    bent.world_into(&model, stage.actors[id].root(), &mut w);
+    assert!(
+        (w[1].translation.y - 1.1).abs() < 1e-5,
+        "{}",
+        w[1].translation
+    );
+    let ankle = Vec3::from(w[7].translation);
+    assert!(
+        (ankle - (ankle_before - Vec3::Y * 0.02)).length() < 1e-3,
+        "{ankle}"
+    );
+}

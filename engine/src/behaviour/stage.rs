@@ -97,6 +97,10 @@ pub struct Actor {
     pub segment: Option<String>,
     /// The arm a 3D actor reaches with ([`Goal::ReachFor`]).
     pub arm: Option<Arm>,
+    /// The legs a 3D actor stands on, each the same chain as an arm (hip,
+    /// knee, ankle; its pole in front, where the knee bends):
+    /// [`Stage::plant_feet`] puts each foot on the ground under it.
+    pub legs: Vec<Arm>,
     /// Where its hand is reaching, and how far it has come: set by
     /// [`Goal::ReachFor`], kept until the next command.
     pub reaching: Option<Reaching>,
@@ -122,6 +126,7 @@ impl Actor {
             status: Status::Succeeded,
             segment: None,
             arm: None,
+            legs: Vec::new(),
             reaching: None,
             box_hint: None,
             task: None,
@@ -140,6 +145,12 @@ impl Actor {
     /// [`heading`](Self::heading).
     pub fn root(&self) -> Affine3A {
         lifted(ground_root(self.pos, self.heading), self.height)
+    }
+
+    /// The actor, standing on `legs` (see [`Actor::legs`]).
+    pub fn with_legs(mut self, legs: Vec<Arm>) -> Self {
+        self.legs = legs;
+        self
     }
 
     /// Bends `pose` (the model's pose this tick, after its clips) as far
@@ -181,6 +192,9 @@ impl Actor {
         }
     }
 }
+
+/// A foot this near the ground under it (world units) is on it.
+const FLAT: f32 = 1e-3;
 
 /// How many ticks a hand takes to rise to what it reaches for.
 pub const REACH_TICKS: u32 = 20;
@@ -377,6 +391,78 @@ impl Stage {
         for actor in &self.actors {
             if let Some(seg) = &actor.segment {
                 let _ = file.set_transform(seg, actor.root());
+            }
+        }
+    }
+
+    /// Bends `pose` (actor `id`'s pose this tick, after its clips) so
+    /// each of its [`legs`](Actor::legs) puts its foot on the ground under
+    /// that foot, not at the height under the actor's feet: on a slope
+    /// the hips sink as far as the leg reaching lowest needs to reach (no
+    /// further than its foot drops), and each knee bends to set its foot
+    /// down, in its limits. The clips were made on level
+    /// ground; this is what keeps a foot out of the hill going up and off
+    /// it coming down. On level ground, and for an actor without legs,
+    /// the pose is untouched.
+    pub fn plant_feet(&self, id: ActorId, pose: &mut Pose) {
+        let Some(a) = self.actors.get(id.index()) else {
+            return;
+        };
+        let Some(model) = a.legs.first().map(|l| l.model.clone()) else {
+            return;
+        };
+        let root = a.root();
+        let mut world = Vec::new();
+        pose.world_into(&model, root, &mut world);
+        // Where each ankle must go to stand where the ground is under it.
+        let targets: Vec<Option<(Vec3, f32)>> = a
+            .legs
+            .iter()
+            .map(|leg| {
+                let at = Vec3::from(world.get(*leg.joints.last()?)?.translation);
+                let ground = self.floor.height_at(Vec2::new(at.x, at.z), a.box_hint);
+                Some((at, ground - a.height))
+            })
+            .collect();
+        if targets
+            .iter()
+            .flatten()
+            .all(|&(_, lift)| lift.abs() <= FLAT)
+        {
+            return;
+        }
+        // The hips go down as far as the leg that must reach lowest needs
+        // to reach at all (a clip's bent knee takes some of a drop), and
+        // never further than that foot drops.
+        let sink = a
+            .legs
+            .iter()
+            .zip(&targets)
+            .filter_map(|(leg, t)| {
+                let (at, lift) = (*t)?;
+                let hip = Vec3::from(world.get(*leg.joints.first()?)?.translation);
+                let to = at + Vec3::Y * lift - hip;
+                let across = to.x * to.x + to.z * to.z;
+                let down = (leg.length().powi(2) - across).max(0.0).sqrt();
+                Some((-down - to.y).clamp(0.0, (-lift).max(0.0)))
+            })
+            .fold(0.0f32, f32::max);
+        let hips = a.legs[0]
+            .joints
+            .first()
+            .and_then(|&j| model.nodes.get(j)?.parent);
+        if let Some(hips) = hips.filter(|_| sink > FLAT) {
+            let above = model.nodes[hips]
+                .parent
+                .and_then(|p| world.get(p).copied())
+                .unwrap_or(root);
+            let by = above.inverse().transform_vector3(Vec3::NEG_Y * sink);
+            let local = pose.local(&model, hips);
+            pose.set_translation(hips, Vec3::from(local.translation) + by);
+        }
+        for (leg, target) in a.legs.iter().zip(&targets) {
+            if let Some((at, lift)) = *target {
+                leg.reach(pose, root, at + Vec3::Y * lift);
             }
         }
     }

@@ -8,7 +8,7 @@
 
 use std::sync::Arc;
 
-use zoetrope::behaviour::Actor;
+use zoetrope::behaviour::{Actor, ActorId, Arm, Stage};
 use zoetrope::glam::{Affine3A, Vec3};
 use zoetrope::model::{Animator, Blend, BlendSpace, Limits, Model, ModelMeshes, Play, Pose};
 use zoetrope::{DisplayFile, Renderer};
@@ -124,10 +124,44 @@ impl Character {
         })
     }
 
-    /// One tick: clips for what `actor` does, the pose after them, the
-    /// arm's reach and the head's look at `look_at` (a world point);
-    /// returns the clip marks passed (footsteps).
-    pub fn tick(&mut self, actor: &Actor, tick: u64, look_at: Option<Vec3>) -> Vec<String> {
+    /// The legs the person stands on, hip to ankle, under its limits:
+    /// the knees bend forward (+Z, the way the model faces).
+    pub fn legs(&self) -> Result<Vec<Arm>, String> {
+        ["l", "r"]
+            .iter()
+            .map(|side| {
+                let joints = ["thigh", "shin", "foot"]
+                    .iter()
+                    .map(|j| self.node(&format!("{j}_{side}")))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let leg = Arm::new(self.model.clone(), joints, self.limits.clone());
+                let pole = leg.shoulder() + Vec3::new(0.0, -0.4, 1.0);
+                Ok(leg.with_pole(pole))
+            })
+            .collect()
+    }
+
+    /// Node `name` of the model.
+    pub fn node(&self, name: &str) -> Result<usize, String> {
+        self.model
+            .nodes
+            .iter()
+            .position(|n| n.name == name)
+            .ok_or_else(|| missing(&self.model, &format!("node named {name}")))
+    }
+
+    /// One tick of actor `id` of `stage`: clips for what it does, the
+    /// pose after them, its feet set on the ground, the arm's reach and
+    /// the head's look at `look_at` (a world point); returns the clip
+    /// marks passed (footsteps).
+    pub fn tick(
+        &mut self,
+        stage: &Stage,
+        id: ActorId,
+        tick: u64,
+        look_at: Option<Vec3>,
+    ) -> Vec<String> {
+        let actor = &stage.actors[id];
         let step = self.was.map_or(0.0, |w| w.distance(actor.pos));
         self.was = Some(actor.pos);
         let speed = step * HZ as f32;
@@ -163,6 +197,10 @@ impl Character {
         }
         self.animator.tick(&self.model);
         self.pose.clone_from(self.animator.pose());
+        // The clips walk on level ground: on the hill each foot is set
+        // down where the ground is under it (the hips first, so the reach
+        // after starts from where the shoulder then is).
+        stage.plant_feet(id, &mut self.pose);
         actor.pose_reach(&mut self.pose);
         if let Some(target) = look_at {
             zoetrope::model::look_at(

@@ -122,16 +122,19 @@ impl Orchard {
             hero.model.clone(),
             ["upper_arm_r", "forearm_r", "hand_r"]
                 .iter()
-                .map(|n| node(&hero, n))
+                .map(|n| hero.node(n))
                 .collect::<Result<_, _>>()?,
             hero.limits.clone(),
         );
-        stage.add_actor(person("hero", scene::HERO_START, 0.0).with_arm(arm));
-        stage.add_actor(person(
-            "farmer",
-            scene::FARMER_START,
-            std::f32::consts::FRAC_PI_2,
-        ));
+        stage.add_actor(
+            person("hero", scene::HERO_START, 0.0)
+                .with_arm(arm)
+                .with_legs(hero.legs()?),
+        );
+        stage.add_actor(
+            person("farmer", scene::FARMER_START, std::f32::consts::FRAC_PI_2)
+                .with_legs(farmer.legs()?),
+        );
         let apple = scene::apple_on_tree();
         stage.add_item(Item::new(
             "apple",
@@ -221,8 +224,11 @@ impl Orchard {
         let near = hero.pos.distance(farmer.pos) < 7.0;
         let look = near.then(|| self.hero.head(hero));
         let steps = [
-            ("hero", self.hero.tick(hero, self.tick, None)),
-            ("farmer", self.farmer.tick(farmer, self.tick, look)),
+            ("hero", self.hero.tick(&self.stage, HERO, self.tick, None)),
+            (
+                "farmer",
+                self.farmer.tick(&self.stage, FARMER, self.tick, look),
+            ),
         ];
         // Each footstep from the foot's owner, heard at the camera.
         for (who, marks) in steps {
@@ -268,15 +274,6 @@ impl Orchard {
         self.audio
             .set_emitter("gate", Vec3::new(gate.x, 1.0, gate.y));
     }
-}
-
-/// Node `name` of a character's model.
-fn node(c: &Character, name: &str) -> Result<usize, String> {
-    c.model
-        .nodes
-        .iter()
-        .position(|n| n.name == name)
-        .ok_or_else(|| super::character::missing(&c.model, &format!("node named {name}")))
 }
 
 impl Game for Orchard {
