@@ -91,11 +91,15 @@ fn apply(file: &mut DisplayFile, image: ImageId, e: &Edit) {
         ),
         Edit::Tint(i, a) => file.set_tint(NAMES[i], Color::rgba(255, 255, 255, a)),
         Edit::Highlight(i, h) => file.set_highlighting(NAMES[i], h),
-        Edit::Replace(i, s, p) => file.replace_with(NAMES[i], content(image, s, p, i + s as usize)),
+        Edit::Replace(i, s, p) => file
+            .replace_with(NAMES[i], content(image, s, p, i + s as usize))
+            .map(drop),
         Edit::Visible(i, v) => file.set_visibility(NAMES[i], v),
         Edit::Priority(i, p) => file.set_priority(NAMES[i], p as i32),
         Edit::Delete(i) => file.delete(NAMES[i]),
-        Edit::Create(i, s) => file.replace_with(NAMES[i], content(image, s, 1, i)),
+        Edit::Create(i, s) => file
+            .replace_with(NAMES[i], content(image, s, 1, i))
+            .map(drop),
         Edit::Tick(_) => {
             file.begin_tick();
             Ok(())

@@ -58,7 +58,7 @@ fn translate(x: f32, y: f32) -> Affine3A {
 
 fn apply(f: &mut DisplayFile, op: &Op) -> bool {
     let r = match *op {
-        Op::Create(a) => f.create(NAMES[a]),
+        Op::Create(a) => f.create(NAMES[a]).map(drop),
         Op::Append(x, y, w, h) => f.append(rect(x, y, w, h)),
         Op::Close => f.close(),
         Op::Delete(a) => f.delete(NAMES[a]),

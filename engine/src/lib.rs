@@ -113,8 +113,8 @@ pub use render::gpu::{Gpu, RenderError};
 pub use render::offscreen::Offscreen;
 pub use render::renderer::{PaletteId, Renderer};
 pub use segment::{
-    Attributes, DisplayFile, FIRST_LOCATION, PURGE_MIN_DELETED, RowState, SegmentError, SegmentRow,
-    SegmentView, lerp_transform,
+    Attributes, DisplayFile, FIRST_LOCATION, PURGE_MIN_DELETED, RowState, SegmentError, SegmentId,
+    SegmentKey, SegmentRow, SegmentView, lerp_transform,
 };
 pub use time::{DEFAULT_MAX_FRAME, DEFAULT_STEP_HZ, FixedClock, Steps, Tick, drive};
 pub use view::{Camera2d, Camera3d, Projection, Viewport};

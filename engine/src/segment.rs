@@ -4,12 +4,14 @@
 mod attributes;
 mod error;
 mod fenwick;
+mod handle;
 mod interpolation;
 mod pick;
 mod table;
 
 pub use attributes::Attributes;
 pub use error::SegmentError;
+pub use handle::{SegmentId, SegmentKey};
 pub use interpolation::lerp_transform;
 pub use table::{RowState, SegmentRow};
 
@@ -35,10 +37,10 @@ type Result<T> = std::result::Result<T, SegmentError>;
 pub struct SegmentView<'a> {
     /// Segment name.
     pub name: &'a str,
-    /// Unique to the segment among all the file ever held: kept through
-    /// rename and replace, never given to another. A renderer keys what
-    /// it keeps of a segment by it (cheaper than comparing names).
-    pub id: u64,
+    /// Its handle: kept through rename and replace, never given to
+    /// another segment. A renderer keys what it keeps of a segment by it
+    /// (cheaper than comparing names).
+    pub id: SegmentId,
     /// Its primitives, in local space.
     pub primitives: &'a [Primitive],
     /// Local-to-world transform: the parent chain's transforms composed
@@ -67,12 +69,6 @@ fn order_key(a: &Attributes, born: u64) -> OrderKey {
     (a.screen, a.priority, born)
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct SlotRef {
-    slot: u32,
-    generation: u32,
-}
-
 #[derive(Clone, Debug)]
 struct Segment {
     name: Box<str>,
@@ -85,7 +81,7 @@ struct Segment {
     primitives: SmallVec<[Primitive; 1]>,
     bounds: Option<Rect>,
     attributes: Attributes,
-    parent: Option<SlotRef>,
+    parent: Option<SegmentId>,
     revision: u64,
     /// The transform at the start of the current tick, for interpolated
     /// segments; `None` until a tick starts (then drawn where it is).
@@ -198,10 +194,11 @@ impl DisplayFile {
 
     /// Creates a segment at the end of the file and opens it: the
     /// primitives appended next go into it. Only one segment may be open.
-    pub fn create(&mut self, name: &str) -> Result<()> {
+    /// Returns its handle.
+    pub fn create(&mut self, name: &str) -> Result<SegmentId> {
         self.check_can_open(name)?;
-        self.insert_segment_row(name, Attributes::default(), None);
-        Ok(())
+        let slot = self.insert_segment_row(name, Attributes::default(), None);
+        Ok(self.handle(slot))
     }
 
     /// Appends a primitive to the open segment.
@@ -250,15 +247,18 @@ impl DisplayFile {
 
     /// Starts building a new version of `original` under the temporary name
     /// `"{original}~"`. See [`begin_replace_as`](Self::begin_replace_as).
-    pub fn begin_replace(&mut self, original: &str) -> Result<()> {
-        self.begin_replace_as(original, &format!("{original}~"))
+    pub fn begin_replace(&mut self, original: impl SegmentKey) -> Result<()> {
+        let slot = self.lookup(original)?;
+        let temporary = format!("{}~", self.seg(slot).name);
+        self.begin_replace_as(self.handle(slot), &temporary)
     }
 
     /// Starts building a new version of `original` under the name
     /// `temporary`: an invisible segment, open, at the end of the file.
     /// Closing it deletes the original's commands and gives the replacement
-    /// the original's name, attributes and place in the table, all at once.
-    pub fn begin_replace_as(&mut self, original: &str, temporary: &str) -> Result<()> {
+    /// the original's name, attributes, handle and place in the table, all
+    /// at once.
+    pub fn begin_replace_as(&mut self, original: impl SegmentKey, temporary: &str) -> Result<()> {
         self.check_can_open(temporary)?;
         let orig = self.lookup(original)?;
         let attributes = Attributes {
@@ -273,18 +273,24 @@ impl DisplayFile {
     /// Makes segment `name` hold exactly `primitives`: created when there is
     /// none, else replaced by double buffering (keeping its attributes and
     /// place in the table) — what a segment rebuilt every frame needs.
+    /// A handle replaces its segment (it creates none: once the segment
+    /// is deleted, [`SegmentError::Stale`]). Returns the segment's handle.
     pub fn replace_with(
         &mut self,
-        name: &str,
+        segment: impl SegmentKey,
         primitives: impl IntoIterator<Item = Primitive>,
-    ) -> Result<()> {
-        if self.names.contains_key(name) {
-            self.begin_replace(name)?;
-        } else {
-            self.create(name)?;
-        }
+    ) -> Result<SegmentId> {
+        let id = match (segment.slot_in(self), segment.new_name()) {
+            (Ok(slot), _) => {
+                self.begin_replace(self.handle(slot))?;
+                self.handle(slot)
+            }
+            (Err(_), Some(name)) => self.create(name)?,
+            (Err(e), None) => return Err(e),
+        };
         self.extend(primitives)?;
-        self.close()
+        self.close()?;
+        Ok(id)
     }
 
     /// Makes segment `name` hold exactly `primitives`, whether it existed
@@ -292,7 +298,8 @@ impl DisplayFile {
     /// [`replace_with`](Self::replace_with) in a call that cannot fail in a
     /// correct program, so it returns nothing. Its only failures are
     /// programming errors — an empty name, or another segment left open —
-    /// and those are logged and the call does nothing.
+    /// and those are logged and the call does nothing (and returns `None`;
+    /// else the segment's handle).
     ///
     /// ```
     /// use zoetrope::glam::Vec2;
@@ -305,10 +312,14 @@ impl DisplayFile {
     /// file.put_with("hud", Attributes::screen_layer(), [score]);
     /// assert!(file.row("hud").unwrap().attributes.screen);
     /// ```
-    pub fn put(&mut self, name: &str, primitives: impl IntoIterator<Item = Primitive>) {
-        if let Err(e) = self.replace_with(name, primitives) {
-            log::error!("zoetrope: put segment {name:?}: {e}");
-        }
+    pub fn put(
+        &mut self,
+        name: &str,
+        primitives: impl IntoIterator<Item = Primitive>,
+    ) -> Option<SegmentId> {
+        self.replace_with(name, primitives)
+            .map_err(|e| log::error!("zoetrope: put segment {name:?}: {e}"))
+            .ok()
     }
 
     /// [`put`](Self::put), and the segment's attributes set to `attributes`.
@@ -317,23 +328,23 @@ impl DisplayFile {
         name: &str,
         attributes: Attributes,
         primitives: impl IntoIterator<Item = Primitive>,
-    ) {
-        let done = self
-            .replace_with(name, primitives)
-            .and_then(|()| self.set_attributes(name, attributes));
-        if let Err(e) = done {
-            log::error!("zoetrope: put segment {name:?}: {e}");
-        }
+    ) -> Option<SegmentId> {
+        self.replace_with(name, primitives)
+            .and_then(|id| self.set_attributes(id, attributes).map(|()| id))
+            .map_err(|e| log::error!("zoetrope: put segment {name:?}: {e}"))
+            .ok()
     }
 
     /// Copies the primitives of `source` into the open segment, transformed
     /// by `source`'s own segment transformation and then by `transform`
     /// (GKS INSERT SEGMENT).
-    pub fn insert(&mut self, source: &str, transform: Affine3A) -> Result<()> {
+    pub fn insert(&mut self, source: impl SegmentKey, transform: Affine3A) -> Result<()> {
         let open = self.open.ok_or(SegmentError::NoneOpen)?;
         let src = self.lookup(source)?;
         if src == open {
-            return Err(SegmentError::InsertIntoItself(source.to_owned()));
+            return Err(SegmentError::InsertIntoItself(
+                self.seg(src).name.to_string(),
+            ));
         }
         let src_seg = self.seg(src);
         let t = transform * src_seg.attributes.transform;
@@ -350,14 +361,15 @@ impl DisplayFile {
     /// Deletes a segment: its commands go, its row stays with size 0, every
     /// later segment starts `size` locations earlier, and its name is free.
     /// Deleting a segment with no commands moves nothing else.
-    pub fn delete(&mut self, name: &str) -> Result<()> {
-        let slot = self.lookup(name)?;
-        if self.open == Some(slot) {
-            return Err(SegmentError::DeleteOpen(name.to_owned()));
-        }
+    /// Its handle is refused from then on ([`SegmentError::Stale`]).
+    pub fn delete(&mut self, segment: impl SegmentKey) -> Result<()> {
+        let slot = self.lookup(segment)?;
         let seg = self.seg(slot);
+        if self.open == Some(slot) {
+            return Err(SegmentError::DeleteOpen(seg.name.to_string()));
+        }
         if seg.replaced_by.is_some() {
-            return Err(SegmentError::BeingReplaced(name.to_owned()));
+            return Err(SegmentError::BeingReplaced(seg.name.to_string()));
         }
         // An empty segment moves no later one (the seed's "no need to
         // delete a zero-size segment"), but it goes all the same: its name
@@ -390,27 +402,26 @@ impl DisplayFile {
     }
 
     /// Gives a segment a new name (GKS RENAME SEGMENT). Its place and
-    /// attributes stay.
-    pub fn rename(&mut self, old: &str, new: &str) -> Result<()> {
+    /// attributes and handle stay.
+    pub fn rename(&mut self, old: impl SegmentKey, new: &str) -> Result<()> {
         let slot = self.lookup(old)?;
-        if old == new {
+        if *self.seg(slot).name == *new {
             return Ok(());
         }
         self.check_free_name(new)?;
-        self.names.remove(old);
+        let old = std::mem::replace(&mut self.seg_mut(slot).name, new.into());
+        self.names.remove(&*old);
         self.names.insert(new.into(), slot);
         let revision = self.bump();
-        let seg = self.seg_mut(slot);
-        seg.name = new.into();
-        seg.revision = revision;
+        self.seg_mut(slot).revision = revision;
         Ok(())
     }
 
     // ----- reading ---------------------------------------------------------
 
     /// The primitives of a live segment.
-    pub fn primitives(&self, name: &str) -> Option<&[Primitive]> {
-        let slot = *self.names.get(name)?;
+    pub fn primitives(&self, segment: impl SegmentKey) -> Option<&[Primitive]> {
+        let slot = segment.slot_in(self).ok()?;
         Some(&self.seg(slot).primitives)
     }
 
@@ -469,11 +480,8 @@ impl DisplayFile {
         self.revision
     }
 
-    fn lookup(&self, name: &str) -> Result<u32> {
-        self.names
-            .get(name)
-            .copied()
-            .ok_or_else(|| SegmentError::Unknown(name.to_owned()))
+    fn lookup(&self, segment: impl SegmentKey) -> Result<u32> {
+        segment.slot_in(self)
     }
 
     fn check_free_name(&self, name: &str) -> Result<()> {
@@ -647,7 +655,7 @@ impl DisplayFile {
         let seg = self.seg(slot);
         Some(SegmentView {
             name: &seg.name,
-            id: seg.born,
+            id: self.handle(slot),
             primitives: &seg.primitives,
             transform,
             highlighted: seg.attributes.highlighted,

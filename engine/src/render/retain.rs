@@ -23,7 +23,7 @@ use super::batch::Batch;
 #[derive(Clone, Debug)]
 pub(crate) struct Encoded {
     /// The segment's [`SegmentView::id`].
-    pub id: u64,
+    pub id: crate::segment::SegmentId,
     pub revision: u64,
     pub transform: Affine3A,
     pub tint: Color,

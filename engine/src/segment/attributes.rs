@@ -2,7 +2,7 @@
 
 use glam::{Affine3A, Vec3};
 
-use super::{DisplayFile, Result, SegmentError, SlotRef, order_key};
+use super::{DisplayFile, Result, SegmentError, SegmentKey, order_key};
 use crate::primitive::Color;
 
 /// The attributes of a segment that GKS lets a program set.
@@ -72,7 +72,6 @@ impl Default for Attributes {
     }
 }
 
-/// Setting them, by segment name.
 /// The transform placing a thing at `eye` with its −Z towards `target`
 /// (see [`DisplayFile::look_at`]).
 pub(crate) fn looking_at(eye: Vec3, target: Vec3) -> Affine3A {
@@ -93,34 +92,46 @@ pub(crate) fn looking_at(eye: Vec3, target: Vec3) -> Affine3A {
 
 impl DisplayFile {
     /// Shows or hides a segment (and with it its descendants).
-    pub fn set_visibility(&mut self, name: &str, visible: bool) -> Result<()> {
-        self.update_attributes(name, |a| a.visible = visible)
+    pub fn set_visibility(&mut self, segment: impl SegmentKey, visible: bool) -> Result<()> {
+        let slot = self.lookup(segment)?;
+        self.update_attributes(slot, |a| a.visible = visible);
+        Ok(())
     }
 
     /// Turns a segment's highlight on or off.
-    pub fn set_highlighting(&mut self, name: &str, highlighted: bool) -> Result<()> {
-        self.update_attributes(name, |a| a.highlighted = highlighted)
+    pub fn set_highlighting(&mut self, segment: impl SegmentKey, highlighted: bool) -> Result<()> {
+        let slot = self.lookup(segment)?;
+        self.update_attributes(slot, |a| a.highlighted = highlighted);
+        Ok(())
     }
 
     /// Makes a segment pickable or not.
-    pub fn set_detectability(&mut self, name: &str, detectable: bool) -> Result<()> {
-        self.update_attributes(name, |a| a.detectable = detectable)
+    pub fn set_detectability(&mut self, segment: impl SegmentKey, detectable: bool) -> Result<()> {
+        let slot = self.lookup(segment)?;
+        self.update_attributes(slot, |a| a.detectable = detectable);
+        Ok(())
     }
 
     /// Sets a segment's tint (see [`Attributes::tint`]).
-    pub fn set_tint(&mut self, name: &str, tint: Color) -> Result<()> {
-        self.update_attributes(name, |a| a.tint = tint)
+    pub fn set_tint(&mut self, segment: impl SegmentKey, tint: Color) -> Result<()> {
+        let slot = self.lookup(segment)?;
+        self.update_attributes(slot, |a| a.tint = tint);
+        Ok(())
     }
 
     /// Makes a segment cast 2D shadows or not (see
     /// [`Attributes::casts_shadow`]).
-    pub fn set_casts_shadow(&mut self, name: &str, casts: bool) -> Result<()> {
-        self.update_attributes(name, |a| a.casts_shadow = casts)
+    pub fn set_casts_shadow(&mut self, segment: impl SegmentKey, casts: bool) -> Result<()> {
+        let slot = self.lookup(segment)?;
+        self.update_attributes(slot, |a| a.casts_shadow = casts);
+        Ok(())
     }
 
     /// Sets a segment's transformation.
-    pub fn set_transform(&mut self, name: &str, transform: Affine3A) -> Result<()> {
-        self.update_attributes(name, |a| a.transform = transform)
+    pub fn set_transform(&mut self, segment: impl SegmentKey, transform: Affine3A) -> Result<()> {
+        let slot = self.lookup(segment)?;
+        self.update_attributes(slot, |a| a.transform = transform);
+        Ok(())
     }
 
     /// Places a segment at `eye`, turned so its −Z (where lights shine
@@ -140,15 +151,17 @@ impl DisplayFile {
     /// assert!((down - Vec3::new(0.0, -4.0, -2.0).normalize()).length() < 1e-6);
     /// # Ok::<(), zoetrope::SegmentError>(())
     /// ```
-    pub fn look_at(&mut self, name: &str, eye: Vec3, target: Vec3) -> Result<()> {
-        self.set_transform(name, looking_at(eye, target))
+    pub fn look_at(&mut self, segment: impl SegmentKey, eye: Vec3, target: Vec3) -> Result<()> {
+        self.set_transform(segment, looking_at(eye, target))
     }
 
     /// Marks a segment as drawn between ticks (see
     /// [`Attributes::interpolated`]); it starts from where it is.
-    pub fn set_interpolated(&mut self, name: &str, interpolated: bool) -> Result<()> {
-        self.update_attributes(name, |a| a.interpolated = interpolated)?;
-        self.snap(name)
+    pub fn set_interpolated(&mut self, segment: impl SegmentKey, interpolated: bool) -> Result<()> {
+        let slot = self.lookup(segment)?;
+        self.update_attributes(slot, |a| a.interpolated = interpolated);
+        self.seg_mut(slot).previous = None;
+        Ok(())
     }
 
     /// Starts a fixed step: every interpolated segment remembers its
@@ -184,52 +197,66 @@ impl DisplayFile {
     /// Segment `name`'s own transform as frames draw it `alpha` of the
     /// way through the tick (see [`begin_tick`](Self::begin_tick)): where
     /// it is, unless it is interpolated. `None` for no such segment.
-    pub fn drawn_transform(&self, name: &str, alpha: f32) -> Option<Affine3A> {
-        let slot = self.lookup(name).ok()?;
+    pub fn drawn_transform(&self, segment: impl SegmentKey, alpha: f32) -> Option<Affine3A> {
+        let slot = self.lookup(segment).ok()?;
         Some(self.seg(slot).drawn_transform(alpha))
     }
 
     /// Draws a segment where it is until the next tick, not on its way
     /// there: call it after a teleport, so frames do not show the jump.
-    pub fn snap(&mut self, name: &str) -> Result<()> {
-        let slot = self.lookup(name)?;
+    pub fn snap(&mut self, segment: impl SegmentKey) -> Result<()> {
+        let slot = self.lookup(segment)?;
         self.seg_mut(slot).previous = None;
         Ok(())
     }
 
     /// Sets a segment's priority (higher is drawn on top).
-    pub fn set_priority(&mut self, name: &str, priority: i32) -> Result<()> {
-        self.reorder(name, |a| a.priority = priority)
+    pub fn set_priority(&mut self, segment: impl SegmentKey, priority: i32) -> Result<()> {
+        let slot = self.lookup(segment)?;
+        self.reorder(slot, |a| a.priority = priority);
+        Ok(())
     }
 
     /// Moves a segment into the screen layer or back into the world (see
     /// [`Attributes::screen`]).
-    pub fn set_screen(&mut self, name: &str, screen: bool) -> Result<()> {
-        self.reorder(name, |a| a.screen = screen)
+    pub fn set_screen(&mut self, segment: impl SegmentKey, screen: bool) -> Result<()> {
+        let slot = self.lookup(segment)?;
+        self.reorder(slot, |a| a.screen = screen);
+        Ok(())
     }
 
     /// Sets all of a segment's attributes at once.
-    pub fn set_attributes(&mut self, name: &str, attributes: Attributes) -> Result<()> {
-        self.reorder(name, |a| *a = attributes)
+    pub fn set_attributes(
+        &mut self,
+        segment: impl SegmentKey,
+        attributes: Attributes,
+    ) -> Result<()> {
+        let slot = self.lookup(segment)?;
+        self.reorder(slot, |a| *a = attributes);
+        Ok(())
     }
 
     /// Changes attributes that decide drawing order, and the order with them.
-    fn reorder(&mut self, name: &str, change: impl FnOnce(&mut Attributes)) -> Result<()> {
-        let slot = self.lookup(name)?;
+    fn reorder(&mut self, slot: u32, change: impl FnOnce(&mut Attributes)) {
         let seg = self.seg(slot);
         let (old, born) = (seg.attributes, seg.born);
         let mut attributes = old;
         change(&mut attributes);
         self.order.remove(&order_key(&old, born));
         self.order.insert(order_key(&attributes, born), slot);
-        self.update_attributes(name, |a| *a = attributes)
+        self.update_attributes(slot, |a| *a = attributes);
     }
 
     /// Makes `parent` the parent of `child` (or detaches `child` with
-    /// `None`): the child's transform then applies after the parent's, and
-    /// hiding the parent hides the child. A parent that is deleted leaves
-    /// its children at the root.
-    pub fn set_parent(&mut self, child: &str, parent: Option<&str>) -> Result<()> {
+    /// `None`, which [`detach`](Self::detach) says without a type): the
+    /// child's transform then applies after the parent's, and hiding the
+    /// parent hides the child. A parent that is deleted leaves its
+    /// children at the root.
+    pub fn set_parent(
+        &mut self,
+        child: impl SegmentKey,
+        parent: Option<impl SegmentKey>,
+    ) -> Result<()> {
         let child_slot = self.lookup(child)?;
         let parent_ref = match parent {
             None => None,
@@ -239,16 +266,13 @@ impl DisplayFile {
                 while let Some(s) = cursor {
                     if s == child_slot {
                         return Err(SegmentError::ParentCycle {
-                            child: child.to_owned(),
-                            parent: p.to_owned(),
+                            child: self.seg(child_slot).name.to_string(),
+                            parent: self.seg(p_slot).name.to_string(),
                         });
                     }
                     cursor = self.parent_of(s);
                 }
-                Some(SlotRef {
-                    slot: p_slot,
-                    generation: self.slots[p_slot as usize].generation,
-                })
+                Some(self.handle(p_slot))
             }
         };
         let revision = self.bump();
@@ -258,12 +282,16 @@ impl DisplayFile {
         Ok(())
     }
 
-    fn update_attributes(&mut self, name: &str, f: impl FnOnce(&mut Attributes)) -> Result<()> {
-        let slot = self.lookup(name)?;
+    /// Detaches `child` from its parent: it stands at the root, its own
+    /// transform now in world space.
+    pub fn detach(&mut self, child: impl SegmentKey) -> Result<()> {
+        self.set_parent(child, None::<super::SegmentId>)
+    }
+
+    fn update_attributes(&mut self, slot: u32, f: impl FnOnce(&mut Attributes)) {
         let revision = self.bump();
         let seg = self.seg_mut(slot);
         f(&mut seg.attributes);
         seg.revision = revision;
-        Ok(())
     }
 }

@@ -1,5 +1,7 @@
 use thiserror::Error;
 
+use super::SegmentId;
+
 /// A misuse of the display file. Nothing changes when an operation fails.
 #[derive(Clone, Debug, Error, PartialEq, Eq)]
 #[non_exhaustive]
@@ -38,6 +40,9 @@ pub enum SegmentError {
         /// The would-be parent.
         parent: String,
     },
+    /// The handle's segment was deleted.
+    #[error("segment {0} was deleted: its handle names no segment now")]
+    Stale(SegmentId),
     /// Segment names must have at least one character.
     #[error("a segment name cannot be empty")]
     EmptyName,

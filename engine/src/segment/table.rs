@@ -2,7 +2,7 @@
 //! and 10.3.2): a row per segment with its name, start, size and state,
 //! starts numbered from [`FIRST_LOCATION`] and kept as prefix sums.
 
-use super::{Attributes, DisplayFile, FIRST_LOCATION, Row};
+use super::{Attributes, DisplayFile, FIRST_LOCATION, Row, SegmentKey};
 
 /// Whether a table row's segment is being built, finished, or gone.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -34,8 +34,8 @@ pub struct SegmentRow<'a> {
 
 impl DisplayFile {
     /// The table row of a live segment, with its start, in O(log n).
-    pub fn row(&self, name: &str) -> Option<SegmentRow<'_>> {
-        let slot = *self.names.get(name)?;
+    pub fn row(&self, segment: impl SegmentKey) -> Option<SegmentRow<'_>> {
+        let slot = segment.slot_in(self).ok()?;
         let row = self.seg(slot).row;
         Some(self.row_at(row, FIRST_LOCATION + self.sizes.prefix(row)))
     }

@@ -138,7 +138,7 @@ pub fn build(
 
 /// Hangs the apple back on the tree.
 pub fn hang_apple(file: &mut DisplayFile) {
-    let _ = file.set_parent("apple", None);
+    let _ = file.detach("apple");
     let _ = file.set_transform("apple", Affine3A::from_translation(apple_on_tree()));
     let _ = file.set_visibility("apple", true);
 }
