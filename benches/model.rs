@@ -385,7 +385,7 @@ fn skin(c: &mut Criterion) {
                 angle += 0.01;
                 for i in 1..32 {
                     let t = Affine3A::from_translation(Vec3::Y) * Affine3A::from_rotation_z(angle);
-                    file.set_transform(&format!("s/j{i}"), t).unwrap();
+                    file.set_transform(format!("s/j{i}"), t).unwrap();
                 }
                 r.pose_skins(&model, &meshes, &file, "s").unwrap();
                 wait(&gpu);

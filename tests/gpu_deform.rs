@@ -23,7 +23,7 @@ fn move_joints(s: &mut Scene, joints: usize) {
         let turn = Quat::from_rotation_y(0.4 * (2.0 * a).cos()) * Quat::from_rotation_x(0.3);
         s.file
             .set_transform(
-                &format!("b/j{j}"),
+                format!("b/j{j}"),
                 Affine3A::from_rotation_translation(turn, at),
             )
             .unwrap();

@@ -590,7 +590,7 @@ fn instances_share_one_draw() {
             .unwrap();
     }
     let ids: std::collections::HashSet<_> = (0..50)
-        .flat_map(|i| s.file.primitives(&format!("c{i}/cube")).unwrap().to_vec())
+        .flat_map(|i| s.file.primitives(format!("c{i}/cube")).unwrap().to_vec())
         .map(|p| match p {
             Primitive::Mesh { mesh, .. } => mesh,
             other => panic!("{other:?}"),

@@ -164,7 +164,7 @@ impl Viewer {
             for &j in &self.joints {
                 let _ = self
                     .file
-                    .set_visibility(&format!("joint{j}"), self.show_joints);
+                    .set_visibility(format!("joint{j}"), self.show_joints);
             }
         }
     }
@@ -279,7 +279,7 @@ impl Game for Viewer {
                 let world = pose.world(&self.model);
                 for &j in &self.joints {
                     let at = Affine3A::from_translation(world[j].translation.into());
-                    let _ = self.file.set_transform(&format!("joint{j}"), at);
+                    let _ = self.file.set_transform(format!("joint{j}"), at);
                 }
             }
         }
