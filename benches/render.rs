@@ -123,5 +123,58 @@ fn retained(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, encode, retained);
+/// View culling: a world of 100,000 one-sprite segments over 10x10
+/// screens with the camera over one (1% on screen), against the 1,000 on
+/// that screen alone, the camera panning a pixel a frame. Whole frames
+/// (render, then the GPU waited for), so what is timed is what a player
+/// waits. And the big world with culling off, for scale.
+fn view_culling(c: &mut Criterion) {
+    let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+    let mut renderer = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+    let image = renderer
+        .add_image(&[255; 16 * 16 * 4], UVec2::splat(16))
+        .unwrap();
+    let target = zoetrope::Offscreen::new(&gpu, SIZE);
+    let sprite = |k: usize, screens: usize| {
+        // A 40x25 grid on each screen, offset a little per screen.
+        let (sx, sy) = (k / 1000 % screens, k / 1000 / screens);
+        let (gx, gy) = (k % 40, k / 40 % 25);
+        let pos = Vec2::new(
+            (sx as f32 + gx as f32 / 40.0) * SIZE.x as f32 + 8.0,
+            (sy as f32 + gy as f32 / 25.0) * SIZE.y as f32 + 6.0,
+        );
+        Primitive::Sprite(Sprite::new(image, pos, Vec2::splat(16.0)))
+    };
+    let mut group = c.benchmark_group("view_culling");
+    group.sample_size(20);
+    for (name, n, screens, culling) in [
+        ("1k on screen alone", 1_000usize, 1usize, true),
+        ("100k, 1% on screen", 100_000, 10, true),
+        ("100k, 1% on screen, culling off", 100_000, 10, false),
+    ] {
+        let mut file = DisplayFile::new();
+        for k in 0..n {
+            file.put(&format!("s{k}"), [sprite(k, screens)]);
+        }
+        renderer.view_culling = culling;
+        let mut camera = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
+        let mut frame = 0u32;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                frame += 1;
+                camera.center.x = SIZE.x as f32 * 0.5 + (frame % 64) as f32;
+                let stats = renderer.render(&file, &camera, target.view(), SIZE);
+                gpu.device
+                    .poll(wgpu::PollType::wait_indefinitely())
+                    .expect("the GPU finishes the frame");
+                stats.segments
+            })
+        });
+        let stats = renderer.render(&file, &camera, target.view(), SIZE);
+        eprintln!("{name}: {} segments encoded of {n}", stats.segments);
+    }
+    group.finish();
+}
+
+criterion_group!(benches, encode, retained, view_culling);
 criterion_main!(benches);

@@ -6,8 +6,8 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use zoetrope::glam::Vec2;
-use zoetrope::{DisplayFile, ImageId, Primitive, Sprite};
+use zoetrope::glam::{Affine3A, Vec2, Vec3};
+use zoetrope::{DisplayFile, ImageId, Primitive, SegmentId, Sprite};
 
 const SEGMENT: usize = 10;
 const SIZES: [usize; 3] = [1_000, 100_000, 1_000_000];
@@ -86,6 +86,41 @@ fn segment_ops(c: &mut Criterion) {
                 p = (p + 104_729) % n;
                 let at = Vec2::new((p % 1000) as f32 * 4.0 + 1.5, (p / 1000) as f32 * 4.0 + 1.5);
                 black_box(file.pick(at));
+            })
+        });
+
+        // A random segment nudged (it stays in its fat box most times,
+        // and leaves it now and then), by name and by handle; and empty
+        // segments, which the spatial index does not hold, by handle:
+        // the difference is the index's upkeep.
+        let ids: Vec<SegmentId> = names.iter().map(|n| file.id(n).unwrap()).collect();
+        let nudge = |i: usize| Affine3A::from_translation(Vec3::new((i % 5) as f32, 0.0, 0.0));
+        let mut m = 0usize;
+        group.bench_function(BenchmarkId::new("move_by_name", n), |b| {
+            b.iter(|| {
+                m = (m + 7919) % names.len();
+                file.set_transform(&names[m], nudge(m)).unwrap();
+            })
+        });
+        group.bench_function(BenchmarkId::new("move_by_handle", n), |b| {
+            b.iter(|| {
+                m = (m + 7919) % ids.len();
+                file.set_transform(ids[m], nudge(m)).unwrap();
+            })
+        });
+        let mut empty = DisplayFile::new();
+        let empties: Vec<SegmentId> = names
+            .iter()
+            .map(|n| {
+                let id = empty.create(n).unwrap();
+                empty.close().unwrap();
+                id
+            })
+            .collect();
+        group.bench_function(BenchmarkId::new("move_unindexed_by_handle", n), |b| {
+            b.iter(|| {
+                m = (m + 7919) % empties.len();
+                empty.set_transform(empties[m], nudge(m)).unwrap();
             })
         });
     }

@@ -1,13 +1,14 @@
 //! Property tests: random sequences of segment operations keep the table's
-//! invariants, failed operations change nothing, and pick agrees with a
-//! brute-force search.
+//! invariants, failed operations change nothing, and what the spatial
+//! index answers (pick, pick_screen, query_rect) agrees with a
+//! brute-force search after every operation.
 
 use std::collections::HashMap;
 
 use proptest::prelude::*;
 use zoetrope::FIRST_LOCATION;
 use zoetrope::glam::{Affine3A, Vec2, Vec3};
-use zoetrope::{Color, DisplayFile, Primitive, RowState};
+use zoetrope::{Color, DisplayFile, Primitive, Rect, RowState};
 
 const NAMES: [&str; 6] = ["a", "b", "c", "d", "e", "f"];
 
@@ -26,6 +27,9 @@ enum Op {
     Move(usize, i8, i8),
     Parent(usize, Option<usize>),
     Insert(usize, i8),
+    Screen(usize, bool),
+    /// Quarter turns and a scale, about the origin.
+    Turn(usize, u8, u8),
 }
 
 fn op() -> impl Strategy<Value = Op> {
@@ -43,7 +47,9 @@ fn op() -> impl Strategy<Value = Op> {
         1 => (n.clone(), any::<bool>()).prop_map(|(a, v)| Op::Detectable(a, v)),
         2 => (n.clone(), -4i8..5, -4i8..5).prop_map(|(a, x, y)| Op::Move(a, x, y)),
         1 => (n.clone(), proptest::option::of(n.clone())).prop_map(|(a, p)| Op::Parent(a, p)),
-        1 => (n, -3i8..4).prop_map(|(a, dx)| Op::Insert(a, dx)),
+        1 => (n.clone(), -3i8..4).prop_map(|(a, dx)| Op::Insert(a, dx)),
+        1 => (n.clone(), any::<bool>()).prop_map(|(a, v)| Op::Screen(a, v)),
+        2 => (n, 0u8..4, 1u8..3).prop_map(|(a, q, s)| Op::Turn(a, q, s)),
     ]
 }
 
@@ -71,6 +77,13 @@ fn apply(f: &mut DisplayFile, op: &Op) -> bool {
         Op::Move(a, x, y) => f.set_transform(NAMES[a], translate(x.into(), y.into())),
         Op::Parent(a, p) => f.set_parent(NAMES[a], p.map(|p| NAMES[p])),
         Op::Insert(a, dx) => f.insert(NAMES[a], translate(dx.into(), 0.0)),
+        Op::Screen(a, v) => f.set_screen(NAMES[a], v),
+        Op::Turn(a, q, s) => f.set_transform(
+            NAMES[a],
+            Affine3A::from_translation(Vec3::new(6.0, 6.0, 0.0))
+                * Affine3A::from_scale(Vec3::splat(s.into()))
+                * Affine3A::from_rotation_z(f32::from(q) * std::f32::consts::FRAC_PI_2),
+        ),
     };
     r.is_ok()
 }
@@ -85,40 +98,85 @@ fn snapshot(f: &DisplayFile) -> Snapshot {
 /// or bounds: sort every live row by (priority, table position), walk the
 /// parent chain by name for visibility and transform, test every primitive.
 fn brute_force_pick(f: &DisplayFile, p: Vec2) -> Option<String> {
+    brute_force_pick_in(f, false, p)
+}
+
+/// The visible segments of one layer in drawing order, each with its
+/// composed transform, found without the display file's own ordering:
+/// rows sorted by (priority, table position), the parent chain walked by
+/// name for visibility and transform.
+fn brute_force_visible(f: &DisplayFile, layer: bool) -> Vec<(String, Affine3A)> {
     let rows: Vec<_> = f.rows().filter(|r| r.state != RowState::Deleted).collect();
     let by_name: HashMap<&str, _> = rows.iter().map(|r| (r.name, *r)).collect();
-    let mut candidates: Vec<(i32, usize, &str)> = rows
+    let mut order: Vec<(bool, i32, usize, &str)> = rows
         .iter()
         .enumerate()
-        .map(|(i, r)| (r.attributes.priority, i, r.name))
+        .map(|(i, r)| (r.attributes.screen, r.attributes.priority, i, r.name))
         .collect();
-    candidates.sort();
-    candidates.into_iter().rev().find_map(|(_, _, name)| {
-        let row = by_name[name];
-        if !row.attributes.detectable {
-            return None;
-        }
-        let mut transform = row.attributes.transform;
-        let mut cursor = Some(row);
-        while let Some(r) = cursor {
-            if !r.attributes.visible {
-                return None;
+    order.sort();
+    order
+        .into_iter()
+        .filter_map(|(screen, _, _, name)| {
+            let mut transform = by_name[name].attributes.transform;
+            let mut cursor = Some(by_name[name]);
+            while let Some(r) = cursor {
+                if !r.attributes.visible {
+                    return None;
+                }
+                cursor = r.parent.map(|n| by_name[n]);
+                if let Some(parent) = cursor {
+                    transform = parent.attributes.transform * transform;
+                }
             }
-            cursor = r.parent.map(|n| by_name[n]);
-            if let Some(parent) = cursor {
-                transform = parent.attributes.transform * transform;
-            }
-        }
-        let local = transform
-            .inverse()
-            .transform_point3(p.extend(0.0))
-            .truncate();
-        f.primitives(name)
-            .unwrap()
-            .iter()
-            .any(|prim| prim.contains(local))
-            .then(|| name.to_owned())
-    })
+            (screen == layer).then(|| (name.to_owned(), transform))
+        })
+        .collect()
+}
+
+/// query_rect by brute force: every visible world segment whose
+/// primitives' bounds together, transformed, meet `r`.
+fn brute_force_query(f: &DisplayFile, r: Rect) -> Vec<String> {
+    brute_force_visible(f, false)
+        .into_iter()
+        .filter(|(name, t)| {
+            let t = zoetrope::glam::Affine2::from_mat2_translation(
+                zoetrope::glam::Mat2::from_cols(
+                    t.matrix3.x_axis.truncate(),
+                    t.matrix3.y_axis.truncate(),
+                ),
+                t.translation.truncate(),
+            );
+            let bounds = f
+                .primitives(name.as_str())
+                .unwrap()
+                .iter()
+                .filter_map(|p| p.bounds())
+                .reduce(Rect::union);
+            bounds.is_some_and(|b| {
+                let b = b.transformed(&t);
+                b.min.cmple(r.max).all() && b.max.cmpge(r.min).all()
+            })
+        })
+        .map(|(name, _)| name)
+        .collect()
+}
+
+fn brute_force_pick_in(f: &DisplayFile, screen: bool, p: Vec2) -> Option<String> {
+    brute_force_visible(f, screen)
+        .into_iter()
+        .rev()
+        .find(|(name, transform)| {
+            let local = transform
+                .inverse()
+                .transform_point3(p.extend(0.0))
+                .truncate();
+            f.row(name.as_str()).unwrap().attributes.detectable
+                && f.primitives(name.as_str())
+                    .unwrap()
+                    .iter()
+                    .any(|prim| prim.contains(local))
+        })
+        .map(|(name, _)| name)
 }
 
 fn check_invariants(f: &DisplayFile) {
@@ -161,9 +219,9 @@ fn check_invariants(f: &DisplayFile) {
         .filter(|(_, r)| r.state != RowState::Deleted)
         .map(|(i, r)| (r.name, i))
         .collect();
-    let keys: Vec<(i32, usize)> = f
+    let keys: Vec<(bool, i32, usize)> = f
         .visible()
-        .map(|s| (s.priority, position[s.name]))
+        .map(|s| (s.screen, s.priority, position[s.name]))
         .collect();
     assert!(
         keys.windows(2).all(|w| w[0] < w[1]),
@@ -201,6 +259,36 @@ proptest! {
             // Half-unit offsets keep points off the integer edges.
             let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
             prop_assert_eq!(f.pick(p).map(str::to_owned), brute_force_pick(&f, p), "at {:?}", p);
+        }
+    }
+
+    /// The index answers as brute force does after every operation of a
+    /// random sequence (moves, turns, scales, re-parenting, replacing,
+    /// hiding, layers, deleting), at random points and rectangles.
+    #[test]
+    fn index_matches_brute_force_throughout(
+        ops in proptest::collection::vec(op(), 1..60),
+        points in proptest::collection::vec((-8i8..30, -8i8..30), 6),
+        rects in proptest::collection::vec((-8i8..30, -8i8..30, 0u8..12, 0u8..12), 3),
+    ) {
+        let mut f = DisplayFile::new();
+        for op in &ops {
+            apply(&mut f, op);
+            for &(x, y) in &points {
+                let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                prop_assert_eq!(f.pick(p).map(str::to_owned), brute_force_pick(&f, p), "pick at {:?} after {:?}", p, op);
+                prop_assert_eq!(
+                    f.pick_screen(p).map(str::to_owned),
+                    brute_force_pick_in(&f, true, p),
+                    "pick_screen at {:?} after {:?}", p, op
+                );
+            }
+            for &(x, y, w, h) in &rects {
+                let min = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                let r = Rect { min, max: min + Vec2::new(w.into(), h.into()) };
+                let found: Vec<String> = f.query_rect(r).iter().map(|&id| f.name(id).unwrap().to_owned()).collect();
+                prop_assert_eq!(found, brute_force_query(&f, r), "query_rect {:?} after {:?}", r, op);
+            }
         }
     }
 }

@@ -7,7 +7,9 @@ mod fenwick;
 mod handle;
 mod interpolation;
 mod pick;
+mod spatial;
 mod table;
+mod tree;
 
 pub use attributes::Attributes;
 pub use error::SegmentError;
@@ -90,6 +92,20 @@ struct Segment {
     replaces: Option<u32>,
     /// Set on an original while its replacement is being built.
     replaced_by: Option<u32>,
+    /// The live segments whose parent it is, so moving it moves their
+    /// places in the spatial index too.
+    children: Vec<u32>,
+    /// Its place in the spatial index.
+    place: spatial::Place,
+    /// Which layer's tree its leaf is in.
+    placed_in_screen: bool,
+    /// How far (local units) its drawing may reach past its bounds: a
+    /// polyline's mitred corner.
+    reach: f32,
+    /// Holds a primitive with no 2D bounds (a mesh, a light).
+    unbounded: bool,
+    /// Its place in the list every view draws (`u32::MAX`: not there).
+    always_at: u32,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -182,6 +198,7 @@ pub struct DisplayFile {
     next_born: u64,
     revision: u64,
     identity: crate::identity::Identity,
+    spatial: spatial::Spatial,
 }
 
 impl DisplayFile {
@@ -207,8 +224,15 @@ impl DisplayFile {
         let revision = self.bump();
         let seg = self.seg_mut(slot);
         seg.bounds = union_bounds(seg.bounds, primitive.bounds());
+        let grew = primitive.bounds().is_some();
+        seg.unbounded |= !grew;
+        if let Primitive::Polyline { width, .. } = &primitive {
+            seg.reach = seg.reach.max(2.0 * width.abs());
+        }
         seg.primitives.push(primitive);
         seg.revision = revision;
+        // The open segment joins the spatial index when it closes: until
+        // then queries try it as it is (see `spatial.rs`).
         // The open segment is always the last row, so no start depends on
         // its size yet: the tree learns it when the segment closes.
         self.total += 1;
@@ -236,6 +260,7 @@ impl DisplayFile {
         } else {
             let (row, size) = (seg.row, seg.primitives.len());
             self.sizes.add(row, size as isize);
+            self.refresh(slot);
         }
         Ok(())
     }
@@ -532,6 +557,12 @@ impl DisplayFile {
             previous: None,
             replaces,
             replaced_by: None,
+            children: Vec::new(),
+            place: spatial::Place::Nowhere,
+            placed_in_screen: false,
+            reach: 0.0,
+            unbounded: false,
+            always_at: u32::MAX,
         };
         let slot = match self.free_slots.pop() {
             Some(s) => {
@@ -558,6 +589,7 @@ impl DisplayFile {
     /// row (always the last: nothing can be created while it is open) goes.
     fn commit_replacement(&mut self, temp: u32, original: u32) {
         let revision = self.bump();
+        self.unlink(temp);
         let t = self.free_slot(temp);
         debug_assert_eq!(t.row + 1, self.rows.len());
         self.names.remove(&*t.name);
@@ -569,17 +601,21 @@ impl DisplayFile {
         let old_size = seg.primitives.len();
         seg.primitives = t.primitives;
         seg.bounds = t.bounds;
+        seg.reach = t.reach;
+        seg.unbounded = t.unbounded;
         seg.replaced_by = None;
         seg.revision = revision;
         let row = seg.row;
         self.sizes.add(row, new_size as isize - old_size as isize);
         // The replacement's size was counted in the total while it was built.
         self.total -= old_size;
+        self.refresh(original);
     }
 
     /// Removes a live segment, leaving a deleted row in its place.
     fn remove_segment(&mut self, slot: u32) {
         self.bump();
+        self.unlink(slot);
         let seg = self.free_slot(slot);
         self.names.remove(&*seg.name);
         self.order.remove(&order_key(&seg.attributes, seg.born));
@@ -588,6 +624,24 @@ impl DisplayFile {
         self.total -= size;
         self.rows[seg.row] = Row::Deleted(seg.name);
         self.deleted_rows += 1;
+    }
+
+    /// Takes a segment out of the spatial index and its parent's
+    /// children; its children stand at the root from now on, and move
+    /// there in the index.
+    fn unlink(&mut self, slot: u32) {
+        self.unplace(slot);
+        if let Some(p) = self.parent_of(slot) {
+            let siblings = &mut self.seg_mut(p).children;
+            if let Some(i) = siblings.iter().position(|&c| c == slot) {
+                siblings.swap_remove(i);
+            }
+        }
+        let children = std::mem::take(&mut self.seg_mut(slot).children);
+        for child in children {
+            self.seg_mut(child).parent = None;
+            self.refresh(child);
+        }
     }
 
     fn free_slot(&mut self, slot: u32) -> Segment {

@@ -135,13 +135,20 @@ impl Frame {
 impl Frame {
     /// Rebuilds the frame from the visible segments of `file`.
     pub fn encode(&mut self, file: &DisplayFile, images: &Images) {
-        self.encode_at(file, images, 1.0);
+        self.encode_at(file, images, 1.0, None);
     }
 
     /// Rebuilds the frame from the visible segments of `file`, with
     /// interpolated segments `alpha` of the way through the tick (see
-    /// [`DisplayFile::visible_at`]).
-    pub fn encode_at(&mut self, file: &DisplayFile, images: &Images, alpha: f32) {
+    /// [`DisplayFile::visible_at`]); with a `view` (a world rectangle),
+    /// only the segments a view of it draws (see `segment/spatial.rs`).
+    pub fn encode_at(
+        &mut self,
+        file: &DisplayFile,
+        images: &Images,
+        alpha: f32,
+        view: Option<Rect>,
+    ) {
         let source = Some((file.identity(), images.identity(), images.len()));
         let mut segments = std::mem::take(&mut self.retained.segments);
         // While nothing before has changed size, segments keep their
@@ -168,7 +175,11 @@ impl Frame {
         // `self.batches` is each segment's scratch meanwhile.
         let mut batches = std::mem::take(&mut self.spare_batches);
         self.shadow_batches.clear();
-        for seg in file.visible_at(alpha) {
+        let segments_drawn: Box<dyn Iterator<Item = SegmentView<'_>>> = match view {
+            Some(view) => Box::new(file.visible_in(alpha, view)),
+            None => Box::new(file.visible_at(alpha)),
+        };
+        for seg in segments_drawn {
             let before = segments.get(i).filter(|_| aligned);
             let kept = before.filter(|e| e.matches(&seg));
             let (m_at, l_at) = (self.meshes.len() as u32, self.lights.len() as u32);

@@ -276,9 +276,19 @@ impl DisplayFile {
             }
         };
         let revision = self.bump();
+        if let Some(old) = self.parent_of(child_slot) {
+            let siblings = &mut self.seg_mut(old).children;
+            if let Some(i) = siblings.iter().position(|&c| c == child_slot) {
+                siblings.swap_remove(i);
+            }
+        }
+        if let Some(p) = parent_ref {
+            self.seg_mut(p.slot).children.push(child_slot);
+        }
         let seg = self.seg_mut(child_slot);
         seg.parent = parent_ref;
         seg.revision = revision;
+        self.refresh(child_slot);
         Ok(())
     }
 
@@ -291,7 +301,18 @@ impl DisplayFile {
     fn update_attributes(&mut self, slot: u32, f: impl FnOnce(&mut Attributes)) {
         let revision = self.bump();
         let seg = self.seg_mut(slot);
+        let before = seg.attributes;
         f(&mut seg.attributes);
         seg.revision = revision;
+        // Only where it is, and what says a view must always draw it,
+        // change its place in the index.
+        let a = &seg.attributes;
+        if a.transform != before.transform
+            || a.screen != before.screen
+            || a.interpolated != before.interpolated
+            || a.casts_shadow != before.casts_shadow
+        {
+            self.refresh(slot);
+        }
     }
 }

@@ -4,7 +4,7 @@
 use glam::Vec2;
 
 use super::DisplayFile;
-use crate::primitive::{Primitive, to_affine2};
+use crate::primitive::Primitive;
 
 impl DisplayFile {
     /// The topmost visible, detectable world segment with a primitive
@@ -78,26 +78,4 @@ impl DisplayFile {
         }
         best
     }
-
-    fn pick_in(&self, screen: bool, p: Vec2) -> Option<&str> {
-        self.order.values().rev().find_map(|&slot| {
-            let seg = self.seg(slot);
-            if !seg.attributes.detectable || seg.attributes.screen != screen {
-                return None;
-            }
-            let bounds = seg.bounds?;
-            let (transform, _, _) = self.world(slot, 1.0)?;
-            let to_local = to_affine2(&transform).inverse();
-            let local = to_local.transform_point2(p);
-            if !local.is_finite() || !bounds.contains(local) {
-                return None;
-            }
-            seg.primitives
-                .iter()
-                .any(|prim| prim.contains(local))
-                .then_some(&*seg.name)
-        })
-    }
-
-    // ----- internals -------------------------------------------------------
 }

@@ -103,6 +103,26 @@ impl Camera2d {
         }
     }
 
+    /// The world rectangle the virtual screen shows (tilted, the
+    /// rectangle around it).
+    ///
+    /// ```
+    /// use zoetrope::Camera2d;
+    /// use zoetrope::glam::Vec2;
+    ///
+    /// let mut camera = Camera2d::new(320.0, 180.0);
+    /// camera.zoom = 2.0;
+    /// let r = camera.world_in_view();
+    /// assert_eq!((r.min, r.max), (Vec2::new(80.0, 45.0), Vec2::new(240.0, 135.0)));
+    /// ```
+    pub fn world_in_view(&self) -> crate::primitive::Rect {
+        let to_world = self.view().inverse();
+        let s = self.virtual_size;
+        let corners = [Vec2::ZERO, Vec2::new(s.x, 0.0), s, Vec2::new(0.0, s.y)];
+        crate::primitive::Rect::enclosing(corners.map(|c| to_world.transform_point2(c)))
+            .expect("four corners")
+    }
+
     /// World to clip space for a `target`-sized surface, with the viewport
     /// set to [`viewport`](Self::viewport).
     pub fn clip_from_world(&self) -> Mat4 {

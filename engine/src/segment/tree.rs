@@ -1,0 +1,366 @@
+//! A dynamic bounding-box tree: the spatial index behind picking and
+//! view queries.
+//!
+//! Each leaf holds one item's box grown by a margin (its *fat* box), so
+//! an item that moves a little stays in its leaf and costs one
+//! containment test; only one that leaves its fat box is taken out and
+//! put back (O(log n)). Inserting walks down to the sibling that grows
+//! least (the surface-area heuristic), and the way back up is kept
+//! balanced by AVL-style rotations, so items created in order (a tile
+//! map row by row) do not make a list of it.
+
+/// A box the tree can hold: 2D rectangles here, 3D boxes alike.
+pub(crate) trait TreeBox: Copy {
+    /// Both boxes.
+    fn union(&self, other: &Self) -> Self;
+    /// The cost of visiting a node with this box (perimeter in 2D,
+    /// surface area in 3D).
+    fn cost(&self) -> f32;
+    /// True when `other` lies wholly inside.
+    fn encloses(&self, other: &Self) -> bool;
+    /// The box grown by a share of its size on every side.
+    fn fattened(&self) -> Self;
+}
+
+const NONE: u32 = u32::MAX;
+
+#[derive(Clone, Debug)]
+struct Node<B> {
+    bounds: B,
+    parent: u32,
+    /// Children (`NONE` for a leaf).
+    left: u32,
+    right: u32,
+    /// Leaves are 0; `-1` marks a free node.
+    height: i32,
+    /// A leaf's item.
+    item: u32,
+}
+
+/// The tree; leaves are named by the `u32` [`insert`](Self::insert)
+/// returns.
+#[derive(Clone, Debug)]
+pub(crate) struct Tree<B> {
+    nodes: Vec<Node<B>>,
+    free: Vec<u32>,
+    root: u32,
+}
+
+impl<B> Default for Tree<B> {
+    fn default() -> Self {
+        Tree {
+            nodes: Vec::new(),
+            free: Vec::new(),
+            root: NONE,
+        }
+    }
+}
+
+impl<B: TreeBox> Tree<B> {
+    /// Adds `item` with its tight box; returns its leaf.
+    pub fn insert(&mut self, item: u32, tight: B) -> u32 {
+        let leaf = self.alloc(Node {
+            bounds: tight.fattened(),
+            parent: NONE,
+            left: NONE,
+            right: NONE,
+            height: 0,
+            item,
+        });
+        self.insert_leaf(leaf);
+        leaf
+    }
+
+    /// Takes a leaf out.
+    pub fn remove(&mut self, leaf: u32) {
+        self.remove_leaf(leaf);
+        self.nodes[leaf as usize].height = -1;
+        self.free.push(leaf);
+    }
+
+    /// Gives a leaf its item's new tight box: nothing to do while it stays
+    /// inside the fat one.
+    pub fn update(&mut self, leaf: u32, tight: B) {
+        if self.nodes[leaf as usize].bounds.encloses(&tight) {
+            return;
+        }
+        self.remove_leaf(leaf);
+        self.nodes[leaf as usize].bounds = tight.fattened();
+        self.insert_leaf(leaf);
+    }
+
+    /// Calls `visit` with every item whose fat box `hits` accepts, where
+    /// `hits` also decides which branches to enter.
+    pub fn query(&self, hits: impl Fn(&B) -> bool, mut visit: impl FnMut(u32)) {
+        if self.root == NONE {
+            return;
+        }
+        let mut stack: smallvec::SmallVec<[u32; 64]> = smallvec::smallvec![self.root];
+        while let Some(i) = stack.pop() {
+            let node = &self.nodes[i as usize];
+            if !hits(&node.bounds) {
+                continue;
+            }
+            if node.left == NONE {
+                visit(node.item);
+            } else {
+                stack.push(node.left);
+                stack.push(node.right);
+            }
+        }
+    }
+
+    fn alloc(&mut self, node: Node<B>) -> u32 {
+        match self.free.pop() {
+            Some(i) => {
+                self.nodes[i as usize] = node;
+                i
+            }
+            None => {
+                self.nodes.push(node);
+                (self.nodes.len() - 1) as u32
+            }
+        }
+    }
+
+    fn insert_leaf(&mut self, leaf: u32) {
+        if self.root == NONE {
+            self.root = leaf;
+            self.nodes[leaf as usize].parent = NONE;
+            return;
+        }
+        let bounds = self.nodes[leaf as usize].bounds;
+        // Down to the sibling that the leaf would grow least.
+        let mut at = self.root;
+        while self.nodes[at as usize].left != NONE {
+            let node = &self.nodes[at as usize];
+            let (l, r) = (node.left, node.right);
+            let combined = node.bounds.union(&bounds).cost();
+            // Making a new parent here costs the combined box twice
+            // (itself and its share pushed to every ancestor).
+            let here = 2.0 * combined;
+            let inherited = 2.0 * (combined - node.bounds.cost());
+            let descend = |c: u32| {
+                let child = &self.nodes[c as usize].bounds;
+                let grown = child.union(&bounds).cost();
+                let extra = if self.nodes[c as usize].left == NONE {
+                    grown
+                } else {
+                    grown - child.cost()
+                };
+                extra + inherited
+            };
+            let (cost_l, cost_r) = (descend(l), descend(r));
+            if here < cost_l && here < cost_r {
+                break;
+            }
+            at = if cost_l < cost_r { l } else { r };
+        }
+        let sibling = at;
+        let old_parent = self.nodes[sibling as usize].parent;
+        let new_parent = self.alloc(Node {
+            bounds: self.nodes[sibling as usize].bounds.union(&bounds),
+            parent: old_parent,
+            left: sibling,
+            right: leaf,
+            height: self.nodes[sibling as usize].height + 1,
+            item: NONE,
+        });
+        self.nodes[sibling as usize].parent = new_parent;
+        self.nodes[leaf as usize].parent = new_parent;
+        self.replace_child(old_parent, sibling, new_parent);
+        self.refit_from(new_parent);
+    }
+
+    fn remove_leaf(&mut self, leaf: u32) {
+        if leaf == self.root {
+            self.root = NONE;
+            return;
+        }
+        let parent = self.nodes[leaf as usize].parent;
+        let grand = self.nodes[parent as usize].parent;
+        let sibling = {
+            let p = &self.nodes[parent as usize];
+            if p.left == leaf { p.right } else { p.left }
+        };
+        self.replace_child(grand, parent, sibling);
+        self.nodes[sibling as usize].parent = grand;
+        if grand != NONE {
+            self.refit_from(grand);
+        }
+        self.nodes[parent as usize].height = -1;
+        self.free.push(parent);
+    }
+
+    /// Puts `new` where `old` was among `parent`'s children (at the root
+    /// when `parent` is `NONE`); `new`'s parent is the caller's to set.
+    fn replace_child(&mut self, parent: u32, old: u32, new: u32) {
+        if parent == NONE {
+            self.root = new;
+            return;
+        }
+        let p = &mut self.nodes[parent as usize];
+        if p.left == old {
+            p.left = new;
+        } else {
+            p.right = new;
+        }
+    }
+
+    /// Balances and refits every node from `at` to the root.
+    fn refit_from(&mut self, mut at: u32) {
+        while at != NONE {
+            at = self.balance(at);
+            let (l, r) = (self.nodes[at as usize].left, self.nodes[at as usize].right);
+            let (bl, br) = (&self.nodes[l as usize], &self.nodes[r as usize]);
+            let (height, bounds) = (1 + bl.height.max(br.height), bl.bounds.union(&br.bounds));
+            let node = &mut self.nodes[at as usize];
+            node.height = height;
+            node.bounds = bounds;
+            at = node.parent;
+        }
+    }
+
+    /// Rotates the taller grandchild up where `a`'s children differ in
+    /// height by more than one; returns the node now where `a` was.
+    fn balance(&mut self, a: u32) -> u32 {
+        let (l, r) = (self.nodes[a as usize].left, self.nodes[a as usize].right);
+        if self.nodes[a as usize].height < 2 {
+            return a;
+        }
+        let diff = self.nodes[r as usize].height - self.nodes[l as usize].height;
+        if diff > 1 {
+            self.rotate_up(a, r, l)
+        } else if diff < -1 {
+            self.rotate_up(a, l, r)
+        } else {
+            a
+        }
+    }
+
+    /// `tall` (a child of `a`) takes `a`'s place; `a` keeps `short` and
+    /// the shorter of `tall`'s children, `tall` keeps the taller.
+    fn rotate_up(&mut self, a: u32, tall: u32, short: u32) -> u32 {
+        let (f, g) = (
+            self.nodes[tall as usize].left,
+            self.nodes[tall as usize].right,
+        );
+        let a_parent = self.nodes[a as usize].parent;
+        self.nodes[tall as usize].parent = a_parent;
+        self.nodes[a as usize].parent = tall;
+        self.replace_child(a_parent, a, tall);
+        let (keep, give) = if self.nodes[f as usize].height > self.nodes[g as usize].height {
+            (f, g)
+        } else {
+            (g, f)
+        };
+        self.nodes[tall as usize].left = a;
+        self.nodes[tall as usize].right = keep;
+        self.nodes[a as usize].left = short;
+        self.nodes[a as usize].right = give;
+        self.nodes[give as usize].parent = a;
+        let (bs, bg) = (&self.nodes[short as usize], &self.nodes[give as usize]);
+        let (a_bounds, a_height) = (bs.bounds.union(&bg.bounds), 1 + bs.height.max(bg.height));
+        let node = &mut self.nodes[a as usize];
+        node.bounds = a_bounds;
+        node.height = a_height;
+        let bk = &self.nodes[keep as usize];
+        let (t_bounds, t_height) = (a_bounds.union(&bk.bounds), 1 + a_height.max(bk.height));
+        let node = &mut self.nodes[tall as usize];
+        node.bounds = t_bounds;
+        node.height = t_height;
+        tall
+    }
+
+    /// The tree's height (a leaf alone is 0), for tests of its balance.
+    #[cfg(test)]
+    fn height(&self) -> i32 {
+        if self.root == NONE {
+            -1
+        } else {
+            self.nodes[self.root as usize].height
+        }
+    }
+}
+
+impl TreeBox for crate::primitive::Rect {
+    fn union(&self, other: &Self) -> Self {
+        crate::primitive::Rect::union(*self, *other)
+    }
+
+    fn cost(&self) -> f32 {
+        let d = self.max - self.min;
+        d.x + d.y
+    }
+
+    fn encloses(&self, other: &Self) -> bool {
+        self.min.cmple(other.min).all() && self.max.cmpge(other.max).all()
+    }
+
+    fn fattened(&self) -> Self {
+        let d = self.max - self.min;
+        self.grow(0.125 * d.x.max(d.y))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::primitive::Rect;
+    use glam::Vec2;
+
+    fn cell(i: u32) -> Rect {
+        let at = Vec2::new((i % 100) as f32, (i / 100) as f32);
+        Rect {
+            min: at,
+            max: at + Vec2::splat(1.0),
+        }
+    }
+
+    fn found(tree: &Tree<Rect>, p: Vec2) -> Vec<u32> {
+        let mut items = Vec::new();
+        tree.query(|b| b.contains(p), |i| items.push(i));
+        items.sort();
+        items
+    }
+
+    #[test]
+    fn items_made_in_order_make_a_balanced_tree() {
+        let mut tree = Tree::default();
+        for i in 0..10_000 {
+            tree.insert(i, cell(i));
+        }
+        // A perfectly balanced tree of 10,000 leaves is 14 high; AVL
+        // rotations keep it within 1.44 times that.
+        assert!(tree.height() <= 20, "height {}", tree.height());
+        // The cell (3, 2) and its fat neighbours, no others.
+        let items = found(&tree, Vec2::new(3.5, 2.5));
+        assert!(items.contains(&203), "{items:?}");
+        assert!(
+            items
+                .iter()
+                .all(|i| cell(*i).grow(0.125).contains(Vec2::new(3.5, 2.5)))
+        );
+    }
+
+    #[test]
+    fn removed_and_moved_items_are_found_where_they_are() {
+        let mut tree = Tree::default();
+        let leaves: Vec<u32> = (0..500).map(|i| tree.insert(i, cell(i))).collect();
+        for i in (0..500).step_by(2) {
+            tree.remove(leaves[i as usize]);
+        }
+        assert_eq!(found(&tree, Vec2::new(0.5, 0.5)), Vec::<u32>::new());
+        assert_eq!(found(&tree, Vec2::new(1.5, 0.5)), [1]);
+        // A small move stays in the fat box; a far one reinserts.
+        tree.update(leaves[1], cell(1));
+        let far = Rect {
+            min: Vec2::new(500.0, 500.0),
+            max: Vec2::new(501.0, 501.0),
+        };
+        tree.update(leaves[3], far);
+        assert_eq!(found(&tree, Vec2::new(500.5, 500.5)), [3]);
+        assert_eq!(found(&tree, Vec2::new(3.5, 0.5)), Vec::<u32>::new());
+        assert!(tree.height() <= 12, "height {}", tree.height());
+    }
+}
