@@ -25,6 +25,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("input", 5),
     ("anim", 5),
     ("motion", 5),
+    ("tiles", 5),
     ("behaviour", 7),
     ("model", 6),
     ("audio", 7),
@@ -49,6 +50,7 @@ const SIMULATION: &[&str] = &[
     "raster",
     "anim",
     "motion",
+    "tiles",
     "behaviour",
     "model",
 ];

@@ -90,6 +90,7 @@ mod segment;
 pub mod anim;
 mod input;
 pub mod motion;
+pub mod tiles;
 
 pub mod behaviour;
 pub mod model;

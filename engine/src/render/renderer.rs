@@ -96,6 +96,11 @@ pub struct Renderer {
     /// sprites draw 2.8x faster) and off on GPUs, where fill is cheap and
     /// the CPU time would likely outweigh it (not measured: no GPU here).
     pub occlusion_culling: bool,
+    /// Leaves out of the frame the world segments wholly outside the 2D
+    /// camera's view (found by the display file's spatial index, so a
+    /// frame's cost follows what is on screen, not the size of the
+    /// world). On by default; the picture is the same either way.
+    pub view_culling: bool,
     /// How far the clock is past the last tick, as a fraction of a step:
     /// [interpolated](crate::Attributes::interpolated) segments are drawn
     /// that far from where the tick found them towards where they are.
@@ -322,6 +327,7 @@ impl Renderer {
             lighting: Lighting::default(),
             clear_color: Color::BLACK,
             occlusion_culling: gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu,
+            view_culling: true,
             letterbox_color: Color::BLACK,
             alpha: 1.0,
             gpu_deform: gpu.adapter.get_info().device_type != wgpu::DeviceType::Cpu,
@@ -376,6 +382,13 @@ impl Renderer {
         self.time_gpu = on;
     }
 
+    /// What the last frame drew: segments, primitives, draw calls,
+    /// instances, bytes uploaded (read in `prepare`, it is the frame
+    /// before the one being prepared).
+    pub fn stats(&self) -> FrameStats {
+        self.frame.stats
+    }
+
     #[doc(hidden)]
     /// The registered images.
     pub fn images(&self) -> &Images {
@@ -386,7 +399,7 @@ impl Renderer {
     /// Builds the frame's instance data from `file` without drawing it
     /// (what [`render`](Self::render) does first; benches time it alone).
     pub fn encode(&mut self, file: &DisplayFile) -> &Frame {
-        self.frame.encode_at(file, &self.images, self.alpha);
+        self.frame.encode_at(file, &self.images, self.alpha, None);
         &self.frame
     }
 
@@ -400,7 +413,13 @@ impl Renderer {
         camera: &Camera2d,
         target_size: UVec2,
     ) -> &Frame {
-        self.frame.encode_at(file, &self.images, self.alpha);
+        // Highlight outlines reach 1.5 of their width (world units) past
+        // a segment's bounds; a virtual pixel more for rounding.
+        let margin = 2.0 * super::encode::HIGHLIGHT_WIDTH + 1.0 / camera.zoom.abs().max(1e-6);
+        let view = self
+            .view_culling
+            .then(|| camera.world_in_view().grow(margin));
+        self.frame.encode_at(file, &self.images, self.alpha, view);
         self.frames += 1;
         // Culling pays only where opaque sprites can hide something, and
         // only while it finds something: a frame with no opaque sprite
