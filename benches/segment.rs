@@ -108,6 +108,31 @@ fn segment_ops(c: &mut Criterion) {
                 file.set_transform(ids[m], nudge(m)).unwrap();
             })
         });
+        // Far: each move leaves the fat box (a jump of up to 4,000 units,
+        // different each time the segment's turn comes), so the leaf is
+        // taken out of the tree and put back: the index's worst case.
+        let mut jumps = vec![0usize; ids.len()];
+        group.bench_function(BenchmarkId::new("move_far_by_handle", n), |b| {
+            b.iter(|| {
+                m = (m + 7919) % ids.len();
+                jumps[m] += 1;
+                let x = ((jumps[m] * 1237 + m * 131) % 4000) as f32;
+                file.set_transform(ids[m], Affine3A::from_translation(Vec3::new(x, 0.0, 0.0)))
+                    .unwrap();
+            })
+        });
+        // Steady: each segment walks 3 units further each time its turn
+        // comes, as actors and bullets do.
+        let mut walked = vec![0u32; ids.len()];
+        group.bench_function(BenchmarkId::new("move_steady_by_handle", n), |b| {
+            b.iter(|| {
+                m = (m + 7919) % ids.len();
+                walked[m] += 1;
+                let x = (walked[m] * 3 % 4000) as f32;
+                file.set_transform(ids[m], Affine3A::from_translation(Vec3::new(x, 0.0, 0.0)))
+                    .unwrap();
+            })
+        });
         let mut empty = DisplayFile::new();
         let empties: Vec<SegmentId> = names
             .iter()

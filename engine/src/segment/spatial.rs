@@ -103,8 +103,8 @@ impl DisplayFile {
                 let scale = b.min.abs().max(b.max.abs()).max_element();
                 let b = b.grow(1e-5 * (extent + scale) + f32::MIN_POSITIVE);
                 let leaf = match place {
-                    Place::Leaf(leaf, _) if placed_in_screen == screen => {
-                        self.spatial.tree(screen).update(leaf, b);
+                    Place::Leaf(leaf, was) if placed_in_screen == screen => {
+                        self.spatial.tree(screen).update(leaf, b, &was);
                         leaf
                     }
                     _ => {

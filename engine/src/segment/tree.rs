@@ -4,13 +4,16 @@
 //! Each leaf holds one item's box grown by a margin (its *fat* box), so
 //! an item that moves a little stays in its leaf and costs one
 //! containment test; only one that leaves its fat box is taken out and
-//! put back (O(log n)). Inserting walks down to the sibling that grows
+//! put back (O(log n)), its new fat box stretched four moves ahead along
+//! the way it went (Box2D's displacement prediction; not for a jump, which
+//! is a teleport), so a steady walker is put back once in several moves,
+//! not every one. Inserting walks down to the sibling that grows
 //! least (the surface-area heuristic), and the way back up is kept
 //! balanced by AVL-style rotations, so items created in order (a tile
 //! map row by row) do not make a list of it.
 
 /// A box the tree can hold: 2D rectangles here, 3D boxes alike.
-pub(crate) trait TreeBox: Copy {
+pub(crate) trait TreeBox: Copy + PartialEq {
     /// Both boxes.
     fn union(&self, other: &Self) -> Self;
     /// The cost of visiting a node with this box (perimeter in 2D,
@@ -20,6 +23,9 @@ pub(crate) trait TreeBox: Copy {
     fn encloses(&self, other: &Self) -> bool;
     /// The box grown by a share of its size on every side.
     fn fattened(&self) -> Self;
+    /// The box and where it will be after `times` more moves like the
+    /// one from `was` (the box it was) to it.
+    fn ahead(&self, was: &Self, times: f32) -> Self;
 }
 
 const NONE: u32 = u32::MAX;
@@ -78,14 +84,14 @@ impl<B: TreeBox> Tree<B> {
         self.free.push(leaf);
     }
 
-    /// Gives a leaf its item's new tight box: nothing to do while it stays
-    /// inside the fat one.
-    pub fn update(&mut self, leaf: u32, tight: B) {
+    /// Gives a leaf its item's new tight box (`was` the one before):
+    /// nothing to do while it stays inside the fat one.
+    pub fn update(&mut self, leaf: u32, tight: B, was: &B) {
         if self.nodes[leaf as usize].bounds.encloses(&tight) {
             return;
         }
         self.remove_leaf(leaf);
-        self.nodes[leaf as usize].bounds = tight.fattened();
+        self.nodes[leaf as usize].bounds = tight.ahead(was, 4.0).fattened();
         self.insert_leaf(leaf);
     }
 
@@ -208,13 +214,25 @@ impl<B: TreeBox> Tree<B> {
     }
 
     /// Balances and refits every node from `at` to the root.
+    ///
+    /// `at` is always refitted; above it the walk stops at the first
+    /// ancestor that neither turns nor changes (then none above it can):
+    /// a move deep in a big tree rarely changes more than a few levels,
+    /// and each level is a cache miss.
     fn refit_from(&mut self, mut at: u32) {
+        let mut first = true;
         while at != NONE {
-            at = self.balance(at);
+            let balanced = self.balance(at);
+            let turned = balanced != at;
+            at = balanced;
             let (l, r) = (self.nodes[at as usize].left, self.nodes[at as usize].right);
             let (bl, br) = (&self.nodes[l as usize], &self.nodes[r as usize]);
             let (height, bounds) = (1 + bl.height.max(br.height), bl.bounds.union(&br.bounds));
             let node = &mut self.nodes[at as usize];
+            if !first && !turned && node.height == height && node.bounds == bounds {
+                return;
+            }
+            first = false;
             node.height = height;
             node.bounds = bounds;
             at = node.parent;
@@ -301,6 +319,22 @@ impl TreeBox for crate::primitive::Rect {
         let d = self.max - self.min;
         self.grow(0.125 * d.x.max(d.y))
     }
+
+    fn ahead(&self, was: &Self, times: f32) -> Self {
+        let step = (self.min + self.max - was.min - was.max) * 0.5;
+        let size = (self.max - self.min).max_element();
+        // A jump further than twice its size is a teleport, not a walk:
+        // predicting it would stretch the box over half the world.
+        if !step.is_finite() || step.abs().max_element() > 2.0 * size {
+            return *self;
+        }
+        let step = step * times;
+        let moved = crate::primitive::Rect {
+            min: self.min + step,
+            max: self.max + step,
+        };
+        crate::primitive::Rect::union(*self, moved)
+    }
 }
 
 #[cfg(test)]
@@ -353,12 +387,12 @@ mod tests {
         assert_eq!(found(&tree, Vec2::new(0.5, 0.5)), Vec::<u32>::new());
         assert_eq!(found(&tree, Vec2::new(1.5, 0.5)), [1]);
         // A small move stays in the fat box; a far one reinserts.
-        tree.update(leaves[1], cell(1));
+        tree.update(leaves[1], cell(1), &cell(1));
         let far = Rect {
             min: Vec2::new(500.0, 500.0),
             max: Vec2::new(501.0, 501.0),
         };
-        tree.update(leaves[3], far);
+        tree.update(leaves[3], far, &cell(3));
         assert_eq!(found(&tree, Vec2::new(500.5, 500.5)), [3]);
         assert_eq!(found(&tree, Vec2::new(3.5, 0.5)), Vec::<u32>::new());
         assert!(tree.height() <= 12, "height {}", tree.height());
