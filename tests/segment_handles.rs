@@ -134,3 +134,50 @@ fn a_clone_keeps_the_handles() {
     assert!(!copy.row(id).unwrap().attributes.visible);
     assert!(file.row(id).unwrap().attributes.visible);
 }
+
+/// A model's node handles pose it as its names do, and go stale with it.
+#[test]
+fn a_model_is_posed_by_its_node_handles() {
+    use zoetrope::model::{Model, ModelMeshes, Pose};
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/models/SimpleSkin.gltf");
+    let model = Model::load(path).unwrap();
+    let meshes = ModelMeshes::default();
+    let (mut by_name, mut by_id) = (DisplayFile::new(), DisplayFile::new());
+    meshes.place(&model, &mut by_name, "skin").unwrap();
+    meshes.place(&model, &mut by_id, "skin").unwrap();
+    let ids = ModelMeshes::node_ids(&model, &by_id, "skin");
+    assert_eq!(ids.len(), model.nodes.len());
+    for (node, id) in model.nodes.iter().zip(&ids) {
+        assert_eq!(
+            by_id.name(id.unwrap()),
+            Some(format!("skin/{}", node.name).as_str())
+        );
+    }
+    let mut pose = Pose::rest(&model);
+    model.animations[0].sample(0.75, &mut pose);
+    let root = Affine3A::from_translation(Vec3::new(1.0, 2.0, 0.0));
+    pose.apply(&model, &mut by_name, "skin", root).unwrap();
+    pose.apply_ids(&model, &mut by_id, &ids, root).unwrap();
+    let rows = |f: &DisplayFile| {
+        f.rows()
+            .map(|r| format!("{} {:?}", r.name, r.attributes.transform))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(rows(&by_name), rows(&by_id));
+    assert_ne!(
+        rows(&by_id),
+        {
+            let mut rest = DisplayFile::new();
+            meshes.place(&model, &mut rest, "skin").unwrap();
+            rows(&rest)
+        },
+        "the pose moved something"
+    );
+
+    let gone = ids[ids.len() - 1].unwrap();
+    by_id.delete(gone).unwrap();
+    assert_eq!(
+        pose.apply_ids(&model, &mut by_id, &ids, root),
+        Err(SegmentError::Stale(gone))
+    );
+}

@@ -4,7 +4,7 @@ use glam::Affine3A;
 
 use super::Model;
 use crate::primitive::{Color, MeshId, Primitive};
-use crate::segment::{DisplayFile, SegmentError};
+use crate::segment::{DisplayFile, SegmentError, SegmentId};
 
 /// The renderer's handles for a model's meshes, from
 /// [`Renderer::add_model`](crate::Renderer::add_model): one [`MeshId`] a
@@ -82,6 +82,34 @@ impl ModelMeshes {
                 Err(e)
             }
         }
+    }
+
+    /// The handles of the node segments of `model`'s instance `prefix`
+    /// (as [`instantiate`](Self::instantiate) or [`place`](Self::place)
+    /// named them), by node index; `None` for a node with no segment.
+    /// Found once, by name: a game keeps them and poses the instance
+    /// every tick through [`Pose::apply_ids`](super::Pose::apply_ids).
+    ///
+    /// ```
+    /// use zoetrope::DisplayFile;
+    /// use zoetrope::glam::Affine3A;
+    /// use zoetrope::model::{Material, MeshPart, Model, ModelMeshes, Pose};
+    ///
+    /// let model = Model::of_parts("box", vec![MeshPart::cube(0.5)], Material::default());
+    /// let meshes = ModelMeshes::default();
+    /// let mut file = DisplayFile::new();
+    /// meshes.place(&model, &mut file, "crate")?;
+    /// let ids = ModelMeshes::node_ids(&model, &file, "crate");
+    /// assert_eq!(file.name(ids[0].unwrap()), Some("crate/box"));
+    /// Pose::rest(&model).apply_ids(&model, &mut file, &ids, Affine3A::IDENTITY)?;
+    /// # Ok::<(), zoetrope::SegmentError>(())
+    /// ```
+    pub fn node_ids(model: &Model, file: &DisplayFile, prefix: &str) -> Vec<Option<SegmentId>> {
+        model
+            .nodes
+            .iter()
+            .map(|node| file.id(&format!("{prefix}/{}", node.name)))
+            .collect()
     }
 
     fn add(

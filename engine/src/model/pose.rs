@@ -9,7 +9,7 @@
 use glam::{Affine3A, Quat, Vec3};
 
 use super::Model;
-use crate::segment::{DisplayFile, SegmentError};
+use crate::segment::{DisplayFile, SegmentError, SegmentId};
 
 /// The most morph weights a model's nodes may hold together (16 Mi):
 /// a mesh may declare a million targets in a few megabytes of JSON, and
@@ -291,6 +291,23 @@ impl Pose {
         self.apply_nodes(model, file, prefix, root, false)
     }
 
+    /// [`apply`](Self::apply) through the handles of the instance's node
+    /// segments, by node index (what
+    /// [`ModelMeshes::node_ids`](super::ModelMeshes::node_ids) returns):
+    /// no segment names built or hashed, for characters posed every tick.
+    /// A stale handle is an error; a node without one is passed over.
+    pub fn apply_ids(
+        &self,
+        model: &Model,
+        file: &mut DisplayFile,
+        ids: &[Option<SegmentId>],
+        root: Affine3A,
+    ) -> Result<(), SegmentError> {
+        self.apply_with(model, file, root, false, |i, _| {
+            ids.get(i).copied().flatten()
+        })
+    }
+
     /// [`apply`](Self::apply), to the moved nodes alone where
     /// `only_moved` (what [`Animation::apply`](super::Animation::apply)
     /// promises: the nodes its channels do not move are the game's).
@@ -303,24 +320,41 @@ impl Pose {
         only_moved: bool,
     ) -> Result<(), SegmentError> {
         let mut name = String::new();
+        self.apply_with(model, file, root, only_moved, |i, file| {
+            name.clear();
+            name.push_str(prefix);
+            name.push('/');
+            name.push_str(&model.nodes[i].name);
+            file.id(&name)
+        })
+    }
+
+    /// Sets each node's segment, which `segment_of` finds by node index.
+    fn apply_with(
+        &self,
+        model: &Model,
+        file: &mut DisplayFile,
+        root: Affine3A,
+        only_moved: bool,
+        mut segment_of: impl FnMut(usize, &DisplayFile) -> Option<SegmentId>,
+    ) -> Result<(), SegmentError> {
         for (i, node) in model.nodes.iter().enumerate() {
             if only_moved && !self.is_moved(i) {
                 continue;
             }
-            name.clear();
-            name.push_str(prefix);
-            name.push('/');
-            name.push_str(&node.name);
-            let Some(row) = file.row(&name) else {
+            let Some(id) = segment_of(i, file) else {
                 continue;
+            };
+            let Some(attributes) = file.attributes(id) else {
+                return Err(SegmentError::Stale(id));
             };
             let local = self.local(model, i);
             let t = match node.parent {
                 Some(_) => local,
                 None => root * local,
             };
-            if row.attributes.transform != t {
-                file.set_transform(&name, t)?;
+            if attributes.transform != t {
+                file.set_transform(id, t)?;
             }
         }
         Ok(())

@@ -91,6 +91,13 @@ pub(crate) fn looking_at(eye: Vec3, target: Vec3) -> Affine3A {
 }
 
 impl DisplayFile {
+    /// A live segment's attributes (what [`row`](Self::row) reports,
+    /// without finding its start).
+    pub fn attributes(&self, segment: impl SegmentKey) -> Option<Attributes> {
+        let slot = self.lookup(segment).ok()?;
+        Some(self.seg(slot).attributes)
+    }
+
     /// Shows or hides a segment (and with it its descendants).
     pub fn set_visibility(&mut self, segment: impl SegmentKey, visible: bool) -> Result<()> {
         let slot = self.lookup(segment)?;

@@ -11,7 +11,7 @@ use std::sync::Arc;
 use zoetrope::behaviour::{Actor, ActorId, Arm, Stage};
 use zoetrope::glam::{Affine3A, Vec3};
 use zoetrope::model::{Animator, Blend, BlendSpace, Limits, Model, ModelMeshes, Play, Pose};
-use zoetrope::{DisplayFile, Renderer};
+use zoetrope::{DisplayFile, Renderer, SegmentId};
 
 /// Fixed steps a second.
 const HZ: u32 = 60;
@@ -57,6 +57,9 @@ pub struct Character {
     was: Option<zoetrope::glam::Vec2>,
     blink_offset: u64,
     head: usize,
+    /// The instance's node segments, by node index: found by name once
+    /// (and again after the scene is rebuilt), then posed by handle.
+    ids: Vec<Option<SegmentId>>,
 }
 
 /// Why a character could not be made: the file and what it lacks.
@@ -121,6 +124,7 @@ impl Character {
             was: None,
             blink_offset,
             head,
+            ids: Vec::new(),
         })
     }
 
@@ -229,11 +233,15 @@ impl Character {
             .map_or(actor.root().translation.into(), |w| w.translation.into())
     }
 
-    /// Sets the instance's joint segments to the pose.
-    pub fn apply(&self, file: &mut DisplayFile) {
+    /// Sets the instance's joint segments to the pose, by handle.
+    pub fn apply(&mut self, file: &mut DisplayFile) {
+        let placed = !self.ids.is_empty() && self.ids.iter().flatten().all(|&id| file.contains(id));
+        if !placed {
+            self.ids = ModelMeshes::node_ids(&self.model, file, &self.name);
+        }
         let _ = self
             .pose
-            .apply(&self.model, file, &self.name, Affine3A::IDENTITY);
+            .apply_ids(&self.model, file, &self.ids, Affine3A::IDENTITY);
     }
 
     /// Bends the meshes to the pose, for the frame about to draw.
