@@ -13,6 +13,15 @@
 //!   file encoded to the frame's mesh list, still and with every
 //!   instance moved by name first, and a whole frame into a 1x1 target
 //!   (encode, sort, pack, upload, record; next to no fill).
+//! - `mesh_encode/moved_encode_by_handle`: as `moved_encode`, each
+//!   instance moved through its `SegmentId` (what a game's hot path
+//!   does), not its name.
+//! - `frustum`: 100k still cubes on the grid, one sun, seen from above
+//!   by a camera that takes in about 2% of them: whole frames with view
+//!   culling (the display file's 3D index) and without, against a scene
+//!   of only the cubes the culled frame draws (the same picture); and
+//!   `DisplayFile::pick_ray` at the cube nearest the middle, through the
+//!   index and with every instance tried.
 //! - `skin`: a skinned strip of N vertices on a chain of 32 joints, every
 //!   joint turned a step an iteration: `pose` bends it on the CPU and
 //!   uploads it (`Renderer::pose_skins`); `reshape` only uploads a shape
@@ -177,6 +186,14 @@ fn camera(n: usize) -> Camera3d {
 /// A renderer holding N cube segments and a sun; returns it, the file
 /// and the cube segments' names.
 fn cube_scene(gpu: &Gpu, n: usize) -> (Renderer, DisplayFile, Vec<String>) {
+    let (mut r, file, names) = cubes_at(gpu, &grid(n, 0.0));
+    r.camera_3d = Some(camera(n));
+    (r, file, names)
+}
+
+/// A renderer holding a cube segment at each of `places` and a sun, no
+/// camera yet.
+fn cubes_at(gpu: &Gpu, places: &[Affine3A]) -> (Renderer, DisplayFile, Vec<String>) {
     let mut r = Renderer::new(gpu, zoetrope::render::OFFSCREEN_FORMAT);
     let paint = Material {
         base_color: zoetrope::glam::Vec4::new(0.8, 0.35, 0.2, 1.0),
@@ -188,7 +205,7 @@ fn cube_scene(gpu: &Gpu, n: usize) -> (Renderer, DisplayFile, Vec<String>) {
     let meshes = r.add_model(&model).unwrap();
     let mut file = DisplayFile::new();
     let mut names = Vec::new();
-    for (i, t) in grid(n, 0.0).iter().enumerate() {
+    for (i, t) in places.iter().enumerate() {
         names.extend(
             meshes
                 .instantiate(&model, &mut file, &format!("c{i}"), *t)
@@ -201,7 +218,6 @@ fn cube_scene(gpu: &Gpu, n: usize) -> (Renderer, DisplayFile, Vec<String>) {
         [Primitive::Light(Light::new(LightKind::Directional, 3.0))],
     );
     file.set_transform("sun", Affine3A::from_quat(sun)).unwrap();
-    r.camera_3d = Some(camera(n));
     (r, file, names)
 }
 
@@ -285,6 +301,16 @@ fn mesh_encode(c: &mut Criterion) {
             moving.encode(&file_moving).meshes().len()
         })
     });
+    let ids: Vec<_> = names.iter().map(|n| file_moving.id(n).unwrap()).collect();
+    group.bench_function(BenchmarkId::new("moved_encode_by_handle", n), |b| {
+        b.iter(|| {
+            angle += 0.02;
+            for (&id, t) in ids.iter().zip(grid(n, angle)) {
+                file_moving.set_transform(id, t).unwrap();
+            }
+            moving.encode(&file_moving).meshes().len()
+        })
+    });
     let tiny = Offscreen::new(&gpu, UVec2::ONE);
     let hud = Camera2d::new(1.0, 1.0);
     group.bench_function(BenchmarkId::new("frame_1x1", n), |b| {
@@ -292,6 +318,74 @@ fn mesh_encode(c: &mut Criterion) {
             r.render(&file, &hud, tiny.view(), UVec2::ONE);
             wait(&gpu);
         })
+    });
+    group.finish();
+}
+
+/// The camera of the `frustum` group: above the middle of the grid,
+/// looking down on about the 1,000-cube grid's area.
+fn from_above() -> Camera3d {
+    Camera3d::perspective(Vec3::new(0.0, 40.0, 12.0), Vec3::ZERO, 60f32.to_radians())
+}
+
+fn frustum(c: &mut Criterion) {
+    let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
+    let mut group = c.benchmark_group("frustum");
+    group.sample_size(10);
+    let target = Offscreen::new(&gpu, SIZE);
+    let hud = Camera2d::new(SIZE.x as f32, SIZE.y as f32);
+    let n = 100_000;
+    let (mut big, mut file, names) = cube_scene(&gpu, n);
+    big.camera_3d = Some(from_above());
+    // The cubes the big frame draws (in view, or shadowing into it),
+    // alone: the same picture with nothing to leave out.
+    let drawn: Vec<Affine3A> = big
+        .encode_for(&file, &hud, SIZE)
+        .meshes()
+        .iter()
+        .map(|m| m.world)
+        .collect();
+    let (mut alone, alone_file, _) = cubes_at(&gpu, &drawn);
+    alone.camera_3d = Some(from_above());
+    eprintln!("frustum: {n} cubes, {} drawn", drawn.len());
+    group.bench_function(BenchmarkId::new("frame_alone", drawn.len()), |b| {
+        b.iter(|| {
+            alone.render(&alone_file, &hud, target.view(), SIZE);
+            wait(&gpu);
+        })
+    });
+    group.bench_function(BenchmarkId::new("frame", n), |b| {
+        b.iter(|| {
+            big.render(&file, &hud, target.view(), SIZE);
+            wait(&gpu);
+        })
+    });
+    big.view_culling = false;
+    group.bench_function(BenchmarkId::new("frame_unculled", n), |b| {
+        b.iter(|| {
+            big.render(&file, &hud, target.view(), SIZE);
+            wait(&gpu);
+        })
+    });
+    // From the eye to the cube nearest the middle (the middle of an even
+    // grid is a gap).
+    let middle = grid(n, 0.0)
+        .iter()
+        .map(|t| Vec3::from(t.translation))
+        .min_by(|a, b| a.length().total_cmp(&b.length()))
+        .unwrap();
+    let o = from_above().eye;
+    let d = (middle - o).normalize();
+    assert!(file.pick_ray(o, d, big.meshes()).is_some());
+    group.bench_function(BenchmarkId::new("pick_ray", n), |b| {
+        b.iter(|| file.pick_ray(o, d, big.meshes()).map(|h| h.1))
+    });
+    if let Some(Primitive::Mesh { mesh, .. }) = file.primitives(&names[0]).unwrap().first() {
+        let mesh = *mesh;
+        file.forget_mesh_bounds(mesh);
+    }
+    group.bench_function(BenchmarkId::new("pick_ray_unindexed", n), |b| {
+        b.iter(|| file.pick_ray(o, d, big.meshes()).map(|h| h.1))
     });
     group.finish();
 }
@@ -467,5 +561,13 @@ fn characters(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, load, meshes, mesh_encode, skin, characters);
+criterion_group!(
+    benches,
+    load,
+    meshes,
+    mesh_encode,
+    frustum,
+    skin,
+    characters
+);
 criterion_main!(benches);

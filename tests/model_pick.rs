@@ -50,6 +50,8 @@ proptest! {
         eye in (0.0f32..std::f32::consts::TAU, -1.2f32..1.2, 3.0f32..8.0),
         pixels in prop::collection::vec((0.0f32..64.0, 0.0f32..48.0), 16),
         ortho in any::<bool>(),
+        indexed in any::<bool>(),
+        moves in prop::collection::vec((0usize..5, placement()), 0..4),
     ) {
         let mut store = MeshStore::default();
         let mut file = DisplayFile::new();
@@ -64,7 +66,25 @@ proptest! {
             let name = format!("m{k}");
             file.put(&name, [Primitive::Mesh { mesh: id, transform: Affine3A::IDENTITY, tint: Color::WHITE }]);
             file.set_transform(&name, *t).unwrap();
-            world.push((name, tris.iter().map(|tri| tri.map(|p| t.transform_point3(p))).collect()));
+            world.push((name, tris.to_vec()));
+        }
+        // Through the spatial index, or with every mesh tried (bounds
+        // unknown to the file); then moved, so the index's upkeep counts.
+        if indexed {
+            file.learn_meshes(&store);
+        }
+        let mut placed: Vec<Affine3A> = meshes.iter().map(|m| m.1).collect();
+        for (k, t) in moves {
+            if k < placed.len() {
+                placed[k] = t;
+                file.set_transform(&world[k].0, t).unwrap();
+            }
+        }
+        for (k, (_, tris)) in world.iter_mut().enumerate() {
+            let t = placed[k];
+            for tri in tris.iter_mut() {
+                *tri = tri.map(|p| t.transform_point3(p));
+            }
         }
         let e = Vec3::new(eye.0.cos() * eye.2, eye.1 * eye.2 * 0.5, eye.0.sin() * eye.2);
         let camera = if ortho {
@@ -80,6 +100,23 @@ proptest! {
                 .collect();
             hits.sort_by(|a, b| a.0.total_cmp(&b.0));
             let got = file.pick_ray(o, d, &store);
+            // Every segment the ray hits, nearest first, agrees too.
+            let all = file.query_ray(o, d, &store);
+            for (name, tris) in &world {
+                let first = tris.iter().filter_map(|t| hit(o, d, *t)).fold(None, |b: Option<f32>, t| Some(b.map_or(t, |b| b.min(t))));
+                let found = all.iter().find(|h| file.name(h.0) == Some(name.as_str()));
+                if let (Some(t), Some(&(_, gt))) = (first, found) {
+                    prop_assert!((t - gt).abs() < 1e-3 * t.max(1.0), "query_ray distance {} against {}", gt, t);
+                }
+                prop_assert!(found.is_none() || first.is_some() || tris.iter().any(|tri| {
+                    let n = (tri[1] - tri[0]).cross(tri[2] - tri[0]);
+                    hit(o + n.any_orthonormal_vector() * 1e-3, d, *tri).is_some()
+                }), "query_ray lists {} that the ray misses", name);
+            }
+            prop_assert!(all.windows(2).all(|w| w[0].1 <= w[1].1), "query_ray out of order");
+            if let Some((g, gt)) = got {
+                prop_assert_eq!(all.first().map(|h| (file.name(h.0).unwrap(), h.1)), Some((g, gt)));
+            }
             match (hits.first(), got) {
                 (None, None) => {}
                 (Some(&(t, name)), Some((g, gt))) => {

@@ -235,3 +235,180 @@ fn culled_frames_equal_whole_frames() {
         "culling left most segments in most views ({fewer} of 6 drew under a quarter)"
     );
 }
+
+/// A grid of cubes on a floor under a sun, seen from low down one side:
+/// most of the grid is outside the frustum.
+fn orchard(
+    s: &mut Scene,
+) -> (
+    Vec<String>,
+    zoetrope::model::ModelMeshes,
+    zoetrope::model::Model,
+) {
+    use zoetrope::model::{Material, MeshPart, Model};
+    let model = Model::of_parts("cube", vec![MeshPart::cube(0.4)], Material::default());
+    let meshes = s.renderer.add_model(&model).unwrap();
+    let mut names = Vec::new();
+    for i in 0..24 {
+        for j in 0..24 {
+            let name = format!("c{i}.{j}");
+            let at = Vec3::new(i as f32 * 2.0 - 24.0, 0.4, j as f32 * -2.0);
+            meshes
+                .instantiate(&model, &mut s.file, &name, Affine3A::from_translation(at))
+                .unwrap();
+            names.push(format!("{name}/cube"));
+        }
+    }
+    s.file.put(
+        "sun",
+        [Primitive::Light(zoetrope::Light::sun(Vec3::new(
+            0.3, -1.0, -0.4,
+        )))],
+    );
+    (names, meshes, model)
+}
+
+fn frame_3d(s: &mut Scene, culled: bool) -> (RgbaImage, usize) {
+    s.renderer.view_culling = culled;
+    let meshes = s
+        .renderer
+        .encode_for(&s.file, &s.camera, SIZE)
+        .meshes()
+        .len();
+    (frame(s, culled).0, meshes)
+}
+
+#[test]
+fn culled_3d_frames_equal_whole_frames() {
+    let mut s = Scene::new(Color::rgb(90, 140, 200));
+    // Shadow maps are fitted to the casters drawn, so only without them
+    // is the picture the same to the pixel (shadows are tested below).
+    #[cfg(feature = "shadows")]
+    {
+        s.renderer.shadows_3d.enabled = false;
+    }
+    let (names, _, _) = orchard(&mut s);
+    let mut r = Lcg(7);
+    let views = [
+        (Vec3::new(-20.0, 6.0, -2.0), Vec3::new(-20.0, 0.0, -6.0)),
+        (Vec3::new(0.0, 30.0, 20.0), Vec3::new(0.0, 0.0, -20.0)),
+        (Vec3::new(10.0, 8.0, -30.0), Vec3::new(10.0, 0.0, -34.0)),
+        (Vec3::new(10.0, 1.5, -10.0), Vec3::new(30.0, 0.0, -30.0)),
+        (Vec3::new(-5.0, 2.0, -50.0), Vec3::new(-5.0, 0.0, -60.0)),
+    ];
+    let mut fewer = 0;
+    for (step, &(eye, target)) in views.iter().enumerate() {
+        s.renderer.camera_3d = Some(zoetrope::Camera3d::perspective(eye, target, 0.9));
+        for _ in 0..30 {
+            let name = &names[r.below(names.len() as u32) as usize];
+            let at = Vec3::new(
+                r.below(48) as f32 - 24.0,
+                0.4 + r.unit(),
+                -(r.below(48) as f32),
+            );
+            let _ = match r.below(3) {
+                0 => s.file.set_transform(name, Affine3A::from_translation(at)),
+                1 => s.file.set_visibility(name, r.below(2) == 0),
+                _ => s.file.delete(name),
+            };
+        }
+        let (culled, drawn) = frame_3d(&mut s, true);
+        let (all, every) = frame_3d(&mut s, false);
+        let differing = culled
+            .pixels()
+            .zip(all.pixels())
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(
+            differing, 0,
+            "view {step}: culled 3D frame differs ({drawn} of {every})"
+        );
+        assert!(drawn <= every);
+        if drawn * 4 < every {
+            fewer += 1;
+        }
+    }
+    assert!(fewer >= 3, "the frustum kept most cubes in most views");
+    assert!(fewer < views.len(), "one view sees the whole grid");
+}
+
+#[cfg(feature = "shadows")]
+#[test]
+fn a_caster_outside_the_frustum_still_throws_its_shadow_in() {
+    use zoetrope::model::{Material, MeshPart, Model};
+    let mut s = Scene::new(Color::rgb(90, 140, 200));
+    let cube = Model::of_parts("cube", vec![MeshPart::cube(1.0)], Material::default());
+    let m = s.renderer.add_model(&cube).unwrap();
+    let boxed = |half: Vec3, at: Vec3| {
+        Affine3A::from_scale_rotation_translation(half, Default::default(), at)
+    };
+    // Ground in tiles, so what is in view is a few of them.
+    for i in 0..8 {
+        for j in 0..8 {
+            let at = Vec3::new(i as f32 * 5.0 - 17.5, -0.1, j as f32 * 5.0 - 17.5);
+            let tile = boxed(Vec3::new(2.5, 0.1, 2.5), at);
+            m.instantiate(&cube, &mut s.file, &format!("tile{i}.{j}"), tile)
+                .unwrap();
+        }
+    }
+    // Well to the left of the view, the sun low from the left: its
+    // shadow lies across the ground the camera looks at.
+    let tower = boxed(Vec3::new(0.5, 4.0, 0.5), Vec3::new(-9.0, 4.0, 0.0));
+    m.instantiate(&cube, &mut s.file, "tower", tower).unwrap();
+    // Far down the other way: no shadow of it can reach the view.
+    let post = boxed(Vec3::splat(0.5), Vec3::new(9.0, 0.5, 15.0));
+    m.instantiate(&cube, &mut s.file, "post", post).unwrap();
+    s.file.put(
+        "sun",
+        [Primitive::Light(zoetrope::Light::sun(Vec3::new(
+            1.0, -0.5, 0.0,
+        )))],
+    );
+    s.renderer.camera_3d = Some(zoetrope::Camera3d::perspective(
+        Vec3::new(0.0, 6.0, 0.5),
+        Vec3::ZERO,
+        0.7,
+    ));
+    let has = |s: &mut Scene, x: f32| {
+        let frame = s.renderer.encode_for(&s.file, &s.camera, SIZE);
+        frame
+            .meshes()
+            .iter()
+            .any(|m| (m.world.translation.x - x).abs() < 1e-3)
+    };
+    let (culled, drawn) = frame_3d(&mut s, true);
+    s.renderer.view_culling = true;
+    assert!(
+        has(&mut s, -9.0),
+        "the tower is drawn (into the shadow map)"
+    );
+    assert!(!has(&mut s, 9.0), "the post is not");
+    let (all, every) = frame_3d(&mut s, false);
+    assert_eq!(every, 66);
+    assert!(drawn < 20, "{drawn} of {every} meshes drawn");
+    // The shadow crosses the middle of the picture; the lit floor is
+    // beside it. Both frames show it.
+    let luma = |img: &RgbaImage, x: u32, y: u32| {
+        let p = img.get_pixel(x, y).0;
+        p[0] as u32 + p[1] as u32 + p[2] as u32
+    };
+    for img in [&culled, &all] {
+        let (shade, lit) = (
+            luma(img, SIZE.x / 2, SIZE.y / 2),
+            luma(img, SIZE.x / 2, SIZE.y / 8),
+        );
+        assert!(shade * 2 < lit, "shadow {shade} against lit {lit}");
+    }
+    // Turned away from the sun's side, the tower is left out.
+    s.file.put(
+        "sun",
+        [Primitive::Light(zoetrope::Light::sun(Vec3::new(
+            -1.0, -0.5, 0.0,
+        )))],
+    );
+    s.renderer.view_culling = true;
+    assert!(
+        !has(&mut s, -9.0),
+        "a caster that cannot shadow the view is culled"
+    );
+}

@@ -9,8 +9,8 @@ mod store;
 
 use glam::{Affine3A, Vec3};
 
-pub(crate) use store::ray_mesh;
 pub use store::{MeshGeometry, MeshStore};
+pub(crate) use store::{ray_box, ray_mesh};
 
 /// True when the triangles `indices` picks from `positions` bound a
 /// convex solid (every point on or behind every triangle's plane, its
@@ -99,6 +99,27 @@ mod shape_tests {
         assert!(!is_convex(&dented, &indices));
         assert!(!is_convex(&p, &[]));
     }
+
+    #[test]
+    fn a_box_swept_along_a_direction_meets_what_lies_that_way() {
+        let unit = |x: f32, y: f32, z: f32| Aabb {
+            min: Vec3::new(x, y, z),
+            max: Vec3::new(x + 1.0, y + 1.0, z + 1.0),
+        };
+        let ground = Aabb {
+            min: Vec3::new(-10.0, -1.0, -10.0),
+            max: Vec3::new(10.0, 0.0, 10.0),
+        };
+        // A box high up to the left: light going down and right reaches.
+        let up_left = unit(-15.0, 5.0, 0.0);
+        assert!(up_left.meets_swept(Vec3::new(1.0, -1.0, 0.0), &ground));
+        assert!(!up_left.meets_swept(Vec3::new(-1.0, -1.0, 0.0), &ground));
+        assert!(!up_left.meets_swept(Vec3::new(0.0, -1.0, 0.0), &ground));
+        assert!(!up_left.meets_swept(Vec3::new(1.0, 1.0, 0.0), &ground));
+        // Already overlapping counts at distance 0.
+        assert!(unit(0.0, -0.5, 0.0).meets_swept(Vec3::Y, &ground));
+        assert!(!Aabb::EMPTY.meets_swept(Vec3::Y, &ground));
+    }
 }
 
 /// An axis-aligned box.
@@ -147,6 +168,44 @@ impl Aabb {
     /// True when the two share a point (touching counts).
     pub fn overlaps(&self, o: &Aabb) -> bool {
         self.min.cmple(o.max).all() && o.min.cmple(self.max).all()
+    }
+
+    /// True when the box, carried any distance (0 included) along `dir`,
+    /// meets `other`: whether a caster here can shadow `other` under
+    /// light travelling along `dir`.
+    pub fn meets_swept(&self, dir: Vec3, other: &Aabb) -> bool {
+        if self.is_empty() || other.is_empty() {
+            return false;
+        }
+        // The distances along `dir` at which the two overlap, axis by
+        // axis, cut down to those where they overlap on all three.
+        let (mut from, mut to) = (0.0f32, f32::INFINITY);
+        for a in 0..3 {
+            let d = dir[a];
+            let (lo, hi) = (other.min[a] - self.max[a], other.max[a] - self.min[a]);
+            if d == 0.0 {
+                if lo > 0.0 || hi < 0.0 {
+                    return false;
+                }
+                continue;
+            }
+            let (t0, t1) = if d > 0.0 {
+                (lo / d, hi / d)
+            } else {
+                (hi / d, lo / d)
+            };
+            from = from.max(t0);
+            to = to.min(t1);
+        }
+        from <= to
+    }
+
+    /// Where the two overlap (empty when they do not).
+    pub fn intersection(&self, o: &Aabb) -> Aabb {
+        Aabb {
+            min: self.min.max(o.min),
+            max: self.max.min(o.max),
+        }
     }
 
     /// True when it holds no point.

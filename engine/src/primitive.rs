@@ -524,6 +524,17 @@ impl Rect {
         }
     }
 
+    /// True when both corners are finite numbers (a rectangle the spatial
+    /// index can place).
+    pub fn is_finite(&self) -> bool {
+        self.min.is_finite() && self.max.is_finite()
+    }
+
+    /// True when the rectangles overlap or touch.
+    pub fn meets(&self, other: &Rect) -> bool {
+        self.min.cmple(other.max).all() && self.max.cmpge(other.min).all()
+    }
+
     /// True when `p` is inside or on the edge.
     pub fn contains(&self, p: Vec2) -> bool {
         p.cmpge(self.min).all() && p.cmple(self.max).all()

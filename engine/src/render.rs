@@ -41,6 +41,7 @@ mod scene3d;
 mod shadow;
 mod tessellate;
 mod timer;
+mod view_volume;
 
 use images::ATLAS_SIZE;
 #[cfg(feature = "shadows")]

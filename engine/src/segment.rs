@@ -7,6 +7,7 @@ mod fenwick;
 mod handle;
 mod interpolation;
 mod pick;
+mod solid;
 mod spatial;
 mod table;
 mod tree;
@@ -22,7 +23,8 @@ use std::collections::{BTreeMap, HashMap};
 use glam::Affine3A;
 use smallvec::SmallVec;
 
-use crate::primitive::{Color, Primitive, Rect};
+use crate::mesh::Aabb;
+use crate::primitive::{Color, MeshId, Primitive, Rect};
 use fenwick::Fenwick;
 
 /// The first location of the display file, as the textbook numbers them.
@@ -102,8 +104,16 @@ struct Segment {
     /// How far (local units) its drawing may reach past its bounds: a
     /// polyline's mitred corner.
     reach: f32,
-    /// Holds a primitive with no 2D bounds (a mesh, a light).
-    unbounded: bool,
+    /// Holds a light (every view draws it).
+    lit: bool,
+    /// Its meshes' bounds (local space), where the file knows them
+    /// ([`DisplayFile::set_mesh_bounds`]).
+    solid: Option<Aabb>,
+    /// Holds a mesh whose bounds the file does not know (every view
+    /// draws it, every ray tries it).
+    solid_unknown: bool,
+    /// Its place in the meshes' tree: leaf and tight world box.
+    place_3d: Option<(u32, Aabb)>,
     /// Its place in the list every view draws (`u32::MAX`: not there).
     always_at: u32,
 }
@@ -199,6 +209,8 @@ pub struct DisplayFile {
     revision: u64,
     identity: crate::identity::Identity,
     spatial: spatial::Spatial,
+    /// Meshes' bounds in their own space, by id.
+    mesh_bounds: HashMap<MeshId, Aabb, foldhash::fast::RandomState>,
 }
 
 impl DisplayFile {
@@ -222,10 +234,11 @@ impl DisplayFile {
     pub fn append(&mut self, primitive: Primitive) -> Result<()> {
         let slot = self.open.ok_or(SegmentError::NoneOpen)?;
         let revision = self.bump();
+        let solid = self.solid_of(&primitive);
         let seg = self.seg_mut(slot);
         seg.bounds = union_bounds(seg.bounds, primitive.bounds());
-        let grew = primitive.bounds().is_some();
-        seg.unbounded |= !grew;
+        seg.lit |= matches!(primitive, Primitive::Light(_));
+        solid.add_to(seg);
         if let Primitive::Polyline { width, .. } = &primitive {
             seg.reach = seg.reach.max(2.0 * width.abs());
         }
@@ -561,7 +574,10 @@ impl DisplayFile {
             place: spatial::Place::Nowhere,
             placed_in_screen: false,
             reach: 0.0,
-            unbounded: false,
+            lit: false,
+            solid: None,
+            solid_unknown: false,
+            place_3d: None,
             always_at: u32::MAX,
         };
         let slot = match self.free_slots.pop() {
@@ -602,7 +618,9 @@ impl DisplayFile {
         seg.primitives = t.primitives;
         seg.bounds = t.bounds;
         seg.reach = t.reach;
-        seg.unbounded = t.unbounded;
+        seg.lit = t.lit;
+        seg.solid = t.solid;
+        seg.solid_unknown = t.solid_unknown;
         seg.replaced_by = None;
         seg.revision = revision;
         let row = seg.row;
@@ -631,16 +649,22 @@ impl DisplayFile {
     /// there in the index.
     fn unlink(&mut self, slot: u32) {
         self.unplace(slot);
+        self.leave_parent(slot);
+        let children = std::mem::take(&mut self.seg_mut(slot).children);
+        for child in children {
+            self.seg_mut(child).parent = None;
+            self.refresh(child);
+        }
+    }
+
+    /// Takes `slot` out of its parent's children (its `parent` is left
+    /// for the caller to set).
+    pub(super) fn leave_parent(&mut self, slot: u32) {
         if let Some(p) = self.parent_of(slot) {
             let siblings = &mut self.seg_mut(p).children;
             if let Some(i) = siblings.iter().position(|&c| c == slot) {
                 siblings.swap_remove(i);
             }
-        }
-        let children = std::mem::take(&mut self.seg_mut(slot).children);
-        for child in children {
-            self.seg_mut(child).parent = None;
-            self.refresh(child);
         }
     }
 

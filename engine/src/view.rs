@@ -5,9 +5,11 @@
 
 mod camera2d;
 mod camera3d;
+mod frustum;
 
 pub use camera2d::{Camera2d, Viewport};
 pub use camera3d::Camera3d;
+pub use frustum::Frustum;
 
 /// A camera's lens.
 #[derive(Clone, Copy, Debug, PartialEq)]

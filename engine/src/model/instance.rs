@@ -112,6 +112,20 @@ impl ModelMeshes {
             .collect()
     }
 
+    /// Tells `file` the bounds of the model's rigid parts, so its spatial
+    /// index finds them (skinned and morphing parts change shape: the
+    /// file is left not knowing theirs, so they are always tried).
+    fn tell_bounds(&self, model: &Model, file: &mut DisplayFile) {
+        for (ids, mesh) in self.parts.iter().zip(&model.meshes) {
+            for (&id, part) in ids.iter().zip(&mesh.parts) {
+                let rigid = part.joints.is_empty() && part.targets.count == 0;
+                if rigid && file.mesh_bounds(id).is_none() {
+                    file.set_mesh_bounds(id, part.bounds);
+                }
+            }
+        }
+    }
+
     fn add(
         &self,
         model: &Model,
@@ -121,6 +135,7 @@ impl ModelMeshes {
         made: &mut Vec<String>,
     ) -> Result<(), SegmentError> {
         let name = |i: usize| format!("{prefix}/{}", model.nodes[i].name);
+        self.tell_bounds(model, file);
         let mut stack: Vec<usize> = model.roots.iter().rev().copied().collect();
         while let Some(i) = stack.pop() {
             let node = &model.nodes[i];

@@ -82,6 +82,10 @@ pub struct Frame {
     pub(super) last_lights: Vec<LightDraw>,
     /// Counts for this frame.
     pub(crate) stats: FrameStats,
+    /// Visible meshes were left out as out of view, none drawn: the 3D
+    /// pass still runs (it clears the whole target, as it would with
+    /// them in).
+    pub(crate) meshes_out_of_view: bool,
     /// The instances written since the renderer last uploaded them (the
     /// rest are as they were): what it uploads next. `None` when none
     /// were. May reach past the end when the frame has since shrunk.
@@ -140,14 +144,14 @@ impl Frame {
 
     /// Rebuilds the frame from the visible segments of `file`, with
     /// interpolated segments `alpha` of the way through the tick (see
-    /// [`DisplayFile::visible_at`]); with a `view` (a world rectangle),
-    /// only the segments a view of it draws (see `segment/spatial.rs`).
-    pub fn encode_at(
+    /// [`DisplayFile::visible_at`]); with a `view`, only the segments it
+    /// takes in (see `segment/spatial.rs` and `render/view_volume.rs`).
+    pub(crate) fn encode_at(
         &mut self,
         file: &DisplayFile,
         images: &Images,
         alpha: f32,
-        view: Option<Rect>,
+        view: Option<&super::view_volume::ViewVolume>,
     ) {
         let source = Some((file.identity(), images.identity(), images.len()));
         let mut segments = std::mem::take(&mut self.retained.segments);
@@ -176,7 +180,7 @@ impl Frame {
         let mut batches = std::mem::take(&mut self.spare_batches);
         self.shadow_batches.clear();
         let segments_drawn: Box<dyn Iterator<Item = SegmentView<'_>>> = match view {
-            Some(view) => Box::new(file.visible_in(alpha, view)),
+            Some(view) => Box::new(file.visible_in(alpha, view.rect, |b| view.solids.accepts(b))),
             None => Box::new(file.visible_at(alpha)),
         };
         for seg in segments_drawn {
@@ -229,6 +233,8 @@ impl Frame {
             i += 1;
         }
         self.stats.segments = i as u32;
+        self.meshes_out_of_view =
+            view.is_some() && self.meshes.is_empty() && file.any_visible_mesh();
         // Segments gone from the end leave nothing to draw.
         segments.truncate(i);
         self.sprites.truncate(s_at as usize);

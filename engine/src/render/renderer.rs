@@ -97,9 +97,12 @@ pub struct Renderer {
     /// the CPU time would likely outweigh it (not measured: no GPU here).
     pub occlusion_culling: bool,
     /// Leaves out of the frame the world segments wholly outside the 2D
-    /// camera's view (found by the display file's spatial index, so a
-    /// frame's cost follows what is on screen, not the size of the
-    /// world). On by default; the picture is the same either way.
+    /// camera's view, and the meshes wholly outside the 3D camera's
+    /// frustum that cannot shadow into it either (found by the display
+    /// file's spatial index, so a frame's cost follows what is in view,
+    /// not the size of the world). On by default; the picture is the
+    /// same either way, but for shadow maps, which are fitted to the
+    /// casters drawn and so may come out sharper.
     pub view_culling: bool,
     /// How far the clock is past the last tick, as a fraction of a step:
     /// [interpolated](crate::Attributes::interpolated) segments are drawn
@@ -416,10 +419,12 @@ impl Renderer {
         // Highlight outlines reach 1.5 of their width (world units) past
         // a segment's bounds; a virtual pixel more for rounding.
         let margin = 2.0 * super::encode::HIGHLIGHT_WIDTH + 1.0 / camera.zoom.abs().max(1e-6);
-        let view = self
-            .view_culling
-            .then(|| camera.world_in_view().grow(margin));
-        self.frame.encode_at(file, &self.images, self.alpha, view);
+        let view = self.view_culling.then(|| super::view_volume::ViewVolume {
+            rect: camera.world_in_view().grow(margin),
+            solids: self.solids_in_view(file, target_size),
+        });
+        self.frame
+            .encode_at(file, &self.images, self.alpha, view.as_ref());
         self.frames += 1;
         // Culling pays only where opaque sprites can hide something, and
         // only while it finds something: a frame with no opaque sprite

@@ -250,7 +250,8 @@ impl Renderer {
     ) -> Option<mesh_pass::Drawn> {
         let camera = self.camera_3d.as_ref()?;
         let pass = self.mesh_pass.as_mut()?;
-        if !self.frame.meshes.iter().any(|d| pass.has_gpu_mesh(d)) || size.min_element() == 0 {
+        let any = self.frame.meshes.iter().any(|d| pass.has_gpu_mesh(d));
+        if !(any || self.frame.meshes_out_of_view) || size.min_element() == 0 {
             return None;
         }
         let frame = mesh_pass::Frame3d {

@@ -283,12 +283,7 @@ impl DisplayFile {
             }
         };
         let revision = self.bump();
-        if let Some(old) = self.parent_of(child_slot) {
-            let siblings = &mut self.seg_mut(old).children;
-            if let Some(i) = siblings.iter().position(|&c| c == child_slot) {
-                siblings.swap_remove(i);
-            }
-        }
+        self.leave_parent(child_slot);
         if let Some(p) = parent_ref {
             self.seg_mut(p.slot).children.push(child_slot);
         }

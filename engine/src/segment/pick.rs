@@ -4,7 +4,6 @@
 use glam::Vec2;
 
 use super::DisplayFile;
-use crate::primitive::Primitive;
 
 impl DisplayFile {
     /// The topmost visible, detectable world segment with a primitive
@@ -26,8 +25,11 @@ impl DisplayFile {
     /// along `dir` (world space, from
     /// [`Camera3d::ray`](crate::view::Camera3d::ray)) hits first, with
     /// the distance along the ray to the hit (in units of `dir`'s
-    /// length): a box test per mesh, then its triangles (either side).
-    /// Geometry comes from `meshes` (usually
+    /// length): the spatial index's boxes nearest first along the ray,
+    /// then each mesh's triangles (either side), stopping at the first
+    /// box beyond the best hit (segments whose mesh bounds the file does
+    /// not know, see [`set_mesh_bounds`](Self::set_mesh_bounds), are all
+    /// tried). Geometry comes from `meshes` (usually
     /// [`Renderer::meshes`](crate::Renderer::meshes)).
     pub fn pick_ray(
         &self,
@@ -35,47 +37,7 @@ impl DisplayFile {
         dir: glam::Vec3,
         meshes: &crate::mesh::MeshStore,
     ) -> Option<(&str, f32)> {
-        let mut best: Option<(&str, f32)> = None;
-        for &slot in self.order.values() {
-            let seg = self.seg(slot);
-            if !seg.attributes.detectable {
-                continue;
-            }
-            let mut world = None;
-            for prim in &seg.primitives {
-                let Primitive::Mesh {
-                    mesh, transform, ..
-                } = prim
-                else {
-                    continue;
-                };
-                let Some(geometry) = meshes.get(*mesh) else {
-                    continue;
-                };
-                // Visible and placed: computed once a segment, when it
-                // has a mesh.
-                let Some((seg_t, _, _)) = *world.get_or_insert_with(|| self.world(slot, 1.0))
-                else {
-                    break;
-                };
-                let to_local = (seg_t * *transform).inverse();
-                let (o, d) = (
-                    to_local.transform_point3(origin),
-                    to_local.transform_vector3(dir),
-                );
-                if !o.is_finite() || !d.is_finite() {
-                    continue;
-                }
-                // The same parameter t along the local ray is the same
-                // point on the world ray: distances compare directly.
-                let max = best.map_or(f32::INFINITY, |b| b.1);
-                if let Some(t) = crate::mesh::ray_mesh(o, d, geometry, max)
-                    && best.is_none_or(|b| t < b.1)
-                {
-                    best = Some((&*seg.name, t));
-                }
-            }
-        }
-        best
+        let (slot, t) = self.first_ray_hit((origin, dir), meshes)?;
+        Some((&*self.seg(slot).name, t))
     }
 }

@@ -16,6 +16,8 @@
 
 use glam::{Affine3A, Vec2};
 
+use crate::mesh::Aabb;
+
 use super::tree::Tree;
 use super::{DisplayFile, OrderKey, SegmentId, order_key};
 use crate::primitive::{Rect, to_affine2};
@@ -38,9 +40,11 @@ pub(super) enum Place {
 pub(super) struct Spatial {
     world: Tree<Rect>,
     screen: Tree<Rect>,
+    /// Meshes' world boxes (see `solid.rs`).
+    pub(super) meshes: Tree<Aabb>,
     loose: Vec<u32>,
     /// What every view draws (see the module's notes).
-    always: Vec<u32>,
+    pub(super) always: Vec<u32>,
 }
 
 const NOT_ALWAYS: u32 = u32::MAX;
@@ -79,16 +83,20 @@ impl DisplayFile {
         let bounds = seg
             .bounds
             .map(|b| b.grow(seg.reach).transformed(&to_affine2(&transform)));
+        let unplaceable = self.place_solid(slot, &transform);
+        let seg = self.seg(slot);
         let always = !seg.primitives.is_empty()
             && (screen
-                || seg.unbounded
+                || seg.lit
+                || seg.solid_unknown
+                || unplaceable
                 || interpolated
                 || seg.attributes.casts_shadow
-                || bounds.is_some_and(|b| !(b.min.is_finite() && b.max.is_finite())));
+                || bounds.is_some_and(|b| !b.is_finite()));
         self.set_always(slot, always);
         match bounds {
             None => self.unplace_bounds(slot),
-            Some(b) if !(b.min.is_finite() && b.max.is_finite()) => {
+            Some(b) if !b.is_finite() => {
                 if place != Place::Loose {
                     self.unplace_bounds(slot);
                     self.spatial.loose.push(slot);
@@ -141,6 +149,7 @@ impl DisplayFile {
     pub(super) fn unplace(&mut self, slot: u32) {
         self.set_always(slot, false);
         self.unplace_bounds(slot);
+        self.unplace_solid(slot);
     }
 
     /// Takes a segment's bounds out of the index (its place is left for
@@ -214,14 +223,14 @@ impl DisplayFile {
         );
         if let Some((slot, b)) = self.open_bounds()
             && self.seg(slot).attributes.screen == screen
-            && (hits(&b) || !(b.min.is_finite() && b.max.is_finite()))
+            && (hits(&b) || !b.is_finite())
         {
             found.push(slot);
         }
         found
     }
 
-    fn key_of(&self, slot: u32) -> OrderKey {
+    pub(super) fn key_of(&self, slot: u32) -> OrderKey {
         let seg = self.seg(slot);
         order_key(&seg.attributes, seg.born)
     }
@@ -262,7 +271,7 @@ impl DisplayFile {
     /// assert_eq!(names, ["tree10", "tree11", "tree12"]);
     /// ```
     pub fn query_rect(&self, rect: Rect) -> Vec<SegmentId> {
-        let meets = |b: &Rect| b.min.cmple(rect.max).all() && b.max.cmpge(rect.min).all();
+        let meets = |b: &Rect| b.meets(&rect);
         self.in_order(self.candidates(false, meets))
             .into_iter()
             .filter(|&slot| self.world(slot, 1.0).is_some())
@@ -279,19 +288,33 @@ impl DisplayFile {
 
     /// The visible segments a view of the world rectangle `view` draws,
     /// in drawing order, `alpha` of the way through the tick: those the
-    /// rectangle meets and those every view draws.
+    /// rectangle meets, those whose meshes' world box `solids` accepts,
+    /// and those every view draws.
     pub(crate) fn visible_in(
         &self,
         alpha: f32,
         view: Rect,
+        solids: impl Fn(&Aabb) -> bool,
     ) -> impl Iterator<Item = super::SegmentView<'_>> + '_ {
-        let meets = |b: &Rect| b.min.cmple(view.max).all() && b.max.cmpge(view.min).all();
+        let meets = |b: &Rect| b.meets(&view);
         let mut slots = Vec::new();
         self.spatial.world.query(meets, |slot| {
             let seg = self.seg(slot);
             if let Place::Leaf(_, tight) = seg.place
                 && seg.always_at == NOT_ALWAYS
                 && meets(&tight)
+            {
+                slots.push(slot);
+            }
+        });
+        self.spatial.meshes.query(&solids, |slot| {
+            let seg = self.seg(slot);
+            // Not twice: a segment the rectangle took already.
+            let taken = matches!(seg.place, Place::Leaf(_, tight) if meets(&tight));
+            if let Some((_, tight)) = seg.place_3d
+                && seg.always_at == NOT_ALWAYS
+                && !taken
+                && solids(&tight)
             {
                 slots.push(slot);
             }
@@ -303,6 +326,69 @@ impl DisplayFile {
         slots
             .into_iter()
             .filter_map(move |slot| self.view(slot, alpha))
+    }
+
+    /// The visible world segment whose world box is nearest to `p`, and
+    /// the distance.
+    pub(super) fn nearest_in_world(&self, p: Vec2) -> Option<(u32, f32)> {
+        let tight = |slot| match self.seg(slot).place {
+            Place::Leaf(_, tight) => Some(tight),
+            _ => None,
+        };
+        self.nearest_in(
+            &self.spatial.world,
+            |b| (p - p.clamp(b.min, b.max)).length(),
+            tight,
+        )
+    }
+
+    /// The visible segment of `tree` whose tight box (`tight`) is nearest
+    /// by `distance`, and the distance; of two as near, the first in
+    /// drawing order.
+    pub(super) fn nearest_in<B: super::tree::TreeBox>(
+        &self,
+        tree: &Tree<B>,
+        distance: impl Fn(&B) -> f32,
+        tight: impl Fn(u32) -> Option<B>,
+    ) -> Option<(u32, f32)> {
+        let mut best: Option<(u32, f32)> = None;
+        tree.nearest_first(
+            f32::INFINITY,
+            |b| Some(distance(b)),
+            |slot| {
+                let b = tight(slot)?;
+                self.world(slot, 1.0)?;
+                let d = distance(&b);
+                let nearer = best.is_none_or(|(was, bd)| {
+                    d < bd || d == bd && self.key_of(slot) < self.key_of(was)
+                });
+                if nearer {
+                    best = Some((slot, d));
+                }
+                Some(d)
+            },
+        );
+        best
+    }
+
+    /// The visible lights, with their segments' world transforms `alpha`
+    /// of the way through the tick (what a frame will light with, known
+    /// before it is encoded).
+    pub(crate) fn lights_at(
+        &self,
+        alpha: f32,
+    ) -> impl Iterator<Item = (Affine3A, crate::primitive::Light)> + '_ {
+        self.spatial
+            .always
+            .iter()
+            .filter(|&&s| self.seg(s).lit)
+            .filter_map(move |&s| self.view(s, alpha))
+            .flat_map(|v| {
+                v.primitives.iter().filter_map(move |p| match p {
+                    crate::primitive::Primitive::Light(l) => Some((v.transform, *l)),
+                    _ => None,
+                })
+            })
     }
 
     /// True when `slot` is visible, detectable, in the layer and has a

@@ -116,6 +116,61 @@ impl<B: TreeBox> Tree<B> {
         }
     }
 
+    /// Visits items nearest first by `key`, a lower bound of an item's
+    /// own distance computed from a box (along a ray, from a point;
+    /// `None` for a box that cannot hold a hit), until the next box is
+    /// farther than the best hit so far (or than `limit`, a hit found
+    /// elsewhere): `visit` gives an item's exact distance, or `None` when
+    /// it does not count.
+    pub fn nearest_first(
+        &self,
+        limit: f32,
+        key: impl Fn(&B) -> Option<f32>,
+        mut visit: impl FnMut(u32) -> Option<f32>,
+    ) {
+        /// A node to visit, ordered so the heap pops the nearest.
+        #[derive(PartialEq)]
+        struct Next(f32, u32);
+        impl Eq for Next {}
+        impl PartialOrd for Next {
+            fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+                Some(self.cmp(o))
+            }
+        }
+        impl Ord for Next {
+            fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+                o.0.total_cmp(&self.0)
+            }
+        }
+        if self.root == NONE {
+            return;
+        }
+        let mut best = limit;
+        let mut heap = std::collections::BinaryHeap::new();
+        if let Some(k) = key(&self.nodes[self.root as usize].bounds) {
+            heap.push(Next(k, self.root));
+        }
+        while let Some(Next(k, i)) = heap.pop() {
+            if k > best {
+                break;
+            }
+            let node = &self.nodes[i as usize];
+            if node.left == NONE {
+                if let Some(d) = visit(node.item) {
+                    best = best.min(d);
+                }
+                continue;
+            }
+            for c in [node.left, node.right] {
+                if let Some(k) = key(&self.nodes[c as usize].bounds)
+                    && k <= best
+                {
+                    heap.push(Next(k, c));
+                }
+            }
+        }
+    }
+
     fn alloc(&mut self, node: Node<B>) -> u32 {
         match self.free.pop() {
             Some(i) => {
@@ -301,41 +356,54 @@ impl<B: TreeBox> Tree<B> {
     }
 }
 
-impl TreeBox for crate::primitive::Rect {
-    fn union(&self, other: &Self) -> Self {
-        crate::primitive::Rect::union(*self, *other)
-    }
+/// A box type's `TreeBox`: `$cost` is the cost of visiting a box of
+/// extent `d` (its perimeter's or surface's share).
+macro_rules! tree_box {
+    ($box:ty, |$d:ident| $cost:expr) => {
+        impl TreeBox for $box {
+            fn union(&self, other: &Self) -> Self {
+                <$box>::union(*self, *other)
+            }
 
-    fn cost(&self) -> f32 {
-        let d = self.max - self.min;
-        d.x + d.y
-    }
+            fn cost(&self) -> f32 {
+                let $d = self.max - self.min;
+                $cost
+            }
 
-    fn encloses(&self, other: &Self) -> bool {
-        self.min.cmple(other.min).all() && self.max.cmpge(other.max).all()
-    }
+            fn encloses(&self, other: &Self) -> bool {
+                self.min.cmple(other.min).all() && self.max.cmpge(other.max).all()
+            }
 
-    fn fattened(&self) -> Self {
-        let d = self.max - self.min;
-        self.grow(0.125 * d.x.max(d.y))
-    }
+            fn fattened(&self) -> Self {
+                let margin = 0.125 * (self.max - self.min).max_element();
+                Self {
+                    min: self.min - margin,
+                    max: self.max + margin,
+                }
+            }
 
-    fn ahead(&self, was: &Self, times: f32) -> Self {
-        let step = (self.min + self.max - was.min - was.max) * 0.5;
-        let size = (self.max - self.min).max_element();
-        // A jump further than twice its size is a teleport, not a walk:
-        // predicting it would stretch the box over half the world.
-        if !step.is_finite() || step.abs().max_element() > 2.0 * size {
-            return *self;
+            fn ahead(&self, was: &Self, times: f32) -> Self {
+                let step = (self.min + self.max - was.min - was.max) * 0.5;
+                let size = (self.max - self.min).max_element();
+                // A jump further than twice its size is a teleport, not a
+                // walk: predicting it would stretch the box over half the
+                // world.
+                if !step.is_finite() || step.abs().max_element() > 2.0 * size {
+                    return *self;
+                }
+                let step = step * times;
+                let moved = Self {
+                    min: self.min + step,
+                    max: self.max + step,
+                };
+                <$box>::union(*self, moved)
+            }
         }
-        let step = step * times;
-        let moved = crate::primitive::Rect {
-            min: self.min + step,
-            max: self.max + step,
-        };
-        crate::primitive::Rect::union(*self, moved)
-    }
+    };
 }
+
+tree_box!(crate::primitive::Rect, |d| d.x + d.y);
+tree_box!(crate::mesh::Aabb, |d| d.x * d.y + d.y * d.z + d.z * d.x);
 
 #[cfg(test)]
 mod tests {

@@ -124,6 +124,12 @@ impl Camera3d {
         self.clip_from_view(size.x as f32 / size.y.max(1) as f32) * self.view()
     }
 
+    /// What the camera sees of the world on a target of `size`, for
+    /// culling boxes.
+    pub fn frustum(&self, size: UVec2) -> super::Frustum {
+        super::Frustum::from_clip(self.clip_from_world(size))
+    }
+
     /// The ray through pixel position `p` (window pixels, y down) of a
     /// `size` target: its origin on the near plane and unit direction.
     pub fn ray(&self, p: Vec2, size: UVec2) -> (Vec3, Vec3) {
