@@ -93,6 +93,18 @@ fn big_model(dir: &std::path::Path) -> std::path::PathBuf {
     w.save_with_bin(dir, "terrain")
 }
 
+/// Writes a model of one mesh of `count` cube primitives (the same
+/// accessors each); returns its `.gltf` path.
+fn many_parts(dir: &std::path::Path, count: usize) -> std::path::PathBuf {
+    let mut w = gltf_writer::Writer::new();
+    let mesh = w.cube(0.5, None);
+    let one = w.doc["meshes"][mesh]["primitives"][0].clone();
+    w.doc["meshes"][mesh]["primitives"] = json!(vec![one; count]);
+    let node = w.node(json!({"mesh": mesh}));
+    w.root(node);
+    w.save_with_bin(dir, "many_parts")
+}
+
 fn load(c: &mut Criterion) {
     let gpu = Gpu::headless().expect("a graphics adapter (install mesa-vulkan-drivers)");
     eprintln!("model bench on {}", gpu.adapter_summary());
@@ -157,6 +169,64 @@ fn load(c: &mut Criterion) {
     });
     group.bench_function("gltf_import_100k", |b| {
         b.iter(|| gltf::import(&path).unwrap().1.len())
+    });
+    // A mesh of 20,000 primitives of 24 vertices each, all reading one
+    // cube's accessors: what it costs to read and upload a model of
+    // many parts (they are merged into one part a material).
+    let many = many_parts(&dir, 20_000);
+    // The same cubes uploaded as 20,000 parts (what the loader made of
+    // such a file before it merged them) against one.
+    let cubes = vec![MeshPart::cube(0.5); 20_000];
+    let separate = Model::of_parts("separate", cubes, Material::default());
+    let mut merged_part = MeshPart::cube(0.5);
+    for k in 1..20_000u32 {
+        let one = MeshPart::cube(0.5);
+        merged_part
+            .indices
+            .extend(one.indices.iter().map(|i| i + 24 * k));
+        merged_part.positions.extend(one.positions);
+        merged_part.normals.extend(one.normals);
+        merged_part.uvs.extend(one.uvs);
+        merged_part.tangents.extend(one.tangents);
+    }
+    let merged = Model::of_parts("merged", vec![merged_part], Material::default());
+    group.bench_function("add_model_20k_cubes_as_20k_parts", |b| {
+        b.iter_custom(|iters| timed(iters, &|r| drop(r.add_model(&separate).unwrap())))
+    });
+    group.bench_function("add_model_20k_cubes_as_one_part", |b| {
+        b.iter_custom(|iters| timed(iters, &|r| drop(r.add_model(&merged).unwrap())))
+    });
+    // A frame of each (320x180, the cubes on top of each other: next to
+    // no fill, so what shows is what a draw costs).
+    for (name, model) in [("frame_20k_parts", &separate), ("frame_one_part", &merged)] {
+        let mut r = Renderer::new(&gpu, zoetrope::render::OFFSCREEN_FORMAT);
+        let meshes = r.add_model(model).unwrap();
+        let mut file = DisplayFile::new();
+        meshes
+            .instantiate(model, &mut file, "m", Affine3A::IDENTITY)
+            .unwrap();
+        r.camera_3d = Some(Camera3d::perspective(
+            Vec3::new(0.0, 1.0, 30.0),
+            Vec3::ZERO,
+            0.5,
+        ));
+        let size = UVec2::new(320, 180);
+        let target = Offscreen::new(&gpu, size);
+        let hud = Camera2d::new(320.0, 180.0);
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                r.render(&file, &hud, target.view(), size);
+                wait(&gpu);
+            })
+        });
+    }
+    group.bench_function("zoetrope_load_upload_20k_parts", |b| {
+        b.iter_custom(|iters| {
+            timed(iters, &|r| {
+                let model = Model::load(&many).unwrap();
+                r.add_model(&model).unwrap();
+            })
+        })
     });
     group.finish();
     let _ = std::fs::remove_dir_all(&dir);

@@ -74,6 +74,10 @@ pub const MAX_NODE_DEPTH: usize = 256;
 pub const MAX_MODEL_VERTICES: u64 = 1 << 25;
 /// The most triangle indices one model's meshes may read (128 Mi).
 pub const MAX_MODEL_INDICES: u64 = 1 << 27;
+/// The most primitives one model's meshes may hold (1 Mi), counted from
+/// the file's mesh list before any is read: each costs a part of its own
+/// while it is read, however few vertices it has.
+pub const MAX_MODEL_PRIMITIVES: usize = 1 << 20;
 /// The most texels one model's images may decode to (512 Mi, 2 GiB of
 /// RGBA: eight images of the largest side), summed from their headers
 /// before any is decoded. Any number of images may name the same

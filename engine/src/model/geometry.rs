@@ -550,6 +550,71 @@ fn flat_normals(part: &mut MeshPart) {
     part.bounds = old.bounds;
 }
 
+/// The parts of one mesh with their rigid, opaque parts of one material
+/// and the same attributes made one: a part is a draw (and buffers of
+/// its own), so a mesh of many small primitives costs what its vertices
+/// cost, not what its count does. Parts that skins or morph targets move,
+/// and blended ones (drawn in depth order, part by part), stay as they
+/// are; the order of what is left is kept (merged parts stand where the
+/// first of them stood).
+pub(super) fn merge_rigid(parts: Vec<MeshPart>, materials: &[super::Material]) -> Vec<MeshPart> {
+    if parts.len() < 2 {
+        return parts;
+    }
+    let blended = |part: &MeshPart| {
+        part.material
+            .and_then(|i| materials.get(i))
+            .is_some_and(|m| matches!(m.alpha, super::AlphaMode::Blend))
+    };
+    // What must agree for two parts to be one.
+    let kind = |p: &MeshPart| {
+        (
+            p.material,
+            !p.normals.is_empty(),
+            !p.tangents.is_empty(),
+            !p.uvs.is_empty(),
+            !p.uvs1.is_empty(),
+            !p.colors.is_empty(),
+        )
+    };
+    let mut out: Vec<MeshPart> = Vec::with_capacity(parts.len());
+    let mut open: Vec<(_, usize)> = Vec::new();
+    for part in parts {
+        let rigid = part.joints.is_empty() && part.targets.count == 0 && !blended(&part);
+        let into = rigid
+            .then(|| {
+                open.iter()
+                    .find(|(k, _)| *k == kind(&part))
+                    .map(|&(_, at)| at)
+            })
+            .flatten();
+        match into {
+            Some(at) => append_part(&mut out[at], part),
+            None => {
+                if rigid {
+                    open.push((kind(&part), out.len()));
+                }
+                out.push(part);
+            }
+        }
+    }
+    out
+}
+
+/// Puts `part`'s vertices and triangles after `into`'s (their
+/// attributes agree, see `merge_rigid`).
+fn append_part(into: &mut MeshPart, part: MeshPart) {
+    let base = into.positions.len() as u32;
+    into.positions.extend(part.positions);
+    into.normals.extend(part.normals);
+    into.tangents.extend(part.tangents);
+    into.uvs.extend(part.uvs);
+    into.uvs1.extend(part.uvs1);
+    into.colors.extend(part.colors);
+    into.indices.extend(part.indices.iter().map(|i| i + base));
+    into.bounds = into.bounds.union(part.bounds);
+}
+
 /// Per-vertex tangents from the directions of the texture coordinates
 /// `uvs` (one a vertex of `part`) across each triangle, averaged and made
 /// perpendicular to the normal, with the handedness in `w`: `normal ×

@@ -216,6 +216,16 @@ fn meshes(
     quantized: bool,
     path: &str,
 ) -> Result<Vec<Mesh>, ModelError> {
+    let primitives: usize = doc.meshes().map(|m| m.primitives().len()).sum();
+    if primitives > super::MAX_MODEL_PRIMITIVES {
+        return Err(ModelError::data(
+            path,
+            format!(
+                "it has {primitives} mesh primitives, past the {} a model may hold",
+                super::MAX_MODEL_PRIMITIVES
+            ),
+        ));
+    }
     let mut meshes = Vec::new();
     let mut budget = geometry::Budget::new();
     for m in doc.meshes() {
@@ -234,6 +244,7 @@ fn meshes(
                 })?;
             parts.extend(part);
         }
+        let parts = geometry::merge_rigid(parts, materials);
         // One weight a morph target, as the file sets them (zero where
         // it does not).
         let targets = m.primitives().next().map_or(0, |p| p.morph_targets().len());
