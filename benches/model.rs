@@ -8,7 +8,8 @@
 //!   step an iteration, one sun, a 60-degree camera — the engine (display
 //!   file → encode → upload → draw) against a minimal hand-written
 //!   instanced-mesh renderer with the same lighting (`minimal_mesh/`), in
-//!   the same run. Each iteration waits for the GPU.
+//!   the same run (`engine_by_handle`: each cube moved through its
+//!   `SegmentId`). Each iteration waits for the GPU.
 //! - `mesh_encode`: the CPU's part per mesh instance at 10k: the display
 //!   file encoded to the frame's mesh list, still and with every
 //!   instance moved by name first, and a whole frame into a 1x1 target
@@ -327,6 +328,32 @@ fn meshes(c: &mut Criterion) {
                 wait(&gpu);
             })
         });
+        let ids: Vec<_> = names.iter().map(|n| file.id(n).unwrap()).collect();
+        group.bench_function(BenchmarkId::new("engine_by_handle", n), |b| {
+            b.iter(|| {
+                angle += 0.02;
+                for (&id, t) in ids.iter().zip(grid(ids.len(), angle)) {
+                    file.set_transform(id, t).unwrap();
+                }
+                r.render(&file, &hud, target.view(), SIZE);
+                wait(&gpu);
+            })
+        });
+        // Without shadow maps, as the minimal renderer draws.
+        #[cfg(feature = "shadows")]
+        {
+            r.shadows_3d.enabled = false;
+            group.bench_function(BenchmarkId::new("engine_by_handle_unshadowed", n), |b| {
+                b.iter(|| {
+                    angle += 0.02;
+                    for (&id, t) in ids.iter().zip(grid(ids.len(), angle)) {
+                        file.set_transform(id, t).unwrap();
+                    }
+                    r.render(&file, &hud, target.view(), SIZE);
+                    wait(&gpu);
+                })
+            });
+        }
         let cam = camera(n);
         let minimal = minimal_mesh::MinimalMesh::new(
             &gpu.device,
