@@ -80,6 +80,15 @@ fn segment_ops(c: &mut Criterion) {
             })
         });
 
+        // The same through `replace_with`, which builds no temporary.
+        group.bench_function(BenchmarkId::new("replace_with", n), |b| {
+            b.iter(|| {
+                k = (k + 7919) % names.len();
+                file.replace_with(&names[k], (k * SEGMENT..(k + 1) * SEGMENT).map(sprite))
+                    .unwrap();
+            })
+        });
+
         let mut p = 0usize;
         group.bench_function(BenchmarkId::new("pick", n), |b| {
             b.iter(|| {

@@ -21,6 +21,9 @@ enum Op {
     DeleteAll,
     Rename(usize, usize),
     Replace(usize),
+    /// A rect of this size in place of the segment's primitives, in one
+    /// call.
+    ReplaceWith(usize, u8),
     Visibility(usize, bool),
     Priority(usize, i8),
     Detectable(usize, bool),
@@ -42,6 +45,7 @@ fn op() -> impl Strategy<Value = Op> {
         1 => Just(Op::DeleteAll),
         1 => (n.clone(), n.clone()).prop_map(|(a, b)| Op::Rename(a, b)),
         2 => n.clone().prop_map(Op::Replace),
+        2 => (n.clone(), 1u8..9).prop_map(|(a, w)| Op::ReplaceWith(a, w)),
         2 => (n.clone(), any::<bool>()).prop_map(|(a, v)| Op::Visibility(a, v)),
         2 => (n.clone(), -2i8..3).prop_map(|(a, p)| Op::Priority(a, p)),
         1 => (n.clone(), any::<bool>()).prop_map(|(a, v)| Op::Detectable(a, v)),
@@ -71,6 +75,7 @@ fn apply(f: &mut DisplayFile, op: &Op) -> bool {
         Op::DeleteAll => f.delete_all(),
         Op::Rename(a, b) => f.rename(NAMES[a], NAMES[b]),
         Op::Replace(a) => f.begin_replace(NAMES[a]),
+        Op::ReplaceWith(a, w) => f.replace_with(NAMES[a], [rect(1, 2, w, 3)]).map(drop),
         Op::Visibility(a, v) => f.set_visibility(NAMES[a], v),
         Op::Priority(a, p) => f.set_priority(NAMES[a], p.into()),
         Op::Detectable(a, v) => f.set_detectability(NAMES[a], v),

@@ -320,8 +320,8 @@ impl DisplayFile {
     ) -> Result<SegmentId> {
         let id = match (segment.slot_in(self), segment.new_name()) {
             (Ok(slot), _) => {
-                self.begin_replace(self.handle(slot))?;
-                self.handle(slot)
+                self.replace_in_place(slot, primitives)?;
+                return Ok(self.handle(slot));
             }
             (Err(_), Some(name)) => self.create(name)?,
             (Err(e), None) => return Err(e),
@@ -329,6 +329,53 @@ impl DisplayFile {
         self.extend(primitives)?;
         self.close()?;
         Ok(id)
+    }
+
+    /// What `begin_replace`, the appends and `close` do to `slot`, in one
+    /// step: no one can see the replacement while it is built, so none is
+    /// made (no temporary name, row or slot: a replace then costs the
+    /// same in a file of any size, but for the size tree's O(log n)).
+    fn replace_in_place(
+        &mut self,
+        slot: u32,
+        primitives: impl IntoIterator<Item = Primitive>,
+    ) -> Result<()> {
+        if let Some(open) = self.open {
+            return Err(SegmentError::AlreadyOpen {
+                open: self.seg(open).name.to_string(),
+                requested: self.seg(slot).name.to_string(),
+            });
+        }
+        let primitives: SmallVec<[Primitive; 1]> = primitives.into_iter().collect();
+        let (mut bounds, mut reach, mut lit) = (None, 0.0f32, false);
+        for p in &primitives {
+            bounds = union_bounds(bounds, p.bounds());
+            lit |= matches!(p, Primitive::Light(_));
+            if let Primitive::Polyline { width, .. } = p {
+                reach = reach.max(2.0 * width.abs());
+            }
+        }
+        let solids: SmallVec<[solid::Solid; 1]> =
+            primitives.iter().map(|p| self.solid_of(p)).collect();
+        let revision = self.bump();
+        let new_size = primitives.len();
+        let seg = self.seg_mut(slot);
+        let old_size = seg.primitives.len();
+        seg.primitives = primitives;
+        seg.bounds = bounds;
+        seg.reach = reach;
+        seg.lit = lit;
+        seg.solid = None;
+        seg.solid_unknown = false;
+        for s in solids {
+            s.add_to(seg);
+        }
+        seg.revision = revision;
+        let row = seg.row;
+        self.sizes.add(row, new_size as isize - old_size as isize);
+        self.total = self.total + new_size - old_size;
+        self.refresh(slot);
+        Ok(())
     }
 
     /// Makes segment `name` hold exactly `primitives`, whether it existed
