@@ -301,6 +301,14 @@ fn turn(file: &mut DisplayFile, names: &[String], angle: &mut f32) {
     }
 }
 
+/// `turn`, through the segments' handles.
+fn turn_ids(file: &mut DisplayFile, ids: &[zoetrope::SegmentId], angle: &mut f32) {
+    *angle += 0.02;
+    for (&id, t) in ids.iter().zip(grid(ids.len(), *angle)) {
+        file.set_transform(id, t).unwrap();
+    }
+}
+
 fn sun_dir() -> Vec3 {
     Vec3::new(-0.4, -1.0, -0.6).normalize()
 }
@@ -331,10 +339,7 @@ fn meshes(c: &mut Criterion) {
         let ids: Vec<_> = names.iter().map(|n| file.id(n).unwrap()).collect();
         group.bench_function(BenchmarkId::new("engine_by_handle", n), |b| {
             b.iter(|| {
-                angle += 0.02;
-                for (&id, t) in ids.iter().zip(grid(ids.len(), angle)) {
-                    file.set_transform(id, t).unwrap();
-                }
+                turn_ids(&mut file, &ids, &mut angle);
                 r.render(&file, &hud, target.view(), SIZE);
                 wait(&gpu);
             })
@@ -345,10 +350,7 @@ fn meshes(c: &mut Criterion) {
             r.shadows_3d.enabled = false;
             group.bench_function(BenchmarkId::new("engine_by_handle_unshadowed", n), |b| {
                 b.iter(|| {
-                    angle += 0.02;
-                    for (&id, t) in ids.iter().zip(grid(ids.len(), angle)) {
-                        file.set_transform(id, t).unwrap();
-                    }
+                    turn_ids(&mut file, &ids, &mut angle);
                     r.render(&file, &hud, target.view(), SIZE);
                     wait(&gpu);
                 })
@@ -401,10 +403,7 @@ fn mesh_encode(c: &mut Criterion) {
     let ids: Vec<_> = names.iter().map(|n| file_moving.id(n).unwrap()).collect();
     group.bench_function(BenchmarkId::new("moved_encode_by_handle", n), |b| {
         b.iter(|| {
-            angle += 0.02;
-            for (&id, t) in ids.iter().zip(grid(n, angle)) {
-                file_moving.set_transform(id, t).unwrap();
-            }
+            turn_ids(&mut file_moving, &ids, &mut angle);
             moving.encode(&file_moving).meshes().len()
         })
     });

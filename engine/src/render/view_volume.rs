@@ -94,8 +94,11 @@ impl Renderer {
                 // as sun shadows reach where a mesh's place is not known.
                 let (known, unknown) = file.meshes_within(|b| frustum.meets(b));
                 let near = near_view(camera, target_size, reach);
-                let known = known.unwrap_or(Aabb::EMPTY);
-                receivers = if unknown { known.union(near) } else { known }.intersection(&near);
+                receivers = match known {
+                    _ if unknown => near,
+                    Some(known) => known.intersection(&near),
+                    None => Aabb::EMPTY,
+                };
             }
         }
         Solids {

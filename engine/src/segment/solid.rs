@@ -190,8 +190,11 @@ impl DisplayFile {
             }
         });
         let unknown = self
-            .unplaced_solids()
-            .chain(self.spatial.always.iter().copied())
+            .spatial
+            .always
+            .iter()
+            .copied()
+            .chain(self.open)
             .any(|s| {
                 let seg = self.seg(s);
                 (seg.solid_unknown || seg.solid.is_some()) && self.world(s, 1.0).is_some()
@@ -201,14 +204,13 @@ impl DisplayFile {
 
     /// True when a visible segment has a mesh in the tree (where a view
     /// that drew none of them has left one out). Stops at the first.
+    /// A file without meshes answers at once: the tree's leaves are
+    /// walked, not the file's segments.
     pub(crate) fn any_visible_mesh(&self) -> bool {
-        (0..self.slots.len() as u32).any(|slot| {
-            self.slots[slot as usize]
-                .segment
-                .as_ref()
-                .is_some_and(|seg| seg.place_3d.is_some())
-                && self.world(slot, 1.0).is_some()
-        })
+        self.spatial
+            .meshes
+            .items()
+            .any(|slot| self.world(slot, 1.0).is_some())
     }
 
     /// Where a ray from `origin` along `dir` first hits `slot`'s meshes,

@@ -95,6 +95,12 @@ impl<B: TreeBox> Tree<B> {
         self.insert_leaf(leaf);
     }
 
+    /// Every item, in no order (the leaves, read straight off the node
+    /// list).
+    pub fn items(&self) -> impl Iterator<Item = u32> + '_ {
+        self.nodes.iter().filter(|n| n.height == 0).map(|n| n.item)
+    }
+
     /// Calls `visit` with every item whose fat box `hits` accepts, where
     /// `hits` also decides which branches to enter.
     pub fn query(&self, hits: impl Fn(&B) -> bool, mut visit: impl FnMut(u32)) {
